@@ -1,0 +1,10 @@
+# Executables. Each doline sub-command lives in apps/doline/cmd_NAME.c and is listed in main.c.
+set(DOLINE_CMD_SOURCES doline/main.c)
+set(DOLINE_CMD_LIBS doline::io)
+foreach(lib plot dem bem coupling)
+  if(TARGET doline::${lib})
+    list(APPEND DOLINE_CMD_LIBS doline::${lib})
+  endif()
+endforeach()
+doline_add_executable(doline SOURCES ${DOLINE_CMD_SOURCES} LIBS ${DOLINE_CMD_LIBS})
+target_include_directories(doline PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/doline)
