@@ -9,4 +9,7 @@ typedef struct doline_command {
   int (*run)(int argc, char **argv); /* argv[0] is the sub-command name */
 } doline_command;
 
+/* The table generated from apps/doline/cmd_*.c, ended by a NULL name. */
+extern const doline_command doline_commands[];
+
 #endif

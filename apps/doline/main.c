@@ -4,10 +4,7 @@
 
 #include "commands.h"
 
-/* One line per sub-command; cmd_NAME.c defines the function. */
-static const doline_command commands[] = {
-  {NULL, NULL, NULL}
-};
+static const doline_command *const commands = doline_commands;
 
 static void usage(FILE *f)
 {
