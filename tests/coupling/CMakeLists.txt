@@ -1,0 +1,1 @@
+doline_add_test(test_cpl_transfer SOURCES test_transfer.c LIBS doline::coupling LABELS unit)
