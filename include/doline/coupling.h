@@ -53,6 +53,26 @@ void cpl_transfer_gather(const cpl_transfer *t, const double *u_part, double *u_
 /* f_part[2p] += P^T f_node for the band particles (others untouched). */
 void cpl_transfer_scatter_add(const cpl_transfer *t, const double *f_node, double *f_part);
 
+
+/* ---- The stitched ground-surface profile (DESIGN.md section 5, item 5) ----
+ * Inside the patch [patch_x0, patch_x1] the profile comes from the DEM surface particles
+ * (irregular samples dem_x[i] with displacements dem_u[2i]), smoothed by a local linear fit
+ * over a window of half-width `window` (m); outside it from the BEM surface nodes (bem_x
+ * ascending, bem_u[2i]) by linear interpolation. Output on x_out[n_out] into u_out[2n].
+ * edge_jump[2] (optional, may be NULL) receives, for the larger of the two patch edges, the
+ * |DEM - BEM| difference of ux and uy at the edge (m), both evaluated at the edge itself. */
+typedef struct cpl_profile_input {
+  const double *dem_x, *dem_u;
+  size_t n_dem;
+  const double *bem_x, *bem_u;
+  size_t n_bem;
+  double patch_x0, patch_x1; /* m */
+  double window;             /* m, > 0: half-width of the DEM smoothing window */
+} cpl_profile_input;
+
+int cpl_profile_stitch(const cpl_profile_input *in, const double *x_out, size_t n_out,
+                       double *u_out, double edge_jump[2]);
+
 #ifdef __cplusplus
 }
 #endif
