@@ -73,6 +73,22 @@ typedef struct cpl_profile_input {
 int cpl_profile_stitch(const cpl_profile_input *in, const double *x_out, size_t n_out,
                        double *u_out, double edge_jump[2]);
 
+
+/* ---- Sinkhole morphology from a surface profile (README "Definitions"; paper Table 6) ----
+ * x[n] ascending (m), uy[n] vertical surface displacement (m, up positive). De is the largest
+ * subsidence max(-uy); Di the width of the contiguous depression around the deepest point
+ * where the subsidence exceeds threshold_frac * De (default 0.05), the two crossings found by
+ * linear interpolation. A depression reaching the end of the profile gives DOLINE_ERANGE
+ * (the profile is too short to measure Di); a profile with no subsidence gives De = Di = 0. */
+typedef struct cpl_depression {
+  double De, Di;            /* m */
+  double x_deepest;         /* m */
+  double x_left, x_right;   /* m: the threshold crossings, Di = x_right - x_left */
+} cpl_depression;
+
+int cpl_depression_measure(const double *x, const double *uy, size_t n, double threshold_frac,
+                           cpl_depression *out);
+
 #ifdef __cplusplus
 }
 #endif
