@@ -1,0 +1,192 @@
+/* Analysis of simulated rock tests: elastic moduli, post-peak character, Mohr-Coulomb and
+ * Hoek-Brown envelopes (paper Appendix B4). See doline/dem_rocktest.h. */
+#include <math.h>
+#include <stdlib.h>
+
+#include <gsl/gsl_fit.h>
+
+#include "doline/dem_rocktest.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#define RAD2DEG (180.0 / M_PI)
+
+/* Coefficient of determination of y ~ c0 + c1 x. */
+static double r_squared(const double *x, const double *y, size_t n, double c0, double c1)
+{
+  double mean = 0, ss_tot = 0, ss_res = 0;
+  for (size_t i = 0; i < n; i++)
+    mean += y[i] / n;
+  for (size_t i = 0; i < n; i++) {
+    double r = y[i] - (c0 + c1 * x[i]);
+    ss_res += r * r;
+    ss_tot += (y[i] - mean) * (y[i] - mean);
+  }
+  return ss_tot > 0 ? 1.0 - ss_res / ss_tot : 1.0;
+}
+
+static int check_finite(const double *v, size_t n, const char *fn, const char *what)
+{
+  for (size_t i = 0; i < n; i++)
+    if (!isfinite(v[i]))
+      return doline_error(DOLINE_EINVAL, "%s: %s[%zu] is not finite", fn, what, i);
+  return DOLINE_OK;
+}
+
+int dem_fit_mohr_coulomb(const double *s3, const double *s1, size_t n, dem_mohr_coulomb *out)
+{
+  const char *fn = "dem_fit_mohr_coulomb";
+  if (n < 2)
+    return doline_error(DOLINE_EINVAL, "%s: need at least 2 peak points, got %zu", fn, n);
+  int rc = check_finite(s3, n, fn, "sigma3");
+  if (!rc)
+    rc = check_finite(s1, n, fn, "sigma1");
+  if (rc)
+    return rc;
+  double C, q, v00, v01, v11, sumsq;
+  gsl_fit_linear(s3, 1, s1, 1, n, &C, &q, &v00, &v01, &v11, &sumsq);
+  if (!(q > 0) || !(C < 0))
+    return doline_error(DOLINE_ERANGE,
+                        "%s: fit gives intercept %g Pa and slope %g; a Mohr-Coulomb envelope needs a "
+                        "compressive (negative) intercept and a positive slope", fn, C, q);
+  if (n == 2)
+    v00 = v01 = v11 = 0; /* an exact line through two points has no residual to estimate from */
+  const double sq = sqrt(q), beta = atan(sq);
+  dem_mohr_coulomb m = {0};
+  m.ucs = C;
+  m.ucs_err = sqrt(v00);
+  m.slope = q;
+  m.tensile = -C / q;
+  /* First-order error propagation with the fit covariance. */
+  double dTdC = -1.0 / q, dTdq = C / (q * q);
+  m.tensile_err = sqrt(fmax(0.0, dTdC * dTdC * v00 + dTdq * dTdq * v11 + 2 * dTdC * dTdq * v01));
+  m.cohesion = -C / (2.0 * sq);
+  double dcdC = -1.0 / (2.0 * sq), dcdq = C / (4.0 * q * sq);
+  m.cohesion_err = sqrt(fmax(0.0, dcdC * dcdC * v00 + dcdq * dcdq * v11 + 2 * dcdC * dcdq * v01));
+  m.phi = (2.0 * beta - M_PI / 2) * RAD2DEG;
+  m.phi_err = 2.0 / (2.0 * sq * (1.0 + q)) * sqrt(v11) * RAD2DEG;
+  m.r2 = r_squared(s3, s1, n, C, q);
+  *out = m;
+  return DOLINE_OK;
+}
+
+int dem_fit_hoek_brown(const double *s3, const double *s1, size_t n, dem_hoek_brown *out)
+{
+  const char *fn = "dem_fit_hoek_brown";
+  if (n < 2)
+    return doline_error(DOLINE_EINVAL, "%s: need at least 2 peak points, got %zu", fn, n);
+  int rc = check_finite(s3, n, fn, "sigma3");
+  if (!rc)
+    rc = check_finite(s1, n, fn, "sigma1");
+  if (rc)
+    return rc;
+  /* Compression positive: x = sigma3', y = (sigma1' - sigma3')^2 = m sigma0 x + sigma0^2. */
+  double *x = malloc(2 * n * sizeof *x), *y = x + n;
+  if (!x)
+    return doline_error(DOLINE_ENOMEM, "%s: no memory for %zu points", fn, n);
+  for (size_t i = 0; i < n; i++) {
+    x[i] = -s3[i];
+    double d = -s1[i] + s3[i];
+    y[i] = d * d;
+  }
+  double c0, c1, v00, v01, v11, sumsq;
+  gsl_fit_linear(x, 1, y, 1, n, &c0, &c1, &v00, &v01, &v11, &sumsq);
+  double r2 = r_squared(x, y, n, c0, c1);
+  free(x);
+  if (!(c0 > 0) || !(c1 > 0))
+    return doline_error(DOLINE_ERANGE,
+                        "%s: regression of (sigma1 - sigma3)^2 on sigma3 gives intercept %g Pa^2 and "
+                        "slope %g Pa; Hoek-Brown needs both positive", fn, c0, c1);
+  dem_hoek_brown h;
+  double s0 = sqrt(c0);
+  h.ucs = -s0;
+  h.m = c1 / s0;
+  h.tensile = s0 / h.m;
+  h.ucs_over_t = h.m;
+  h.r2 = r2;
+  *out = h;
+  return DOLINE_OK;
+}
+
+int dem_fit_elastic(const double *ea, const double *el, const double *sa, size_t n, double lo,
+                    double hi, dem_elastic *out)
+{
+  const char *fn = "dem_fit_elastic";
+  if (n < 3)
+    return doline_error(DOLINE_EINVAL, "%s: need at least 3 samples, got %zu", fn, n);
+  if (!(lo >= 0 && hi > lo && hi <= 1))
+    return doline_error(DOLINE_ERANGE, "%s: window [%g, %g] must satisfy 0 <= lo < hi <= 1", fn, lo, hi);
+  /* Deviatoric stress relative to the first sample; the peak is its largest magnitude. */
+  size_t ip = 0;
+  double qp = 0;
+  for (size_t i = 0; i < n; i++) {
+    double q = fabs(sa[i] - sa[0]);
+    if (q > qp) {
+      qp = q;
+      ip = i;
+    }
+  }
+  size_t first = n, count = 0;
+  for (size_t i = 0; i <= ip; i++) {
+    double q = fabs(sa[i] - sa[0]);
+    if (q >= lo * qp && q <= hi * qp) {
+      if (first == n)
+        first = i;
+      count++;
+    } else if (first != n) {
+      break; /* the window is the first contiguous run of samples in range */
+    }
+  }
+  if (count < 3)
+    return doline_error(DOLINE_ERANGE, "%s: only %zu samples between %g and %g of the peak; sample the "
+                        "elastic part more densely", fn, count, lo, hi);
+  double c0, E, v00, v01, v11, ss, d0, slope_l;
+  gsl_fit_linear(ea + first, 1, sa + first, 1, count, &c0, &E, &v00, &v01, &v11, &ss);
+  gsl_fit_linear(ea + first, 1, el + first, 1, count, &d0, &slope_l, &v00, &v01, &v11, &ss);
+  if (!(E > 0))
+    return doline_error(DOLINE_ERANGE, "%s: stress-strain slope %g Pa is not positive", fn, E);
+  dem_elastic r;
+  r.E2d = E;
+  r.nu2d = -slope_l;
+  r.nu_ps = r.nu2d / (1.0 + r.nu2d);
+  r.E_ps = r.E2d * (1.0 - r.nu_ps * r.nu_ps);
+  r.n_used = count;
+  *out = r;
+  return DOLINE_OK;
+}
+
+int dem_curve_peak(const double *e, const double *q, size_t n, double window, double brittle_drop,
+                   double ductile_drop, dem_peak *out)
+{
+  const char *fn = "dem_curve_peak";
+  if (n < 3)
+    return doline_error(DOLINE_EINVAL, "%s: need at least 3 samples, got %zu", fn, n);
+  if (!(window > 0) || !(ductile_drop > 0 && brittle_drop > ductile_drop && brittle_drop < 1))
+    return doline_error(DOLINE_ERANGE, "%s: need window > 0 and 0 < ductile_drop < brittle_drop < 1", fn);
+  size_t ip = 0;
+  for (size_t i = 1; i < n; i++)
+    if (q[i] > q[ip])
+      ip = i;
+  if (ip == n - 1)
+    return doline_error(DOLINE_ERANGE, "%s: the peak (%g Pa) is the last sample at strain %g; run the "
+                        "test further to see the post-peak behaviour", fn, q[ip], e[ip]);
+  double qmin = q[ip];
+  for (size_t i = ip + 1; i < n && e[i] - e[ip] <= window; i++)
+    qmin = fmin(qmin, q[i]);
+  dem_peak p = {q[ip], e[ip], ip, q[ip] > 0 ? (q[ip] - qmin) / q[ip] : 0.0, DEM_DUCTILE};
+  p.style = p.drop >= brittle_drop ? DEM_BRITTLE : (p.drop < ductile_drop ? DEM_DUCTILE : DEM_BRITTLE_DUCTILE);
+  *out = p;
+  return DOLINE_OK;
+}
+
+const char *dem_failure_style_name(dem_failure_style s)
+{
+  switch (s) {
+  case DEM_BRITTLE: return "brittle";
+  case DEM_BRITTLE_DUCTILE: return "brittle-ductile";
+  case DEM_DUCTILE: return "ductile";
+  }
+  return "unknown";
+}
