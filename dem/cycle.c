@@ -1,0 +1,312 @@
+/* dem/cycle.c: one DEM cycle (forces, gather, motion), the solve ratio, cycling to
+ * equilibrium, energies. Motion is leapfrog (central differences, paper A1): velocities at
+ * half steps, v(t + dt/2) = v(t - dt/2) + (F + Fd) / m dt, x(t + dt) = x(t) + v(t + dt/2) dt,
+ * with local non-viscous damping Fd = -alpha |F| sign(v) per degree of freedom.
+ * Per-particle forces are gathered over the incidence lists in a fixed order and every
+ * reduction is summed per fixed block of DEM_BLOCK particles, then over blocks in order,
+ * so the state and the solve ratio do not depend on the number of threads. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "dem_internal.h"
+
+int dem_anneal(dem_sim *s); /* pbond.c */
+
+static inline double sgn(double v) { return (v > 0.0) - (v < 0.0); }
+
+static void update(dem_sim *s, int want_ratio)
+{
+  dem_particles *p = &s->p;
+  const dem_pairs *pr = &s->pr;
+  const dem_bonds *bd = &s->bd;
+  const dem_wcontacts *wc = &s->wc;
+  const int n = p->n, nblk = (n + DEM_BLOCK - 1) / DEM_BLOCK;
+  const double dt = s->dt, alpha = s->alpha, gx = s->grav[0], gy = s->grav[1];
+  const double lim2 = 0.25 * s->skin * s->skin;
+  const int track = s->track_energy;
+  const int *restrict inc = s->inc, *restrict ioff = s->inc_off;
+  const int *restrict binc = s->binc, *restrict boff = s->binc_off;
+  const int *restrict woff = s->wc_off;
+  const double *restrict pox = pr->ox, *restrict poy = pr->oy, *restrict poi = pr->oi,
+                         *restrict poj = pr->oj;
+  const double *restrict box = bd->ox, *restrict boy = bd->oy, *restrict boi = bd->oi,
+                         *restrict boj = bd->oj;
+  double *restrict blk = s->blk;
+  int moved = 0;
+#pragma omp parallel for schedule(static) num_threads(s->nthreads) reduction(| : moved)
+  for (int b = 0; b < nblk; b++) {
+    double num = 0.0, den = 0.0, eb = 0.0, ed = 0.0, ek = 0.0;
+    const int i1 = (b + 1) * DEM_BLOCK < n ? (b + 1) * DEM_BLOCK : n;
+    for (int i = b * DEM_BLOCK; i < i1; i++) {
+      double fx = 0.0, fy = 0.0, mz = 0.0, fsum = 0.0;
+      for (int q = ioff[i]; q < ioff[i + 1]; q++) {
+        const int e = inc[q], k = e >> 1;
+        if (e & 1) {
+          fx += pox[k];
+          fy += poy[k];
+          mz += poj[k];
+        } else {
+          fx -= pox[k];
+          fy -= poy[k];
+          mz += poi[k];
+        }
+        if (want_ratio)
+          fsum += sqrt(pox[k] * pox[k] + poy[k] * poy[k]);
+      }
+      for (int q = boff[i]; q < boff[i + 1]; q++) {
+        const int e = binc[q], k = e >> 1;
+        if (e & 1) {
+          fx += box[k];
+          fy += boy[k];
+          mz += boj[k];
+        } else {
+          fx -= box[k];
+          fy -= boy[k];
+          mz += boi[k];
+        }
+        if (want_ratio)
+          fsum += sqrt(box[k] * box[k] + boy[k] * boy[k]);
+      }
+      for (int k = woff[i]; k < woff[i + 1]; k++) {
+        fx += wc->ox[k];
+        fy += wc->oy[k];
+        mz += wc->om[k];
+        if (want_ratio)
+          fsum += sqrt(wc->ox[k] * wc->ox[k] + wc->oy[k] * wc->oy[k]);
+      }
+      const double bx = p->m[i] * gx + p->ex[i], by = p->m[i] * gy + p->ey[i];
+      fx += bx;
+      fy += by;
+      mz += p->em[i];
+      p->fx[i] = fx;
+      p->fy[i] = fy;
+      p->mz[i] = mz;
+      const unsigned fix = p->fix[i];
+      if (want_ratio && !fix) {
+        num += sqrt(fx * fx + fy * fy);
+        den += fsum + sqrt(bx * bx + by * by);
+      }
+      const double vx0 = p->vx[i], vy0 = p->vy[i], w0 = p->w[i];
+      double vx1 = vx0, vy1 = vy0, w1 = w0, dfx = 0.0, dfy = 0.0, dm = 0.0;
+      if (!(fix & DEM_FIX_X)) {
+        dfx = -alpha * fabs(fx) * sgn(vx0);
+        vx1 = vx0 + (fx + dfx) * p->im[i] * dt;
+      }
+      if (!(fix & DEM_FIX_Y)) {
+        dfy = -alpha * fabs(fy) * sgn(vy0);
+        vy1 = vy0 + (fy + dfy) * p->im[i] * dt;
+      }
+      if (!(fix & DEM_FIX_ROT)) {
+        dm = -alpha * fabs(mz) * sgn(w0);
+        w1 = w0 + (mz + dm) * p->iI[i] * dt;
+      }
+      p->vx[i] = vx1;
+      p->vy[i] = vy1;
+      p->w[i] = w1;
+      p->x[i] += vx1 * dt;
+      p->y[i] += vy1 * dt;
+      p->th[i] += w1 * dt;
+      const double ddx = p->x[i] - p->x0[i], ddy = p->y[i] - p->y0[i];
+      if (ddx * ddx + ddy * ddy > lim2)
+        moved = 1;
+      if (track) {
+        const double ax = 0.5 * (vx0 + vx1), ay = 0.5 * (vy0 + vy1), aw = 0.5 * (w0 + w1);
+        eb += (bx * ax + by * ay + p->em[i] * aw) * dt;
+        ed += (dfx * ax + dfy * ay + dm * aw) * dt;
+        ek += 0.5 * p->m[i] * (ax * ax + ay * ay) + 0.5 * p->inertia[i] * aw * aw;
+      }
+    }
+    blk[5 * b + 0] = num;
+    blk[5 * b + 1] = den;
+    blk[5 * b + 2] = eb;
+    blk[5 * b + 3] = ed;
+    blk[5 * b + 4] = ek;
+  }
+  if (moved)
+    s->dirty = 1;
+  if (want_ratio) {
+    double num = 0.0, den = 0.0;
+    for (int b = 0; b < nblk; b++) {
+      num += blk[5 * b];
+      den += blk[5 * b + 1];
+    }
+    s->ratio = den > 0.0 ? num / den : 0.0;
+  }
+  if (track) {
+    double ek = 0.0;
+    for (int b = 0; b < nblk; b++) {
+      s->e_body += blk[5 * b + 2];
+      s->e_damp += blk[5 * b + 3];
+      ek += blk[5 * b + 4];
+    }
+    s->e_kin_sync = ek;
+  }
+}
+
+/* Forces on the walls (serial, fixed order), wall work, wall motion. */
+static void walls_step(dem_sim *s)
+{
+  const double dt = s->dt;
+  for (int w = 0; w < s->nwall; w++)
+    s->wall_fx[w] = s->wall_fy[w] = 0.0;
+  for (int k = 0; k < s->wc.n; k++) {
+    int w = s->wc.w[k];
+    s->wall_fx[w] -= s->wc.ox[k];
+    s->wall_fy[w] -= s->wc.oy[k];
+    if (s->track_energy)
+      s->e_wall += (s->wc.ox[k] * s->wall[w].vx + s->wc.oy[k] * s->wall[w].vy) * dt;
+  }
+  const double lim2 = 0.25 * s->skin * s->skin;
+  for (int w = 0; w < s->nwall; w++) {
+    dem_wall *wl = &s->wall[w];
+    if (wl->vx == 0.0 && wl->vy == 0.0)
+      continue;
+    wl->x0 += wl->vx * dt;
+    wl->x1 += wl->vx * dt;
+    wl->y0 += wl->vy * dt;
+    wl->y1 += wl->vy * dt;
+    double dx = wl->x0 - s->wall_x0[w], dy = wl->y0 - s->wall_y0[w];
+    if (dx * dx + dy * dy > lim2)
+      s->dirty = 1;
+  }
+}
+
+static int step_once(dem_sim *s, int want_ratio)
+{
+  int rc;
+  if (s->dirty && (rc = dem_rebuild(s)))
+    return rc;
+  if (s->bonds_dirty && (rc = dem_bond_csr(s)))
+    return rc;
+  dem_pair_forces(s);
+  dem_bond_forces(s);
+  dem_wall_forces(s);
+  if (s->any_break && (rc = dem_bond_events(s)))
+    return rc;
+  if (s->any_anneal && (rc = dem_anneal(s)))
+    return rc;
+  update(s, want_ratio);
+  walls_step(s);
+  s->time += s->dt;
+  s->step++;
+  return DOLINE_OK;
+}
+
+int dem_cycle(dem_sim *s, int64_t nsteps)
+{
+  if (nsteps < 0)
+    return doline_error(DOLINE_EINVAL, "dem: step count %lld must be >= 0", (long long)nsteps);
+  for (int64_t k = 0; k < nsteps; k++) {
+    int rc = step_once(s, k == nsteps - 1);
+    if (rc)
+      return rc;
+  }
+  return DOLINE_OK;
+}
+
+int dem_cycle_to_equilibrium(dem_sim *s, double target, int64_t max_steps, double *ratio)
+{
+  if (!(target > 0.0) || max_steps < 0)
+    return doline_error(DOLINE_EINVAL, "dem: ratio target %g must be > 0, step cap %lld >= 0",
+                        target, (long long)max_steps);
+  int64_t done = 0;
+  while (done < max_steps) {
+    int64_t chunk = max_steps - done < 10 ? max_steps - done : 10;
+    int rc = dem_cycle(s, chunk);
+    if (rc)
+      return rc;
+    done += chunk;
+    if (s->ratio <= target) {
+      if (ratio)
+        *ratio = s->ratio;
+      return DOLINE_OK;
+    }
+  }
+  if (ratio)
+    *ratio = s->ratio;
+  return doline_error(DOLINE_ENOCONV, "dem: solve ratio %.3g above %.3g after %lld steps",
+                      s->ratio, target, (long long)max_steps);
+}
+
+int dem_energies(const dem_sim *s, dem_energy *e)
+{
+  const dem_particles *p = &s->p;
+  double ek = 0.0, ec = 0.0, eb = 0.0;
+  for (int i = 0; i < p->n; i++)
+    ek += 0.5 * p->m[i] * (p->vx[i] * p->vx[i] + p->vy[i] * p->vy[i]) +
+          0.5 * p->inertia[i] * p->w[i] * p->w[i];
+  for (int k = 0; k < s->pr.n; k++) {
+    int i = s->pr.i[k], j = s->pr.j[k];
+    double d = hypot(p->x[j] - p->x[i], p->y[j] - p->y[i]), ov = p->r[i] + p->r[j] - d;
+    if (ov <= 0.0)
+      continue;
+    const dem_mix *c = &s->mix[s->pr.mix[k]];
+    double kn = dem_pair_kn(c, p->r[i], p->r[j]), ks = kn * c->inv_kratio;
+    ec += 0.5 * kn * ov * ov + 0.5 * s->pr.fs[k] * s->pr.fs[k] / ks;
+  }
+  for (int k = 0; k < s->wc.n; k++) {
+    if (s->wc.fn[k] == 0.0)
+      continue;
+    const dem_wall *w = &s->wall[s->wc.w[k]];
+    double kn = dem_wall_kn(w), ks = kn / w->kratio, fn = s->wc.fn[k];
+    ec += 0.5 * fn * fn / kn + 0.5 * s->wc.fs[k] * s->wc.fs[k] / ks;
+  }
+  for (int k = 0; k < s->bd.n; k++) {
+    if (!s->bd.state[k])
+      continue;
+    dem_bgeom g = dem_bond_geom(&s->mix[s->bd.mix[k]], p->r[s->bd.i[k]], p->r[s->bd.j[k]]);
+    eb += 0.5 * (s->bd.fn[k] * s->bd.fn[k] / g.knA + s->bd.fs[k] * s->bd.fs[k] / g.ksA +
+                 s->bd.mb[k] * s->bd.mb[k] / g.knI);
+  }
+  e->kinetic = ek;
+  e->kinetic_sync = s->e_kin_sync;
+  e->strain_contact = ec;
+  e->strain_bond = eb;
+  e->work_body = s->e_body;
+  e->work_damping = s->e_damp;
+  e->work_wall = s->e_wall;
+  return DOLINE_OK;
+}
+
+/* ---- deletion ---- */
+
+int dem_particles_delete(dem_sim *s, int n, const int *ids)
+{
+  if (n <= 0)
+    return DOLINE_OK;
+  unsigned char *del = calloc((size_t)s->p.n, 1);
+  if (!del)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the deletion flags");
+  for (int k = 0; k < n; k++) {
+    if (ids[k] < 0 || ids[k] >= s->next_id || s->idx[ids[k]] < 0) {
+      free(del);
+      return doline_error(DOLINE_EINVAL, "dem: no particle with ID %d to delete", ids[k]);
+    }
+    del[s->idx[ids[k]]] = 1;
+  }
+  int rc = dem_compact(s, del);
+  free(del);
+  return rc;
+}
+
+int dem_particles_delete_if(dem_sim *s, int (*pred)(const dem_particle *p, void *ctx), void *ctx,
+                            int *ndeleted)
+{
+  unsigned char *del = calloc((size_t)s->p.n + 1, 1);
+  if (!del)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the deletion flags");
+  int cnt = 0;
+  for (int i = 0; i < s->p.n; i++) {
+    dem_particle q;
+    dem_particle_get(s, s->p.id[i], &q);
+    if (pred(&q, ctx)) {
+      del[i] = 1;
+      cnt++;
+    }
+  }
+  int rc = cnt ? dem_compact(s, del) : DOLINE_OK;
+  free(del);
+  if (ndeleted)
+    *ndeleted = cnt;
+  return rc;
+}

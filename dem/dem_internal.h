@@ -1,0 +1,194 @@
+/* dem/dem_internal.h: the internal state of the DEM engine, shared by the dem sources and by later
+ * work built on the engine (assembly generation, measurement, void creation, snapshots).
+ *
+ * INVARIANTS
+ * - Particles live in struct-of-arrays storage p.x[i], ... for index i in [0, n).
+ *   The index of a particle changes: the arrays are PERMUTED (sorted by grid cell) at every
+ *   neighbour rebuild and COMPACTED on deletion. Only the stable ID p.id[i] is permanent.
+ *   idx[id] maps a stable ID to its current index (-1 once deleted); next_id IDs were issued.
+ * - Pair list (pr.*): the Verlet half list of all pairs (i < j, by index) whose distance is
+ *   below R_i + R_j + gs + skin at the last rebuild, ordered by i. pr.fs holds the shear
+ *   force history; it is carried over rebuilds by the stable-ID pair key
+ *   (dem_key(id_a, id_b), id_a < id_b), so permutations and deletions keep it.
+ * - Bond list (bd.*): intact or just-broken parallel bonds; bd.i/bd.j are CURRENT indices,
+ *   remapped whenever particles are permuted; broken bonds (bd.state == 0) are removed at
+ *   the next rebuild. bd.pair is the pair-list entry of the same particle pair (-1 if none).
+ * - Wall contacts (wc.*): particle-wall candidates at the last rebuild, ordered by particle
+ *   index; history keyed by (ID, wall).
+ * - Incidence lists (CSR, built at rebuild): inc_off[i]..inc_off[i+1] lists 2 k + side for
+ *   pair k (side 0: i is the pair's first particle); binc_* the same for bonds; wc_off for
+ *   wall contacts. Forces are computed per pair into pr.f* and gathered per particle in this
+ *   fixed order, so results are bitwise independent of the number of threads.
+ * - Nothing is allocated per step: buffers grow geometrically at rebuilds only.
+ * - `dirty` set means the next cycle must rebuild (particles added/removed/moved by the
+ *   user, radii or materials changed, bonds added). */
+#ifndef DOLINE_DEM_INTERNAL_H
+#define DOLINE_DEM_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "doline/dem.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#define DEM_BLOCK 1024 /* particles per block of the deterministic reductions */
+
+static inline uint64_t dem_key(int a, int b)
+{
+  return a < b ? ((uint64_t)(uint32_t)a << 32) | (uint32_t)b
+               : ((uint64_t)(uint32_t)b << 32) | (uint32_t)a;
+}
+
+/* Mixed properties of a pair of materials (a contact or bond between materials a, b). */
+typedef struct dem_mix {
+  double emod, kn, inv_kratio, friction, damp_n, damp_s;
+  double pb_emod, pb_inv_kratio, pb_ten, pb_coh, pb_tanphi, pb_mcf, pb_rmul;
+  int anneal; /* both materials the same annealing material */
+} dem_mix;
+
+typedef struct dem_particles {
+  int n, cap;
+  int *id;
+  int *mat;
+  unsigned char *fix;
+  double *x, *y, *th, *vx, *vy, *w;
+  double *fx, *fy, *mz;          /* unbalanced force/moment of the last step */
+  double *r, *m, *inertia;       /* real mass and inertia */
+  double *im, *iI;               /* inverse inertial mass / inertia (density scaling) */
+  double *ex, *ey, *em;          /* applied external force / moment */
+  double *x0, *y0;               /* positions at the last rebuild (skin check) */
+  double *ktr, *krot;            /* stiffness sums at rebuild (time step) */
+} dem_particles;
+
+typedef struct dem_pairs {
+  int n, cap;
+  int *i, *j;
+  int *mix;                       /* index into dem_sim.mix */
+  unsigned char *bonded;          /* 1 if an intact bond joins the pair */
+  unsigned char *anneal_req;      /* set by the force loop: contact wants a re-bond */
+  double *fs;                     /* shear force history, N */
+  double *fn;                     /* last normal force (compression +), N */
+  double *ox, *oy, *oi, *oj;      /* force on j (x, y) and moments on i and j of this step */
+} dem_pairs;
+
+typedef struct dem_bonds {
+  int n, cap;
+  int *i, *j, *mix, *pair;
+  unsigned char *state;           /* 1 intact, 0 broken (removed at the next rebuild) */
+  unsigned char *brk;             /* break mode of this step (0 none) */
+  double *fn, *fs, *mb;           /* normal (tension +), shear force, moment on j */
+  double *ox, *oy, *oi, *oj;
+  double *bsig, *btau, *bstr;     /* stress and strength at break */
+} dem_bonds;
+
+typedef struct dem_wcontacts {
+  int n, cap;
+  int *i, *w;
+  double *fs, *fn;
+  double *ox, *oy, *om;           /* force and moment on the particle of this step */
+} dem_wcontacts;
+
+struct dem_sim {
+  dem_particles p;
+  int *idx;          /* stable ID -> index, -1 if deleted */
+  int next_id, idx_cap;
+
+  int nmat, mat_cap;
+  dem_material *mat;
+  dem_mix *mix;      /* nmat x nmat */
+
+  int nwall, wall_cap;
+  dem_wall *wall;
+  double *wall_x0, *wall_y0;   /* wall start point at the last rebuild */
+  double *wall_fx, *wall_fy;   /* force of the particles on each wall, last step */
+
+  dem_pairs pr;
+  dem_bonds bd;
+  dem_wcontacts wc;
+  int *inc_off, *inc;  int inc_cap, off_cap;
+  int *binc_off, *binc; int binc_cap;
+  int *wc_off;
+
+  /* cell grid */
+  double gx0, gy0, cell;
+  int gnx, gny;
+  int *cell_start;  int cell_cap;
+  int *perm, *iperm; int perm_cap;
+  void *scratch;    size_t scratch_bytes;  /* permutation buffer */
+  void *hist;       size_t hist_bytes;     /* history transfer buffer */
+  int *pr_start;    int pr_start_cap;      /* first pair of each particle as pair.i */
+
+  /* parameters */
+  double grav[2], alpha, dt_user, safety, gs, skin;
+  int skin_set, density_scaling, nthreads, track_energy;
+
+  /* state */
+  double time, dt;
+  int64_t step;
+  int dirty, rebuilds, bonds_dirty;
+  double ratio;
+  int want_ratio;
+  double *blk;      /* per-block partial sums (ratio numerator, denominator, energies) */
+  int blk_cap;
+  double e_body, e_damp, e_wall, e_kin_sync;
+
+  int nbreak, break_cap;
+  dem_break *breaks;
+  int any_break, any_anneal;
+};
+
+/* Contact normal stiffness (PFC5 linear): kn = A E* / L with A = 2 min(R1, R2) t,
+ * L = R1 + R2, t = 1 m; or the constant Hookean kn of the materials. N/m. */
+static inline double dem_pair_kn(const dem_mix *x, double ri, double rj)
+{
+  return x->kn > 0.0 ? x->kn : 2.0 * (ri < rj ? ri : rj) * x->emod / (ri + rj);
+}
+
+/* Ball-wall stiffness: A = 2 R t, L = R, so kn = 2 E_w t. N/m. */
+static inline double dem_wall_kn(const dem_wall *w)
+{
+  return w->kn > 0.0 ? w->kn : 2.0 * w->emod;
+}
+
+/* Parallel-bond geometry and stiffness (Potyondy & Cundall 2004): Rb = lambda min(R1, R2),
+ * Ab = 2 Rb t, Ib = 2 Rb^3 t / 3, kbn = Eb / (R1 + R2), kbs = kbn / kappa_b. */
+typedef struct dem_bgeom {
+  double rb, ab, ib, knA, ksA, knI;
+} dem_bgeom;
+
+static inline dem_bgeom dem_bond_geom(const dem_mix *x, double ri, double rj)
+{
+  dem_bgeom g;
+  g.rb = x->pb_rmul * (ri < rj ? ri : rj);
+  g.ab = 2.0 * g.rb;
+  g.ib = 2.0 * g.rb * g.rb * g.rb / 3.0;
+  double kbn = x->pb_emod / (ri + rj);
+  g.knA = kbn * g.ab;
+  g.ksA = g.knA * x->pb_inv_kratio;
+  g.knI = kbn * g.ib;
+  return g;
+}
+
+/* sim.c */
+int dem_grow(void **ptr, size_t elem, int *cap, int need);
+int dem_particles_reserve(dem_sim *s, int need);
+void dem_update_mass(dem_sim *s, int i);
+int dem_mix_build(dem_sim *s);
+/* neighbor.c */
+int dem_rebuild(dem_sim *s);
+int dem_compact(dem_sim *s, const unsigned char *del); /* remove particles with del[i] */
+/* contact.c */
+void dem_pair_forces(dem_sim *s);
+void dem_wall_forces(dem_sim *s);
+/* pbond.c */
+void dem_bond_forces(dem_sim *s);
+int dem_bond_events(dem_sim *s);
+int dem_bond_append(dem_sim *s, int i, int j, int pair);
+int dem_bond_csr(dem_sim *s);
+/* cycle.c */
+int dem_compute_dt(dem_sim *s);
+
+#endif

@@ -1,0 +1,603 @@
+/* dem/neighbor.c: cell grid, sorting of particles by cell, Verlet half list with skin,
+ * wall-contact candidates, history transfer by stable-ID keys, incidence (CSR) lists,
+ * the time step. Everything here runs at rebuilds only, never per step. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dem_internal.h"
+
+static int grow_set(void **ptrs[], const size_t *elem, int count, int *cap, int need)
+{
+  if (need <= *cap)
+    return DOLINE_OK;
+  int nc = *cap ? *cap : 64;
+  while (nc < need)
+    nc = nc + nc / 2 + 64;
+  for (int k = 0; k < count; k++) {
+    void *q = realloc(*ptrs[k], elem[k] * (size_t)nc);
+    if (!q)
+      return doline_error(DOLINE_ENOMEM, "dem: cannot grow a list to %d entries", nc);
+    *ptrs[k] = q;
+  }
+  *cap = nc;
+  return DOLINE_OK;
+}
+
+static int pairs_reserve(dem_pairs *pr, int need)
+{
+  void **p[] = {(void **)&pr->i, (void **)&pr->j, (void **)&pr->mix, (void **)&pr->bonded,
+                (void **)&pr->anneal_req, (void **)&pr->fs, (void **)&pr->fn, (void **)&pr->ox,
+                (void **)&pr->oy, (void **)&pr->oi, (void **)&pr->oj};
+  size_t e[] = {4, 4, 4, 1, 1, 8, 8, 8, 8, 8, 8};
+  return grow_set(p, e, 11, &pr->cap, need);
+}
+
+int dem_bonds_reserve(dem_bonds *bd, int need);
+int dem_bonds_reserve(dem_bonds *bd, int need)
+{
+  void **p[] = {(void **)&bd->i, (void **)&bd->j, (void **)&bd->mix, (void **)&bd->pair,
+                (void **)&bd->state, (void **)&bd->brk, (void **)&bd->fn, (void **)&bd->fs,
+                (void **)&bd->mb, (void **)&bd->ox, (void **)&bd->oy, (void **)&bd->oi,
+                (void **)&bd->oj, (void **)&bd->bsig, (void **)&bd->btau, (void **)&bd->bstr};
+  size_t e[] = {4, 4, 4, 4, 1, 1, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8};
+  return grow_set(p, e, 16, &bd->cap, need);
+}
+
+static int wc_reserve(dem_wcontacts *wc, int need)
+{
+  void **p[] = {(void **)&wc->i, (void **)&wc->w, (void **)&wc->fs, (void **)&wc->fn,
+                (void **)&wc->ox, (void **)&wc->oy, (void **)&wc->om};
+  size_t e[] = {4, 4, 8, 8, 8, 8, 8};
+  return grow_set(p, e, 7, &wc->cap, need);
+}
+
+static void *buf(void **p, size_t *cap, size_t need)
+{
+  if (need <= *cap)
+    return *p;
+  size_t nc = *cap ? *cap : 4096;
+  while (nc < need)
+    nc += nc / 2;
+  void *q = realloc(*p, nc);
+  if (!q)
+    return NULL;
+  *p = q;
+  *cap = nc;
+  return q;
+}
+
+typedef struct hist_entry {
+  uint64_t key;
+  double fs;
+} hist_entry;
+
+static int cmp_hist(const void *a, const void *b)
+{
+  uint64_t x = ((const hist_entry *)a)->key, y = ((const hist_entry *)b)->key;
+  return (x > y) - (x < y);
+}
+
+static const hist_entry *find_hist(const hist_entry *h, int n, uint64_t key)
+{
+  int lo = 0, hi = n - 1;
+  while (lo <= hi) {
+    int mid = (lo + hi) / 2;
+    if (h[mid].key == key)
+      return &h[mid];
+    if (h[mid].key < key)
+      lo = mid + 1;
+    else
+      hi = mid - 1;
+  }
+  return NULL;
+}
+
+/* Removes broken bonds, keeping the order of the rest. */
+static void bonds_compact(dem_sim *s)
+{
+  dem_bonds *b = &s->bd;
+  int k = 0;
+  for (int q = 0; q < b->n; q++) {
+    if (!b->state[q])
+      continue;
+    if (k != q) {
+      b->i[k] = b->i[q];
+      b->j[k] = b->j[q];
+      b->mix[k] = b->mix[q];
+      b->state[k] = 1;
+      b->fn[k] = b->fn[q];
+      b->fs[k] = b->fs[q];
+      b->mb[k] = b->mb[q];
+    }
+    b->brk[k] = 0;
+    k++;
+  }
+  b->n = k;
+}
+
+/* perm and iperm share one capacity. */
+static int perm_reserve(dem_sim *s, int need)
+{
+  if (need <= s->perm_cap)
+    return DOLINE_OK;
+  int nc = need + need / 2 + 64;
+  int *a = realloc(s->perm, sizeof(int) * (size_t)nc);
+  if (!a)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot grow the permutation");
+  s->perm = a;
+  int *b = realloc(s->iperm, sizeof(int) * (size_t)nc);
+  if (!b)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot grow the permutation");
+  s->iperm = b;
+  s->perm_cap = nc;
+  return DOLINE_OK;
+}
+
+/* Sorts particles by grid cell (counting sort), permuting every particle array. */
+static int sort_by_cell(dem_sim *s, double rmax)
+{
+  dem_particles *p = &s->p;
+  int n = p->n;
+  double xmin = INFINITY, ymin = INFINITY, xmax = -INFINITY, ymax = -INFINITY;
+  for (int i = 0; i < n; i++) {
+    xmin = fmin(xmin, p->x[i]);
+    xmax = fmax(xmax, p->x[i]);
+    ymin = fmin(ymin, p->y[i]);
+    ymax = fmax(ymax, p->y[i]);
+  }
+  if (!isfinite(xmin + xmax + ymin + ymax))
+    return doline_error(DOLINE_ENUMERIC, "dem: particle positions are not finite (blow-up?)");
+  double cell = 2.0 * rmax + s->gs + s->skin;
+  /* Cap the number of cells (a stray particle must not make the grid huge). */
+  for (;;) {
+    double nx = floor((xmax - xmin) / cell) + 1.0, ny = floor((ymax - ymin) / cell) + 1.0;
+    if (nx * ny <= 4.0 * n + 64.0)
+      break;
+    cell *= 1.5;
+  }
+  s->cell = cell;
+  s->gx0 = xmin;
+  s->gy0 = ymin;
+  s->gnx = (int)floor((xmax - xmin) / cell) + 1;
+  s->gny = (int)floor((ymax - ymin) / cell) + 1;
+  int nc = s->gnx * s->gny;
+  int rc;
+  if ((rc = dem_grow((void **)&s->cell_start, sizeof(int), &s->cell_cap, nc + 1)))
+    return rc;
+  if ((rc = perm_reserve(s, n)))
+    return rc;
+  int *cs = s->cell_start, *perm = s->perm, *cellof = s->iperm;
+  memset(cs, 0, sizeof(int) * (size_t)(nc + 1));
+  for (int i = 0; i < n; i++) {
+    int cx = (int)((p->x[i] - xmin) / cell), cy = (int)((p->y[i] - ymin) / cell);
+    if (cx >= s->gnx) cx = s->gnx - 1;
+    if (cy >= s->gny) cy = s->gny - 1;
+    cellof[i] = cy * s->gnx + cx;
+    cs[cellof[i] + 1]++;
+  }
+  for (int c = 0; c < nc; c++)
+    cs[c + 1] += cs[c];
+  /* perm[new] = old, stable within a cell */
+  {
+    int *pos;
+    if ((rc = dem_grow((void **)&s->pr_start, sizeof(int), &s->pr_start_cap, (nc > n ? nc : n) + 1)))
+      return rc;
+    pos = s->pr_start;
+    memcpy(pos, cs, sizeof(int) * (size_t)nc);
+    for (int i = 0; i < n; i++)
+      perm[pos[cellof[i]]++] = i;
+  }
+  for (int k = 0; k < n; k++)
+    s->iperm[perm[k]] = k; /* iperm[old] = new (cellof no longer needed) */
+
+  double *tmp = buf(&s->scratch, &s->scratch_bytes, sizeof(double) * (size_t)n);
+  if (!tmp)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the sort buffer");
+  double *d[] = {p->x, p->y, p->th, p->vx, p->vy, p->w, p->fx, p->fy, p->mz, p->r, p->m,
+                 p->inertia, p->im, p->iI, p->ex, p->ey, p->em, p->x0, p->y0, p->ktr, p->krot};
+  for (size_t a = 0; a < sizeof d / sizeof d[0]; a++) {
+    for (int k = 0; k < n; k++)
+      tmp[k] = d[a][perm[k]];
+    memcpy(d[a], tmp, sizeof(double) * (size_t)n);
+  }
+  int *ti = (int *)tmp;
+  for (int k = 0; k < n; k++)
+    ti[k] = p->id[perm[k]];
+  memcpy(p->id, ti, sizeof(int) * (size_t)n);
+  for (int k = 0; k < n; k++)
+    ti[k] = p->mat[perm[k]];
+  memcpy(p->mat, ti, sizeof(int) * (size_t)n);
+  unsigned char *tc = (unsigned char *)tmp;
+  for (int k = 0; k < n; k++)
+    tc[k] = p->fix[perm[k]];
+  memcpy(p->fix, tc, (size_t)n);
+  for (int k = 0; k < n; k++)
+    s->idx[p->id[k]] = k;
+  for (int q = 0; q < s->bd.n; q++) {
+    s->bd.i[q] = s->iperm[s->bd.i[q]];
+    s->bd.j[q] = s->iperm[s->bd.j[q]];
+  }
+  return DOLINE_OK;
+}
+
+static int build_pairs(dem_sim *s, const hist_entry *h, int nh)
+{
+  dem_particles *p = &s->p;
+  dem_pairs *pr = &s->pr;
+  int n = p->n, nx = s->gnx, ny = s->gny, rc;
+  const int *cs = s->cell_start;
+  double ext = s->gs + s->skin;
+  if ((rc = dem_grow((void **)&s->pr_start, sizeof(int), &s->pr_start_cap, n + 1)))
+    return rc;
+  pr->n = 0;
+  for (int c = 0; c < nx * ny; c++) {
+    int cx = c % nx, cy = c / nx;
+    static const int off[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+    for (int i = cs[c]; i < cs[c + 1]; i++) {
+      s->pr_start[i] = pr->n;
+      double xi = p->x[i], yi = p->y[i], ri = p->r[i];
+      for (int st = -1; st < 4; st++) {
+        int c2, j0, j1;
+        if (st < 0) {
+          j0 = i + 1;
+          j1 = cs[c + 1];
+        } else {
+          int ax = cx + off[st][0], ay = cy + off[st][1];
+          if (ax < 0 || ax >= nx || ay >= ny)
+            continue;
+          c2 = ay * nx + ax;
+          j0 = cs[c2];
+          j1 = cs[c2 + 1];
+        }
+        for (int j = j0; j < j1; j++) {
+          double dx = p->x[j] - xi, dy = p->y[j] - yi, rc2 = ri + p->r[j] + ext;
+          if (dx * dx + dy * dy >= rc2 * rc2)
+            continue;
+          if (pr->n == pr->cap && (rc = pairs_reserve(pr, pr->n + 1)))
+            return rc;
+          int k = pr->n++;
+          pr->i[k] = i < j ? i : j; /* forward cells hold larger indices, so i < j */
+          pr->j[k] = i < j ? j : i;
+          pr->mix[k] = p->mat[i] * s->nmat + p->mat[j];
+          pr->bonded[k] = 0;
+          pr->anneal_req[k] = 0;
+          pr->fn[k] = 0.0;
+          pr->ox[k] = pr->oy[k] = pr->oi[k] = pr->oj[k] = 0.0;
+          const hist_entry *e = nh ? find_hist(h, nh, dem_key(p->id[i], p->id[j])) : NULL;
+          pr->fs[k] = e ? e->fs : 0.0;
+        }
+      }
+    }
+  }
+  s->pr_start[n] = pr->n;
+  return DOLINE_OK;
+}
+
+/* Closest point of wall w to (x, y): distance and unit normal from the point to the wall. */
+static double wall_dist(const dem_wall *w, double x, double y)
+{
+  double ex = w->x1 - w->x0, ey = w->y1 - w->y0;
+  double t = ((x - w->x0) * ex + (y - w->y0) * ey) / (ex * ex + ey * ey);
+  t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+  return hypot(w->x0 + t * ex - x, w->y0 + t * ey - y);
+}
+
+static int build_wall_contacts(dem_sim *s, const hist_entry *h, int nh)
+{
+  dem_particles *p = &s->p;
+  dem_wcontacts *wc = &s->wc;
+  int rc, n = p->n;
+  if ((rc = dem_grow((void **)&s->wc_off, sizeof(int), &s->off_cap, n + 1)))
+    return rc;
+  wc->n = 0;
+  for (int i = 0; i < n; i++) {
+    s->wc_off[i] = wc->n;
+    for (int w = 0; w < s->nwall; w++) {
+      if (wall_dist(&s->wall[w], p->x[i], p->y[i]) - p->r[i] >= s->gs + s->skin)
+        continue;
+      if (wc->n == wc->cap && (rc = wc_reserve(wc, wc->n + 1)))
+        return rc;
+      int k = wc->n++;
+      wc->i[k] = i;
+      wc->w[k] = w;
+      wc->fn[k] = 0.0;
+      wc->ox[k] = wc->oy[k] = wc->om[k] = 0.0;
+      const hist_entry *e =
+          nh ? find_hist(h, nh, ((uint64_t)(uint32_t)p->id[i] << 20) | (uint64_t)w) : NULL;
+      wc->fs[k] = e ? e->fs : 0.0;
+    }
+  }
+  s->wc_off[n] = wc->n;
+  return DOLINE_OK;
+}
+
+/* Pair incidence CSR: for every particle its pairs in increasing pair index. */
+static int build_csr(dem_sim *s)
+{
+  int n = s->p.n, np = s->pr.n, rc;
+  int *off = realloc(s->inc_off, sizeof(int) * (size_t)(n + 1));
+  if (!off)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the incidence list");
+  s->inc_off = off;
+  if ((rc = dem_grow((void **)&s->inc, sizeof(int), &s->inc_cap, 2 * np)))
+    return rc;
+  memset(off, 0, sizeof(int) * (size_t)(n + 1));
+  for (int k = 0; k < np; k++) {
+    off[s->pr.i[k] + 1]++;
+    off[s->pr.j[k] + 1]++;
+  }
+  for (int i = 0; i < n; i++)
+    off[i + 1] += off[i];
+  int *pos = s->perm; /* perm is free after sorting; n ints */
+  if (n > 0)
+    memcpy(pos, off, sizeof(int) * (size_t)n);
+  for (int k = 0; k < np; k++) {
+    s->inc[pos[s->pr.i[k]]++] = 2 * k;
+    s->inc[pos[s->pr.j[k]]++] = 2 * k + 1;
+  }
+  return DOLINE_OK;
+}
+
+int dem_bond_csr(dem_sim *s)
+{
+  int n = s->p.n, nb = s->bd.n, rc;
+  int *off = realloc(s->binc_off, sizeof(int) * (size_t)(n + 1));
+  if (!off)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the bond incidence list");
+  s->binc_off = off;
+  if ((rc = dem_grow((void **)&s->binc, sizeof(int), &s->binc_cap, 2 * nb)))
+    return rc;
+  memset(off, 0, sizeof(int) * (size_t)(n + 1));
+  for (int k = 0; k < nb; k++) {
+    off[s->bd.i[k] + 1]++;
+    off[s->bd.j[k] + 1]++;
+  }
+  for (int i = 0; i < n; i++)
+    off[i + 1] += off[i];
+  int *pos = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
+  if (!pos)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the bond incidence list");
+  memcpy(pos, off, sizeof(int) * (size_t)n);
+  for (int k = 0; k < nb; k++) {
+    s->binc[pos[s->bd.i[k]]++] = 2 * k;
+    s->binc[pos[s->bd.j[k]]++] = 2 * k + 1;
+  }
+  free(pos);
+  /* link bonds to their pair entries and flag bonded pairs */
+  for (int k = 0; k < s->pr.n; k++)
+    s->pr.bonded[k] = 0;
+  for (int b = 0; b < nb; b++) {
+    int a = s->bd.i[b] < s->bd.j[b] ? s->bd.i[b] : s->bd.j[b];
+    int c = s->bd.i[b] < s->bd.j[b] ? s->bd.j[b] : s->bd.i[b];
+    s->bd.pair[b] = -1;
+    if (!s->pr_start || s->pr.n == 0)
+      continue;
+    for (int k = s->pr_start[a]; k < s->pr_start[a + 1]; k++)
+      if (s->pr.j[k] == c) {
+        s->bd.pair[b] = k;
+        if (s->bd.state[b])
+          s->pr.bonded[k] = 1;
+        break;
+      }
+  }
+  s->bonds_dirty = 0;
+  return DOLINE_OK;
+}
+
+/* Stiffness sums per particle and the time step (PFC: dt = safety x min sqrt(m / k_tran),
+ * sqrt(I / k_rot) over particles), with the optional density scaling. */
+int dem_compute_dt(dem_sim *s)
+{
+  dem_particles *p = &s->p;
+  int n = p->n;
+  for (int i = 0; i < n; i++)
+    p->ktr[i] = p->krot[i] = 0.0;
+  for (int k = 0; k < s->pr.n; k++) {
+    int i = s->pr.i[k], j = s->pr.j[k];
+    const dem_mix *x = &s->mix[s->pr.mix[k]];
+    double kn = dem_pair_kn(x, p->r[i], p->r[j]), ks = kn * x->inv_kratio;
+    p->ktr[i] += kn + ks;
+    p->ktr[j] += kn + ks;
+    p->krot[i] += ks * p->r[i] * p->r[i];
+    p->krot[j] += ks * p->r[j] * p->r[j];
+  }
+  for (int b = 0; b < s->bd.n; b++) {
+    if (!s->bd.state[b])
+      continue;
+    int i = s->bd.i[b], j = s->bd.j[b];
+    dem_bgeom g = dem_bond_geom(&s->mix[s->bd.mix[b]], p->r[i], p->r[j]);
+    p->ktr[i] += g.knA + g.ksA;
+    p->ktr[j] += g.knA + g.ksA;
+    p->krot[i] += g.ksA * p->r[i] * p->r[i] + g.knI;
+    p->krot[j] += g.ksA * p->r[j] * p->r[j] + g.knI;
+  }
+  for (int k = 0; k < s->wc.n; k++) {
+    int i = s->wc.i[k];
+    const dem_wall *w = &s->wall[s->wc.w[k]];
+    double kn = dem_wall_kn(w), ks = kn / w->kratio;
+    p->ktr[i] += kn + ks;
+    p->krot[i] += ks * p->r[i] * p->r[i];
+  }
+  if (s->density_scaling) {
+    double dt = s->dt_user > 0.0 ? s->dt_user : 1.0, f = dt / s->safety;
+    for (int i = 0; i < n; i++) {
+      if (p->ktr[i] > 0.0) {
+        p->im[i] = 1.0 / (p->ktr[i] * f * f);
+        p->iI[i] = 1.0 / (p->krot[i] > 0.0 ? p->krot[i] * f * f : p->inertia[i]);
+      } else {
+        p->im[i] = 1.0 / p->m[i];
+        p->iI[i] = 1.0 / p->inertia[i];
+      }
+    }
+    s->dt = dt;
+    return DOLINE_OK;
+  }
+  for (int i = 0; i < n; i++) {
+    p->im[i] = 1.0 / p->m[i];
+    p->iI[i] = 1.0 / p->inertia[i];
+  }
+  if (s->dt_user > 0.0) {
+    s->dt = s->dt_user;
+    return DOLINE_OK;
+  }
+  double dt = INFINITY;
+  for (int i = 0; i < n; i++) {
+    if (p->ktr[i] > 0.0)
+      dt = fmin(dt, sqrt(p->m[i] / p->ktr[i]));
+    if (p->krot[i] > 0.0)
+      dt = fmin(dt, sqrt(p->inertia[i] / p->krot[i]));
+  }
+  if (!isfinite(dt)) { /* no contacts at all: assume one self-contact per particle */
+    for (int i = 0; i < n; i++) {
+      const dem_mix *x = &s->mix[p->mat[i] * s->nmat + p->mat[i]];
+      double kn = dem_pair_kn(x, p->r[i], p->r[i]);
+      dt = fmin(dt, sqrt(p->m[i] / (kn * (1.0 + x->inv_kratio))));
+    }
+  }
+  if (!isfinite(dt))
+    dt = 1.0;
+  s->dt = s->safety * dt;
+  return DOLINE_OK;
+}
+
+int dem_rebuild(dem_sim *s)
+{
+  dem_particles *p = &s->p;
+  int n = p->n, rc;
+  if (s->nmat == 0 && n > 0)
+    return doline_error(DOLINE_EINVAL, "dem: no material defined");
+  double rmax = 0.0, rsum = 0.0;
+  for (int i = 0; i < n; i++) {
+    rmax = fmax(rmax, p->r[i]);
+    rsum += p->r[i];
+  }
+  if (!s->skin_set)
+    s->skin = n ? 0.1 * rsum / n : 0.1;
+  bonds_compact(s);
+
+  /* save the shear histories by stable-ID key (before indices change) */
+  int nh = 0;
+  for (int k = 0; k < s->pr.n; k++)
+    nh += s->pr.fs[k] != 0.0;
+  int nwh = 0;
+  for (int k = 0; k < s->wc.n; k++)
+    nwh += s->wc.fs[k] != 0.0;
+  hist_entry *h = buf(&s->hist, &s->hist_bytes, sizeof(hist_entry) * (size_t)(nh + nwh + 1));
+  if (!h)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the history buffer");
+  nh = 0;
+  for (int k = 0; k < s->pr.n; k++)
+    if (s->pr.fs[k] != 0.0) {
+      h[nh].key = dem_key(p->id[s->pr.i[k]], p->id[s->pr.j[k]]);
+      h[nh++].fs = s->pr.fs[k];
+    }
+  hist_entry *hw = h + nh;
+  nwh = 0;
+  for (int k = 0; k < s->wc.n; k++)
+    if (s->wc.fs[k] != 0.0) {
+      hw[nwh].key = ((uint64_t)(uint32_t)p->id[s->wc.i[k]] << 20) | (uint64_t)s->wc.w[k];
+      hw[nwh++].fs = s->wc.fs[k];
+    }
+  qsort(h, (size_t)nh, sizeof *h, cmp_hist);
+  qsort(hw, (size_t)nwh, sizeof *hw, cmp_hist);
+
+  if (n > 0) {
+    if ((rc = sort_by_cell(s, rmax)))
+      return rc;
+    if ((rc = build_pairs(s, h, nh)))
+      return rc;
+  } else {
+    s->pr.n = 0;
+  }
+  if ((rc = build_wall_contacts(s, hw, nwh)))
+    return rc;
+  if ((rc = build_csr(s)))
+    return rc;
+  if ((rc = dem_bond_csr(s)))
+    return rc;
+  if ((rc = dem_compute_dt(s)))
+    return rc;
+  for (int i = 0; i < n; i++) {
+    p->x0[i] = p->x[i];
+    p->y0[i] = p->y[i];
+  }
+  for (int w = 0; w < s->nwall; w++) {
+    s->wall_x0[w] = s->wall[w].x0;
+    s->wall_y0[w] = s->wall[w].y0;
+  }
+  int nblk = (n + DEM_BLOCK - 1) / DEM_BLOCK + 1;
+  if ((rc = dem_grow((void **)&s->blk, sizeof(double), &s->blk_cap, 8 * nblk)))
+    return rc;
+  s->dirty = 0;
+  s->rebuilds++;
+  return DOLINE_OK;
+}
+
+/* Removes the particles flagged in del[] (by current index), keeping the order of the rest;
+ * pair and wall-contact lists are remapped (entries of deleted particles dropped) so that the
+ * next rebuild still finds their histories; bonds of deleted particles are removed. */
+int dem_compact(dem_sim *s, const unsigned char *del)
+{
+  dem_particles *p = &s->p;
+  int n = p->n, rc;
+  if ((rc = perm_reserve(s, n + 1)))
+    return rc;
+  int *map = s->perm, m = 0;
+  for (int i = 0; i < n; i++)
+    map[i] = del[i] ? -1 : m++;
+  double *d[] = {p->x, p->y, p->th, p->vx, p->vy, p->w, p->fx, p->fy, p->mz, p->r, p->m,
+                 p->inertia, p->im, p->iI, p->ex, p->ey, p->em, p->x0, p->y0, p->ktr, p->krot};
+  for (int i = 0; i < n; i++) {
+    if (map[i] < 0) {
+      s->idx[p->id[i]] = -1;
+      continue;
+    }
+    int k = map[i];
+    if (k == i)
+      continue;
+    for (size_t a = 0; a < sizeof d / sizeof d[0]; a++)
+      d[a][k] = d[a][i];
+    p->id[k] = p->id[i];
+    p->mat[k] = p->mat[i];
+    p->fix[k] = p->fix[i];
+  }
+  p->n = m;
+  for (int k = 0; k < m; k++)
+    s->idx[p->id[k]] = k;
+  int q = 0;
+  for (int k = 0; k < s->pr.n; k++) {
+    int i = map[s->pr.i[k]], j = map[s->pr.j[k]];
+    if (i < 0 || j < 0)
+      continue;
+    s->pr.i[q] = i;
+    s->pr.j[q] = j;
+    s->pr.fs[q] = s->pr.fs[k];
+    q++;
+  }
+  s->pr.n = q;
+  q = 0;
+  for (int k = 0; k < s->wc.n; k++) {
+    int i = map[s->wc.i[k]];
+    if (i < 0)
+      continue;
+    s->wc.i[q] = i;
+    s->wc.w[q] = s->wc.w[k];
+    s->wc.fs[q] = s->wc.fs[k];
+    q++;
+  }
+  s->wc.n = q;
+  for (int b = 0; b < s->bd.n; b++) {
+    int i = map[s->bd.i[b]], j = map[s->bd.j[b]];
+    if (i < 0 || j < 0) {
+      s->bd.state[b] = 0;
+      s->bd.i[b] = s->bd.j[b] = 0;
+    } else {
+      s->bd.i[b] = i;
+      s->bd.j[b] = j;
+    }
+  }
+  bonds_compact(s);
+  s->dirty = 1;
+  return DOLINE_OK;
+}

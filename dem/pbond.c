@@ -1,0 +1,285 @@
+/* dem/pbond.c: the parallel bond (PFC5 linearpbond, Potyondy & Cundall 2004; DESIGN.md
+ * section 3). Incremental force and moment: dFn = kbn Ab dun (tension positive, dun the
+ * opening), dFs = -kbs Ab dus, dM = -kbn Ib dtheta. Edge stresses
+ * sigma = Fn/Ab + beta |M| Rb / Ib, tau = |Fs| / Ab; tensile failure sigma >= sigma_c,
+ * shear failure tau >= c - (Fn/Ab) tan(phi). The bond centre is the middle of the gap
+ * (lever arms l_i = R_i + g/2). A broken bond stops acting in the step it breaks. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "dem_internal.h"
+
+int dem_bonds_reserve(dem_bonds *bd, int need); /* neighbor.c */
+
+void dem_bond_forces(dem_sim *s)
+{
+  const dem_particles *p = &s->p;
+  dem_bonds *b = &s->bd;
+  const double dt = s->dt;
+  const int nb = b->n;
+  int any = 0;
+#pragma omp parallel for schedule(static) num_threads(s->nthreads) reduction(| : any)
+  for (int k = 0; k < nb; k++) {
+    if (!b->state[k]) {
+      b->ox[k] = b->oy[k] = b->oi[k] = b->oj[k] = 0.0;
+      continue;
+    }
+    const int i = b->i[k], j = b->j[k];
+    const dem_mix *c = &s->mix[b->mix[k]];
+    const double ri = p->r[i], rj = p->r[j];
+    const double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i];
+    const double d = sqrt(dx * dx + dy * dy), nx = dx / d, ny = dy / d;
+    const double g = d - ri - rj, li = ri + 0.5 * g, lj = rj + 0.5 * g;
+    const dem_bgeom ge = dem_bond_geom(c, ri, rj);
+    const double dvx = p->vx[j] - p->vx[i], dvy = p->vy[j] - p->vy[i];
+    const double vn = dvx * nx + dvy * ny;
+    const double vt = -dvx * ny + dvy * nx - (p->w[i] * li + p->w[j] * lj);
+    const double fn = b->fn[k] + ge.knA * vn * dt;
+    const double fs = b->fs[k] - ge.ksA * vt * dt;
+    const double mb = b->mb[k] - ge.knI * (p->w[j] - p->w[i]) * dt;
+    b->fn[k] = fn;
+    b->fs[k] = fs;
+    b->mb[k] = mb;
+    const double sig = fn / ge.ab + c->pb_mcf * fabs(mb) * ge.rb / ge.ib;
+    const double tau = fabs(fs) / ge.ab;
+    const double tauc = c->pb_coh - (fn / ge.ab) * c->pb_tanphi;
+    int mode = 0;
+    if (sig >= c->pb_ten)
+      mode = DEM_BREAK_TENSION;
+    else if (tau >= tauc)
+      mode = DEM_BREAK_SHEAR;
+    if (mode) {
+      b->brk[k] = (unsigned char)mode;
+      b->bsig[k] = sig;
+      b->btau[k] = tau;
+      b->bstr[k] = mode == DEM_BREAK_TENSION ? c->pb_ten : tauc;
+      b->state[k] = 0;
+      b->ox[k] = b->oy[k] = b->oi[k] = b->oj[k] = 0.0;
+      any = 1;
+      continue;
+    }
+    /* force on j: -Fn n (tension pulls j back) + Fs t */
+    b->ox[k] = -fn * nx - fs * ny;
+    b->oy[k] = -fn * ny + fs * nx;
+    b->oi[k] = -li * fs - mb;
+    b->oj[k] = -lj * fs + mb;
+  }
+  s->any_break = any;
+}
+
+/* Records the breaks flagged by the last dem_bond_forces (serial, in bond order). */
+int dem_bond_events(dem_sim *s)
+{
+  dem_bonds *b = &s->bd;
+  const dem_particles *p = &s->p;
+  for (int k = 0; k < b->n; k++) {
+    if (!b->brk[k])
+      continue;
+    int rc = dem_grow((void **)&s->breaks, sizeof *s->breaks, &s->break_cap, s->nbreak + 1);
+    if (rc)
+      return rc;
+    int i = b->i[k], j = b->j[k];
+    double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i], d = sqrt(dx * dx + dy * dy);
+    double li = p->r[i] + 0.5 * (d - p->r[i] - p->r[j]);
+    dem_break *e = &s->breaks[s->nbreak++];
+    e->time = s->time;
+    e->step = s->step;
+    e->x = p->x[i] + li * dx / d;
+    e->y = p->y[i] + li * dy / d;
+    e->id_a = p->id[i] < p->id[j] ? p->id[i] : p->id[j];
+    e->id_b = p->id[i] < p->id[j] ? p->id[j] : p->id[i];
+    e->mode = b->brk[k];
+    e->sigma = b->bsig[k];
+    e->tau = b->btau[k];
+    e->fn = b->fn[k];
+    e->strength = b->bstr[k];
+    b->brk[k] = 0;
+    if (b->pair[k] >= 0)
+      s->pr.bonded[b->pair[k]] = 0;
+  }
+  s->any_break = 0;
+  return DOLINE_OK;
+}
+
+int dem_bond_append(dem_sim *s, int i, int j, int pair)
+{
+  dem_bonds *b = &s->bd;
+  int rc = dem_bonds_reserve(b, b->n + 1);
+  if (rc)
+    return rc;
+  int k = b->n++;
+  b->i[k] = i < j ? i : j;
+  b->j[k] = i < j ? j : i;
+  b->mix[k] = s->p.mat[b->i[k]] * s->nmat + s->p.mat[b->j[k]];
+  b->pair[k] = pair;
+  b->state[k] = 1;
+  b->brk[k] = 0;
+  b->fn[k] = b->fs[k] = b->mb[k] = 0.0;
+  b->ox[k] = b->oy[k] = b->oi[k] = b->oj[k] = 0.0;
+  if (pair >= 0)
+    s->pr.bonded[pair] = 1;
+  s->bonds_dirty = 1;
+  return DOLINE_OK;
+}
+
+/* Annealing (paper B5.1 step 2): touching pairs of one annealing material without a bond
+ * get a new bond with zero force. */
+int dem_anneal(dem_sim *s);
+int dem_anneal(dem_sim *s)
+{
+  for (int k = 0; k < s->pr.n; k++) {
+    if (!s->pr.anneal_req[k])
+      continue;
+    s->pr.anneal_req[k] = 0;
+    if (s->pr.bonded[k])
+      continue;
+    int rc = dem_bond_append(s, s->pr.i[k], s->pr.j[k], k);
+    if (rc)
+      return rc;
+  }
+  s->any_anneal = 0;
+  return dem_bond_csr(s);
+}
+
+int dem_bonds_install(dem_sim *s, double gap, int *n)
+{
+  if (gap < 0.0)
+    gap = s->gs;
+  int rc;
+  if (s->dirty && (rc = dem_rebuild(s)))
+    return rc;
+  if (gap > s->gs + s->skin)
+    return doline_error(DOLINE_ERANGE, "dem: bonding gap %g m exceeds gs + skin = %g m", gap,
+                        s->gs + s->skin);
+  const dem_particles *p = &s->p;
+  int cnt = 0;
+  for (int k = 0; k < s->pr.n; k++) {
+    if (s->pr.bonded[k])
+      continue;
+    int i = s->pr.i[k], j = s->pr.j[k];
+    double d = hypot(p->x[j] - p->x[i], p->y[j] - p->y[i]);
+    if (d - p->r[i] - p->r[j] > gap)
+      continue;
+    if ((rc = dem_bond_append(s, i, j, k)))
+      return rc;
+    cnt++;
+  }
+  if ((rc = dem_bond_csr(s)))
+    return rc;
+  if ((rc = dem_compute_dt(s)))
+    return rc;
+  if (n)
+    *n = cnt;
+  return DOLINE_OK;
+}
+
+int dem_bond_add(dem_sim *s, int id_a, int id_b)
+{
+  if (id_a < 0 || id_a >= s->next_id || s->idx[id_a] < 0 || id_b < 0 || id_b >= s->next_id ||
+      s->idx[id_b] < 0 || id_a == id_b)
+    return doline_error(DOLINE_EINVAL, "dem: cannot bond particles %d and %d", id_a, id_b);
+  for (int k = 0; k < s->bd.n; k++)
+    if (s->bd.state[k] && dem_key(s->p.id[s->bd.i[k]], s->p.id[s->bd.j[k]]) == dem_key(id_a, id_b))
+      return doline_error(DOLINE_EINVAL, "dem: particles %d and %d are already bonded", id_a, id_b);
+  int rc = dem_bond_append(s, s->idx[id_a], s->idx[id_b], -1);
+  if (rc)
+    return rc;
+  s->dirty = 1; /* the next rebuild links it to its pair and updates the time step */
+  return DOLINE_OK;
+}
+
+int dem_bond_count(const dem_sim *s)
+{
+  int c = 0;
+  for (int k = 0; k < s->bd.n; k++)
+    c += s->bd.state[k];
+  return c;
+}
+
+int dem_bonds_get(const dem_sim *s, dem_bond_info *out, int cap, int *n)
+{
+  const dem_particles *p = &s->p;
+  int c = 0;
+  for (int k = 0; k < s->bd.n; k++) {
+    if (!s->bd.state[k])
+      continue;
+    if (c >= cap)
+      return doline_error(DOLINE_ERANGE, "dem: %d bonds do not fit in %d entries",
+                          dem_bond_count(s), cap);
+    int i = s->bd.i[k], j = s->bd.j[k];
+    if (p->id[i] > p->id[j]) {
+      int t = i;
+      i = j;
+      j = t;
+    }
+    double sg = (i == s->bd.i[k]) ? 1.0 : -1.0; /* flipped pair: normal and moment flip */
+    const dem_mix *mx = &s->mix[s->bd.mix[k]];
+    dem_bgeom g = dem_bond_geom(mx, p->r[i], p->r[j]);
+    double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i], d = sqrt(dx * dx + dy * dy);
+    double li = p->r[i] + 0.5 * (d - p->r[i] - p->r[j]);
+    dem_bond_info *o = &out[c++];
+    o->id_a = p->id[i];
+    o->id_b = p->id[j];
+    o->nx = dx / d;
+    o->ny = dy / d;
+    o->x = p->x[i] + li * o->nx;
+    o->y = p->y[i] + li * o->ny;
+    o->fn = s->bd.fn[k];
+    o->fs = s->bd.fs[k]; /* t flips with n and the force on b flips: the scalar stays */
+    o->moment = sg * s->bd.mb[k];
+    o->sigma = s->bd.fn[k] / g.ab + mx->pb_mcf * fabs(s->bd.mb[k]) * g.rb / g.ib;
+    o->tau = fabs(s->bd.fs[k]) / g.ab;
+  }
+  *n = c;
+  return DOLINE_OK;
+}
+
+int dem_breaks_count(const dem_sim *s) { return s->nbreak; }
+const dem_break *dem_breaks(const dem_sim *s) { return s->breaks; }
+
+int dem_contacts_get(dem_sim *s, dem_contact_info *out, int cap, int *n)
+{
+  const dem_particles *p = &s->p;
+  int c = 0;
+  for (int k = 0; k < s->pr.n; k++) {
+    int i = s->pr.i[k], j = s->pr.j[k];
+    if (s->pr.fn[k] == 0.0 && s->pr.fs[k] == 0.0)
+      continue;
+    if (c >= cap)
+      return doline_error(DOLINE_ERANGE, "dem: contacts do not fit in %d entries", cap);
+    double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i], d = sqrt(dx * dx + dy * dy);
+    double ov = p->r[i] + p->r[j] - d, li = p->r[i] - 0.5 * ov;
+    dem_contact_info *o = &out[c++];
+    o->id_a = p->id[i];
+    o->id_b = p->id[j];
+    o->nx = dx / d;
+    o->ny = dy / d;
+    o->x = p->x[i] + li * o->nx;
+    o->y = p->y[i] + li * o->ny;
+    o->fn = s->pr.fn[k];
+    o->fs = s->pr.fs[k];
+    o->bonded = s->pr.bonded[k];
+  }
+  for (int k = 0; k < s->wc.n; k++) {
+    if (s->wc.fn[k] == 0.0 && s->wc.fs[k] == 0.0)
+      continue;
+    if (c >= cap)
+      return doline_error(DOLINE_ERANGE, "dem: contacts do not fit in %d entries", cap);
+    int i = s->wc.i[k];
+    double fx = -s->wc.ox[k], fy = -s->wc.oy[k]; /* force on the wall */
+    dem_contact_info *o = &out[c++];
+    o->id_a = p->id[i];
+    o->id_b = -1 - s->wc.w[k];
+    /* normal from the particle to the wall, recovered from fn n + fs t = F */
+    double fn = s->wc.fn[k], fs = s->wc.fs[k], den = fn * fn + fs * fs;
+    o->nx = den > 0 ? (fn * fx + fs * fy) / den : 0.0;
+    o->ny = den > 0 ? (fn * fy - fs * fx) / den : 0.0;
+    o->x = p->x[i] + p->r[i] * o->nx;
+    o->y = p->y[i] + p->r[i] * o->ny;
+    o->fn = fn;
+    o->fs = fs;
+    o->bonded = 0;
+  }
+  *n = c;
+  return DOLINE_OK;
+}
