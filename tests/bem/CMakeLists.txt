@@ -1,0 +1,5 @@
+# Tests of libdoline-bem against closed forms (Lame, Kirsch, uniaxial strain) and the
+# benchmark reference numbers of DESIGN.md section 8.
+doline_add_test(test_bem_lame SOURCES test_bem_lame.c LIBS doline::bem LABELS unit)
+doline_add_test(test_bem_kirsch SOURCES test_bem_kirsch.c LIBS doline::bem LABELS unit)
+doline_add_test(test_bem_convergence SOURCES test_bem_convergence.c LIBS doline::bem LABELS unit)
