@@ -1,0 +1,96 @@
+/* doline/bem_analytic.h: closed-form and series reference solutions of plane-strain
+ * elastostatics that the BEM (and the hybrid) are checked against.
+ *
+ *   Lame      pressurised circular hole in an infinite plane
+ *   Kirsch    circular excavation in an infinite plane under far-field P (vertical)
+ *             and K0 P (horizontal): excavation-induced displacement, total stress
+ *   Kelvin    line force in an infinite plane
+ *   Flamant   line force on the surface of a half-plane
+ *   Melan     line force inside a half-plane with a traction-free surface
+ *
+ * Conventions (all functions): SI units, plane strain, x to the right, y up; every
+ * reported stress is compression negative (i.e. tension positive, the paper's
+ * convention); displacements in m, stresses in Pa. Each result is a bem_analytic_field.
+ * Half-plane problems (Flamant, Melan) put the ground surface at y = 0 with the
+ * body in y < 0; the full-plane problems (Lame, Kirsch, Kelvin) take (x, y) relative
+ * to the hole centre or the load point.
+ *
+ * Half-plane problems with a net force diverge logarithmically at infinity (paper B3),
+ * so their displacements are always given relative to a reference ("fixed") point. */
+#ifndef DOLINE_BEM_ANALYTIC_H
+#define DOLINE_BEM_ANALYTIC_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Parameters of the gravity-loaded cavity problems (Kirsch, Mindlin). */
+typedef struct bem_analytic_params {
+  double E;           /* Young's modulus, Pa (plane-strain pair with nu) */
+  double nu;          /* Poisson's ratio, -, 0 <= nu < 0.5 */
+  double K0;          /* initial horizontal / vertical stress ratio, - */
+  double rho;         /* density, kg/m^3 */
+  double g;           /* gravity acceleration, m/s^2 */
+  double radius;      /* cavity radius r, m */
+  double depth;       /* depth h of the cavity centre below the ground surface, m (> radius) */
+  double fixed_depth; /* depth d of the Mindlin fixed point on the axis x = 0, m (> 0) */
+} bem_analytic_params;
+
+/* One sample of a solution. */
+typedef struct bem_analytic_field {
+  double ux, uy;        /* displacement, m */
+  double sxx, syy, sxy; /* stress, Pa, compression negative */
+} bem_analytic_field;
+
+/* The paper's benchmark (Table 1, Fig. 5): E 5 GPa, nu 0.39, K0 0.26, rho 2100 kg/m^3,
+ * g 9.81 m/s^2, r 5 m, h 35 m, d = 4 h = 140 m. */
+void bem_analytic_params_default(bem_analytic_params *p);
+
+/* Geostatic initial stress at (x, y), y <= 0 below the surface: syy = rho g y,
+ * sxx = K0 syy, sxy = 0 (compression negative); displacements zero. */
+int bem_analytic_geostatic(const bem_analytic_params *p, double x, double y,
+                           bem_analytic_field *out);
+
+/* Lame: hole of radius a (m) in an infinite plane, internal pressure pressure (Pa,
+ * positive pushes the wall outward), zero far-field stress. (x, y) relative to the
+ * centre, r >= a. Displacement from the unloaded state. DOLINE_ERANGE inside the hole. */
+int bem_analytic_lame(double E, double nu, double a, double pressure, double x, double y,
+                      bem_analytic_field *out);
+
+/* Kirsch: hole of radius p->radius in an infinite plane under far-field vertical stress
+ * P = -rho g h (the geostatic value at the cavity centre, compression negative) and
+ * horizontal K0 P. Returns the excavation-induced displacement (relative to the state
+ * before excavation) and the total stress at (x, y) relative to the hole centre, r >= a.
+ * Only radius, E, nu, K0, rho, g, depth are used (depth sets P). */
+int bem_analytic_kirsch(const bem_analytic_params *p, double x, double y,
+                        bem_analytic_field *out);
+
+/* Kirsch profile along the line y = +h above the centre (the ground-surface level):
+ * ux[i], uy[i] (m) at x[i] (m). Any output pointer may be NULL. */
+int bem_analytic_kirsch_surface(const bem_analytic_params *p, size_t n, const double *x,
+                                double *ux, double *uy);
+
+/* Kelvin: line force (fx, fy) (N/m) at the origin of an infinite plane; (x, y) relative
+ * to the force. Displacement relative to the point (xref, yref) (m), which must differ
+ * from the origin. */
+int bem_analytic_kelvin(double E, double nu, double fx, double fy, double x, double y,
+                        double xref, double yref, bem_analytic_field *out);
+
+/* Flamant: line force (fx, fy) (N/m, +x right, +y up; a downward load has fy < 0) on the
+ * surface of the half-plane y < 0 at the origin. Displacement relative to the reference
+ * point (xref, yref), y <= 0, (xref, yref) != (0, 0); points on the surface (y = 0) are
+ * taken as the limit from inside the body. */
+int bem_analytic_flamant(double E, double nu, double fx, double fy, double x, double y,
+                         double xref, double yref, bem_analytic_field *out);
+
+/* Melan: line force (fx, fy) (N/m) at (0, -c), c > 0 (m) inside the half-plane y < 0
+ * with a traction-free surface y = 0. Displacement relative to (xref, yref). */
+int bem_analytic_melan(double E, double nu, double c, double fx, double fy, double x,
+                       double y, double xref, double yref, bem_analytic_field *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
