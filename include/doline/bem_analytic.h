@@ -7,11 +7,13 @@
  *   Kelvin    line force in an infinite plane
  *   Flamant   line force on the surface of a half-plane
  *   Melan     line force inside a half-plane with a traction-free surface
+ *   Mindlin   circular tunnel in a gravity-loaded half-plane (Mindlin 1940), with the
+ *             Verruijt & Booker (2000) complex-variable displacement solution
  *
  * Conventions (all functions): SI units, plane strain, x to the right, y up; every
  * reported stress is compression negative (i.e. tension positive, the paper's
  * convention); displacements in m, stresses in Pa. Each result is a bem_analytic_field.
- * Half-plane problems (Flamant, Melan) put the ground surface at y = 0 with the
+ * Half-plane problems (Flamant, Melan, Mindlin) put the ground surface at y = 0 with the
  * body in y < 0; the full-plane problems (Lame, Kirsch, Kelvin) take (x, y) relative
  * to the hole centre or the load point.
  *
@@ -89,6 +91,44 @@ int bem_analytic_flamant(double E, double nu, double fx, double fy, double x, do
  * with a traction-free surface y = 0. Displacement relative to (xref, yref). */
 int bem_analytic_melan(double E, double nu, double c, double fx, double fy, double x,
                        double y, double xref, double yref, bem_analytic_field *out);
+
+/* Mindlin's problem: a traction-free circular tunnel (radius r, centre at (0, -h)) in an
+ * elastic half-plane with a traction-free surface y = 0, excavated from the geostatic
+ * state syy0 = rho g y, sxx0 = K0 syy0. Solved by the complex-variable method of
+ * Verruijt & Booker (2000): initial stress + Melan's solution for the weight of the
+ * removed material + a Laurent-series solution on the conformal annulus. The solution
+ * is computed once by _create and evaluated anywhere in the body afterwards. */
+typedef struct bem_analytic_mindlin bem_analytic_mindlin;
+
+/* nterms: number of Laurent terms of each sign in each potential (0 = default 40;
+ * 4 <= nterms <= 400). Fails with DOLINE_EINVAL on bad parameters, DOLINE_ENOMEM,
+ * DOLINE_ENUMERIC if the series solve is not finite. */
+int bem_analytic_mindlin_create(const bem_analytic_params *p, int nterms,
+                                bem_analytic_mindlin **out);
+void bem_analytic_mindlin_destroy(bem_analytic_mindlin *m);
+
+/* Total stress (compression negative) and excavation-induced displacement at (x, y),
+ * y < 0 outside the tunnel, relative to the fixed point (0, -fixed_depth):
+ * u(x, y) - u(0, -d). DOLINE_ERANGE outside the body. */
+int bem_analytic_mindlin_eval(const bem_analytic_mindlin *m, double x, double y,
+                              bem_analytic_field *out);
+
+/* The same with the displacement relative to an arbitrary reference point (xref, yref). */
+int bem_analytic_mindlin_eval_ref(const bem_analytic_mindlin *m, double x, double y,
+                                  double xref, double yref, bem_analytic_field *out);
+
+/* Surface profile: ux[i], uy[i] (m) at (x[i], 0) relative to the fixed point. Any output
+ * pointer may be NULL. */
+int bem_analytic_mindlin_surface(const bem_analytic_mindlin *m, size_t n, const double *x,
+                                 double *ux, double *uy);
+
+/* Diagnostics of the series solution. nterms: the truncation used; bc_residual: largest
+ * boundary-condition misfit over both boundaries, relative to rho g h r (the scale of
+ * the traction integrals); coef[k] for k = 0..nterms: the largest magnitude of the
+ * order-k coefficients (scaled so that each term has unit size on its critical circle),
+ * relative to rho g h r. coef may be NULL; otherwise it has nterms + 1 entries. */
+int bem_analytic_mindlin_info(const bem_analytic_mindlin *m, int *nterms,
+                              double *bc_residual, double *coef);
 
 #ifdef __cplusplus
 }
