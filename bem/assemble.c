@@ -336,3 +336,28 @@ int bem_solution_part(const bem_solution *s, int part, double *u, double *t)
     memcpy(t, s->t + 2 * p->node0, 2 * p->np * sizeof(double));
   return DOLINE_OK;
 }
+
+int bem_solution_resultant(const bem_solution *s, int part, double F[2])
+{
+  if (!s || !F || part < 0 || (size_t)part >= s->model->nparts)
+    return doline_error(DOLINE_EINVAL, "bem_solution_resultant: no part %d", part);
+  const bem_part *p = &s->model->parts[part];
+  bem_quad q;
+  bem_quad_init(&q);
+  F[0] = F[1] = 0.0;
+  for (size_t ie = 0; ie < p->ne; ie++) {
+    bem_elem e;
+    bem_elem_get(s->model, part, ie, 1, &e);
+    for (int g = 0; g < q.n[3]; g++) {
+      double xi = q.x[3][g], N[3], x, y, dx, dy;
+      bem_elem_geom(&e, xi, &x, &y, &dx, &dy);
+      bem_elem_shape(&e, xi, N);
+      double wj = q.w[3][g] * hypot(dx, dy);
+      for (int k = 0; k < 3; k++) {
+        F[0] += wj * N[k] * s->t[2 * e.node[k]];
+        F[1] += wj * N[k] * s->t[2 * e.node[k] + 1];
+      }
+    }
+  }
+  return DOLINE_OK;
+}

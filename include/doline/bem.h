@@ -166,6 +166,9 @@ void bem_solution_info(const bem_solution *s, bem_info *info);
  * Either pointer may be NULL. */
 int bem_solution_part(const bem_solution *s, int part, double *u, double *t);
 
+/* Resultant of the traction over a part, F = int t ds (N/m), t as in bem_solution_part. */
+int bem_solution_resultant(const bem_solution *s, int part, double F[2]);
+
 /* Excavation-induced displacement (m) at n points (xy, 2 per point) of region (-1: found
  * from the points). Points on the boundary (within 1e-9 of an element length) are
  * interpolated from the boundary solution; interior points use Somigliana's identity. */
@@ -220,7 +223,8 @@ typedef enum bem_mode {
 } bem_mode;
 
 typedef enum bem_reference {
-  BEM_REF_DEFAULT = 0, /* box: absolute (fixed bottom); half / full plane: fixed point */
+  BEM_REF_DEFAULT = 0, /* absolute for the box (fixed bottom) and the uniformly loaded full
+                        * plane (u -> 0 far away); otherwise the fixed point */
   BEM_REF_ABSOLUTE,
   BEM_REF_FIXED_POINT  /* u minus u at (0, -dh * depth), paper B3 */
 } bem_reference;
