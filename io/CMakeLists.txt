@@ -1,7 +1,6 @@
-# libdoline-io: errors, version, logging, progress, case files (libinih), HDF5 run files, checkpoints.
-doline_add_library(io
-  SOURCES error.c version.c
-  PRIVATE_DEPS PkgConfig::HDF5 PkgConfig::INIH)
+# libdoline-io: errors, version, logging, progress, atomic writes and CRC-32, HDF5 run files,
+# case files (libinih). Every io/*.c joins the library (doline_module globs them).
+doline_module(io PRIVATE_DEPS PkgConfig::HDF5 PkgConfig::INIH)
 set(_features "")
 if(DOLINE_OPENMP)
   string(APPEND _features "openmp ")

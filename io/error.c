@@ -44,7 +44,15 @@ int doline_error_prefix(int code, const char *fmt, ...)
   va_start(ap, fmt);
   vsnprintf(head, sizeof head, fmt, ap);
   va_end(ap);
-  snprintf(errmsg, sizeof errmsg, "%s%s", head, old);
+  /* Concatenate by hand: snprintf("%s%s") of two full buffers trips -Wformat-truncation. */
+  size_t nh = strlen(head), no = strlen(old);
+  if (nh > sizeof errmsg - 1)
+    nh = sizeof errmsg - 1;
+  if (no > sizeof errmsg - 1 - nh)
+    no = sizeof errmsg - 1 - nh;
+  memcpy(errmsg, head, nh);
+  memcpy(errmsg + nh, old, no);
+  errmsg[nh + no] = '\0';
   return code;
 }
 
