@@ -136,6 +136,26 @@ int bem_analytic_kirsch_surface(const bem_analytic_params *p, size_t n, const do
   return DOLINE_OK;
 }
 
+int bem_analytic_kirsch_surface_diff(const bem_analytic_params *p, size_t n, const double *x,
+                                     double dx, double *dux, double *duy)
+{
+  if (!(dx > 0))
+    return doline_error(DOLINE_EINVAL, "sample spacing dx %g m must be > 0", dx);
+  for (size_t i = 0; i < n; i++) {
+    bem_analytic_field a, b;
+    int rc = bem_analytic_kirsch(p, x[i] + 0.5 * dx, p->depth, &a);
+    if (!rc)
+      rc = bem_analytic_kirsch(p, x[i] - 0.5 * dx, p->depth, &b);
+    if (rc)
+      return rc;
+    if (dux)
+      dux[i] = a.ux - b.ux;
+    if (duy)
+      duy[i] = a.uy - b.uy;
+  }
+  return DOLINE_OK;
+}
+
 /* ---- Potentials ---------------------------------------------------------------- */
 
 void ana_pot_stress(const ana_pot *p, double complex z, double *sxx, double *syy, double *sxy)

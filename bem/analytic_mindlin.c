@@ -418,6 +418,25 @@ int bem_analytic_mindlin_surface(const bem_analytic_mindlin *m, size_t n, const 
   return DOLINE_OK;
 }
 
+int bem_analytic_mindlin_surface_diff(const bem_analytic_mindlin *m, size_t n, const double *x,
+                                      double dx, double *dux, double *duy)
+{
+  if (!(dx > 0))
+    return doline_error(DOLINE_EINVAL, "sample spacing dx %g m must be > 0", dx);
+  for (size_t i = 0; i < n; i++) {
+    bem_analytic_field f;
+    /* relative to the left sample itself: the fixed point drops out exactly */
+    int rc = bem_analytic_mindlin_eval_ref(m, x[i] + 0.5 * dx, 0, x[i] - 0.5 * dx, 0, &f);
+    if (rc)
+      return rc;
+    if (dux)
+      dux[i] = f.ux;
+    if (duy)
+      duy[i] = f.uy;
+  }
+  return DOLINE_OK;
+}
+
 int bem_analytic_mindlin_info(const bem_analytic_mindlin *m, int *nterms, double *bc_residual,
                               double *coef)
 {

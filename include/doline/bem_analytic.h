@@ -74,6 +74,11 @@ int bem_analytic_kirsch(const bem_analytic_params *p, double x, double y,
 int bem_analytic_kirsch_surface(const bem_analytic_params *p, size_t n, const double *x,
                                 double *ux, double *uy);
 
+/* Differences of the Kirsch profile between neighbouring samples (the paper's dU):
+ * dux[i] = ux(x[i] + dx/2) - ux(x[i] - dx/2), likewise duy, at y = +h; dx > 0 (m). */
+int bem_analytic_kirsch_surface_diff(const bem_analytic_params *p, size_t n, const double *x,
+                                     double dx, double *dux, double *duy);
+
 /* Kelvin: line force (fx, fy) (N/m) at the origin of an infinite plane; (x, y) relative
  * to the force. Displacement relative to the point (xref, yref) (m), which must differ
  * from the origin. */
@@ -121,6 +126,11 @@ int bem_analytic_mindlin_eval_ref(const bem_analytic_mindlin *m, double x, doubl
  * pointer may be NULL. */
 int bem_analytic_mindlin_surface(const bem_analytic_mindlin *m, size_t n, const double *x,
                                  double *ux, double *uy);
+
+/* Surface displacement differences U(x + dx/2, 0) - U(x - dx/2, 0) (m), dx > 0 (m); they do
+ * not depend on the fixed point (paper B3). Any output pointer may be NULL. */
+int bem_analytic_mindlin_surface_diff(const bem_analytic_mindlin *m, size_t n, const double *x,
+                                      double dx, double *dux, double *duy);
 
 /* Diagnostics of the series solution. nterms: the truncation used; bc_residual: largest
  * boundary-condition misfit over both boundaries, relative to rho g h r (the scale of

@@ -88,10 +88,21 @@ static void test_kirsch(void)
   CHECK(fabs(f.ux) <= 1e-15);
   double xs[5] = {-40, -10, 0, 10, 40}, ux[5], uy[5];
   CHECK(bem_analytic_kirsch_surface(&p, 5, xs, ux, uy) == DOLINE_OK);
-  CHECK_NEAR(uy[2], f.uy, 1e-18);
-  CHECK_NEAR(uy[0], uy[4], 1e-18); /* symmetric profile, antisymmetric ux */
-  CHECK_NEAR(ux[1], -ux[3], 1e-18);
+  /* exact identities hold to rounding: 1e-16 m is 1e-12 of the 0.2 mm scale */
+  CHECK_NEAR(uy[2], f.uy, 1e-16);
+  CHECK_NEAR(uy[0], uy[4], 1e-16); /* symmetric profile, antisymmetric ux */
+  CHECK_NEAR(ux[1], -ux[3], 1e-16);
   CHECK(ux[3] < 0 && uy[3] < 0 && uy[3] > uy[2]); /* ground moves down and towards the axis */
+  double dux[5], duy[5], xp, xm, up[2], um[2];
+  CHECK(bem_analytic_kirsch_surface_diff(&p, 5, xs, 2.0, dux, duy) == DOLINE_OK);
+  for (int i = 0; i < 5; i++) {
+    xp = xs[i] + 1;
+    xm = xs[i] - 1;
+    CHECK(bem_analytic_kirsch_surface(&p, 1, &xp, &up[0], &up[1]) == DOLINE_OK);
+    CHECK(bem_analytic_kirsch_surface(&p, 1, &xm, &um[0], &um[1]) == DOLINE_OK);
+    CHECK_NEAR(dux[i], up[0] - um[0], 1e-16);
+    CHECK_NEAR(duy[i], up[1] - um[1], 1e-16);
+  }
 
   /* traction-free wall (total stress) */
   double worst_bc = 0;
@@ -147,7 +158,7 @@ static void test_kirsch(void)
     CHECK_NEAR(k.syy - P, l.syy, 1e-9 * fabs(P));
     CHECK_NEAR(k.sxy, l.sxy, 1e-9 * fabs(P));
   }
-  CHECK(ek <= 1e-18);
+  CHECK(ek <= 1e-16);
   CHECK(bem_analytic_kirsch(&p, 0, 0.9 * a, &f) == DOLINE_ERANGE);
 }
 

@@ -120,7 +120,7 @@ static void test_flamant(void)
   CHECK_REL(a.uy - b.uy, want, 1e-12);
   CHECK_REL(c.uy - d.uy, want, 1e-12);
   CHECK_REL(c.ux - a.ux, (1 - 2 * NU) * P / (2 * G), 1e-12);
-  CHECK_NEAR(a.ux, b.ux, 1e-18);
+  CHECK_NEAR(a.ux, b.ux, 1e-16);
   CHECK(load_fn(&l, 0, -100, &a) == DOLINE_OK);
   CHECK(a.ux == 0 && a.uy == 0); /* relative to the reference point */
   CHECK(bem_analytic_flamant(E, NU, 0, -P, 1, 1, 0, -1, &a) == DOLINE_ERANGE);

@@ -15,12 +15,6 @@ static int mindlin_fn(void *ctx, double x, double y, bem_analytic_field *o)
   return bem_analytic_mindlin_eval(ctx, x, y, o);
 }
 
-/* induced stress (total minus geostatic) with the displacement, for Hooke checks */
-typedef struct ind_ctx {
-  const bem_analytic_mindlin *m;
-  const bem_analytic_params *p;
-} ind_ctx;
-
 static double max_wall_traction(const bem_analytic_mindlin *m, const bem_analytic_params *p)
 {
   double worst = 0;
@@ -170,11 +164,13 @@ static void test_displacements(void)
   CHECK(bem_analytic_mindlin_create(&p, 0, &m11) == DOLINE_OK);
   if (!m4 || !m11)
     return;
+  /* displacement checks that should hold exactly hold to rounding: 1e-15 m is 1e-11 of
+   * the 0.1 mm scale of the field */
   bem_analytic_field f;
   CHECK(bem_analytic_mindlin_eval(m11, 0, -p.fixed_depth, &f) == 0);
-  CHECK(fabs(f.ux) <= 1e-18 && fabs(f.uy) <= 1e-18);
+  CHECK(fabs(f.ux) <= 1e-15 && fabs(f.uy) <= 1e-15);
   CHECK(bem_analytic_mindlin_eval(m4, 0, -4 * p.depth, &f) == 0);
-  CHECK(fabs(f.ux) <= 1e-18 && fabs(f.uy) <= 1e-18);
+  CHECK(fabs(f.ux) <= 1e-15 && fabs(f.uy) <= 1e-15);
 
   double xs[7] = {0, 10, 20, 40, 55, 100, 200}, ux4[7], uy4[7], ux11[7], uy11[7];
   CHECK(bem_analytic_mindlin_surface(m4, 7, xs, ux4, uy4) == DOLINE_OK);
@@ -196,6 +192,24 @@ static void test_displacements(void)
   CHECK_NEAR(muy[0], muy[1], 1e-15);
   CHECK(bem_analytic_mindlin_eval(m4, 0, -80, &f) == 0);
   CHECK(fabs(f.ux) <= 1e-15);
+
+  /* the paper's dU: independent of the fixed point, equal to the profile differences */
+  double dxs[3] = {0, 20, 60}, d4x[3], d4y[3], d11x[3], d11y[3], up[2], um[2], vp[2], vm[2];
+  CHECK(bem_analytic_mindlin_surface_diff(m4, 3, dxs, 1.0, d4x, d4y) == DOLINE_OK);
+  CHECK(bem_analytic_mindlin_surface_diff(m11, 3, dxs, 1.0, d11x, d11y) == DOLINE_OK);
+  for (int i = 0; i < 3; i++) {
+    double xp = dxs[i] + 0.5, xm = dxs[i] - 0.5;
+    CHECK(bem_analytic_mindlin_surface(m4, 1, &xp, &up[0], &up[1]) == DOLINE_OK);
+    CHECK(bem_analytic_mindlin_surface(m4, 1, &xm, &um[0], &um[1]) == DOLINE_OK);
+    CHECK(bem_analytic_mindlin_surface(m11, 1, &xp, &vp[0], &vp[1]) == DOLINE_OK);
+    CHECK(bem_analytic_mindlin_surface(m11, 1, &xm, &vm[0], &vm[1]) == DOLINE_OK);
+    CHECK_NEAR(d4y[i], up[1] - um[1], 1e-15);
+    CHECK_NEAR(d4x[i], up[0] - um[0], 1e-15);
+    CHECK_NEAR(d11y[i], d4y[i], 1e-15);
+    CHECK_NEAR(d11y[i], vp[1] - vm[1], 1e-15);
+  }
+  CHECK_NEAR(d4y[0], 0, 1e-15); /* symmetric about the axis */
+  CHECK(bem_analytic_mindlin_surface_diff(m4, 3, dxs, 0, d4x, d4y) == DOLINE_EINVAL);
 
   /* far field (paper B6 with the net upward force W of the removed weight):
    * Uy(x1) - Uy(x2) -> -(1 - nu) W/(pi G) ln(x1/x2); the remainder decays like 1/x */
@@ -265,6 +279,50 @@ static void test_deep_limit(void)
   }
 }
 
+/* Global balance: the perturbation (total minus geostatic stress) over a big half-circle
+ * around the surface point above the tunnel carries the weight W of the removed material
+ * that the tunnel wall load releases: integral of s'.n_out = -(0, W). Melan carries W by
+ * construction, so this checks that the series remainder is self-equilibrated. */
+typedef struct pert_ctx {
+  const bem_analytic_mindlin *m;
+  const bem_analytic_params *p;
+} pert_ctx;
+
+static int pert_fn(void *ctx, double x, double y, bem_analytic_field *o)
+{
+  pert_ctx *c = ctx;
+  bem_analytic_field g0;
+  int rc = bem_analytic_mindlin_eval(c->m, x, y, o);
+  if (!rc)
+    rc = bem_analytic_geostatic(c->p, x, y, &g0);
+  o->sxx -= g0.sxx;
+  o->syy -= g0.syy;
+  o->sxy -= g0.sxy;
+  return rc;
+}
+
+static void test_balance(void)
+{
+  bem_analytic_params p;
+  bem_analytic_params_default(&p);
+  bem_analytic_mindlin *m = NULL;
+  CHECK(bem_analytic_mindlin_create(&p, 0, &m) == DOLINE_OK);
+  if (!m)
+    return;
+  pert_ctx c = {m, &p};
+  double W = p.rho * p.g * M_PI * p.radius * p.radius, fx = 1, fy = 1;
+  for (int k = 0; k < 2; k++) {
+    double R = k ? 2000 : 60;
+    CHECK(field_arc_resultant(pert_fn, &c, 0, 0, R, -M_PI, 0, 4000, &fx, &fy) == 0);
+    printf("mindlin balance: half-circle R = %4.0f m: (%.6g, %.6g) N/m, W = %.6g N/m\n", R, fx,
+           fy, W);
+    /* Simpson with 4000 panels on a smooth integrand: ~1e-10 relative */
+    CHECK_NEAR(fx, 0, 1e-8 * W);
+    CHECK_NEAR(fy, -W, 1e-8 * W);
+  }
+  bem_analytic_mindlin_destroy(m);
+}
+
 static void test_errors(void)
 {
   bem_analytic_params p;
@@ -286,6 +344,7 @@ int main(void)
   test_field_equations();
   test_displacements();
   test_deep_limit();
+  test_balance();
   test_errors();
   return check_report("test_mindlin");
 }
