@@ -1,10 +1,11 @@
 /* plot/picture.c: particle pictures (paper Figs. 8-11): disks in world coordinates coloured by
  * a scalar (with a colour bar) or a category (with an optional legend), and overlays.
  *
- * Speed: disks are grouped by colour (256 levels of the colour map, or the palette entries)
- * and each group is filled as one cairo path, so 400 000 disks cost a few hundred fills rather
- * than 400 000. Disks below 0.7 px radius are splatted straight into the pixels as squares of
- * the same area (box-filtered), which is what a rasteriser would produce anyway at that size. */
+ * Speed and fidelity: a full-DEM snapshot has ~400 000 disks of a pixel or two. Disks below
+ * 6 px radius are rasterised here into a coverage accumulator (below 0.7 px as squares of the
+ * same area, above with a one-pixel antialiased edge) and composited once, which is fast and
+ * keeps the packing's true area fraction; larger disks are cairo arcs, grouped by colour (256
+ * levels of the colour map, or the palette entries) so that each group is one fill. */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -13,7 +14,9 @@
 #include "internal.h"
 
 #define CMAP_LEVELS 256
-#define TINY_RADIUS_PX 0.7
+#define TINY_RADIUS_PX 0.7   /* below: area-equivalent squares */
+#define SMALL_RADIUS_PX 6.0  /* below: own rasteriser with additive coverage; above: cairo arcs */
+#define ACC_PIXELS (1 << 22) /* accumulator strip size (16 bytes a pixel: 64 MB) */
 #define NAN_GREY 0xb0b0b0u
 
 typedef enum layer_kind { LAYER_DISKS, LAYER_SEGMENTS, LAYER_POLYLINE } layer_kind;
@@ -507,153 +510,204 @@ int plot_picture_map(const plot_picture *pic, double x, double y, double *px, do
 
 /* ---- drawing ----------------------------------------------------------------------------- */
 
-/* Accumulates the coverage of a square of side s centred at (cx, cy) px, clipped to
- * [bx0, bx1) x [by0, by1), into acc (4 floats a pixel: coverage, r, g, b premultiplied) of the
- * pixel box starting at (ix0, iy0), nw pixels wide. Coverage adds up, which is right for the
- * disjoint disks of a packing: blending each one "over" the last would let the background
- * leak through (two half-covering disks would leave 25 % instead of 0 %). */
-static void splat(float *acc, int ix0, int iy0, int nw, double cx, double cy, double s,
-                  double bx0, double by0, double bx1, double by1, const double rgb[3])
+/* Coverage accumulator over a strip of pixel rows [iy0, iy0 + nh) x [ix0, ix0 + nw): 4 floats
+ * a pixel (coverage, and r, g, b weighted by coverage). Coverage adds up, which is right for
+ * the (nearly) disjoint disks of a packing: blending each disk "over" the previous ones would
+ * let the background leak through where neighbours meet (two disks covering half a pixel each
+ * would leave 25 % background instead of none), the seams that make dense assemblies look
+ * washed out. */
+typedef struct accum {
+  float *a;
+  int ix0, iy0, nw, nh;
+  double bx0, by0, bx1, by1; /* clip box in px (the map box within the strip) */
+} accum;
+
+static void acc_add(accum *A, int i, int j, double cov, const double rgb[3])
 {
-  double xa = fmax(cx - 0.5 * s, bx0), xb = fmin(cx + 0.5 * s, bx1);
-  double ya = fmax(cy - 0.5 * s, by0), yb = fmin(cy + 0.5 * s, by1);
+  float *q = A->a + 4 * ((size_t)(j - A->iy0) * (size_t)A->nw + (size_t)(i - A->ix0));
+  q[0] += (float)cov;
+  q[1] += (float)(cov * rgb[0]);
+  q[2] += (float)(cov * rgb[1]);
+  q[3] += (float)(cov * rgb[2]);
+}
+
+/* A disk below TINY_RADIUS_PX as a square of the same area, box-filtered onto the pixels. */
+static void splat_square(accum *A, double cx, double cy, double r, const double rgb[3])
+{
+  double h = 0.5 * sqrt(M_PI) * r;
+  double xa = fmax(cx - h, A->bx0), xb = fmin(cx + h, A->bx1);
+  double ya = fmax(cy - h, A->by0), yb = fmin(cy + h, A->by1);
   if (!(xa < xb && ya < yb))
     return;
   for (int j = (int)floor(ya); j < yb; j++) {
     double oy = fmin(yb, j + 1.0) - fmax(ya, (double)j);
-    if (oy <= 0)
-      continue;
-    float *row = acc + 4 * ((size_t)(j - iy0) * (size_t)nw);
-    for (int i = (int)floor(xa); i < xb; i++) {
+    for (int i = (int)floor(xa); i < xb && oy > 0; i++) {
       double a = (fmin(xb, i + 1.0) - fmax(xa, (double)i)) * oy;
-      if (a <= 0)
+      if (a > 0)
+        acc_add(A, i, j, a, rgb);
+    }
+  }
+}
+
+/* A small disk with a one-pixel linear edge ramp, coverage = clamp(re + 1/2 - d, 0, 1) at the
+ * pixel centres. The ramp adds pi/12 px^2 to the area, so the radius is reduced to
+ * re = sqrt(r^2 - 1/12) to keep the area pi r^2. Pixels count when their centre is inside the
+ * clip box. */
+static void raster_disk(accum *A, double cx, double cy, double r, const double rgb[3])
+{
+  double re = sqrt(r * r - 1.0 / 12.0), ext = re + 0.5;
+  int i0 = (int)floor(fmax(cx - ext, A->bx0)), i1 = (int)ceil(fmin(cx + ext, A->bx1));
+  int j0 = (int)floor(fmax(cy - ext, A->by0)), j1 = (int)ceil(fmin(cy + ext, A->by1));
+  for (int j = j0; j < j1; j++) {
+    double yc = j + 0.5;
+    if (yc < A->by0 || yc >= A->by1)
+      continue;
+    double dy = yc - cy;
+    for (int i = i0; i < i1; i++) {
+      double xc = i + 0.5;
+      if (xc < A->bx0 || xc >= A->bx1)
         continue;
-      float *q = row + 4 * (size_t)(i - ix0);
-      q[0] += (float)a;
-      q[1] += (float)(a * rgb[0]);
-      q[2] += (float)(a * rgb[1]);
-      q[3] += (float)(a * rgb[2]);
+      double dx = xc - cx, cov = ext - sqrt(dx * dx + dy * dy);
+      if (cov <= 0)
+        continue;
+      acc_add(A, i, j, cov > 1.0 ? 1.0 : cov, rgb);
     }
   }
 }
 
 /* Composites the accumulated coverage over the image: where disks cover less than the whole
  * pixel the old colour shows through the rest; where they overlap, their mean colour. */
-static void composite(unsigned char *data, int stride, const float *acc, int ix0, int iy0,
-                      int nw, int nh)
+static void composite(unsigned char *data, int stride, const accum *A)
 {
-  for (int j = 0; j < nh; j++) {
-    uint32_t *row = (uint32_t *)(void *)(data + (size_t)(j + iy0) * (size_t)stride);
-    for (int i = 0; i < nw; i++) {
-      const float *q = acc + 4 * ((size_t)j * nw + i);
+  for (int j = 0; j < A->nh; j++) {
+    uint32_t *row = (uint32_t *)(void *)(data + (size_t)(j + A->iy0) * (size_t)stride);
+    for (int i = 0; i < A->nw; i++) {
+      const float *q = A->a + 4 * ((size_t)j * A->nw + i);
       double S = q[0];
       if (S <= 0)
         continue;
-      uint32_t p = row[i + ix0];
+      uint32_t p = row[i + A->ix0];
       double old[3] = {((p >> 16) & 255) / 255.0, ((p >> 8) & 255) / 255.0, (p & 255) / 255.0};
       unsigned c[3];
       for (int k = 0; k < 3; k++) {
         double v = S <= 1.0 ? q[k + 1] + (1.0 - S) * old[k] : q[k + 1] / S;
         c[k] = (unsigned)lround(255.0 * fmin(1.0, fmax(0.0, v)));
       }
-      row[i + ix0] = 0xFF000000u | (c[0] << 16) | (c[1] << 8) | c[2];
+      row[i + A->ix0] = 0xFF000000u | (c[0] << 16) | (c[1] << 8) | c[2];
     }
   }
 }
 
-static int draw_disks(cairo_t *cr, cairo_surface_t *surf, const plot_picture *pic,
-                      const pic_layout *L, const layer *l)
+/* Disks below SMALL_RADIUS_PX go through the accumulator, in strips of rows so that its memory
+ * stays bounded (ACC_PIXELS) even for the largest images. */
+static int draw_small_disks(cairo_surface_t *surf, const plot_picture *pic, const pic_layout *L,
+                            const layer *l)
+{
+  double bx0 = fmax(L->mx0, 0.0), by0 = fmax(L->my0, 0.0);
+  double bx1 = fmin(L->mx0 + L->mw, (double)pic->w), by1 = fmin(L->my0 + L->mh, (double)pic->h);
+  int ix0 = (int)floor(bx0), iy0 = (int)floor(by0);
+  int nw = (int)ceil(bx1) - ix0, nh = (int)ceil(by1) - iy0;
+  if (nw <= 0 || nh <= 0)
+    return DOLINE_OK;
+  int strip = (int)fmin((double)nh, fmax(1.0, (double)ACC_PIXELS / nw));
+  float *acc = malloc(4 * (size_t)nw * (size_t)strip * sizeof *acc);
+  if (!acc)
+    return doline_error(DOLINE_ENOMEM, "drawing %zu disks: out of memory", l->n);
+  cairo_surface_flush(surf);
+  unsigned char *data = cairo_image_surface_get_data(surf);
+  int stride = cairo_image_surface_get_stride(surf);
+  if (!data) {
+    free(acc);
+    return doline_error(DOLINE_EUNSUP, "drawing disks: no pixel access to the image");
+  }
+  for (int s0 = iy0; s0 < iy0 + nh; s0 += strip) {
+    int sh = (int)fmin((double)strip, (double)(iy0 + nh - s0));
+    accum A = {acc, ix0, s0, nw, sh, bx0, fmax(by0, (double)s0), bx1, fmin(by1, (double)(s0 + sh))};
+    memset(acc, 0, 4 * (size_t)nw * (size_t)sh * sizeof *acc);
+    for (size_t i = 0; i < l->n; i++) {
+      double r = l->r[i] * L->scale, px = wx(L, pic, l->x[i]), py = wy(L, pic, l->y[i]);
+      if (!(r > 0 && r < SMALL_RADIUS_PX) || !isfinite(px) || !isfinite(py) ||
+          px + r + 1 < A.bx0 || px - r - 1 > A.bx1 || py + r + 1 < A.by0 || py - r - 1 > A.by1)
+        continue;
+      double c[3];
+      plt_unpack_rgb(l->rgb[l->bin[i]], c);
+      if (r < TINY_RADIUS_PX)
+        splat_square(&A, px, py, r, c);
+      else
+        raster_disk(&A, px, py, r, c);
+    }
+    composite(data, stride, &A);
+  }
+  free(acc);
+  cairo_surface_mark_dirty(surf);
+  return DOLINE_OK;
+}
+
+/* Disks from SMALL_RADIUS_PX up as cairo arcs, grouped by colour: one fill per colour. */
+static int draw_large_disks(cairo_t *cr, const plot_picture *pic, const pic_layout *L,
+                            const layer *l)
 {
   size_t n = l->n;
   int nb = l->nbins;
-  /* Counting sort of the visible large disks by colour bin. */
-  size_t *count = calloc((size_t)nb + 1, sizeof *count);
-  uint32_t *order = malloc((n ? n : 1) * sizeof *order);
-  if (!count || !order) {
-    free(count);
-    free(order);
-    return doline_error(DOLINE_ENOMEM, "drawing %zu disks: out of memory", n);
-  }
   double bx0 = L->mx0, by0 = L->my0, bx1 = L->mx0 + L->mw, by1 = L->my0 + L->mh;
-  size_t ntiny = 0;
-  for (size_t i = 0; i < n; i++) {
-    double r = l->r[i] * L->scale, px = wx(L, pic, l->x[i]), py = wy(L, pic, l->y[i]);
-    if (!(r > 0) || !isfinite(r) || !isfinite(px) || !isfinite(py) || px + r < bx0 ||
-        px - r > bx1 || py + r < by0 || py - r > by1)
-      continue;
-    if (r < TINY_RADIUS_PX)
-      ntiny++;
-    else
-      count[l->bin[i] + 1]++;
+  size_t *start = calloc((size_t)nb + 1, sizeof *start);
+  size_t *fill = malloc(((size_t)nb + 1) * sizeof *fill);
+  uint32_t *order = malloc((n ? n : 1) * sizeof *order);
+  int st = DOLINE_OK;
+  if (!start || !fill || !order) {
+    st = doline_error(DOLINE_ENOMEM, "drawing %zu disks: out of memory", n);
+    goto out;
   }
-  for (int b = 0; b < nb; b++)
-    count[b + 1] += count[b];
-  size_t *fillpos = malloc(((size_t)nb + 1) * sizeof *fillpos);
-  if (!fillpos) {
-    free(count);
-    free(order);
-    return doline_error(DOLINE_ENOMEM, "drawing %zu disks: out of memory", n);
+  /* Counting sort of the visible large disks by colour bin. */
+  for (int pass = 0; pass < 2; pass++) {
+    for (size_t i = 0; i < n; i++) {
+      double r = l->r[i] * L->scale, px = wx(L, pic, l->x[i]), py = wy(L, pic, l->y[i]);
+      if (!(r >= SMALL_RADIUS_PX) || !isfinite(r) || !isfinite(px) || !isfinite(py) ||
+          px + r < bx0 || px - r > bx1 || py + r < by0 || py - r > by1)
+        continue;
+      if (pass == 0)
+        start[l->bin[i] + 1]++;
+      else
+        order[fill[l->bin[i]]++] = (uint32_t)i;
+    }
+    if (pass == 0) {
+      for (int b = 0; b < nb; b++)
+        start[b + 1] += start[b];
+      memcpy(fill, start, ((size_t)nb + 1) * sizeof *fill);
+    }
   }
-  memcpy(fillpos, count, ((size_t)nb + 1) * sizeof *fillpos);
-  for (size_t i = 0; i < n; i++) {
-    double r = l->r[i] * L->scale, px = wx(L, pic, l->x[i]), py = wy(L, pic, l->y[i]);
-    if (!(r >= TINY_RADIUS_PX) || !isfinite(r) || !isfinite(px) || !isfinite(py) ||
-        px + r < bx0 || px - r > bx1 || py + r < by0 || py - r > by1)
-      continue;
-    order[fillpos[l->bin[i]]++] = (uint32_t)i;
-  }
-  free(fillpos);
+  if (start[nb] == 0)
+    goto out;
   cairo_save(cr);
   cairo_rectangle(cr, bx0, by0, L->mw, L->mh);
   cairo_clip(cr);
   for (int b = 0; b < nb; b++) {
-    if (count[b + 1] == count[b])
+    if (start[b + 1] == start[b])
       continue;
     cairo_new_path(cr);
-    for (size_t k = count[b]; k < count[b + 1]; k++) {
+    for (size_t k = start[b]; k < start[b + 1]; k++) {
       size_t i = order[k];
-      double r = l->r[i] * L->scale, px = wx(L, pic, l->x[i]), py = wy(L, pic, l->y[i]);
       cairo_new_sub_path(cr);
-      cairo_arc(cr, px, py, r, 0.0, 2.0 * M_PI);
+      cairo_arc(cr, wx(L, pic, l->x[i]), wy(L, pic, l->y[i]), l->r[i] * L->scale, 0.0, 2.0 * M_PI);
     }
     plt_set_rgb(cr, l->rgb[b]);
     cairo_fill(cr);
   }
   cairo_restore(cr);
-  free(count);
+out:
+  free(start);
+  free(fill);
   free(order);
-  if (ntiny == 0)
-    return DOLINE_OK;
-  bx0 = fmax(bx0, 0.0);
-  by0 = fmax(by0, 0.0);
-  bx1 = fmin(bx1, (double)pic->w);
-  by1 = fmin(by1, (double)pic->h);
-  int ix0 = (int)floor(bx0), iy0 = (int)floor(by0);
-  int nw = (int)ceil(bx1) - ix0, nh = (int)ceil(by1) - iy0;
-  if (nw <= 0 || nh <= 0)
-    return DOLINE_OK;
-  float *acc = calloc(4 * (size_t)nw * (size_t)nh, sizeof *acc);
-  if (!acc)
-    return doline_error(DOLINE_ENOMEM, "drawing %zu small disks: out of memory", ntiny);
-  const double side = sqrt(M_PI); /* square of the disk's area */
-  for (size_t i = 0; i < n; i++) {
-    double r = l->r[i] * L->scale, px = wx(L, pic, l->x[i]), py = wy(L, pic, l->y[i]);
-    if (!(r > 0 && r < TINY_RADIUS_PX) || !isfinite(px) || !isfinite(py))
-      continue;
-    double c[3];
-    plt_unpack_rgb(l->rgb[l->bin[i]], c);
-    splat(acc, ix0, iy0, nw, px, py, side * r, bx0, by0, bx1, by1, c);
-  }
-  cairo_surface_flush(surf);
-  unsigned char *data = cairo_image_surface_get_data(surf);
-  if (!data) {
-    free(acc);
-    return doline_error(DOLINE_EUNSUP, "drawing disks: no pixel access to the image");
-  }
-  composite(data, cairo_image_surface_get_stride(surf), acc, ix0, iy0, nw, nh);
-  free(acc);
-  cairo_surface_mark_dirty(surf);
-  return DOLINE_OK;
+  return st;
+}
+
+static int draw_disks(cairo_t *cr, cairo_surface_t *surf, const plot_picture *pic,
+                      const pic_layout *L, const layer *l)
+{
+  int st = draw_large_disks(cr, pic, L, l);
+  if (!st)
+    st = draw_small_disks(surf, pic, L, l);
+  return st;
 }
 
 static void draw_segments(cairo_t *cr, const plot_picture *pic, const pic_layout *L,

@@ -73,6 +73,51 @@ static void test_red_disk(void)
   png_close(&im);
 }
 
+/* Small disks: one of ~3 px radius (own rasteriser) and one of ~0.6 px (area-equivalent
+ * square): the first is solid red in the middle and ends within a pixel of its radius, the
+ * second deposits exactly its area pi r^2 of red into the pixels around it. */
+static void test_small_disks(void)
+{
+  plot_picture *p = plot_picture_create(220, 220, 0.0, 0.0, 100.0, 100.0);
+  if (!p) {
+    CHECK(0);
+    return;
+  }
+  plot_picture_set_axes(p, 0, NULL, NULL);
+  double ox, oy, ax, ay;
+  map(p, 0, 0, &ox, &oy);
+  map(p, 1, 0, &ax, &ay);
+  double s = ax - ox; /* px per metre, about 2 */
+  double x[2] = {30.0, 70.3}, y[2] = {50.0, 50.2}, r[2] = {3.0 / s, 0.6 / s};
+  int cat[2] = {0, 0};
+  unsigned red = 0xff0000;
+  CHECK(plot_picture_add_disks_category(p, x, y, r, 2, cat, &red, 1, NULL, 0) == DOLINE_OK);
+  CHECK(plot_picture_write_png(p, path) == DOLINE_OK);
+  double c0x, c0y, c1x, c1y;
+  map(p, x[0], y[0], &c0x, &c0y);
+  map(p, x[1], y[1], &c1x, &c1y);
+  plot_picture_destroy(p);
+  png_image im;
+  CHECK(png_open(&im, path) == 0);
+  if (!im.s)
+    return;
+  CHECK(rgb_dist(png_pixel(&im, c0x, c0y), 0xff0000) <= 2);
+  CHECK(rgb_dist(png_pixel(&im, c0x + 1.8, c0y), 0xff0000) <= 2);
+  CHECK(rgb_dist(png_pixel(&im, c0x + 4.6, c0y), WHITE) <= 2);
+  CHECK(rgb_dist(png_pixel(&im, c0x, c0y - 4.6), WHITE) <= 2);
+  /* Red deposited = missing green, summed over a 5 x 5 neighbourhood, in px^2. */
+  double red_area = 0, big_area = 0;
+  for (int j = -2; j <= 2; j++)
+    for (int i = -2; i <= 2; i++)
+      red_area += 1.0 - ((png_pixel(&im, c1x + i, c1y + j) >> 8) & 255) / 255.0;
+  for (int j = -5; j <= 5; j++)
+    for (int i = -5; i <= 5; i++)
+      big_area += 1.0 - ((png_pixel(&im, c0x + i, c0y + j) >> 8) & 255) / 255.0;
+  CHECK_NEAR(red_area, M_PI * 0.36, 0.03);  /* 8-bit rounding of up to 4 pixels */
+  CHECK_NEAR(big_area, M_PI * 9.0, 0.3);     /* the edge ramp keeps the area to ~1 % */
+  png_close(&im);
+}
+
 static void test_scalar_colours(void)
 {
   plot_picture *p = plot_picture_create(500, 240, 0.0, 0.0, 4.0, 1.0);
@@ -192,11 +237,17 @@ static void test_area(void)
   CHECK(rpx < 0.7);
   CHECK(n > 390000);
   CHECK_NEAR(b, 0.5, 0.02); /* 0.02: the box edges cut lattice cells, and 8-bit rounding */
-  /* Disks of 4.6 px: the arc path. Antialiasing conserves area to within a few per cent. */
-  a = 2.0;
+  /* Disks of 2.3 px: the library's own antialiased rasteriser with additive coverage. */
+  a = 1.0;
   rd = a * sqrt(0.5 / M_PI);
   b = lattice_brightness(a, rd, &rpx, &n);
-  CHECK(rpx > 3.0);
+  CHECK(rpx > 1.5 && rpx < 3.0);
+  CHECK_NEAR(b, 0.5, 0.02);
+  /* Disks of 8 px: cairo arcs, one fill per colour. */
+  a = 3.5;
+  rd = a * sqrt(0.5 / M_PI);
+  b = lattice_brightness(a, rd, &rpx, &n);
+  CHECK(rpx > 7.0);
   CHECK_NEAR(b, 0.5, 0.02);
 }
 
@@ -276,6 +327,7 @@ int main(void)
 {
   snprintf(path, sizeof path, "test_plot_picture_%d.png", (int)getpid());
   test_red_disk();
+  test_small_disks();
   test_scalar_colours();
   test_area();
   test_overlays();
