@@ -1,0 +1,316 @@
+/* Interface (Steklov-Poincare) operator of a far-field region and the condensed solve.
+ *
+ * The far field's BEM system with the interface displacements u_I moved to the right-hand
+ * side, A x = b - A_I u_I, is solved for b and for every unit u_I at once (one LU, n + 1
+ * right-hand sides). The interface tractions give t = t0 + S u_I (S: the discrete Dirichlet-
+ * to-Neumann map). Nodal forces follow from the consistent traction-to-force ("mass") matrix
+ * M_ij = int N_i N_j ds of the quadratic interface elements: F = M t (so that the work F.u
+ * equals int t.u ds for the interpolated fields), hence K = M S. The continuous operator is
+ * symmetric (Betti); the collocation BEM's is not exactly, so K is symmetrised and the
+ * relative asymmetry ||K - K^T||_F / ||K||_F reported (it falls with refinement). */
+#include "bem_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct bem_operator {
+  size_t n, nnodes;
+  int region;
+  double *K, *Kraw, *M, *f0, *f0p, *xy;
+  size_t *gnode;   /* global node id of interface node i */
+  int *tsgn;       /* sign of the far-field traction w.r.t. the stored convention */
+  double asym, time;
+};
+
+void bem_operator_destroy(bem_operator *op)
+{
+  if (!op)
+    return;
+  free(op->K);
+  free(op->Kraw);
+  free(op->M);
+  free(op->f0);
+  free(op->f0p);
+  free(op->xy);
+  free(op->gnode);
+  free(op->tsgn);
+  free(op);
+}
+
+size_t bem_operator_size(const bem_operator *op) { return op ? op->n : 0; }
+const double *bem_operator_K(const bem_operator *op) { return op ? op->K : NULL; }
+const double *bem_operator_K_raw(const bem_operator *op) { return op ? op->Kraw : NULL; }
+const double *bem_operator_M(const bem_operator *op) { return op ? op->M : NULL; }
+const double *bem_operator_load(const bem_operator *op) { return op ? op->f0 : NULL; }
+const double *bem_operator_load_perturbation(const bem_operator *op) { return op ? op->f0p : NULL; }
+const double *bem_operator_nodes(const bem_operator *op) { return op ? op->xy : NULL; }
+double bem_operator_asymmetry(const bem_operator *op) { return op ? op->asym : 0.0; }
+double bem_operator_time(const bem_operator *op) { return op ? op->time : 0.0; }
+
+int bem_operator_forces(const bem_operator *op, const double *u, double *f)
+{
+  if (!op || !u || !f)
+    return doline_error(DOLINE_EINVAL, "bem_operator_forces: NULL argument");
+  for (size_t i = 0; i < op->n; i++) {
+    double s = op->f0[i];
+    const double *row = op->K + i * op->n;
+    for (size_t j = 0; j < op->n; j++)
+      s -= row[j] * u[j];
+    f[i] = s;
+  }
+  return DOLINE_OK;
+}
+
+static int is_iface(const bem_part *p, int region)
+{
+  return p->bc == BEM_BC_INTERFACE && (p->region[0] == region || p->region[1] == region);
+}
+
+static int side_of(const bem_part *p, int region)
+{
+  return p->region[0] == region ? p->side[0] : p->side[1];
+}
+
+int bem_operator_create(const bem_model *m, int region, bem_operator **out)
+{
+  if (!m || !out)
+    return doline_error(DOLINE_EINVAL, "bem_operator_create: NULL argument");
+  if (region < 0 || (size_t)region >= m->nregions)
+    return doline_error(DOLINE_EINVAL, "bem_operator_create: no region %d", region);
+  double t0 = bem_wtime();
+  size_t nI = 0;
+  for (size_t ip = 0; ip < m->nparts; ip++)
+    if (is_iface(&m->parts[ip], region))
+      nI += m->parts[ip].np;
+  if (nI == 0)
+    return doline_error(DOLINE_EINVAL, "region %d has no INTERFACE part", region);
+  bem_operator *op = calloc(1, sizeof *op);
+  if (!op)
+    return doline_error(DOLINE_ENOMEM, "out of memory for the interface operator");
+  size_t n = 2 * nI;
+  op->n = n;
+  op->nnodes = nI;
+  op->region = region;
+  op->K = calloc(n * n, sizeof(double));
+  op->Kraw = calloc(n * n, sizeof(double));
+  op->M = calloc(n * n, sizeof(double));
+  op->f0 = calloc(n, sizeof(double));
+  op->f0p = calloc(n, sizeof(double));
+  op->xy = calloc(n, sizeof(double));
+  op->gnode = calloc(nI, sizeof(size_t));
+  op->tsgn = calloc(nI, sizeof(int));
+  double *t0v = calloc(n, sizeof(double));
+  if (!op->K || !op->Kraw || !op->M || !op->f0 || !op->f0p || !op->xy || !op->gnode || !op->tsgn || !t0v) {
+    free(t0v);
+    bem_operator_destroy(op);
+    return doline_error(DOLINE_ENOMEM, "out of memory for a %zu x %zu interface operator", n, n);
+  }
+  size_t k = 0;
+  for (size_t ip = 0; ip < m->nparts; ip++) {
+    const bem_part *p = &m->parts[ip];
+    if (!is_iface(p, region))
+      continue;
+    int ts = bem_part_tsign(p, region);
+    for (size_t i = 0; i < p->np; i++, k++) {
+      op->gnode[k] = p->node0 + i;
+      op->tsgn[k] = ts;
+      op->xy[2 * k] = p->cxy[2 * i];
+      op->xy[2 * k + 1] = p->cxy[2 * i + 1];
+    }
+  }
+  unsigned char *active = calloc(m->nregions, 1);
+  if (!active) {
+    free(t0v);
+    bem_operator_destroy(op);
+    return doline_error(DOLINE_ENOMEM, "out of memory");
+  }
+  active[region] = 1;
+  bem_system sys;
+  int rc = bem_system_build(m, active, BEM_IFACE_COLUMNS, 0, &sys);
+  free(active);
+  if (rc) {
+    free(t0v);
+    bem_operator_destroy(op);
+    return rc;
+  }
+  if ((size_t)sys.nextra_col != n) {
+    bem_system_free(&sys);
+    free(t0v);
+    bem_operator_destroy(op);
+    return doline_error(DOLINE_EINVAL, "interface operator: %d interface columns for %zu dofs", sys.nextra_col, n);
+  }
+  size_t N = (size_t)sys.nunk, nrhs = n + 1;
+  double *B = malloc(N * nrhs * sizeof(double));
+  if (!B) {
+    bem_system_free(&sys);
+    free(t0v);
+    bem_operator_destroy(op);
+    return doline_error(DOLINE_ENOMEM, "out of memory for %zu right-hand sides", nrhs);
+  }
+  memcpy(B, sys.b, N * sizeof(double));
+  for (size_t j = 0; j < n; j++)
+    for (size_t r = 0; r < N; r++)
+      B[(j + 1) * N + r] = -sys.A[(N + j) * N + r];
+  rc = bem_lu_solve((int)N, sys.A, (int)nrhs, B, (int)N);
+  if (rc) {
+    free(B);
+    bem_system_free(&sys);
+    free(t0v);
+    bem_operator_destroy(op);
+    return rc;
+  }
+  /* S[a][b] = far-field traction dof a for unit u_I dof b; t0 for b = load column. */
+  double *S = malloc(n * n * sizeof(double));
+  if (!S) {
+    free(B);
+    bem_system_free(&sys);
+    free(t0v);
+    bem_operator_destroy(op);
+    return doline_error(DOLINE_ENOMEM, "out of memory");
+  }
+  for (size_t a = 0; a < n; a++) {
+    size_t g = op->gnode[a / 2];
+    int ti = sys.ti[2 * g + a % 2];
+    double sg = op->tsgn[a / 2];
+    t0v[a] = sg * B[ti];
+    for (size_t b = 0; b < n; b++)
+      S[a * n + b] = sg * B[(b + 1) * N + (size_t)ti];
+  }
+  free(B);
+  bem_system_free(&sys);
+  /* Consistent matrix M and geostatic nodal forces, element by element (12-point Gauss). */
+  bem_quad q;
+  bem_quad_init(&q);
+  size_t base = 0;
+  for (size_t ip = 0; ip < m->nparts; ip++) {
+    const bem_part *p = &m->parts[ip];
+    if (!is_iface(p, region))
+      continue;
+    int sd = side_of(p, region);
+    for (size_t ie = 0; ie < p->ne; ie++) {
+      bem_elem e;
+      bem_elem_get(m, (int)ip, ie, sd, &e);
+      for (int gq = 0; gq < q.n[3]; gq++) {
+        double xi = q.x[3][gq], N3[3], x, y, dx, dy;
+        bem_elem_geom(&e, xi, &x, &y, &dx, &dy);
+        bem_elem_shape(&e, xi, N3);
+        double J = hypot(dx, dy), wj = q.w[3][gq] * J;
+        double nx = sd * dy / J, ny = -sd * dx / J, s0[3] = {0.0, 0.0, 0.0};
+        if (m->has_gs)
+          bem_geostatic_stress(&m->gs, x, y, s0);
+        double tg[2] = {s0[0] * nx + s0[2] * ny, s0[2] * nx + s0[1] * ny};
+        for (int a = 0; a < 3; a++) {
+          size_t ia = base + e.ip[a];
+          for (int b = 0; b < 3; b++) {
+            size_t ib = base + e.ip[b];
+            double v = wj * N3[a] * N3[b];
+            op->M[(2 * ia) * n + 2 * ib] += v;
+            op->M[(2 * ia + 1) * n + 2 * ib + 1] += v;
+          }
+          /* the far field pushes on the inside with -sigma0 . n_out */
+          op->f0[2 * ia] -= wj * N3[a] * tg[0];
+          op->f0[2 * ia + 1] -= wj * N3[a] * tg[1];
+        }
+      }
+    }
+    base += p->np;
+  }
+  /* K = M S, f0p = -M t0 */
+  for (size_t a = 0; a < n; a++) {
+    double *kr = op->Kraw + a * n;
+    const double *mr = op->M + a * n;
+    double fp = 0.0;
+    for (size_t c = 0; c < n; c++) {
+      double mv = mr[c];
+      if (mv == 0.0)
+        continue;
+      fp -= mv * t0v[c];
+      const double *sr = S + c * n;
+      for (size_t b = 0; b < n; b++)
+        kr[b] += mv * sr[b];
+    }
+    op->f0p[a] = fp;
+    op->f0[a] += fp;
+  }
+  double num = 0.0, den = 0.0;
+  for (size_t a = 0; a < n; a++)
+    for (size_t b = 0; b < n; b++) {
+      double kab = op->Kraw[a * n + b], kba = op->Kraw[b * n + a];
+      op->K[a * n + b] = 0.5 * (kab + kba);
+      num += (kab - kba) * (kab - kba);
+      den += kab * kab;
+    }
+  op->asym = den > 0.0 ? sqrt(num / den) : 0.0;
+  free(S);
+  free(t0v);
+  op->time = bem_wtime() - t0;
+  *out = op;
+  return DOLINE_OK;
+}
+
+int bem_solve_condensed(const bem_model *m, int region, const bem_operator *op, int symmetric,
+                        bem_solution **out)
+{
+  if (!m || !op || !out)
+    return doline_error(DOLINE_EINVAL, "bem_solve_condensed: NULL argument");
+  if (region < 0 || (size_t)region >= m->nregions || region == op->region)
+    return doline_error(DOLINE_EINVAL, "bem_solve_condensed: region %d must be another region of the model", region);
+  /* The region's interface nodes must be exactly the operator's. */
+  size_t k = 0;
+  for (size_t ip = 0; ip < m->nparts; ip++) {
+    const bem_part *p = &m->parts[ip];
+    if (!is_iface(p, region))
+      continue;
+    for (size_t i = 0; i < p->np; i++, k++)
+      if (k >= op->nnodes || op->gnode[k] != p->node0 + i)
+        return doline_error(DOLINE_EINVAL, "bem_solve_condensed: the interface of region %d does not match "
+                            "the operator's (node %zu)", region, k);
+  }
+  if (k != op->nnodes)
+    return doline_error(DOLINE_EINVAL, "bem_solve_condensed: region %d has %zu interface nodes, the operator %zu",
+                        region, k, op->nnodes);
+  unsigned char *active = calloc(m->nregions, 1);
+  if (!active)
+    return doline_error(DOLINE_ENOMEM, "out of memory");
+  active[region] = 1;
+  bem_system sys;
+  int rc = bem_system_build(m, active, BEM_IFACE_BOTH, (int)op->n, &sys);
+  free(active);
+  if (rc)
+    return rc;
+  double t1 = bem_wtime();
+  size_t ld = (size_t)sys.nrow, n = op->n;
+  const double *K = symmetric ? op->K : op->Kraw;
+  /* rows: (M t_far - K u_I) / E = -f0p / E, t_far = sign_far * t_stored. Scaling by the
+   * modulus puts these rows on the scale of the BEM rows (H ~ 1, G ~ length / E), which
+   * keeps partial pivoting well behaved. */
+  double sc = 1.0 / m->regions[op->region].mat.E;
+  for (size_t a = 0; a < n; a++) {
+    size_t row = (size_t)sys.nbem + a;
+    for (size_t b = 0; b < n; b++) {
+      size_t g = op->gnode[b / 2];
+      int ti = sys.ti[2 * g + b % 2], ui = sys.ui[2 * g + b % 2];
+      sys.A[(size_t)ti * ld + row] += sc * op->M[a * n + b] * op->tsgn[b / 2];
+      sys.A[(size_t)ui * ld + row] -= sc * K[a * n + b];
+    }
+    sys.b[row] = -sc * op->f0p[a];
+  }
+  rc = bem_lu_solve(sys.nunk, sys.A, 1, sys.b, sys.nrow);
+  double t2 = bem_wtime();
+  bem_solution *sol = NULL;
+  if (!rc)
+    rc = bem_solution_alloc(m, &sol);
+  if (rc) {
+    bem_system_free(&sys);
+    return rc;
+  }
+  bem_system_extract(&sys, sys.b, sol->u, sol->t);
+  memcpy(sol->valid, sys.active_node, sys.nnodes);
+  sol->info.nunknowns = (size_t)sys.nunk;
+  sol->info.t_assemble = sys.t_assemble;
+  sol->info.t_solve = t2 - t1;
+  bem_system_free(&sys);
+  *out = sol;
+  return DOLINE_OK;
+}
