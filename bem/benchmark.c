@@ -31,7 +31,7 @@ void bem_benchmark_defaults(bem_benchmark_params *p)
   p->g = 9.81;
   p->dh = 4.0;
   p->elements = 64;
-  p->halfplane_size = 8000.0;
+  p->halfplane_size = 16000.0;
   p->reference = BEM_REF_DEFAULT;
 }
 

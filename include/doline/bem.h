@@ -241,7 +241,8 @@ typedef struct bem_benchmark_params {
   double g;        /* m/s^2 (9.81) */
   double dh;       /* fixed-point depth / h (4) */
   int elements;    /* quadratic elements on the cavity (64) */
-  double halfplane_size; /* m: half-plane truncation, width = 2 x depth (8000) */
+  double halfplane_size; /* m: half-plane truncation S: box of width 2 S and depth S (16000);
+                          * the error falls like 1/S (about 0.3 % of the peak at 16 km) */
   bem_reference reference;
 } bem_benchmark_params;
 
