@@ -13,7 +13,7 @@ size_t plot_nice_ticks(double lo, double hi, int max_ticks, double *ticks, size_
 {
   if (step)
     *step = 0.0;
-  if (!isfinite(lo) || !isfinite(hi))
+  if (!isfinite(lo) || !isfinite(hi) || !isfinite(hi - lo))
     return 0;
   if (lo > hi) {
     double t = lo;

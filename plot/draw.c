@@ -40,7 +40,9 @@ void plt_apply_line(cairo_t *cr, plot_line line, double width)
     break;
   }
   case PLOT_LINE_DASHDOT: {
-    double d[4] = {4.5 * w, 2.0 * w, 0.0, 2.0 * w};
+    /* Round caps grow each dash by w/2 at both ends, so the gaps must be wide for the dot.
+     * The dot is a dash of (almost) zero length: cairo 1.16 skips an exactly zero one here. */
+    double d[4] = {4.0 * w, 3.0 * w, 0.01 * w, 3.0 * w};
     cairo_set_dash(cr, d, 4, 0.0);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     break;

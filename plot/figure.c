@@ -123,6 +123,8 @@ static int get_panel(const plot_figure *fig, int row, int col, const char *fn, p
 /* Replaces *dst with a copy of s. */
 static int set_string(char **dst, const char *s, const char *fn)
 {
+  if (!plt_utf8_valid(s))
+    return doline_error(DOLINE_EINVAL, "%s: text is not valid UTF-8", fn);
   int err = 0;
   char *d = plt_strdup(s, &err);
   if (err)
@@ -170,7 +172,7 @@ static int set_range(plot_figure *fig, int row, int col, int axis, double lo, do
   int st = get_panel(fig, row, col, fn, &p);
   if (st)
     return st;
-  if (!isfinite(lo) || !isfinite(hi) || !(lo < hi))
+  if (!isfinite(lo) || !isfinite(hi) || !(lo < hi) || !isfinite(hi - lo))
     return doline_error(DOLINE_EINVAL, "%s: range [%g, %g] must be finite with lo < hi", fn, lo,
                         hi);
   p->fixed[axis] = 1;
@@ -264,6 +266,8 @@ static int push_series(panel *p, const char *label, plot_style style, const char
   int st = check_style(style, fn);
   if (st)
     return st;
+  if (!plt_utf8_valid(label))
+    return doline_error(DOLINE_EINVAL, "%s: label is not valid UTF-8", fn);
   if (p->nser == p->cap) {
     size_t nc = p->cap ? 2 * p->cap : 8;
     series *ns = realloc(p->ser, nc * sizeof *ns);

@@ -24,6 +24,8 @@ unsigned plt_pack_rgb(const double rgb[3]);
 /* ---- strings ---- */
 /* Copy of s, or NULL when s is NULL or empty. *err set to 1 on allocation failure. */
 char *plt_strdup(const char *s, int *err);
+/* Nonzero when s (may be NULL) is well-formed UTF-8; cairo refuses to draw anything else. */
+int plt_utf8_valid(const char *s);
 
 /* ---- text with ^{sup} and _{sub} markup (text.c) ---- */
 typedef struct plt_font {

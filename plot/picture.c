@@ -68,6 +68,8 @@ typedef struct pic_layout {
 
 static int set_str(char **dst, const char *s, const char *fn)
 {
+  if (!plt_utf8_valid(s))
+    return doline_error(DOLINE_EINVAL, "%s: text is not valid UTF-8", fn);
   int err = 0;
   char *d = plt_strdup(s, &err);
   if (err)
@@ -87,7 +89,7 @@ plot_picture *plot_picture_create(int width_px, int height_px, double x0, double
     return NULL;
   }
   if (!isfinite(x0) || !isfinite(x1) || !isfinite(y0) || !isfinite(y1) || !(x0 < x1) ||
-      !(y0 < y1)) {
+      !(y0 < y1) || !isfinite(x1 - x0) || !isfinite(y1 - y0)) {
     doline_error(DOLINE_EINVAL, "picture window [%g, %g] x [%g, %g] m must be finite and non-empty",
                  x0, x1, y0, y1);
     return NULL;
@@ -309,6 +311,9 @@ int plot_picture_add_disks_category(plot_picture *pic, const double *x, const do
     return doline_error(DOLINE_EINVAL, "%s: palette of %d colours (1..4096)", fn, npalette);
   if (names && (ncat < 1 || ncat > 64))
     return doline_error(DOLINE_EINVAL, "%s: %d category names (1..64)", fn, ncat);
+  for (int i = 0; names && i < ncat; i++)
+    if (!plt_utf8_valid(names[i]))
+      return doline_error(DOLINE_EINVAL, "%s: name %d is not valid UTF-8", fn, i);
   int npal = palette ? npalette : 10;
   layer *l = NULL;
   int st = disks_layer(pic, x, y, r, n, npal, fn, &l);

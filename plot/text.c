@@ -76,9 +76,10 @@ static double walk(cairo_t *cr, plt_font f, const char *s, int draw, double x, d
       if (s[i] == '{') {
         i++;
         while (s[i] && s[i] != '}') {
-          if (ns + 1 < sizeof sb)
-            sb[ns++] = s[i];
-          i++;
+          size_t L = utf8_len((unsigned char)s[i]);
+          for (size_t k = 0; k < L && s[i]; k++, i++)
+            if (ns + L < sizeof sb) /* drop whole characters only, never half of one */
+              sb[ns++] = s[i];
         }
         if (s[i] == '}')
           i++;
@@ -104,6 +105,21 @@ static double walk(cairo_t *cr, plt_font f, const char *s, int draw, double x, d
   buf[nb] = 0;
   x += run(cr, f, buf, 0, draw, x, base);
   return x - x0;
+}
+
+int plt_utf8_valid(const char *s)
+{
+  const unsigned char *p = (const unsigned char *)s;
+  while (p && *p) {
+    size_t L = *p < 0x80 ? 1 : (*p >> 5) == 6 ? 2 : (*p >> 4) == 14 ? 3 : (*p >> 3) == 30 ? 4 : 0;
+    if (L == 0)
+      return 0;
+    for (size_t k = 1; k < L; k++)
+      if ((p[k] & 0xC0) != 0x80)
+        return 0;
+    p += L;
+  }
+  return 1;
 }
 
 double plt_text_width(cairo_t *cr, plt_font f, const char *s)

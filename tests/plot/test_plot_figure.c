@@ -107,6 +107,64 @@ static void test_known_points(void)
   png_close(&im);
 }
 
+/* Runs of pixels of colour c along row y from x0 to x1: how many, how many short (<= 5 px)
+ * and how many long (>= 9 px). */
+static void runs(const png_image *im, double y, int x0, int x1, uint32_t c, int *n, int *nshort,
+                 int *nlong)
+{
+  *n = *nshort = *nlong = 0;
+  int len = 0;
+  for (int i = x0; i <= x1; i++) {
+    int on = i < x1 && rgb_dist(png_pixel(im, i, y), c) < 90;
+    if (on) {
+      len++;
+    } else if (len > 0) {
+      (*n)++;
+      *nshort += len <= 5;
+      *nlong += len >= 9;
+      len = 0;
+    }
+  }
+}
+
+/* Line styles: solid is one run, dashed long runs, dotted short runs, dash-dot both. */
+static void test_line_styles(void)
+{
+  plot_figure *fig = plot_figure_create(1, 1, 600, 400);
+  if (!fig) {
+    CHECK(0);
+    return;
+  }
+  plot_panel_set_xrange(fig, 0, 0, 0, 1);
+  plot_panel_set_yrange(fig, 0, 0, 0, 1);
+  plot_panel_set_grid(fig, 0, 0, 0);
+  plot_panel_set_legend(fig, 0, 0, PLOT_LEGEND_NONE);
+  const plot_line ls[4] = {PLOT_LINE_SOLID, PLOT_LINE_DASHED, PLOT_LINE_DOTTED, PLOT_LINE_DASHDOT};
+  for (int k = 0; k < 4; k++)
+    CHECK(plot_panel_add_hline(fig, 0, 0, 0.2 + 0.2 * k, NULL,
+                               (plot_style){.line = ls[k], .line_width = 3,
+                                            .color = PLOT_RGB(RED)}) == DOLINE_OK);
+  double f[4], rg[4];
+  CHECK(plot_panel_frame(fig, 0, 0, f, rg) == DOLINE_OK);
+  CHECK(plot_figure_write_png(fig, path_b) == DOLINE_OK);
+  plot_figure_destroy(fig);
+  png_image im;
+  CHECK(png_open(&im, path_b) == 0);
+  if (!im.s)
+    return;
+  int n[4], ns[4], nl[4];
+  for (int k = 0; k < 4; k++) {
+    double px, py;
+    to_px(f, rg, 0.0, 0.2 + 0.2 * k, &px, &py);
+    runs(&im, py, (int)f[0] + 2, (int)f[2] - 2, RED, &n[k], &ns[k], &nl[k]);
+  }
+  CHECK(n[0] == 1);
+  CHECK(n[1] > 10 && nl[1] >= n[1] - 2);                  /* dashes 4w = 12 px (ends cut) */
+  CHECK(n[2] > 30 && ns[2] >= n[2] - 2);                  /* dots of diameter w = 3 px */
+  CHECK(n[3] > 10 && ns[3] >= n[3] / 2 - 2 && nl[3] >= n[3] / 2 - 2); /* dash, dot, dash */
+  png_close(&im);
+}
+
 static void test_log_axis(void)
 {
   plot_figure *fig = plot_figure_create(1, 1, 500, 400);
@@ -204,6 +262,11 @@ static void test_errors(void)
   CHECK(plot_panel_auto_range(fig, 0, 0, 'z') == DOLINE_EINVAL);
   CHECK(plot_panel_add_hline(fig, 0, 0, NAN, NULL, (plot_style){0}) == DOLINE_EINVAL);
   CHECK(plot_figure_set_font_size(fig, 1000) == DOLINE_ERANGE);
+  /* A span that overflows, and text cairo would refuse (invalid UTF-8), are rejected early. */
+  CHECK(plot_panel_set_xrange(fig, 0, 0, -1.7e308, 1.7e308) == DOLINE_EINVAL);
+  CHECK(plot_panel_set_labels(fig, 0, 0, "bad \xff\xfe", NULL, NULL) == DOLINE_EINVAL);
+  CHECK(plot_panel_add_series(fig, 0, 0, x, x, 2, "\xe2\x88", (plot_style){0}) == DOLINE_EINVAL);
+  CHECK(plot_panel_set_labels(fig, 0, 0, "\xcf\x83_{yy} ok", NULL, NULL) == DOLINE_OK);
   CHECK(plot_panel_add_series(fig, 0, 0, x, x, 2, "ok", (plot_style){0}) == DOLINE_OK);
   /* An unwritable path is a clean DOLINE_EIO naming the file, and leaves no file behind. */
   const char *bad = "/nonexistent-doline-dir/sub/fig.png";
@@ -223,6 +286,7 @@ int main(void)
   snprintf(path_a, sizeof path_a, "test_plot_figure_%d_a.png", (int)getpid());
   snprintf(path_b, sizeof path_b, "test_plot_figure_%d_b.png", (int)getpid());
   test_known_points();
+  test_line_styles();
   test_log_axis();
   test_auto_range_and_layout();
   test_errors();

@@ -68,6 +68,7 @@ static void test_ticks(void)
   CHECK(plot_nice_ticks(3.0, 3.0, 6, t, 32, &step) == 1 && t[0] == 3.0);
   CHECK(plot_nice_ticks(NAN, 1.0, 6, t, 32, &step) == 0);
   CHECK(plot_nice_ticks(0.0, INFINITY, 6, t, 32, &step) == 0);
+  CHECK(plot_nice_ticks(-1.7e308, 1.7e308, 6, t, 32, &step) == 0); /* span overflows */
   t[2] = 42.0;
   CHECK(plot_nice_ticks(0.0, 1.0, 6, t, 2, &step) == 6 && t[2] == 42.0);
   CHECK(plot_nice_ticks(0.0, 1.0, 6, NULL, 0, NULL) == 6);
