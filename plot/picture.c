@@ -482,8 +482,15 @@ static void pic_layout_compute(cairo_t *cr, const plot_picture *pic, pic_layout 
   L->by0 = round(L->my0 + (legh > 0 ? legh + fs : 0.0));
   L->bw = round(1.1 * fs);
   L->bh = round(fmax(20.0, L->my0 + mh - L->by0));
-  if (pic->has_bar)
+  if (pic->has_bar) {
     plt_axis_fit(cr, L->tick, &L->ab, pic->vmin, pic->vmax, 0, L->bh, 0);
+    if (L->ab.exp10) { /* room for the x10^e note above the bar, clear of the legend */
+      double d = round(L->h_tick + 0.3 * fs);
+      L->by0 += d;
+      L->bh = fmax(20.0, L->bh - d);
+      plt_axis_fit(cr, L->tick, &L->ab, pic->vmin, pic->vmax, 0, L->bh, 0);
+    }
+  }
 }
 
 static double wx(const pic_layout *L, const plot_picture *pic, double x)
