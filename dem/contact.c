@@ -9,64 +9,92 @@
 
 #include "dem_internal.h"
 
-void dem_pair_forces(dem_sim *s)
+/* Loops over particles i and their pairs (i, j) with i first (pr_start ranges): the force
+ * on i is summed here, in pair order, into p->fx/fy/mz (and |F| into p->fsum when the solve
+ * ratio is wanted); the force on j and j's moment go to pr->out (3 per pair) for the gather
+ * in cycle.c. Each particle belongs to one iteration, so there is no race. */
+static inline __attribute__((always_inline)) void pair_forces(dem_sim *s, const int want_ratio)
 {
-  const dem_particles *p = &s->p;
+  dem_particles *p = &s->p;
   dem_pairs *pr = &s->pr;
   const double dt = s->dt;
   const dem_mix *mix = s->mix;
   const double *restrict x = p->x, *restrict y = p->y, *restrict r = p->r;
   const double *restrict vx = p->vx, *restrict vy = p->vy, *restrict w = p->w;
   const double *restrict m = p->m;
-  const int *restrict pi = pr->i, *restrict pj = pr->j, *restrict pm = pr->mix;
+  double *restrict ax = p->fx, *restrict ay = p->fy, *restrict am = p->mz, *restrict af = p->fsum;
+  const int *restrict pj = pr->j, *restrict pm = pr->mix, *restrict pst = s->pr_start;
   double *restrict fsh = pr->fs, *restrict fnl = pr->fn;
-  double *restrict ox = pr->ox, *restrict oy = pr->oy, *restrict oi = pr->oi, *restrict oj = pr->oj;
-  const int np = pr->n;
+  double *restrict out = pr->out;
+  const int n = p->n;
   int any_anneal = 0;
 #pragma omp parallel for schedule(static) num_threads(s->nthreads) reduction(| : any_anneal)
-  for (int k = 0; k < np; k++) {
-    const int i = pi[k], j = pj[k];
-    const double dx = x[j] - x[i], dy = y[j] - y[i], sum = r[i] + r[j];
-    const double d2 = dx * dx + dy * dy;
-    if (d2 >= sum * sum) {
-      fsh[k] = 0.0;
-      fnl[k] = 0.0;
-      ox[k] = oy[k] = oi[k] = oj[k] = 0.0;
-      continue;
+  for (int i = 0; i < n; i++) {
+    double sx = 0.0, sy = 0.0, sm = 0.0, sf = 0.0;
+    const double xi = x[i], yi = y[i], ri = r[i], vxi = vx[i], vyi = vy[i], wi = w[i];
+    for (int k = pst[i]; k < pst[i + 1]; k++) {
+      const int j = pj[k];
+      double *o = out + 3 * (size_t)k;
+      const double dx = x[j] - xi, dy = y[j] - yi, sum = ri + r[j];
+      const double d2 = dx * dx + dy * dy;
+      if (d2 >= sum * sum) {
+        fsh[k] = 0.0;
+        fnl[k] = 0.0;
+        o[0] = o[1] = o[2] = 0.0;
+        continue;
+      }
+      const dem_mix *c = &mix[pm[k]];
+      const double d = sqrt(d2), inv = 1.0 / d, nx = dx * inv, ny = dy * inv, ov = sum - d;
+      const double kn = dem_pair_kn(c, ri, r[j]), ks = kn * c->inv_kratio;
+      const double li = ri - 0.5 * ov, lj = r[j] - 0.5 * ov;
+      const double dvx = vx[j] - vxi, dvy = vy[j] - vyi;
+      const double vn = dvx * nx + dvy * ny;
+      const double vt = -dvx * ny + dvy * nx - (wi * li + w[j] * lj);
+      double fn = kn * ov;
+      double fs = fsh[k] - ks * vt * dt;
+      const double fmax = c->friction * fn;
+      int slip = 0;
+      if (fabs(fs) > fmax) {
+        fs = copysign(fmax, fs);
+        slip = 1;
+      }
+      fsh[k] = fs;
+      if (c->damp_n > 0.0 || c->damp_s > 0.0) {
+        const double mc = m[i] * m[j] / (m[i] + m[j]);
+        fn -= 2.0 * c->damp_n * sqrt(mc * kn) * vn;
+        if (!slip)
+          fs -= 2.0 * c->damp_s * sqrt(mc * ks) * vt;
+      }
+      fnl[k] = fn;
+      const double fx = fn * nx - fs * ny, fy = fn * ny + fs * nx;
+      o[0] = fx;
+      o[1] = fy;
+      o[2] = -lj * fs;
+      sx -= fx;
+      sy -= fy;
+      sm -= li * fs;
+      if (want_ratio)
+        sf += sqrt(fx * fx + fy * fy);
+      if (c->anneal && !pr->bonded[k]) {
+        pr->anneal_req[k] = 1;
+        any_anneal = 1;
+      }
     }
-    const dem_mix *c = &mix[pm[k]];
-    const double d = sqrt(d2), inv = 1.0 / d, nx = dx * inv, ny = dy * inv, ov = sum - d;
-    const double kn = dem_pair_kn(c, r[i], r[j]), ks = kn * c->inv_kratio;
-    const double li = r[i] - 0.5 * ov, lj = r[j] - 0.5 * ov;
-    const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
-    const double vn = dvx * nx + dvy * ny;
-    const double vt = -dvx * ny + dvy * nx - (w[i] * li + w[j] * lj);
-    double fn = kn * ov;
-    double fs = fsh[k] - ks * vt * dt;
-    const double fmax = c->friction * fn;
-    int slip = 0;
-    if (fabs(fs) > fmax) {
-      fs = copysign(fmax, fs);
-      slip = 1;
-    }
-    fsh[k] = fs;
-    if (c->damp_n > 0.0 || c->damp_s > 0.0) {
-      const double mc = m[i] * m[j] / (m[i] + m[j]);
-      fn -= 2.0 * c->damp_n * sqrt(mc * kn) * vn;
-      if (!slip)
-        fs -= 2.0 * c->damp_s * sqrt(mc * ks) * vt;
-    }
-    fnl[k] = fn;
-    ox[k] = fn * nx - fs * ny;
-    oy[k] = fn * ny + fs * nx;
-    oi[k] = -li * fs;
-    oj[k] = -lj * fs;
-    if (c->anneal && !pr->bonded[k]) {
-      pr->anneal_req[k] = 1;
-      any_anneal = 1;
-    }
+    ax[i] = sx;
+    ay[i] = sy;
+    am[i] = sm;
+    if (want_ratio)
+      af[i] = sf;
   }
   s->any_anneal = any_anneal;
+}
+
+void dem_pair_forces(dem_sim *s, int want_ratio)
+{
+  if (want_ratio)
+    pair_forces(s, 1);
+  else
+    pair_forces(s, 0);
 }
 
 void dem_wall_forces(dem_sim *s)

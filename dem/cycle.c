@@ -14,7 +14,9 @@ int dem_anneal(dem_sim *s); /* pbond.c */
 
 static inline double sgn(double v) { return (v > 0.0) - (v < 0.0); }
 
-static void update(dem_sim *s, int want_ratio)
+/* Inlined with constant flags (see update) so the common path has no flag tests. */
+static inline __attribute__((always_inline)) void update_impl(dem_sim *s, const int want_ratio,
+                                                              const int track, const int applied)
 {
   dem_particles *p = &s->p;
   const dem_pairs *pr = &s->pr;
@@ -23,14 +25,10 @@ static void update(dem_sim *s, int want_ratio)
   const int n = p->n, nblk = (n + DEM_BLOCK - 1) / DEM_BLOCK;
   const double dt = s->dt, alpha = s->alpha, gx = s->grav[0], gy = s->grav[1];
   const double lim2 = 0.25 * s->skin * s->skin;
-  const int track = s->track_energy;
   const int *restrict inc = s->inc, *restrict ioff = s->inc_off;
   const int *restrict binc = s->binc, *restrict boff = s->binc_off;
   const int *restrict woff = s->wc_off;
-  const double *restrict pox = pr->ox, *restrict poy = pr->oy, *restrict poi = pr->oi,
-                         *restrict poj = pr->oj;
-  const double *restrict box = bd->ox, *restrict boy = bd->oy, *restrict boi = bd->oi,
-                         *restrict boj = bd->oj;
+  const double *restrict po = pr->out, *restrict bo = bd->out;
   double *restrict blk = s->blk;
   int moved = 0;
 #pragma omp parallel for schedule(static) num_threads(s->nthreads) reduction(| : moved)
@@ -38,34 +36,23 @@ static void update(dem_sim *s, int want_ratio)
     double num = 0.0, den = 0.0, eb = 0.0, ed = 0.0, ek = 0.0;
     const int i1 = (b + 1) * DEM_BLOCK < n ? (b + 1) * DEM_BLOCK : n;
     for (int i = b * DEM_BLOCK; i < i1; i++) {
-      double fx = 0.0, fy = 0.0, mz = 0.0, fsum = 0.0;
+      /* fixed order: i-side sums of the force loops, then pairs and bonds with i second */
+      double fx = p->fx[i], fy = p->fy[i], mz = p->mz[i], fsum = want_ratio ? p->fsum[i] : 0.0;
       for (int q = ioff[i]; q < ioff[i + 1]; q++) {
-        const int e = inc[q], k = e >> 1;
-        if (e & 1) {
-          fx += pox[k];
-          fy += poy[k];
-          mz += poj[k];
-        } else {
-          fx -= pox[k];
-          fy -= poy[k];
-          mz += poi[k];
-        }
+        const double *o = po + 3 * (size_t)inc[q];
+        fx += o[0];
+        fy += o[1];
+        mz += o[2];
         if (want_ratio)
-          fsum += sqrt(pox[k] * pox[k] + poy[k] * poy[k]);
+          fsum += sqrt(o[0] * o[0] + o[1] * o[1]);
       }
       for (int q = boff[i]; q < boff[i + 1]; q++) {
-        const int e = binc[q], k = e >> 1;
-        if (e & 1) {
-          fx += box[k];
-          fy += boy[k];
-          mz += boj[k];
-        } else {
-          fx -= box[k];
-          fy -= boy[k];
-          mz += boi[k];
-        }
+        const double *o = bo + 3 * (size_t)binc[q];
+        fx += o[0];
+        fy += o[1];
+        mz += o[2];
         if (want_ratio)
-          fsum += sqrt(box[k] * box[k] + boy[k] * boy[k]);
+          fsum += sqrt(o[0] * o[0] + o[1] * o[1]);
       }
       for (int k = woff[i]; k < woff[i + 1]; k++) {
         fx += wc->ox[k];
@@ -74,10 +61,12 @@ static void update(dem_sim *s, int want_ratio)
         if (want_ratio)
           fsum += sqrt(wc->ox[k] * wc->ox[k] + wc->oy[k] * wc->oy[k]);
       }
-      const double bx = p->m[i] * gx + p->ex[i], by = p->m[i] * gy + p->ey[i];
+      const double bx = p->m[i] * gx + (applied ? p->ex[i] : 0.0);
+      const double by = p->m[i] * gy + (applied ? p->ey[i] : 0.0);
       fx += bx;
       fy += by;
-      mz += p->em[i];
+      if (applied)
+        mz += p->em[i];
       p->fx[i] = fx;
       p->fy[i] = fy;
       p->mz[i] = mz;
@@ -111,7 +100,7 @@ static void update(dem_sim *s, int want_ratio)
         moved = 1;
       if (track) {
         const double ax = 0.5 * (vx0 + vx1), ay = 0.5 * (vy0 + vy1), aw = 0.5 * (w0 + w1);
-        eb += (bx * ax + by * ay + p->em[i] * aw) * dt;
+        eb += (bx * ax + by * ay + (applied ? p->em[i] * aw : 0.0)) * dt;
         ed += (dfx * ax + dfy * ay + dm * aw) * dt;
         ek += 0.5 * p->m[i] * (ax * ax + ay * ay) + 0.5 * p->inertia[i] * aw * aw;
       }
@@ -141,6 +130,14 @@ static void update(dem_sim *s, int want_ratio)
     }
     s->e_kin_sync = ek;
   }
+}
+
+static void update(dem_sim *s, int want_ratio)
+{
+  if (!want_ratio && !s->track_energy && !s->any_applied)
+    update_impl(s, 0, 0, 0);
+  else
+    update_impl(s, want_ratio, s->track_energy, s->any_applied);
 }
 
 /* Forces on the walls (serial, fixed order), wall work, wall motion. */
@@ -178,8 +175,8 @@ static int step_once(dem_sim *s, int want_ratio)
     return rc;
   if (s->bonds_dirty && (rc = dem_bond_csr(s)))
     return rc;
-  dem_pair_forces(s);
-  dem_bond_forces(s);
+  dem_pair_forces(s, want_ratio);
+  dem_bond_forces(s, want_ratio);
   dem_wall_forces(s);
   if (s->any_break && (rc = dem_bond_events(s)))
     return rc;

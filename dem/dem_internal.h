@@ -15,9 +15,10 @@
  *   the next rebuild. bd.pair is the pair-list entry of the same particle pair (-1 if none).
  * - Wall contacts (wc.*): particle-wall candidates at the last rebuild, ordered by particle
  *   index; history keyed by (ID, wall).
- * - Incidence lists (CSR, built at rebuild): inc_off[i]..inc_off[i+1] lists 2 k + side for
- *   pair k (side 0: i is the pair's first particle); binc_* the same for bonds; wc_off for
- *   wall contacts. Forces are computed per pair into pr.f* and gathered per particle in this
+ * - Incidence: pairs pr_start[i]..pr_start[i+1]-1 have i as first particle (the list is
+ *   ordered by i); inc_off[i]..inc_off[i+1]-1 in inc[] list, in increasing order, the pairs
+ *   where i is the second particle. Bonds are kept sorted by first particle (dem_bond_csr):
+ *   bstart[] and binc_off/binc likewise; wc_off for wall contacts. Forces are computed per pair into pr.f* and gathered per particle in this
  *   fixed order, so results are bitwise independent of the number of threads.
  * - Nothing is allocated per step: buffers grow geometrically at rebuilds only.
  * - `dirty` set means the next cycle must rebuild (particles added/removed/moved by the
@@ -55,7 +56,9 @@ typedef struct dem_particles {
   int *mat;
   unsigned char *fix;
   double *x, *y, *th, *vx, *vy, *w;
-  double *fx, *fy, *mz;          /* unbalanced force/moment of the last step */
+  double *fx, *fy, *mz;          /* unbalanced force/moment of the last step (during a step:
+                                  * the i-side sums of the force loops) */
+  double *fsum;                  /* sum of |contact force| (solve ratio), during a step */
   double *r, *m, *inertia;       /* real mass and inertia */
   double *im, *iI;               /* inverse inertial mass / inertia (density scaling) */
   double *ex, *ey, *em;          /* applied external force / moment */
@@ -71,7 +74,7 @@ typedef struct dem_pairs {
   unsigned char *anneal_req;      /* set by the force loop: contact wants a re-bond */
   double *fs;                     /* shear force history, N */
   double *fn;                     /* last normal force (compression +), N */
-  double *ox, *oy, *oi, *oj;      /* force on j (x, y) and moments on i and j of this step */
+  double *out;                    /* 3 per pair: force on j (x, y), moment on j */
 } dem_pairs;
 
 typedef struct dem_bonds {
@@ -80,7 +83,7 @@ typedef struct dem_bonds {
   unsigned char *state;           /* 1 intact, 0 broken (removed at the next rebuild) */
   unsigned char *brk;             /* break mode of this step (0 none) */
   double *fn, *fs, *mb;           /* normal (tension +), shear force, moment on j */
-  double *ox, *oy, *oi, *oj;
+  double *out;                    /* 3 per bond, as dem_pairs.out */
   double *bsig, *btau, *bstr;     /* stress and strength at break */
 } dem_bonds;
 
@@ -108,8 +111,9 @@ struct dem_sim {
   dem_pairs pr;
   dem_bonds bd;
   dem_wcontacts wc;
-  int *inc_off, *inc;  int inc_cap, off_cap;
-  int *binc_off, *binc; int binc_cap;
+  int *inc_off, *inc;  int inc_cap, off_cap;  /* pairs where the particle is j */
+  int *binc_off, *binc; int binc_cap;          /* bonds where the particle is j */
+  int *bstart;          int bstart_cap;        /* bonds bstart[i]..bstart[i+1]-1 have i first */
   int *wc_off;
 
   /* cell grid */
@@ -138,6 +142,7 @@ struct dem_sim {
   int nbreak, break_cap;
   dem_break *breaks;
   int any_break, any_anneal;
+  int any_applied;  /* some particle has an applied force (dem_particle_apply) */
 };
 
 /* Contact normal stiffness (PFC5 linear): kn = A E* / L with A = 2 min(R1, R2) t,
@@ -181,10 +186,10 @@ int dem_mix_build(dem_sim *s);
 int dem_rebuild(dem_sim *s);
 int dem_compact(dem_sim *s, const unsigned char *del); /* remove particles with del[i] */
 /* contact.c */
-void dem_pair_forces(dem_sim *s);
+void dem_pair_forces(dem_sim *s, int want_ratio);
 void dem_wall_forces(dem_sim *s);
 /* pbond.c */
-void dem_bond_forces(dem_sim *s);
+void dem_bond_forces(dem_sim *s, int want_ratio);
 int dem_bond_events(dem_sim *s);
 int dem_bond_append(dem_sim *s, int i, int j, int pair);
 int dem_bond_csr(dem_sim *s);

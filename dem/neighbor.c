@@ -27,10 +27,9 @@ static int grow_set(void **ptrs[], const size_t *elem, int count, int *cap, int 
 static int pairs_reserve(dem_pairs *pr, int need)
 {
   void **p[] = {(void **)&pr->i, (void **)&pr->j, (void **)&pr->mix, (void **)&pr->bonded,
-                (void **)&pr->anneal_req, (void **)&pr->fs, (void **)&pr->fn, (void **)&pr->ox,
-                (void **)&pr->oy, (void **)&pr->oi, (void **)&pr->oj};
-  size_t e[] = {4, 4, 4, 1, 1, 8, 8, 8, 8, 8, 8};
-  return grow_set(p, e, 11, &pr->cap, need);
+                (void **)&pr->anneal_req, (void **)&pr->fs, (void **)&pr->fn, (void **)&pr->out};
+  size_t e[] = {4, 4, 4, 1, 1, 8, 8, 24};
+  return grow_set(p, e, 8, &pr->cap, need);
 }
 
 int dem_bonds_reserve(dem_bonds *bd, int need);
@@ -38,10 +37,10 @@ int dem_bonds_reserve(dem_bonds *bd, int need)
 {
   void **p[] = {(void **)&bd->i, (void **)&bd->j, (void **)&bd->mix, (void **)&bd->pair,
                 (void **)&bd->state, (void **)&bd->brk, (void **)&bd->fn, (void **)&bd->fs,
-                (void **)&bd->mb, (void **)&bd->ox, (void **)&bd->oy, (void **)&bd->oi,
-                (void **)&bd->oj, (void **)&bd->bsig, (void **)&bd->btau, (void **)&bd->bstr};
-  size_t e[] = {4, 4, 4, 4, 1, 1, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8};
-  return grow_set(p, e, 16, &bd->cap, need);
+                (void **)&bd->mb, (void **)&bd->out, (void **)&bd->bsig, (void **)&bd->btau,
+                (void **)&bd->bstr};
+  size_t e[] = {4, 4, 4, 4, 1, 1, 8, 8, 8, 24, 8, 8, 8};
+  return grow_set(p, e, 13, &bd->cap, need);
 }
 
 static int wc_reserve(dem_wcontacts *wc, int need)
@@ -263,7 +262,7 @@ static int build_pairs(dem_sim *s, const hist_entry *h, int nh)
           pr->bonded[k] = 0;
           pr->anneal_req[k] = 0;
           pr->fn[k] = 0.0;
-          pr->ox[k] = pr->oy[k] = pr->oi[k] = pr->oj[k] = 0.0;
+          pr->out[3 * k] = pr->out[3 * k + 1] = pr->out[3 * k + 2] = 0.0;
           const hist_entry *e = nh ? find_hist(h, nh, dem_key(p->id[i], p->id[j])) : NULL;
           pr->fs[k] = e ? e->fs : 0.0;
         }
@@ -320,49 +319,95 @@ static int build_csr(dem_sim *s)
   if (!off)
     return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the incidence list");
   s->inc_off = off;
-  if ((rc = dem_grow((void **)&s->inc, sizeof(int), &s->inc_cap, 2 * np)))
+  if ((rc = dem_grow((void **)&s->inc, sizeof(int), &s->inc_cap, np + 1)))
     return rc;
   memset(off, 0, sizeof(int) * (size_t)(n + 1));
-  for (int k = 0; k < np; k++) {
-    off[s->pr.i[k] + 1]++;
+  for (int k = 0; k < np; k++)
     off[s->pr.j[k] + 1]++;
-  }
   for (int i = 0; i < n; i++)
     off[i + 1] += off[i];
   int *pos = s->perm; /* perm is free after sorting; n ints */
   if (n > 0)
     memcpy(pos, off, sizeof(int) * (size_t)n);
-  for (int k = 0; k < np; k++) {
-    s->inc[pos[s->pr.i[k]]++] = 2 * k;
-    s->inc[pos[s->pr.j[k]]++] = 2 * k + 1;
-  }
+  for (int k = 0; k < np; k++)
+    s->inc[pos[s->pr.j[k]]++] = k;
   return DOLINE_OK;
 }
 
 int dem_bond_csr(dem_sim *s)
 {
   int n = s->p.n, nb = s->bd.n, rc;
+  dem_bonds *bd = &s->bd;
+  if ((rc = dem_grow((void **)&s->bstart, sizeof(int), &s->bstart_cap, n + 1)))
+    return rc;
   int *off = realloc(s->binc_off, sizeof(int) * (size_t)(n + 1));
   if (!off)
     return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the bond incidence list");
   s->binc_off = off;
-  if ((rc = dem_grow((void **)&s->binc, sizeof(int), &s->binc_cap, 2 * nb)))
+  if ((rc = dem_grow((void **)&s->binc, sizeof(int), &s->binc_cap, nb + 1)))
     return rc;
-  memset(off, 0, sizeof(int) * (size_t)(n + 1));
+  /* stable counting sort of the bonds by first particle (they stay in this order) */
+  int *st = s->bstart;
+  memset(st, 0, sizeof(int) * (size_t)(n + 1));
+  int sorted = 1;
   for (int k = 0; k < nb; k++) {
-    off[s->bd.i[k] + 1]++;
-    off[s->bd.j[k] + 1]++;
+    st[bd->i[k] + 1]++;
+    if (k && bd->i[k] < bd->i[k - 1])
+      sorted = 0;
   }
+  for (int i = 0; i < n; i++)
+    st[i + 1] += st[i];
+  if (!sorted) {
+    int *dst = malloc(sizeof(int) * (size_t)nb), *pos = malloc(sizeof(int) * (size_t)(n + 1));
+    double *tmp = malloc(sizeof(double) * 3 * (size_t)nb);
+    if (!dst || !pos || !tmp) {
+      free(dst);
+      free(pos);
+      free(tmp);
+      return doline_error(DOLINE_ENOMEM, "dem: cannot sort the bonds");
+    }
+    memcpy(pos, st, sizeof(int) * (size_t)n);
+    for (int k = 0; k < nb; k++)
+      dst[k] = pos[bd->i[k]]++;
+    int *ia[] = {bd->i, bd->j, bd->mix, bd->pair};
+    for (int a = 0; a < 4; a++) {
+      int *t = (int *)tmp;
+      for (int k = 0; k < nb; k++)
+        t[dst[k]] = ia[a][k];
+      memcpy(ia[a], t, sizeof(int) * (size_t)nb);
+    }
+    unsigned char *ca[] = {bd->state, bd->brk};
+    for (int a = 0; a < 2; a++) {
+      unsigned char *t = (unsigned char *)tmp;
+      for (int k = 0; k < nb; k++)
+        t[dst[k]] = ca[a][k];
+      memcpy(ca[a], t, (size_t)nb);
+    }
+    double *da[] = {bd->fn, bd->fs, bd->mb, bd->bsig, bd->btau, bd->bstr};
+    for (int a = 0; a < 6; a++) {
+      for (int k = 0; k < nb; k++)
+        tmp[dst[k]] = da[a][k];
+      memcpy(da[a], tmp, sizeof(double) * (size_t)nb);
+    }
+    for (int k = 0; k < nb; k++)
+      memcpy(tmp + 3 * (size_t)dst[k], bd->out + 3 * (size_t)k, 3 * sizeof(double));
+    memcpy(bd->out, tmp, sizeof(double) * 3 * (size_t)nb);
+    free(dst);
+    free(pos);
+    free(tmp);
+  }
+  memset(off, 0, sizeof(int) * (size_t)(n + 1));
+  for (int k = 0; k < nb; k++)
+    off[bd->j[k] + 1]++;
   for (int i = 0; i < n; i++)
     off[i + 1] += off[i];
   int *pos = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
   if (!pos)
     return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the bond incidence list");
-  memcpy(pos, off, sizeof(int) * (size_t)n);
-  for (int k = 0; k < nb; k++) {
-    s->binc[pos[s->bd.i[k]]++] = 2 * k;
-    s->binc[pos[s->bd.j[k]]++] = 2 * k + 1;
-  }
+  if (n > 0)
+    memcpy(pos, off, sizeof(int) * (size_t)n);
+  for (int k = 0; k < nb; k++)
+    s->binc[pos[bd->j[k]]++] = k;
   free(pos);
   /* link bonds to their pair entries and flag bonded pairs */
   for (int k = 0; k < s->pr.n; k++)

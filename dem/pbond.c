@@ -11,58 +11,78 @@
 
 int dem_bonds_reserve(dem_bonds *bd, int need); /* neighbor.c */
 
-void dem_bond_forces(dem_sim *s)
+/* As dem_pair_forces: loops over particles i and their bonds with i first (bstart ranges,
+ * bonds sorted by i), adding the force on i to p->fx/fy/mz/fsum in bond order; the force on
+ * j goes to bd->out (3 per bond). Runs after dem_pair_forces. */
+void dem_bond_forces(dem_sim *s, int want_ratio)
 {
-  const dem_particles *p = &s->p;
+  dem_particles *p = &s->p;
   dem_bonds *b = &s->bd;
   const double dt = s->dt;
-  const int nb = b->n;
+  const int n = p->n;
+  const int *restrict bst = s->bstart;
   int any = 0;
+  if (b->n == 0)
+    return;
 #pragma omp parallel for schedule(static) num_threads(s->nthreads) reduction(| : any)
-  for (int k = 0; k < nb; k++) {
-    if (!b->state[k]) {
-      b->ox[k] = b->oy[k] = b->oi[k] = b->oj[k] = 0.0;
-      continue;
+  for (int i = 0; i < n; i++) {
+    double sx = 0.0, sy = 0.0, sm = 0.0, sf = 0.0;
+    for (int k = bst[i]; k < bst[i + 1]; k++) {
+      double *o = b->out + 3 * (size_t)k;
+      if (!b->state[k]) {
+        o[0] = o[1] = o[2] = 0.0;
+        continue;
+      }
+      const int j = b->j[k];
+      const dem_mix *c = &s->mix[b->mix[k]];
+      const double ri = p->r[i], rj = p->r[j];
+      const double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i];
+      const double d = sqrt(dx * dx + dy * dy), nx = dx / d, ny = dy / d;
+      const double g = d - ri - rj, li = ri + 0.5 * g, lj = rj + 0.5 * g;
+      const dem_bgeom ge = dem_bond_geom(c, ri, rj);
+      const double dvx = p->vx[j] - p->vx[i], dvy = p->vy[j] - p->vy[i];
+      const double vn = dvx * nx + dvy * ny;
+      const double vt = -dvx * ny + dvy * nx - (p->w[i] * li + p->w[j] * lj);
+      const double fn = b->fn[k] + ge.knA * vn * dt;
+      const double fs = b->fs[k] - ge.ksA * vt * dt;
+      const double mb = b->mb[k] - ge.knI * (p->w[j] - p->w[i]) * dt;
+      b->fn[k] = fn;
+      b->fs[k] = fs;
+      b->mb[k] = mb;
+      const double sig = fn / ge.ab + c->pb_mcf * fabs(mb) * ge.rb / ge.ib;
+      const double tau = fabs(fs) / ge.ab;
+      const double tauc = c->pb_coh - (fn / ge.ab) * c->pb_tanphi;
+      int mode = 0;
+      if (sig >= c->pb_ten)
+        mode = DEM_BREAK_TENSION;
+      else if (tau >= tauc)
+        mode = DEM_BREAK_SHEAR;
+      if (mode) {
+        b->brk[k] = (unsigned char)mode;
+        b->bsig[k] = sig;
+        b->btau[k] = tau;
+        b->bstr[k] = mode == DEM_BREAK_TENSION ? c->pb_ten : tauc;
+        b->state[k] = 0;
+        o[0] = o[1] = o[2] = 0.0;
+        any = 1;
+        continue;
+      }
+      /* force on j: -Fn n (tension pulls j back) + Fs t; moments -l Fs -/+ M */
+      const double fx = -fn * nx - fs * ny, fy = -fn * ny + fs * nx;
+      o[0] = fx;
+      o[1] = fy;
+      o[2] = -lj * fs + mb;
+      sx -= fx;
+      sy -= fy;
+      sm += -li * fs - mb;
+      if (want_ratio)
+        sf += sqrt(fx * fx + fy * fy);
     }
-    const int i = b->i[k], j = b->j[k];
-    const dem_mix *c = &s->mix[b->mix[k]];
-    const double ri = p->r[i], rj = p->r[j];
-    const double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i];
-    const double d = sqrt(dx * dx + dy * dy), nx = dx / d, ny = dy / d;
-    const double g = d - ri - rj, li = ri + 0.5 * g, lj = rj + 0.5 * g;
-    const dem_bgeom ge = dem_bond_geom(c, ri, rj);
-    const double dvx = p->vx[j] - p->vx[i], dvy = p->vy[j] - p->vy[i];
-    const double vn = dvx * nx + dvy * ny;
-    const double vt = -dvx * ny + dvy * nx - (p->w[i] * li + p->w[j] * lj);
-    const double fn = b->fn[k] + ge.knA * vn * dt;
-    const double fs = b->fs[k] - ge.ksA * vt * dt;
-    const double mb = b->mb[k] - ge.knI * (p->w[j] - p->w[i]) * dt;
-    b->fn[k] = fn;
-    b->fs[k] = fs;
-    b->mb[k] = mb;
-    const double sig = fn / ge.ab + c->pb_mcf * fabs(mb) * ge.rb / ge.ib;
-    const double tau = fabs(fs) / ge.ab;
-    const double tauc = c->pb_coh - (fn / ge.ab) * c->pb_tanphi;
-    int mode = 0;
-    if (sig >= c->pb_ten)
-      mode = DEM_BREAK_TENSION;
-    else if (tau >= tauc)
-      mode = DEM_BREAK_SHEAR;
-    if (mode) {
-      b->brk[k] = (unsigned char)mode;
-      b->bsig[k] = sig;
-      b->btau[k] = tau;
-      b->bstr[k] = mode == DEM_BREAK_TENSION ? c->pb_ten : tauc;
-      b->state[k] = 0;
-      b->ox[k] = b->oy[k] = b->oi[k] = b->oj[k] = 0.0;
-      any = 1;
-      continue;
-    }
-    /* force on j: -Fn n (tension pulls j back) + Fs t */
-    b->ox[k] = -fn * nx - fs * ny;
-    b->oy[k] = -fn * ny + fs * nx;
-    b->oi[k] = -li * fs - mb;
-    b->oj[k] = -lj * fs + mb;
+    p->fx[i] += sx;
+    p->fy[i] += sy;
+    p->mz[i] += sm;
+    if (want_ratio)
+      p->fsum[i] += sf;
   }
   s->any_break = any;
 }
@@ -115,7 +135,7 @@ int dem_bond_append(dem_sim *s, int i, int j, int pair)
   b->state[k] = 1;
   b->brk[k] = 0;
   b->fn[k] = b->fs[k] = b->mb[k] = 0.0;
-  b->ox[k] = b->oy[k] = b->oi[k] = b->oj[k] = 0.0;
+  b->out[3 * k] = b->out[3 * k + 1] = b->out[3 * k + 2] = 0.0;
   if (pair >= 0)
     s->pr.bonded[pair] = 1;
   s->bonds_dirty = 1;

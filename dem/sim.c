@@ -33,7 +33,7 @@ int dem_particles_reserve(dem_sim *s, int need)
   int nc = p->cap ? p->cap : 64;
   while (nc < need)
     nc = nc + nc / 2 + 64;
-  double **d[] = {&p->x, &p->y, &p->th, &p->vx, &p->vy, &p->w, &p->fx, &p->fy, &p->mz, &p->r,
+  double **d[] = {&p->x, &p->y, &p->th, &p->vx, &p->vy, &p->w, &p->fx, &p->fy, &p->mz, &p->fsum, &p->r,
                   &p->m, &p->inertia, &p->im, &p->iI, &p->ex, &p->ey, &p->em, &p->x0, &p->y0,
                   &p->ktr, &p->krot};
   for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) {
@@ -103,12 +103,12 @@ void dem_destroy(dem_sim *s)
     return;
   dem_particles *p = &s->p;
   void *f[] = {p->id, p->mat, p->fix, p->x, p->y, p->th, p->vx, p->vy, p->w, p->fx, p->fy,
-               p->mz, p->r, p->m, p->inertia, p->im, p->iI, p->ex, p->ey, p->em, p->x0, p->y0,
+               p->mz, p->fsum, p->r, p->m, p->inertia, p->im, p->iI, p->ex, p->ey, p->em, p->x0, p->y0,
                p->ktr, p->krot, s->idx, s->mat, s->mix, s->wall, s->wall_x0, s->wall_y0,
                s->wall_fx, s->wall_fy, s->pr.i, s->pr.j, s->pr.mix, s->pr.bonded,
-               s->pr.anneal_req, s->pr.fs, s->pr.fn, s->pr.ox, s->pr.oy, s->pr.oi, s->pr.oj,
+               s->pr.anneal_req, s->pr.fs, s->pr.fn, s->pr.out, s->bstart,
                s->bd.i, s->bd.j, s->bd.mix, s->bd.pair, s->bd.state, s->bd.brk, s->bd.fn,
-               s->bd.fs, s->bd.mb, s->bd.ox, s->bd.oy, s->bd.oi, s->bd.oj, s->bd.bsig,
+               s->bd.fs, s->bd.mb, s->bd.out, s->bd.bsig,
                s->bd.btau, s->bd.bstr, s->wc.i, s->wc.w, s->wc.fs, s->wc.fn, s->wc.ox, s->wc.oy,
                s->wc.om, s->inc_off, s->inc, s->binc_off, s->binc, s->wc_off, s->cell_start,
                s->perm, s->iperm, s->scratch, s->hist, s->pr_start, s->blk, s->breaks};
@@ -461,6 +461,8 @@ int dem_particle_apply(dem_sim *s, int id, double fx, double fy, double moment)
   s->p.ex[i] = fx;
   s->p.ey[i] = fy;
   s->p.em[i] = moment;
+  if (fx != 0.0 || fy != 0.0 || moment != 0.0)
+    s->any_applied = 1;
   return DOLINE_OK;
 }
 
