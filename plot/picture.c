@@ -402,7 +402,7 @@ int plot_picture_add_polyline(plot_picture *pic, const double *x, const double *
   if (!(style.line_width > 0))
     style.line_width = 2.0;
   if (!(style.marker_size > 0))
-    style.marker_size = 7.0;
+    style.marker_size = 8.0;
   l->style = style;
   l->color = (style.color & PLOT_COLOR_SET) ? (style.color & 0xFFFFFFu) : 0x000000u;
   pic->nl++;

@@ -179,16 +179,19 @@ int plot_picture_set_axes(plot_picture *pic, int on, const char *xlabel, const c
  * for PLOT_CMAP_DIVERGING the range [-m, m] with m = max |value| so that zero is white.
  * Non-finite values are drawn grey. The first scalar layer gets a colour bar labelled bar_label
  * (NULL: bar without label). Disks with a non-finite centre or radius, or r <= 0, are skipped.
- * Disks smaller than 0.7 px in radius are drawn as area-weighted pixels; 400 000 disks take
- * about a second. Colours are quantised to 256 levels. */
+ * Colours are quantised to 256 levels. Drawing keeps the packing's area fraction: disks below
+ * 0.7 px radius become area-weighted pixels, disks below 6 px are rasterised with additive
+ * coverage (no background seams between neighbours), larger ones are antialiased arcs;
+ * 400 000 disks on a 1400 px image take about half a second. */
 int plot_picture_add_disks_scalar(plot_picture *pic, const double *x, const double *y,
                                   const double *r, size_t n, const double *value,
                                   plot_colormap cmap, double vmin, double vmax,
                                   const char *bar_label);
 
 /* n disks coloured by category[i] through palette[category % npalette] (0xRRGGBB values;
- * palette NULL: the default palette). Negative categories are drawn grey. names (NULL: no
- * legend) holds ncat names of categories 0..ncat-1 shown in a legend with colour swatches. */
+ * palette NULL: the default palette, npalette ignored). Negative categories are drawn grey.
+ * names (NULL: no legend) holds ncat (1..64) names of categories 0..ncat-1, shown in a legend
+ * with colour swatches right of the map (the first layer with names gives the legend). */
 int plot_picture_add_disks_category(plot_picture *pic, const double *x, const double *y,
                                     const double *r, size_t n, const int *category,
                                     const unsigned *palette, int npalette,
@@ -200,7 +203,7 @@ int plot_picture_add_segments(plot_picture *pic, const double *xy, size_t nseg, 
                               double width_px);
 
 /* A polyline through (x[i], y[i]) (m), e.g. a surface profile or cavity outline; non-finite
- * points break it. A style colour of 0 means black. */
+ * points break it. Style as for series, except that a colour of 0 means black. */
 int plot_picture_add_polyline(plot_picture *pic, const double *x, const double *y, size_t n,
                               plot_style style);
 
