@@ -16,7 +16,9 @@
 
 struct bem_operator {
   size_t n, nnodes;
-  int region;
+  unsigned char *set; /* regions of the far field */
+  size_t nregions;
+  double escale;      /* a modulus of the far field (row scaling of the condensed solve) */
   double *K, *Kraw, *M, *f0, *f0p, *xy;
   size_t *gnode;   /* global node id of interface node i */
   int *tsgn;       /* sign of the far-field traction w.r.t. the stored convention */
@@ -35,6 +37,7 @@ void bem_operator_destroy(bem_operator *op)
   free(op->xy);
   free(op->gnode);
   free(op->tsgn);
+  free(op->set);
   free(op);
 }
 
@@ -62,9 +65,17 @@ int bem_operator_forces(const bem_operator *op, const double *u, double *f)
   return DOLINE_OK;
 }
 
-static int is_iface(const bem_part *p, int region)
+/* An interface part of a region set: an INTERFACE part with exactly one of its regions in
+ * the set (a part between two regions of the set is an internal layer interface). Returns
+ * that region or -1. */
+static int iface_region(const bem_part *p, const unsigned char *set)
 {
-  return p->bc == BEM_BC_INTERFACE && (p->region[0] == region || p->region[1] == region);
+  if (p->bc != BEM_BC_INTERFACE)
+    return -1;
+  int in0 = p->region[0] >= 0 && set[p->region[0]], in1 = p->region[1] >= 0 && set[p->region[1]];
+  if (in0 == in1)
+    return -1;
+  return in0 ? p->region[0] : p->region[1];
 }
 
 static int side_of(const bem_part *p, int region)
@@ -72,26 +83,57 @@ static int side_of(const bem_part *p, int region)
   return p->region[0] == region ? p->side[0] : p->side[1];
 }
 
+static int make_set(const bem_model *m, size_t nreg, const int *regions, unsigned char **out)
+{
+  if (!regions || nreg == 0)
+    return doline_error(DOLINE_EINVAL, "empty region set");
+  unsigned char *set = calloc(m->nregions, 1);
+  if (!set)
+    return doline_error(DOLINE_ENOMEM, "out of memory");
+  for (size_t i = 0; i < nreg; i++) {
+    if (regions[i] < 0 || (size_t)regions[i] >= m->nregions) {
+      free(set);
+      return doline_error(DOLINE_EINVAL, "no region %d", regions[i]);
+    }
+    set[regions[i]] = 1;
+  }
+  *out = set;
+  return DOLINE_OK;
+}
+
 int bem_operator_create(const bem_model *m, int region, bem_operator **out)
+{
+  return bem_operator_create_set(m, 1, &region, out);
+}
+
+int bem_operator_create_set(const bem_model *m, size_t nreg, const int *regions, bem_operator **out)
 {
   if (!m || !out)
     return doline_error(DOLINE_EINVAL, "bem_operator_create: NULL argument");
-  if (region < 0 || (size_t)region >= m->nregions)
-    return doline_error(DOLINE_EINVAL, "bem_operator_create: no region %d", region);
   double t0 = bem_wtime();
+  unsigned char *set = NULL;
+  int rc = make_set(m, nreg, regions, &set);
+  if (rc)
+    return rc;
   size_t nI = 0;
   for (size_t ip = 0; ip < m->nparts; ip++)
-    if (is_iface(&m->parts[ip], region))
+    if (iface_region(&m->parts[ip], set) >= 0)
       nI += m->parts[ip].np;
-  if (nI == 0)
-    return doline_error(DOLINE_EINVAL, "region %d has no INTERFACE part", region);
+  if (nI == 0) {
+    free(set);
+    return doline_error(DOLINE_EINVAL, "the far-field region(s) have no INTERFACE part of their own");
+  }
   bem_operator *op = calloc(1, sizeof *op);
-  if (!op)
+  if (!op) {
+    free(set);
     return doline_error(DOLINE_ENOMEM, "out of memory for the interface operator");
+  }
   size_t n = 2 * nI;
   op->n = n;
   op->nnodes = nI;
-  op->region = region;
+  op->set = set;
+  op->nregions = m->nregions;
+  op->escale = m->regions[regions[0]].mat.E;
   op->K = calloc(n * n, sizeof(double));
   op->Kraw = calloc(n * n, sizeof(double));
   op->M = calloc(n * n, sizeof(double));
@@ -109,7 +151,8 @@ int bem_operator_create(const bem_model *m, int region, bem_operator **out)
   size_t k = 0;
   for (size_t ip = 0; ip < m->nparts; ip++) {
     const bem_part *p = &m->parts[ip];
-    if (!is_iface(p, region))
+    int region = iface_region(p, set);
+    if (region < 0)
       continue;
     int ts = bem_part_tsign(p, region);
     for (size_t i = 0; i < p->np; i++, k++) {
@@ -119,16 +162,8 @@ int bem_operator_create(const bem_model *m, int region, bem_operator **out)
       op->xy[2 * k + 1] = p->cxy[2 * i + 1];
     }
   }
-  unsigned char *active = calloc(m->nregions, 1);
-  if (!active) {
-    free(t0v);
-    bem_operator_destroy(op);
-    return doline_error(DOLINE_ENOMEM, "out of memory");
-  }
-  active[region] = 1;
   bem_system sys;
-  int rc = bem_system_build(m, active, BEM_IFACE_COLUMNS, 0, &sys);
-  free(active);
+  rc = bem_system_build(m, set, BEM_IFACE_COLUMNS, 0, &sys);
   if (rc) {
     free(t0v);
     bem_operator_destroy(op);
@@ -185,7 +220,8 @@ int bem_operator_create(const bem_model *m, int region, bem_operator **out)
   size_t base = 0;
   for (size_t ip = 0; ip < m->nparts; ip++) {
     const bem_part *p = &m->parts[ip];
-    if (!is_iface(p, region))
+    int region = iface_region(p, set);
+    if (region < 0)
       continue;
     int sd = side_of(p, region);
     for (size_t ie = 0; ie < p->ne; ie++) {
@@ -252,30 +288,45 @@ int bem_operator_create(const bem_model *m, int region, bem_operator **out)
 int bem_solve_condensed(const bem_model *m, int region, const bem_operator *op, int symmetric,
                         bem_solution **out)
 {
+  return bem_solve_condensed_set(m, 1, &region, op, symmetric, out);
+}
+
+int bem_solve_condensed_set(const bem_model *m, size_t nreg, const int *regions, const bem_operator *op,
+                            int symmetric, bem_solution **out)
+{
   if (!m || !op || !out)
     return doline_error(DOLINE_EINVAL, "bem_solve_condensed: NULL argument");
-  if (region < 0 || (size_t)region >= m->nregions || region == op->region)
-    return doline_error(DOLINE_EINVAL, "bem_solve_condensed: region %d must be another region of the model", region);
-  /* The region's interface nodes must be exactly the operator's. */
+  if (op->nregions != m->nregions)
+    return doline_error(DOLINE_EINVAL, "bem_solve_condensed: the operator was built from another model");
+  unsigned char *active = NULL;
+  int rc = make_set(m, nreg, regions, &active);
+  if (rc)
+    return rc;
+  for (size_t r = 0; r < m->nregions; r++)
+    if (active[r] && op->set[r]) {
+      free(active);
+      return doline_error(DOLINE_EINVAL, "bem_solve_condensed: region %zu belongs to the operator's far field", r);
+    }
+  /* The interface nodes of the set must be exactly the operator's. */
   size_t k = 0;
   for (size_t ip = 0; ip < m->nparts; ip++) {
     const bem_part *p = &m->parts[ip];
-    if (!is_iface(p, region))
+    if (iface_region(p, active) < 0)
       continue;
     for (size_t i = 0; i < p->np; i++, k++)
-      if (k >= op->nnodes || op->gnode[k] != p->node0 + i)
-        return doline_error(DOLINE_EINVAL, "bem_solve_condensed: the interface of region %d does not match "
-                            "the operator's (node %zu)", region, k);
+      if (k >= op->nnodes || op->gnode[k] != p->node0 + i) {
+        free(active);
+        return doline_error(DOLINE_EINVAL, "bem_solve_condensed: the interface of the regions does not match "
+                            "the operator's (node %zu)", k);
+      }
   }
-  if (k != op->nnodes)
-    return doline_error(DOLINE_EINVAL, "bem_solve_condensed: region %d has %zu interface nodes, the operator %zu",
-                        region, k, op->nnodes);
-  unsigned char *active = calloc(m->nregions, 1);
-  if (!active)
-    return doline_error(DOLINE_ENOMEM, "out of memory");
-  active[region] = 1;
+  if (k != op->nnodes) {
+    free(active);
+    return doline_error(DOLINE_EINVAL, "bem_solve_condensed: %zu interface nodes, the operator has %zu", k,
+                        op->nnodes);
+  }
   bem_system sys;
-  int rc = bem_system_build(m, active, BEM_IFACE_BOTH, (int)op->n, &sys);
+  rc = bem_system_build(m, active, BEM_IFACE_BOTH, (int)op->n, &sys);
   free(active);
   if (rc)
     return rc;
@@ -285,7 +336,7 @@ int bem_solve_condensed(const bem_model *m, int region, const bem_operator *op, 
   /* rows: (M t_far - K u_I) / E = -f0p / E, t_far = sign_far * t_stored. Scaling by the
    * modulus puts these rows on the scale of the BEM rows (H ~ 1, G ~ length / E), which
    * keeps partial pivoting well behaved. */
-  double sc = 1.0 / m->regions[op->region].mat.E;
+  double sc = 1.0 / op->escale;
   for (size_t a = 0; a < n; a++) {
     size_t row = (size_t)sys.nbem + a;
     for (size_t b = 0; b < n; b++) {

@@ -193,6 +193,9 @@ int bem_solution_stress(const bem_solution *s, int region, size_t n, const doubl
  *       far field itself), so the far field exerts f = f0 - K u_I.
  * With the geostatic state unset f0 contains only the perturbation part. */
 int bem_operator_create(const bem_model *m, int region, bem_operator **out);
+/* The same for a far field of several regions (e.g. layers): its coupling surface is made of
+ * the INTERFACE parts with exactly one of their regions in the set. */
+int bem_operator_create_set(const bem_model *m, size_t nreg, const int *regions, bem_operator **out);
 void bem_operator_destroy(bem_operator *op);
 size_t bem_operator_size(const bem_operator *op);          /* n = 2 m */
 const double *bem_operator_K(const bem_operator *op);      /* n x n, symmetrised, N/m^2 */
@@ -213,6 +216,56 @@ int bem_operator_forces(const bem_operator *op, const double *u, double *f);
  * nodes of `region` (and the interface) carry values in the result. */
 int bem_solve_condensed(const bem_model *m, int region, const bem_operator *op, int symmetric,
                         bem_solution **out);
+int bem_solve_condensed_set(const bem_model *m, size_t nreg, const int *regions, const bem_operator *op,
+                            int symmetric, bem_solution **out);
+
+/* ---- layered ground box with an optional patch and cavity ---------------------------- */
+
+/* A box [-width/2, width/2] x [-height, 0] of horizontal layers (free top, roller sides, fixed
+ * bottom), optionally with a rectangular patch [patch_x0, patch_x1] x [patch_y0, 0] reaching
+ * the surface (the DEM patch of the hybrid), whose sides and bottom become INTERFACE parts
+ * (split at the layer boundaries), and optionally an excavated circular cavity. One region
+ * per connected piece of each layer; the patch itself is meshed too (one region per layer)
+ * when mesh_patch = 1, for BEM-BEM checks of the coupling. Element sizes: h near the patch
+ * and cavity (the surface above them, the patch boundary), growing by 20 % of the distance
+ * up to width / 20 far away. */
+#define BEM_GROUND_MAX_REGIONS 64
+#define BEM_GROUND_MAX_PARTS 256
+
+typedef struct bem_ground {
+  double width, height;            /* m */
+  size_t nlayers;                  /* 1 .. BEM_MAX_LAYERS, from the top */
+  double y_bottom[BEM_MAX_LAYERS]; /* m, bottom of layer k, descending; the last one is the box bottom (ignored) */
+  bem_material mat[BEM_MAX_LAYERS];/* E (Pa), nu, rho (kg/m^3), K0 of layer k */
+  double g;                        /* m/s^2 */
+  bem_loading loading;             /* GRAVITY, or UNIFORM at (x_ref, y_ref) (m) */
+  double x_ref, y_ref;
+  double h;                        /* m, fine element size (0: 2 m) */
+  int has_patch;                   /* 1: cut out the patch */
+  double patch_x0, patch_x1, patch_y0; /* m, patch_x0 < patch_x1, -height < patch_y0 < 0 */
+  int mesh_patch;                  /* 1: mesh the patch as regions too */
+  int has_cavity;                  /* 1: excavated circular cavity */
+  double cavity_x, cavity_y, cavity_r; /* m; the cavity must lie inside one layer */
+  size_t cavity_elements;          /* quadratic elements on the cavity (0: 64) */
+} bem_ground;
+
+typedef struct bem_ground_info {
+  size_t nfar;                         /* far-field regions (the set for bem_operator_create_set) */
+  int far[BEM_GROUND_MAX_REGIONS];
+  size_t npatch;                       /* patch regions (mesh_patch) */
+  int patch[BEM_GROUND_MAX_REGIONS];
+  size_t ninterface;                   /* INTERFACE parts on the patch boundary */
+  int interface[BEM_GROUND_MAX_PARTS];
+  size_t nsurface;                     /* ground-surface parts, left to right */
+  int surface[8];
+  int cavity_part, cavity_region;      /* -1 without a cavity */
+} bem_ground_info;
+
+/* Defaults: the paper's box (400 m x 400 m, one layer of the Table 1 material, gravity),
+ * no patch, no cavity, h = 2 m. */
+void bem_ground_defaults(bem_ground *gd);
+/* Builds the model; info may be NULL. */
+int bem_ground_model(const bem_ground *gd, bem_model **out, bem_ground_info *info);
 
 /* ---- the paper's benchmark (Fig. 5, Table 1) ------------------------------------------ */
 

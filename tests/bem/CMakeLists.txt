@@ -7,3 +7,4 @@ doline_add_test(test_bem_benchmark SOURCES test_bem_benchmark.c LIBS doline::bem
 doline_add_test(test_bem_layers SOURCES test_bem_layers.c LIBS doline::bem LABELS unit)
 doline_add_test(test_bem_operator SOURCES test_bem_operator.c LIBS doline::bem doline_lapack LABELS verify)
 doline_add_test(test_bem_halfplane SOURCES test_bem_halfplane.c LIBS doline::bem LABELS verify)
+doline_add_test(test_bem_ground SOURCES test_bem_ground.c LIBS doline::bem LABELS verify)
