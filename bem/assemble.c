@@ -290,6 +290,67 @@ void bem_solution_info(const bem_solution *s, bem_info *info)
     *info = s->info;
 }
 
+/* A bounded piece of the model (regions joined by shared parts) with no displacement
+ * condition and rollers of a single direction can move rigidly: its BEM matrix is singular
+ * in exact arithmetic, and LU would return round-off garbage instead of a zero pivot. */
+static int check_fixed(const bem_model *m)
+{
+  size_t nr = m->nregions;
+  int *comp = malloc(nr * sizeof(int));
+  if (!comp)
+    return doline_error(DOLINE_ENOMEM, "out of memory");
+  for (size_t r = 0; r < nr; r++)
+    comp[r] = (int)r;
+  for (int changed = 1; changed;) {
+    changed = 0;
+    for (size_t ip = 0; ip < m->nparts; ip++) {
+      const bem_part *p = &m->parts[ip];
+      if (p->region[0] < 0 || p->region[1] < 0)
+        continue;
+      int a = comp[p->region[0]], b = comp[p->region[1]], c = a < b ? a : b;
+      if (a != b) {
+        for (size_t r = 0; r < nr; r++)
+          if (comp[r] == a || comp[r] == b)
+            comp[r] = c;
+        changed = 1;
+      }
+    }
+  }
+  int rc = DOLINE_OK;
+  for (size_t c = 0; c < nr && !rc; c++) {
+    int present = 0, unbounded = 0, fixed = 0;
+    double n0x = 0.0, n0y = 0.0, cross = 0.0;
+    for (size_t r = 0; r < nr; r++)
+      if (comp[r] == (int)c) {
+        present = 1;
+        unbounded |= m->regions[r].unbounded;
+      }
+    if (!present || unbounded)
+      continue;
+    for (size_t ip = 0; ip < m->nparts; ip++) {
+      const bem_part *p = &m->parts[ip];
+      if (p->region[0] < 0 || comp[p->region[0]] != (int)c)
+        continue;
+      if (p->bc == BEM_BC_DISPLACEMENT || (p->bc == BEM_BC_INTERFACE && p->region[1] < 0))
+        fixed = 1;
+      if (p->bc == BEM_BC_ROLLER)
+        for (size_t i = 0; i < p->np; i++) {
+          double nx = p->nrm[2 * i], ny = p->nrm[2 * i + 1];
+          if (n0x == 0.0 && n0y == 0.0) {
+            n0x = nx;
+            n0y = ny;
+          }
+          cross = fmax(cross, fabs(n0x * ny - n0y * nx));
+        }
+    }
+    if (!fixed && cross < 1e-3)
+      rc = doline_error(DOLINE_ESINGULAR, "BEM model: region %zu (and those joined to it) has no displacement "
+                        "condition and at most one roller direction, so it can move rigidly", c);
+  }
+  free(comp);
+  return rc;
+}
+
 int bem_solve(const bem_model *m, bem_solution **out)
 {
   if (!m || !out)
@@ -305,6 +366,11 @@ int bem_solve(const bem_model *m, bem_solution **out)
   free(active);
   if (rc)
     return rc;
+  rc = check_fixed(m);
+  if (rc) {
+    bem_system_free(&sys);
+    return rc;
+  }
   double t1 = bem_wtime();
   rc = bem_lu_solve(sys.nunk, sys.A, 1, sys.b, sys.nrow);
   double t2 = bem_wtime();
