@@ -28,6 +28,7 @@
 #include "case_internal.h"
 
 #define MAX_CASE_BYTES (16u << 20) /* a case file is text of a few kB; refuse anything huge */
+#define MAX_NAME_LEN 49            /* inih keeps section and key names in 50-byte buffers */
 
 typedef struct parse_ctx {
   doline_case *c;
@@ -464,8 +465,9 @@ static char *reader(char *str, int num, void *stream)
     while (b > a && (b[-1] == ' ' || b[-1] == '\t'))
       b--;
     char name[128];
-    if ((size_t)(b - a) >= sizeof name) {
-      fail(x, DOLINE_EPARSE, x->line, NULL, NULL, "section name too long");
+    if ((size_t)(b - a) > MAX_NAME_LEN) { /* inih would cut it silently */
+      fail(x, DOLINE_EPARSE, x->line, NULL, NULL, "section name '%.*s...' too long; allowed: at most %d characters",
+           20, a, MAX_NAME_LEN);
       return NULL;
     }
     memcpy(name, a, (size_t)(b - a));
@@ -474,6 +476,12 @@ static char *reader(char *str, int num, void *stream)
       return NULL;
     snprintf(str, (size_t)num, "[%s]\n", name);
     return str;
+  }
+  size_t klen = strcspn(p, "=:");
+  if (len && klen < len && klen > MAX_NAME_LEN) {
+    fail(x, DOLINE_EPARSE, x->line, x->cur_section[0] ? x->cur_section : NULL, NULL,
+         "key name '%.20s...' too long; allowed: at most %d characters", p, MAX_NAME_LEN);
+    return NULL;
   }
   if (len && !memchr(p, '=', len) && !memchr(p, ':', len)) {
     fail(x, DOLINE_EPARSE, x->line, x->cur_section[0] ? x->cur_section : NULL, NULL,

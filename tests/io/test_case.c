@@ -252,6 +252,10 @@ int main(void)
   CHECK(parse("[case]\nname = t\n\n[material.a b]\n") == DOLINE_EPARSE);
   CHECK(strstr(doline_errmsg(), "t.ini:4: [material.a b]: bad character ' '") != NULL);
   CHECK(parse("[case] trailing\n") == DOLINE_EPARSE);
+  CHECK(parse("[material.a_very_long_material_name_that_inih_would_truncate]\n") == DOLINE_EPARSE);
+  CHECK(strstr(doline_errmsg(), "too long; allowed: at most 49 characters") != NULL);
+  CHECK(parse("[case]\nname_that_is_far_too_long_to_be_any_key_of_the_schema_at_all = 1\n") == DOLINE_EPARSE);
+  CHECK(strstr(doline_errmsg(), "t.ini:2: [case]: key name") != NULL);
   CHECK(parse("\xEF\xBB\xBF" BASE) == DOLINE_OK); /* a UTF-8 byte-order mark is fine */
   CHECK(doline_case_load("/nonexistent/case.ini", &c) == DOLINE_EIO && c == NULL);
   return check_report("test_case");

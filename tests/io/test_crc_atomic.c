@@ -2,6 +2,7 @@
  * whole, an uncommitted write (a simulated crash) leaves the old file intact. */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
+#include <sys/wait.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -73,6 +74,33 @@ int main(void)
   CHECK(got && n == strlen(v1) && !memcmp(got, v1, n)); /* and after the abort */
   free(got);
   CHECK(count_prefix(dir, ".state.chk.tmp.") == 0);   /* abort removed the temporary */
+
+  /* A real crash: a child process begins a write, writes, and dies without committing. */
+  pid_t pid = fork();
+  if (pid == 0) {
+    doline_atomic *c = NULL;
+    if (doline_atomic_begin(path, &c, NULL) == DOLINE_OK) {
+      doline_atomic_write(c, "torn", 4);
+      fflush(doline_atomic_stream(c));
+    }
+    _exit(0); /* no commit, no abort, no atexit handlers */
+  }
+  int st = 0;
+  CHECK(pid > 0 && waitpid(pid, &st, 0) == pid && WIFEXITED(st));
+  got = slurp(path, &n);
+  CHECK(got && n == strlen(v1) && !memcmp(got, v1, n));
+  free(got);
+  CHECK(count_prefix(dir, ".state.chk.tmp.") == 1); /* the crash leaves only a stray temporary */
+  DIR *dd = opendir(dir);
+  struct dirent *de;
+  while (dd && (de = readdir(dd))) /* clean it up as a restart would */
+    if (!strncmp(de->d_name, ".state.chk.tmp.", 15)) {
+      char stray[512];
+      snprintf(stray, sizeof stray, "%s/%s", dir, de->d_name);
+      unlink(stray);
+    }
+  if (dd)
+    closedir(dd);
 
   /* Streaming write and commit replaces the content whole. */
   CHECK(doline_atomic_begin(path, &a, NULL) == DOLINE_OK);
