@@ -1,6 +1,6 @@
 /* Collocation assembly of the dense BEM system and its LAPACK solve.
  *
- * For a region R and a collocation node P of its boundary (Brebbia & Dominguez eq. 5.?):
+ * For a region R and a collocation node P of its boundary (Brebbia & Dominguez 1992, 2-D elastostatics chapter):
  *   c(P) u(P) + sum_e int_e T u dG = sum_e int_e U t dG
  * discretised with the quadratic shape functions. The block of P itself (c + CPV int T N_P)
  * comes from the rigid-body identity: a translation of the region gives zero traction, so

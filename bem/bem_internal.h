@@ -13,7 +13,7 @@
 #endif
 
 /* Semi-discontinuous shift: the end node of an open part sits at xi = -+(1 - BEM_DISC) of
- * its element, i.e. a sixth of the element length inside (a common choice, Becker 1992 6.4). */
+ * its element, i.e. a sixth of the element length inside (a common choice for discontinuous quadratic elements, cf. Becker 1992). */
 #define BEM_DISC (1.0 / 3.0)
 
 typedef struct bem_part {
@@ -77,7 +77,7 @@ void bem_kelvin_init(bem_kelvin *k, double E, double nu);
 void bem_kelvin_UT(const bem_kelvin *k, double rx, double ry, double nx, double ny,
                    double U[2][2], double T[2][2]);
 /* Stress kernels of the interior stress identity sigma_ij = int D_kij t_k - int S_kij u_k
- * (Brebbia & Dominguez 1992, eq. 5.? 2-D): D[k][c], S[k][c], c = xx, yy, xy. */
+ * (Brebbia & Dominguez 1992, 2-D elastostatics; formulas in kelvin.c): D[k][c], S[k][c], c = xx, yy, xy. */
 void bem_kelvin_DS(const bem_kelvin *k, double rx, double ry, double nx, double ny,
                    double D[2][3], double S[2][3]);
 

@@ -204,3 +204,31 @@ int bem_benchmark_surface(const bem_benchmark_params *p, bem_mode mode, bem_load
   bem_model_destroy(m);
   return rc;
 }
+
+int bem_benchmark_surface_diff(const bem_benchmark_params *p, bem_mode mode, bem_loading loading,
+                               const double *x, size_t n, double dx, double *dux, double *duy)
+{
+  if (!x || !dux || !duy)
+    return doline_error(DOLINE_EINVAL, "bem_benchmark_surface_diff: NULL argument");
+  if (!(dx > 0.0))
+    return doline_error(DOLINE_ERANGE, "surface difference step %g m must be > 0", dx);
+  if (n == 0)
+    return DOLINE_OK;
+  /* samples x - dx/2, x + dx/2 interleaved; one solve for all of them */
+  double *xs = calloc(6 * n + 3, sizeof(double));
+  if (!xs)
+    return doline_error(DOLINE_ENOMEM, "out of memory for %zu surface points", n);
+  double *ux = xs + 2 * n + 1, *uy = ux + 2 * n + 1;
+  for (size_t i = 0; i < n; i++) {
+    xs[2 * i] = x[i] - 0.5 * dx;
+    xs[2 * i + 1] = x[i] + 0.5 * dx;
+  }
+  int rc = bem_benchmark_surface(p, mode, loading, xs, 2 * n, ux, uy, NULL);
+  if (!rc)
+    for (size_t i = 0; i < n; i++) {
+      dux[i] = ux[2 * i + 1] - ux[2 * i];
+      duy[i] = uy[2 * i + 1] - uy[2 * i];
+    }
+  free(xs);
+  return rc;
+}

@@ -2,11 +2,11 @@
  *
  * Geometry is the quadratic through the element's three points at xi = -1, 0, 1. The
  * functional (collocation) nodes sit at xi = -1, 0, 1, except at the ends of an open part,
- * where the end node moves to -+(1 - BEM_DISC) (semi-discontinuous element, Becker 1992,
- * "The Boundary Element Method in Engineering", ch. 6), and the shape functions are the
+ * where the end node moves to -+(1 - BEM_DISC) (semi-discontinuous element, Becker,
+ * "The Boundary Element Method in Engineering", 1992), and the shape functions are the
  * Lagrange polynomials through the functional nodes.
  *
- * Quadrature (Becker ch. 5, Brebbia & Dominguez ch. 5):
+ * Quadrature (standard practice, cf. Becker 1992, Brebbia & Dominguez 1992):
  *  - regular: Gauss-Legendre with recursive bisection until every piece is at least 1.5
  *    piece lengths from the source, 4 / 6 / 8 points by distance (error < 1e-11 relative
  *    from the Bernstein-ellipse estimate rho^-2n);

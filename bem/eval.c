@@ -2,7 +2,7 @@
  * by traction + tangential strain (stress); interior points by Somigliana's identity
  *   u_i(P)     = int U_ij t_j dG - int T_ij u_j dG
  *   sigma_ij(P) = int D_kij t_k dG - int S_kij u_k dG
- * (Brebbia & Dominguez ch. 5) with the adaptive quadrature of element.c, which subdivides
+ * (Brebbia & Dominguez 1992) with the adaptive quadrature of element.c, which subdivides
  * elements near P (so points close to the boundary stay accurate). */
 #define _POSIX_C_SOURCE 200809L
 #include "bem_internal.h"
@@ -149,7 +149,7 @@ static int interior(const bem_solution *s, int r, double x, double y, int want_s
   /* Near the boundary (closer than two element lengths) the stress identity loses accuracy
    * (its kernel is O(1/r^2)); subtract the linear field of the closest boundary point, whose
    * own identity is exact (sigma~ for a bounded region, 0 outside a hole of an unbounded one),
-   * so the integrand stays bounded (a Taylor-subtraction, cf. Becker 1992 sec. 7). */
+   * so the integrand stays bounded (the Taylor-expansion subtraction for near-boundary stresses). */
   int near = 0;
   bem_subtract sub;
   if (want_stress) {

@@ -1,5 +1,6 @@
 /* Kelvin fundamental solution of 2-D plane-strain elastostatics.
- * Brebbia & Dominguez, "Boundary Elements: An Introductory Course" (2nd ed. 1992), ch. 5:
+ * Brebbia & Dominguez, "Boundary Elements: An Introductory Course" (2nd ed. 1992), 2-D
+ * elastostatics (with alpha = 1, beta = 2, gamma = 4 for two dimensions):
  *   U_ij = 1/(8 pi mu (1-nu)) [ (3-4nu) ln(1/r) d_ij + r_i r_j ]
  *   T_ij = -1/(4 pi (1-nu) r) { dr/dn [ (1-2nu) d_ij + 2 r_i r_j ] - (1-2nu)(r_i n_j - r_j n_i) }
  *   D_kij = 1/(4 pi (1-nu) r) [ (1-2nu)(d_ki r_j + d_kj r_i - d_ij r_k) + 2 r_i r_j r_k ]

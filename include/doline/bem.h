@@ -312,6 +312,12 @@ int bem_benchmark_model(const bem_benchmark_params *p, bem_mode mode, bem_loadin
 int bem_benchmark_surface(const bem_benchmark_params *p, bem_mode mode, bem_loading loading,
                           const double *x, size_t n, double *ux, double *uy, bem_info *info);
 
+/* Displacement differences between neighbouring samples (the paper's dU, Fig. 5):
+ * dux[i] = ux(x[i] + dx/2) - ux(x[i] - dx/2), likewise duy, m, dx > 0 (m). They do not depend
+ * on the displacement reference. One solve. */
+int bem_benchmark_surface_diff(const bem_benchmark_params *p, bem_mode mode, bem_loading loading,
+                               const double *x, size_t n, double dx, double *dux, double *duy);
+
 #ifdef __cplusplus
 }
 #endif

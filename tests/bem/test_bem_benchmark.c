@@ -36,6 +36,13 @@ int main(void)
   CHECK_REL(uy[2], 0.167e-3, 0.02);
   CHECK_REL(uy[3], 0.054e-3, 0.02);
   CHECK_NEAR(ux[0], 0.0, 1e-9); /* symmetry */
+  /* dU helper: U(x + dx/2) - U(x - dx/2) from the same solve */
+  double xd[2] = {20.0, 55.0}, dux[2], duy[2], xp[4] = {19.5, 20.5, 54.5, 55.5}, uxp[4], uyp[4];
+  rc = bem_benchmark_surface_diff(&p, BEM_MODE_BOX, BEM_LOAD_GRAVITY, xd, 2, 1.0, dux, duy);
+  if (!rc) rc = bem_benchmark_surface(&p, BEM_MODE_BOX, BEM_LOAD_GRAVITY, xp, 4, uxp, uyp, NULL);
+  CHECK(rc == DOLINE_OK);
+  CHECK_NEAR(dux[0], uxp[1] - uxp[0], 1e-15);
+  CHECK_NEAR(duy[1], uyp[3] - uyp[2], 1e-15);
 
   rc = bem_benchmark_surface(&p, BEM_MODE_BOX, BEM_LOAD_UNIFORM, x, 4, ux, uy, NULL);
   CHECK(rc == DOLINE_OK);
