@@ -37,6 +37,9 @@
 
 #define DEM_BLOCK 1024 /* particles per block of the deterministic reductions */
 
+/* Threads only pay for loops of some thousands of items (fork/join costs microseconds). */
+#define DEM_PAR(n) ((n) >= s->par_min)
+
 static inline uint64_t dem_key(int a, int b)
 {
   return a < b ? ((uint64_t)(uint32_t)a << 32) | (uint32_t)b
@@ -127,7 +130,7 @@ struct dem_sim {
 
   /* parameters */
   double grav[2], alpha, dt_user, safety, gs, skin;
-  int skin_set, density_scaling, nthreads, track_energy;
+  int skin_set, density_scaling, nthreads, track_energy, par_min;
 
   /* state */
   double time, dt;

@@ -24,7 +24,7 @@ void dem_bond_forces(dem_sim *s, int want_ratio)
   int any = 0;
   if (b->n == 0)
     return;
-#pragma omp parallel for schedule(static) num_threads(s->nthreads) reduction(| : any)
+#pragma omp parallel for schedule(static) num_threads(s->nthreads) if (DEM_PAR(n)) reduction(| : any)
   for (int i = 0; i < n; i++) {
     double sx = 0.0, sy = 0.0, sm = 0.0, sf = 0.0;
     for (int k = bst[i]; k < bst[i + 1]; k++) {

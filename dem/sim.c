@@ -91,6 +91,7 @@ int dem_create(dem_sim **out)
 #else
   s->nthreads = 1;
 #endif
+  s->par_min = 4096;
   s->dirty = 1;
   s->ratio = INFINITY;
   *out = s;
@@ -185,6 +186,14 @@ int dem_set_threads(dem_sim *s, int nthreads)
   if (nthreads < 1)
     return doline_error(DOLINE_ERANGE, "dem: thread count %d must be >= 1", nthreads);
   s->nthreads = nthreads;
+  return DOLINE_OK;
+}
+
+int dem_set_parallel_min(dem_sim *s, int nmin)
+{
+  if (nmin < 0)
+    return doline_error(DOLINE_ERANGE, "dem: parallel threshold %d must be >= 0", nmin);
+  s->par_min = nmin;
   return DOLINE_OK;
 }
 

@@ -149,6 +149,9 @@ int dem_set_density_scaling(dem_sim *sim, int on);
 int dem_set_gap(dem_sim *sim, double gs);     /* surface gap gs, m: contact and bonding range */
 int dem_set_skin(dem_sim *sim, double skin);  /* neighbour skin, m (default 0.1 x mean radius) */
 int dem_set_threads(dem_sim *sim, int nthreads);
+/* Loops over fewer than nmin items run on one thread (default 4096: fork/join costs more
+ * than small loops gain). Results never depend on it. */
+int dem_set_parallel_min(dem_sim *sim, int nmin);
 int dem_set_energy_tracking(dem_sim *sim, int on);
 
 double dem_time(const dem_sim *sim);          /* s */

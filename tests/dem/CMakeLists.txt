@@ -1,11 +1,11 @@
 # DEM engine tests (issue 4): closed forms and conservation laws.
-set(_dem_unit test_dem_restitution test_dem_threads test_dem_pbond_pair)
+set(_dem_unit test_dem_restitution test_dem_threads test_dem_pbond_pair test_dem_chain)
 foreach(t IN LISTS _dem_unit)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.c)
     doline_add_test(${t} SOURCES ${t}.c LIBS doline::dem LABELS unit)
   endif()
 endforeach()
-set(_dem_verify test_dem_chain test_dem_lattice test_dem_energy)
+set(_dem_verify test_dem_lattice test_dem_energy)
 foreach(t IN LISTS _dem_verify)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.c)
     doline_add_test(${t} SOURCES ${t}.c LIBS doline::dem LABELS verify)

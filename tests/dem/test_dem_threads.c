@@ -32,6 +32,7 @@ static dem_sim *run(int threads, double *state, int *nstate, double *ratio)
   dem_sim *s;
   dem_create(&s);
   dem_set_threads(s, threads);
+  dem_set_parallel_min(s, 0); /* threads even for this small system */
   dem_material m;
   dem_material_default(&m);
   m.pb_ten = 2e5; /* weak: some bonds break under their weight when the hole opens */
