@@ -191,7 +191,12 @@ int bem_solution_stress(const bem_solution *s, int region, size_t n, const doubl
  *   f0  (n): the nodal forces (N/m) the prestressed far field exerts on whatever is inside
  *       the interface at u_I = 0 (geostatic sigma0 plus any perturbation from loads of the
  *       far field itself), so the far field exerts f = f0 - K u_I.
- * With the geostatic state unset f0 contains only the perturbation part. */
+ * With the geostatic state unset f0 contains only the perturbation part.
+ * Node layout: along each part the nodes are the quadratic elements' end and middle points;
+ * the end node of every part sits a sixth of an element inside the part (semi-discontinuous),
+ * so at a corner of the interface there are two nodes near it and none on it. Between the
+ * nodes u is interpolated by the elements' quadratic shape functions (which M integrates).
+ * Cost: one LU of the far-field system with n + 1 right-hand sides (bench/RESULTS.md). */
 int bem_operator_create(const bem_model *m, int region, bem_operator **out);
 /* The same for a far field of several regions (e.g. layers): its coupling surface is made of
  * the INTERFACE parts with exactly one of their regions in the set. */
