@@ -68,9 +68,11 @@ doline_config_check(bem_missing 2 ${_data}/bem_missing.ini
   "bem_missing.ini:5: [material.mud] bem_modulus: required when [case] mode = hybrid")
 doline_config_check(no_such_file 2 ${_data}/no-such-case.ini
   "no-such-case.ini: cannot open the case file: No such file or directory")
-# Unreadable: a directory opens but cannot be read (a mode-000 file would not do: the
-# tests may run as root, who reads it anyway).
-doline_config_check(unreadable 2 ${_data} "data: cannot read the case file: Is a directory")
+# Unreadable: a directory opens but cannot be read; a mode-000 file is refused too, except
+# for root, who reads it anyway (that test is then skipped).
+doline_config_check(unreadable_dir 2 ${_data} "data: cannot read the case file: Is a directory")
+doline_config_check(unreadable_file 2 @unreadable "doline-unreadable-" ": cannot open the case file: Permission denied")
+set_tests_properties(config_check_unreadable_file PROPERTIES SKIP_RETURN_CODE 77)
 
 add_test(NAME config_defaults COMMAND doline config --defaults)
 set_tests_properties(config_defaults PROPERTIES LABELS unit TIMEOUT 60
