@@ -21,6 +21,9 @@ struct bem_operator {
   double escale;      /* a modulus of the far field (row scaling of the condensed solve) */
   double *K, *Kraw, *M, *f0, *f0p, *xy;
   size_t *gnode;   /* global node id of interface node i */
+  bem_model *model; /* copy, for probes */
+  bem_system sys;   /* dof map of the far-field system (matrix freed) */
+  double *X;        /* N x (n + 1): solution for the loads and each unit u_I */
   int *tsgn;       /* sign of the far-field traction w.r.t. the stored convention */
   double asym, time;
 };
@@ -38,6 +41,9 @@ void bem_operator_destroy(bem_operator *op)
   free(op->gnode);
   free(op->tsgn);
   free(op->set);
+  free(op->X);
+  bem_system_free(&op->sys);
+  bem_model_destroy(op->model);
   free(op);
 }
 
@@ -212,8 +218,19 @@ int bem_operator_create_set(const bem_model *m, size_t nreg, const int *regions,
     for (size_t b = 0; b < n; b++)
       S[a * n + b] = sg * B[(b + 1) * N + (size_t)ti];
   }
-  free(B);
-  bem_system_free(&sys);
+  /* keep the solutions and the dof map for bem_operator_probe */
+  op->X = B;
+  free(sys.A);
+  free(sys.b);
+  sys.A = sys.b = NULL;
+  op->sys = sys;
+  rc = bem_model_copy(m, &op->model);
+  if (rc) {
+    free(S);
+    free(t0v);
+    bem_operator_destroy(op);
+    return rc;
+  }
   /* Consistent matrix M and geostatic nodal forces, element by element (12-point Gauss). */
   bem_quad q;
   bem_quad_init(&q);
@@ -363,5 +380,124 @@ int bem_solve_condensed_set(const bem_model *m, size_t nreg, const int *regions,
   sol->info.t_solve = t2 - t1;
   bem_system_free(&sys);
   *out = sol;
+  return DOLINE_OK;
+}
+
+/* Adds coef * (value of local component c of u (what = 0) or t (what = 1) of node g) to the
+ * response row (R over the n interface dofs, r0 the constant part). */
+static void add_dof(const bem_operator *op, size_t g, int what, int c, double coef, double *R, double *r0)
+{
+  const bem_system *s = &op->sys;
+  int idx = what ? s->ti[2 * g + c] : s->ui[2 * g + c];
+  size_t N = (size_t)s->nunk, n = op->n;
+  if (idx < 0) {
+    *r0 += coef * (what ? s->tv[2 * g + c] : s->uv[2 * g + c]);
+  } else if (idx < s->nunk) {
+    *r0 += coef * op->X[idx];
+    for (size_t b = 0; b < n; b++)
+      R[b] += coef * op->X[(b + 1) * N + (size_t)idx];
+  } else {
+    R[idx - s->nunk] += coef; /* an interface displacement itself */
+  }
+}
+
+/* Adds the response of global component i of the displacement to nodal quantity
+ * (node g, global component j) with weight w. */
+static void add_global(const bem_operator *op, size_t g, int what, int j, double w, double *R, double *r0)
+{
+  const double *Q = op->sys.Q + 4 * g;
+  for (int c = 0; c < 2; c++) {
+    double qjc = Q[2 * c + j]; /* global component j of local axis c */
+    if (qjc != 0.0)
+      add_dof(op, g, what, c, w * qjc, R, r0);
+  }
+}
+
+int bem_operator_probe(const bem_operator *op, size_t npts, const double *xy, double *R, double *r0)
+{
+  if (!op || (npts && (!xy || !R || !r0)))
+    return doline_error(DOLINE_EINVAL, "bem_operator_probe: NULL argument");
+  const bem_model *m = op->model;
+  size_t n = op->n;
+  memset(R, 0, 2 * npts * n * sizeof(double));
+  memset(r0, 0, 2 * npts * sizeof(double));
+  bem_quad q;
+  bem_quad_init(&q);
+  for (size_t p = 0; p < npts; p++) {
+    double x = xy[2 * p], y = xy[2 * p + 1];
+    double *Rx = R + 2 * p * n, *Ry = Rx + n;
+    /* on a far-field boundary: interpolate the nodal displacements */
+    int done = 0;
+    for (size_t ip = 0; ip < m->nparts && !done; ip++) {
+      const bem_part *pt = &m->parts[ip];
+      int inset = (pt->region[0] >= 0 && op->set[pt->region[0]]) || (pt->region[1] >= 0 && op->set[pt->region[1]]);
+      if (!inset)
+        continue;
+      for (size_t ie = 0; ie < pt->ne && !done; ie++) {
+        bem_elem e;
+        bem_elem_get(m, (int)ip, ie, 1, &e);
+        double L = bem_elem_length(&e);
+        if (hypot(x - e.gx[1], y - e.gy[1]) > 1.5 * L)
+          continue;
+        double xi, d = bem_elem_distance(&e, x, y, &xi);
+        if (d > 1e-6 * L)
+          continue;
+        double N3[3];
+        bem_elem_shape(&e, xi, N3);
+        for (int k = 0; k < 3; k++)
+          for (int j = 0; j < 2; j++)
+            add_global(op, e.node[k], 0, j, N3[k], j ? Ry : Rx, &r0[2 * p + j]);
+        done = 1;
+      }
+    }
+    if (done)
+      continue;
+    /* interior: Somigliana, u_i = sum G_ij t_j - H_ij u_j over the region containing the point */
+    int r = -1;
+    for (size_t rr = 0; rr < m->nregions && r < 0; rr++) {
+      if (!op->set[rr])
+        continue;
+      double w = 0.0;
+      for (size_t ip = 0; ip < m->nparts; ip++) {
+        const bem_part *pt = &m->parts[ip];
+        for (int sd = 0; sd < 2; sd++) {
+          if (pt->region[sd] != (int)rr)
+            continue;
+          size_t nseg = pt->closed ? pt->np : pt->np - 1;
+          for (size_t i = 0; i < nseg; i++) {
+            size_t j = (i + 1) % pt->np;
+            double ax = pt->xy[2 * i] - x, ay = pt->xy[2 * i + 1] - y;
+            double bx = pt->xy[2 * j] - x, by = pt->xy[2 * j + 1] - y;
+            w += pt->side[sd] * atan2(ax * by - ay * bx, ax * bx + ay * by);
+          }
+        }
+      }
+      if (lround(w / (2.0 * M_PI)) + m->regions[rr].unbounded == 1)
+        r = (int)rr;
+    }
+    if (r < 0)
+      return doline_error(DOLINE_EINVAL, "bem_operator_probe: point (%g, %g) m is not in the far field", x, y);
+    bem_elem *el;
+    size_t ne;
+    int rc = bem_region_elements(m, r, &el, &ne);
+    if (rc)
+      return rc;
+    bem_kelvin k;
+    bem_kelvin_init(&k, m->regions[r].mat.E, m->regions[r].mat.nu);
+    for (size_t ie = 0; ie < ne; ie++) {
+      const bem_elem *e = &el[ie];
+      int tsgn = bem_part_tsign(&m->parts[e->part], r);
+      double G[2][6], H[2][6];
+      bem_elem_integrate(&k, &q, e, x, y, -1, G, H);
+      for (int kk = 0; kk < 3; kk++)
+        for (int j = 0; j < 2; j++)
+          for (int i = 0; i < 2; i++) {
+            double *Ri = i ? Ry : Rx, *ri = &r0[2 * p + i];
+            add_global(op, e->node[kk], 1, j, tsgn * G[i][2 * kk + j], Ri, ri);
+            add_global(op, e->node[kk], 0, j, -H[i][2 * kk + j], Ri, ri);
+          }
+    }
+    free(el);
+  }
   return DOLINE_OK;
 }

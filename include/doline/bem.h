@@ -211,6 +211,13 @@ const double *bem_operator_load_perturbation(const bem_operator *op); /* -M t0, 
 const double *bem_operator_nodes(const bem_operator *op);  /* 2 per node, m */
 double bem_operator_asymmetry(const bem_operator *op);     /* ||K - K^T||_F / ||K||_F */
 double bem_operator_time(const bem_operator *op);          /* s, wall clock to build */
+/* Far-field displacement at npts points (xy, 2 per point, m; on a far-field boundary such as
+ * the ground surface outside the patch, or inside the far field) as an affine function of
+ * the interface displacements: u(x_p) = r0_p + R_p u_I, R (2 npts x n, row-major: rows 2p
+ * and 2p + 1 are the x and y components of point p), r0 (2 npts), m. Exact for the BEM
+ * (the same solves as K), so the far-field surface can be updated at the cost of a
+ * matrix-vector product. */
+int bem_operator_probe(const bem_operator *op, size_t npts, const double *xy, double *R, double *r0);
 /* f = f0 - K u (symmetrised K), u and f of size n. */
 int bem_operator_forces(const bem_operator *op, const double *u, double *f);
 

@@ -133,6 +133,35 @@ int main(void)
   CHECK(d3 <= 0.005 * peak);
   CHECK_REL(u0[1], uy[10], 0.005);
 
+  /* 2b. far-field surface from the operator's probe with the interface displacements of the
+   * two-region solution == the two-region solution there (same linear algebra: 1e-8) */
+  {
+    double pxy[8] = {-150.0, 0.0, 60.0, 0.0, 100.0, -100.0, 30.0, -80.0}, R0[8], uI[2], du = 0.0;
+    double *Rp = malloc(8 * n * sizeof(double)), *ui = malloc(n * sizeof(double));
+    rc = bem_operator_probe(op, 4, pxy, Rp, R0);
+    CHECK(rc == DOLINE_OK);
+    for (size_t i = 0; i < n / 2; i++) {
+      double xy[2] = {bem_operator_nodes(op)[2 * i], bem_operator_nodes(op)[2 * i + 1]};
+      bem_solution_displacement(two, inner, 1, xy, uI);
+      ui[2 * i] = uI[0];
+      ui[2 * i + 1] = uI[1];
+    }
+    for (int q = 0; q < 4; q++) {
+      double u2p[2];
+      bem_solution_displacement(two, outer, 1, pxy + 2 * q, u2p);
+      for (int c = 0; c < 2; c++) {
+        double v = R0[2 * q + c];
+        for (size_t j = 0; j < n; j++)
+          v += Rp[(2 * q + c) * n + j] * ui[j];
+        du = fmax(du, fabs(v - u2p[c]));
+      }
+    }
+    printf("probe (2 surface + 2 interior far-field points) vs two-region: %.3e of the peak\n", du / peak);
+    CHECK(du < 1e-8 * peak);
+    free(Rp);
+    free(ui);
+  }
+
   /* 3. positive definiteness of the symmetrised K */
   double *Kc = malloc(n * n * sizeof(double));
   for (size_t i = 0; i < n * n; i++)
