@@ -11,6 +11,7 @@ packages=(
   libinih-dev                               # case files (INI)
   libcairo2-dev                             # PNG figures drawn from C
   libopenmpi-dev openmpi-bin                # ensembles over MPI
+  clang libclang-rt-14-dev                  # libFuzzer harnesses of the test command
 )
 missing=()
 for p in "${packages[@]}"; do
