@@ -2,9 +2,11 @@
  * its centre (p = rho g h, K0 p), excavated with t = -sigma0 . n.
  *  1. full plane (only the cavity meshed): displacements and total stresses between r and 5r
  *     within 0.2 % of the Kirsch maximum (|u| at the wall, |sigma| at the wall = (3-K) p);
- *  2. box mode: 200 r x 200 r box around the cavity, all sides fixed: within 2 %.
- * The box truncation error is of the order of the Kirsch displacement at the box wall,
- * a^2 / (100 a)^2 ... ~ a / 100a = 1 % of the wall value, hence 2 %. */
+ *  2. a 200 r x 200 r box around the cavity, all sides fixed: within 2 %;
+ *  3. the benchmark's box mode (free top, roller sides, fixed bottom; bem_benchmark_model)
+ *     with a 200 r x 200 r box and the cavity at its centre (h = 100 r): within 2 %.
+ * The truncation error is of the order of the Kirsch displacement at the box boundary,
+ * ~ u_wall a / (100 a) = 1 % of the wall value, hence 2 %; stresses are far better. */
 #include "check.h"
 #include "doline/bem.h"
 #include "doline/error.h"
@@ -37,10 +39,11 @@ static int build(int box, size_t ne, bem_model **out)
   return rc;
 }
 
-/* Max errors of u and total stress over a polar grid r..5r, relative to the Kirsch maxima. */
-static void compare(const bem_solution *sol, double *eu, double *es)
+/* Max errors of u and total stress over a polar grid r..5r around (0, -hc), relative to the
+ * Kirsch maxima for the overburden p = rho g hc. */
+static void compare(const bem_solution *sol, double hc, double *eu, double *es)
 {
-  double p = RHO * G * H, umax = 0.0, u0[2], s0[3];
+  double p = RHO * G * hc, umax = 0.0, u0[2], s0[3];
   kirsch_ref(p, K0, E, NU, R, 0.0, R, u0, s0);
   umax = hypot(u0[0], u0[1]); /* crown closure is the largest |u| (K0 < 1) */
   double smax = (3.0 - K0) * p;
@@ -48,13 +51,13 @@ static void compare(const bem_solution *sol, double *eu, double *es)
   for (int i = 0; i <= 8; i++)
     for (int j = 0; j < 24; j++) {
       double rr = R * (1.0 + 4.0 * i / 8.0), th = 2.0 * M_PI * (j + 0.37) / 24.0;
-      double xy[2] = {rr * cos(th), -H + rr * sin(th)}, u[2], s[3], uk[2], sk[3];
+      double xy[2] = {rr * cos(th), -hc + rr * sin(th)}, u[2], s[3], uk[2], sk[3];
       if (bem_solution_displacement(sol, 0, 1, xy, u) || bem_solution_stress(sol, 0, 1, xy, 1, s)) {
         fprintf(stderr, "eval: %s\n", doline_errmsg());
         *eu = *es = HUGE_VAL;
         return;
       }
-      kirsch_ref(p, K0, E, NU, R, xy[0], xy[1] + H, uk, sk);
+      kirsch_ref(p, K0, E, NU, R, xy[0], xy[1] + hc, uk, sk);
       double du = hypot(u[0] - uk[0], u[1] - uk[1]) / umax;
       double ds = fmax(fmax(fabs(s[0] - sk[0]), fabs(s[1] - sk[1])), fabs(s[2] - sk[2])) / smax;
       if (du > *eu) *eu = du;
@@ -64,10 +67,21 @@ static void compare(const bem_solution *sol, double *eu, double *es)
 
 int main(void)
 {
-  for (int box = 0; box < 2; box++) {
+  for (int box = 0; box < 3; box++) {
     bem_model *m = NULL;
     bem_solution *sol = NULL;
-    int rc = build(box, 64, &m);
+    int rc;
+    if (box < 2) {
+      rc = build(box, 64, &m);
+    } else {
+      /* benchmark box mode: surface y = 0, cavity centre (0, -100 r) */
+      bem_benchmark_params bp;
+      bem_benchmark_defaults(&bp);
+      bp.width = bp.height = 200.0 * R;
+      bp.depth = 100.0 * R;
+      int surf;
+      rc = bem_benchmark_model(&bp, BEM_MODE_BOX, BEM_LOAD_UNIFORM, &m, &surf);
+    }
     if (!rc) rc = bem_solve(m, &sol);
     CHECK(rc == DOLINE_OK);
     if (rc) {
@@ -75,11 +89,12 @@ int main(void)
       return 1;
     }
     double eu, es;
-    compare(sol, &eu, &es);
+    compare(sol, box < 2 ? H : 100.0 * R, &eu, &es);
     bem_info info;
     bem_solution_info(sol, &info);
     printf("%s: 64 elements on the cavity, %zu unknowns: max u error %.3e, max stress error %.3e "
-           "(relative to the Kirsch maxima)\n", box ? "box 200r, fixed sides" : "full plane",
+           "(relative to the Kirsch maxima)\n",
+           box == 0 ? "full plane" : box == 1 ? "box 200r, fixed sides" : "benchmark box mode 200r, h = 100r",
            info.nunknowns, eu, es);
     double tol = box ? 0.02 : 0.002;
     CHECK(eu < tol);
