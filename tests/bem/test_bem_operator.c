@@ -162,6 +162,40 @@ int main(void)
     free(ui);
   }
 
+  /* 3a. asymmetry on smooth interface motions (1, x, y, xy in each component): the
+   * collocation error sits in the high-frequency nodal modes, smooth modes see ~5e-4; a
+   * 1 % bound leaves room for other meshes */
+  {
+    enum { NM = 8 };
+    const double *Kr = bem_operator_K_raw(op), *nxy = bem_operator_nodes(op);
+    double *V = calloc(NM * n, sizeof(double)), Kp[NM][NM], num = 0.0, den = 0.0;
+    for (size_t i = 0; i < n / 2; i++) {
+      double xx = nxy[2 * i] / A, yy = (nxy[2 * i + 1] + 0.5 * B) / (0.5 * B);
+      double f[4] = {1.0, xx, yy, xx * yy};
+      for (int k = 0; k < 4; k++) {
+        V[(2 * k) * n + 2 * i] = f[k];
+        V[(2 * k + 1) * n + 2 * i + 1] = f[k];
+      }
+    }
+    for (int a = 0; a < NM; a++)
+      for (int b = 0; b < NM; b++) {
+        double s = 0.0;
+        for (size_t i = 0; i < n; i++)
+          for (size_t j = 0; j < n; j++)
+            s += V[a * n + i] * Kr[i * n + j] * V[b * n + j];
+        Kp[a][b] = s;
+      }
+    for (int a = 0; a < NM; a++)
+      for (int b = 0; b < NM; b++) {
+        num += (Kp[a][b] - Kp[b][a]) * (Kp[a][b] - Kp[b][a]);
+        den += Kp[a][b] * Kp[a][b];
+      }
+    printf("asymmetry on smooth modes: %.3e (Frobenius over all entries %.3e)\n", sqrt(num / den),
+           bem_operator_asymmetry(op));
+    CHECK(sqrt(num / den) < 0.01);
+    free(V);
+  }
+
   /* 3. positive definiteness of the symmetrised K */
   double *Kc = malloc(n * n * sizeof(double));
   for (size_t i = 0; i < n * n; i++)
