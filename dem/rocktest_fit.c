@@ -27,22 +27,21 @@ static double r_squared(const double *x, const double *y, size_t n, double c0, d
   return ss_tot > 0 ? 1.0 - ss_res / ss_tot : 1.0;
 }
 
-static int check_finite(const double *v, size_t n, const char *fn, const char *what)
+/* At least two peak pairs, all finite. */
+static int check_peaks(const char *fn, const double *s3, const double *s1, size_t n)
 {
+  if (n < 2)
+    return doline_error(DOLINE_EINVAL, "%s: need at least 2 peak points, got %zu", fn, n);
   for (size_t i = 0; i < n; i++)
-    if (!isfinite(v[i]))
-      return doline_error(DOLINE_EINVAL, "%s: %s[%zu] is not finite", fn, what, i);
+    if (!isfinite(s3[i]) || !isfinite(s1[i]))
+      return doline_error(DOLINE_EINVAL, "%s: peak point %zu (%g, %g) is not finite", fn, i, s3[i], s1[i]);
   return DOLINE_OK;
 }
 
 int dem_fit_mohr_coulomb(const double *s3, const double *s1, size_t n, dem_mohr_coulomb *out)
 {
   const char *fn = "dem_fit_mohr_coulomb";
-  if (n < 2)
-    return doline_error(DOLINE_EINVAL, "%s: need at least 2 peak points, got %zu", fn, n);
-  int rc = check_finite(s3, n, fn, "sigma3");
-  if (!rc)
-    rc = check_finite(s1, n, fn, "sigma1");
+  int rc = check_peaks(fn, s3, s1, n);
   if (rc)
     return rc;
   double C, q, v00, v01, v11, sumsq;
@@ -75,11 +74,7 @@ int dem_fit_mohr_coulomb(const double *s3, const double *s1, size_t n, dem_mohr_
 int dem_fit_hoek_brown(const double *s3, const double *s1, size_t n, dem_hoek_brown *out)
 {
   const char *fn = "dem_fit_hoek_brown";
-  if (n < 2)
-    return doline_error(DOLINE_EINVAL, "%s: need at least 2 peak points, got %zu", fn, n);
-  int rc = check_finite(s3, n, fn, "sigma3");
-  if (!rc)
-    rc = check_finite(s1, n, fn, "sigma1");
+  int rc = check_peaks(fn, s3, s1, n);
   if (rc)
     return rc;
   /* Compression positive: x = sigma3', y = (sigma1' - sigma3')^2 = m sigma0 x + sigma0^2. */
