@@ -21,7 +21,7 @@ static inline __attribute__((always_inline)) void pair_forces(dem_sim *s, const 
   const dem_mix *mix = s->mix;
   const double *restrict x = p->x, *restrict y = p->y, *restrict r = p->r;
   const double *restrict vx = p->vx, *restrict vy = p->vy, *restrict w = p->w;
-  const double *restrict m = p->m;
+  const double *restrict pkn = pr->kn, *restrict pcn = pr->cn, *restrict pcs = pr->cs;
   double *restrict ax = p->fx, *restrict ay = p->fy, *restrict am = p->mz, *restrict af = p->fsum;
   const int *restrict pj = pr->j, *restrict pm = pr->mix, *restrict pst = s->pr_start;
   double *restrict fsh = pr->fs, *restrict fnl = pr->fn;
@@ -45,7 +45,7 @@ static inline __attribute__((always_inline)) void pair_forces(dem_sim *s, const 
       }
       const dem_mix *c = &mix[pm[k]];
       const double d = sqrt(d2), inv = 1.0 / d, nx = dx * inv, ny = dy * inv, ov = sum - d;
-      const double kn = dem_pair_kn(c, ri, r[j]), ks = kn * c->inv_kratio;
+      const double kn = pkn[k], ks = kn * c->inv_kratio;
       const double li = ri - 0.5 * ov, lj = r[j] - 0.5 * ov;
       const double dvx = vx[j] - vxi, dvy = vy[j] - vyi;
       const double vn = dvx * nx + dvy * ny;
@@ -59,12 +59,9 @@ static inline __attribute__((always_inline)) void pair_forces(dem_sim *s, const 
         slip = 1;
       }
       fsh[k] = fs;
-      if (c->damp_n > 0.0 || c->damp_s > 0.0) {
-        const double mc = m[i] * m[j] / (m[i] + m[j]);
-        fn -= 2.0 * c->damp_n * sqrt(mc * kn) * vn;
-        if (!slip)
-          fs -= 2.0 * c->damp_s * sqrt(mc * ks) * vt;
-      }
+      fn -= pcn[k] * vn;
+      if (!slip)
+        fs -= pcs[k] * vt;
       fnl[k] = fn;
       const double fx = fn * nx - fs * ny, fy = fn * ny + fs * nx;
       o[0] = fx;

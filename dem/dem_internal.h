@@ -76,6 +76,7 @@ typedef struct dem_pairs {
   unsigned char *bonded;          /* 1 if an intact bond joins the pair */
   unsigned char *anneal_req;      /* set by the force loop: contact wants a re-bond */
   double *fs;                     /* shear force history, N */
+  double *kn, *cn, *cs;           /* normal stiffness N/m, dashpot coefficients N s/m (rebuild) */
   double *fn;                     /* last normal force (compression +), N */
   double *out;                    /* 3 per pair: force on j (x, y), moment on j */
 } dem_pairs;
@@ -84,10 +85,11 @@ typedef struct dem_bonds {
   int n, cap;
   int *i, *j, *mix, *pair;
   unsigned char *state;           /* 1 intact, 0 broken (removed at the next rebuild) */
-  unsigned char *brk;             /* break mode of this step (0 none) */
+  unsigned char *brk;             /* break mode of this step (0 none); its stresses are
+                                   * recomputed from fn, fs, mb, which keep the values at break */
   double *fn, *fs, *mb;           /* normal (tension +), shear force, moment on j */
+  double *kbn;                    /* Eb / (R1 + R2), N/m^3, refreshed by dem_bond_csr */
   double *out;                    /* 3 per bond, as dem_pairs.out */
-  double *bsig, *btau, *bstr;     /* stress and strength at break */
 } dem_bonds;
 
 typedef struct dem_wcontacts {
@@ -165,6 +167,7 @@ static inline double dem_wall_kn(const dem_wall *w)
  * Ab = 2 Rb t, Ib = 2 Rb^3 t / 3, kbn = Eb / (R1 + R2), kbs = kbn / kappa_b. */
 typedef struct dem_bgeom {
   double rb, ab, ib, knA, ksA, knI;
+  double inv_ab, rb_ib; /* 1 / Ab and Rb / Ib */
 } dem_bgeom;
 
 static inline dem_bgeom dem_bond_geom(const dem_mix *x, double ri, double rj)
@@ -172,12 +175,27 @@ static inline dem_bgeom dem_bond_geom(const dem_mix *x, double ri, double rj)
   dem_bgeom g;
   g.rb = x->pb_rmul * (ri < rj ? ri : rj);
   g.ab = 2.0 * g.rb;
-  g.ib = 2.0 * g.rb * g.rb * g.rb / 3.0;
+  g.ib = (2.0 / 3.0) * g.rb * g.rb * g.rb;
+  const double irb = 1.0 / g.rb;
+  g.inv_ab = 0.5 * irb;
+  g.rb_ib = 1.5 * irb * irb;
   double kbn = x->pb_emod / (ri + rj);
   g.knA = kbn * g.ab;
   g.ksA = g.knA * x->pb_inv_kratio;
   g.knI = kbn * g.ib;
   return g;
+}
+
+/* Bond edge stresses (tension positive): st[0] = sigma = Fn/Ab + beta |M| Rb/Ib,
+ * st[1] = tau = |Fs|/Ab, st[2] = shear strength c - (Fn/Ab) tan(phi). One function for the
+ * failure test and the break record, so both see the same numbers. */
+static inline void dem_bond_stress(const dem_mix *c, const dem_bgeom *g, double fn, double fs,
+                                   double mb, double st[3])
+{
+  const double sn = fn * g->inv_ab;
+  st[0] = sn + c->pb_mcf * (mb < 0.0 ? -mb : mb) * g->rb_ib;
+  st[1] = (fs < 0.0 ? -fs : fs) * g->inv_ab;
+  st[2] = c->pb_coh - sn * c->pb_tanphi;
 }
 
 /* sim.c */

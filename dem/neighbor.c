@@ -27,9 +27,10 @@ static int grow_set(void **ptrs[], const size_t *elem, int count, int *cap, int 
 static int pairs_reserve(dem_pairs *pr, int need)
 {
   void **p[] = {(void **)&pr->i, (void **)&pr->j, (void **)&pr->mix, (void **)&pr->bonded,
-                (void **)&pr->anneal_req, (void **)&pr->fs, (void **)&pr->fn, (void **)&pr->out};
-  size_t e[] = {4, 4, 4, 1, 1, 8, 8, 24};
-  return grow_set(p, e, 8, &pr->cap, need);
+                (void **)&pr->anneal_req, (void **)&pr->fs, (void **)&pr->fn, (void **)&pr->out,
+                (void **)&pr->kn, (void **)&pr->cn, (void **)&pr->cs};
+  size_t e[] = {4, 4, 4, 1, 1, 8, 8, 24, 8, 8, 8};
+  return grow_set(p, e, 11, &pr->cap, need);
 }
 
 int dem_bonds_reserve(dem_bonds *bd, int need);
@@ -37,10 +38,9 @@ int dem_bonds_reserve(dem_bonds *bd, int need)
 {
   void **p[] = {(void **)&bd->i, (void **)&bd->j, (void **)&bd->mix, (void **)&bd->pair,
                 (void **)&bd->state, (void **)&bd->brk, (void **)&bd->fn, (void **)&bd->fs,
-                (void **)&bd->mb, (void **)&bd->out, (void **)&bd->bsig, (void **)&bd->btau,
-                (void **)&bd->bstr};
-  size_t e[] = {4, 4, 4, 4, 1, 1, 8, 8, 8, 24, 8, 8, 8};
-  return grow_set(p, e, 13, &bd->cap, need);
+                (void **)&bd->mb, (void **)&bd->out, (void **)&bd->kbn};
+  size_t e[] = {4, 4, 4, 4, 1, 1, 8, 8, 8, 24, 8};
+  return grow_set(p, e, 11, &bd->cap, need);
 }
 
 static int wc_reserve(dem_wcontacts *wc, int need)
@@ -259,6 +259,13 @@ static int build_pairs(dem_sim *s, const hist_entry *h, int nh)
           pr->i[k] = i < j ? i : j; /* forward cells hold larger indices, so i < j */
           pr->j[k] = i < j ? j : i;
           pr->mix[k] = p->mat[i] * s->nmat + p->mat[j];
+          {
+            const dem_mix *cm = &s->mix[pr->mix[k]];
+            const double kn = dem_pair_kn(cm, ri, p->r[j]), mc = p->m[i] * p->m[j] / (p->m[i] + p->m[j]);
+            pr->kn[k] = kn;
+            pr->cn[k] = 2.0 * cm->damp_n * sqrt(mc * kn);
+            pr->cs[k] = 2.0 * cm->damp_s * sqrt(mc * kn * cm->inv_kratio);
+          }
           pr->bonded[k] = 0;
           pr->anneal_req[k] = 0;
           pr->fn[k] = 0.0;
@@ -383,8 +390,8 @@ int dem_bond_csr(dem_sim *s)
         t[dst[k]] = ca[a][k];
       memcpy(ca[a], t, (size_t)nb);
     }
-    double *da[] = {bd->fn, bd->fs, bd->mb, bd->bsig, bd->btau, bd->bstr};
-    for (int a = 0; a < 6; a++) {
+    double *da[] = {bd->fn, bd->fs, bd->mb};
+    for (int a = 0; a < 3; a++) {
       for (int k = 0; k < nb; k++)
         tmp[dst[k]] = da[a][k];
       memcpy(da[a], tmp, sizeof(double) * (size_t)nb);
@@ -396,6 +403,8 @@ int dem_bond_csr(dem_sim *s)
     free(pos);
     free(tmp);
   }
+  for (int k = 0; k < nb; k++)
+    bd->kbn[k] = s->mix[bd->mix[k]].pb_emod / (s->p.r[bd->i[k]] + s->p.r[bd->j[k]]);
   memset(off, 0, sizeof(int) * (size_t)(n + 1));
   for (int k = 0; k < nb; k++)
     off[bd->j[k] + 1]++;

@@ -24,45 +24,49 @@ void dem_bond_forces(dem_sim *s, int want_ratio)
   int any = 0;
   if (b->n == 0)
     return;
+  const double *restrict x = p->x, *restrict y = p->y, *restrict r = p->r;
+  const double *restrict vx = p->vx, *restrict vy = p->vy, *restrict w = p->w;
+  const int *restrict bj = b->j, *restrict bm = b->mix;
+  double *restrict bfn = b->fn, *restrict bfs = b->fs, *restrict bmb = b->mb, *restrict out = b->out;
+  unsigned char *restrict state = b->state;
+  const double *restrict kbn = b->kbn;
+  const dem_mix *mix = s->mix;
 #pragma omp parallel for schedule(static) num_threads(s->nthreads) if (DEM_PAR(n)) reduction(| : any)
   for (int i = 0; i < n; i++) {
     double sx = 0.0, sy = 0.0, sm = 0.0, sf = 0.0;
+    const double xi = x[i], yi = y[i], ri = r[i], vxi = vx[i], vyi = vy[i], wi = w[i];
     for (int k = bst[i]; k < bst[i + 1]; k++) {
-      double *o = b->out + 3 * (size_t)k;
-      if (!b->state[k]) {
+      double *o = out + 3 * (size_t)k;
+      if (!state[k]) {
         o[0] = o[1] = o[2] = 0.0;
         continue;
       }
-      const int j = b->j[k];
-      const dem_mix *c = &s->mix[b->mix[k]];
-      const double ri = p->r[i], rj = p->r[j];
-      const double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i];
-      const double d = sqrt(dx * dx + dy * dy), nx = dx / d, ny = dy / d;
+      const int j = bj[k];
+      const dem_mix *c = &mix[bm[k]];
+      const double rj = r[j], dx = x[j] - xi, dy = y[j] - yi;
+      const double d = sqrt(dx * dx + dy * dy), inv = 1.0 / d, nx = dx * inv, ny = dy * inv;
       const double g = d - ri - rj, li = ri + 0.5 * g, lj = rj + 0.5 * g;
-      const dem_bgeom ge = dem_bond_geom(c, ri, rj);
-      const double dvx = p->vx[j] - p->vx[i], dvy = p->vy[j] - p->vy[i];
+      /* Rb = lambda min(R1, R2), Ab = 2 Rb, Ib = 2 Rb^3 / 3 (t = 1 m); kbn precomputed */
+      const double rb = c->pb_rmul * (ri < rj ? ri : rj), ab = 2.0 * rb;
+      const double knA = kbn[k] * ab, ksA = knA * c->pb_inv_kratio;
+      const double knI = kbn[k] * (2.0 / 3.0) * rb * rb * rb;
+      const double dvx = vx[j] - vxi, dvy = vy[j] - vyi;
       const double vn = dvx * nx + dvy * ny;
-      const double vt = -dvx * ny + dvy * nx - (p->w[i] * li + p->w[j] * lj);
-      const double fn = b->fn[k] + ge.knA * vn * dt;
-      const double fs = b->fs[k] - ge.ksA * vt * dt;
-      const double mb = b->mb[k] - ge.knI * (p->w[j] - p->w[i]) * dt;
-      b->fn[k] = fn;
-      b->fs[k] = fs;
-      b->mb[k] = mb;
-      const double sig = fn / ge.ab + c->pb_mcf * fabs(mb) * ge.rb / ge.ib;
-      const double tau = fabs(fs) / ge.ab;
-      const double tauc = c->pb_coh - (fn / ge.ab) * c->pb_tanphi;
-      int mode = 0;
-      if (sig >= c->pb_ten)
-        mode = DEM_BREAK_TENSION;
-      else if (tau >= tauc)
-        mode = DEM_BREAK_SHEAR;
-      if (mode) {
-        b->brk[k] = (unsigned char)mode;
-        b->bsig[k] = sig;
-        b->btau[k] = tau;
-        b->bstr[k] = mode == DEM_BREAK_TENSION ? c->pb_ten : tauc;
-        b->state[k] = 0;
+      const double vt = -dvx * ny + dvy * nx - (wi * li + w[j] * lj);
+      const double fn = bfn[k] + knA * vn * dt;
+      const double fs = bfs[k] - ksA * vt * dt;
+      const double mb = bmb[k] - knI * (w[j] - wi) * dt;
+      bfn[k] = fn;
+      bfs[k] = fs;
+      bmb[k] = mb;
+      /* failure tests multiplied through by 2 Rb^2 > 0 (no division per step):
+       * sigma >= sigma_c  <=>  Fn Rb + 3 beta |M| >= 2 sigma_c Rb^2;
+       * tau >= c - (Fn/Ab) tan(phi)  <=>  |Fs| >= c Ab - Fn tan(phi) */
+      const int ten = fn * rb + 3.0 * c->pb_mcf * fabs(mb) >= 2.0 * c->pb_ten * rb * rb;
+      const int shr = fabs(fs) >= c->pb_coh * ab - fn * c->pb_tanphi;
+      if (ten || shr) {
+        b->brk[k] = ten ? DEM_BREAK_TENSION : DEM_BREAK_SHEAR;
+        state[k] = 0;
         o[0] = o[1] = o[2] = 0.0;
         any = 1;
         continue;
@@ -109,10 +113,14 @@ int dem_bond_events(dem_sim *s)
     e->id_a = p->id[i] < p->id[j] ? p->id[i] : p->id[j];
     e->id_b = p->id[i] < p->id[j] ? p->id[j] : p->id[i];
     e->mode = b->brk[k];
-    e->sigma = b->bsig[k];
-    e->tau = b->btau[k];
+    const dem_mix *c = &s->mix[b->mix[k]];
+    dem_bgeom ge = dem_bond_geom(c, p->r[i], p->r[j]);
+    double st[3];
+    dem_bond_stress(c, &ge, b->fn[k], b->fs[k], b->mb[k], st);
+    e->sigma = st[0];
+    e->tau = st[1];
     e->fn = b->fn[k];
-    e->strength = b->bstr[k];
+    e->strength = e->mode == DEM_BREAK_TENSION ? c->pb_ten : st[2];
     b->brk[k] = 0;
     if (b->pair[k] >= 0)
       s->pr.bonded[b->pair[k]] = 0;
@@ -135,6 +143,7 @@ int dem_bond_append(dem_sim *s, int i, int j, int pair)
   b->state[k] = 1;
   b->brk[k] = 0;
   b->fn[k] = b->fs[k] = b->mb[k] = 0.0;
+  b->kbn[k] = s->mix[b->mix[k]].pb_emod / (s->p.r[b->i[k]] + s->p.r[b->j[k]]);
   b->out[3 * k] = b->out[3 * k + 1] = b->out[3 * k + 2] = 0.0;
   if (pair >= 0)
     s->pr.bonded[pair] = 1;
@@ -247,8 +256,10 @@ int dem_bonds_get(const dem_sim *s, dem_bond_info *out, int cap, int *n)
     o->fn = s->bd.fn[k];
     o->fs = s->bd.fs[k]; /* t flips with n and the force on b flips: the scalar stays */
     o->moment = sg * s->bd.mb[k];
-    o->sigma = s->bd.fn[k] / g.ab + mx->pb_mcf * fabs(s->bd.mb[k]) * g.rb / g.ib;
-    o->tau = fabs(s->bd.fs[k]) / g.ab;
+    double st[3];
+    dem_bond_stress(mx, &g, s->bd.fn[k], s->bd.fs[k], s->bd.mb[k], st);
+    o->sigma = st[0];
+    o->tau = st[1];
   }
   *n = c;
   return DOLINE_OK;

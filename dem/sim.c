@@ -107,10 +107,9 @@ void dem_destroy(dem_sim *s)
                p->mz, p->fsum, p->r, p->m, p->inertia, p->im, p->iI, p->ex, p->ey, p->em, p->x0, p->y0,
                p->ktr, p->krot, s->idx, s->mat, s->mix, s->wall, s->wall_x0, s->wall_y0,
                s->wall_fx, s->wall_fy, s->pr.i, s->pr.j, s->pr.mix, s->pr.bonded,
-               s->pr.anneal_req, s->pr.fs, s->pr.fn, s->pr.out, s->bstart,
+               s->pr.anneal_req, s->pr.fs, s->pr.fn, s->pr.out, s->bstart, s->pr.kn, s->pr.cn, s->pr.cs, s->bd.kbn,
                s->bd.i, s->bd.j, s->bd.mix, s->bd.pair, s->bd.state, s->bd.brk, s->bd.fn,
-               s->bd.fs, s->bd.mb, s->bd.out, s->bd.bsig,
-               s->bd.btau, s->bd.bstr, s->wc.i, s->wc.w, s->wc.fs, s->wc.fn, s->wc.ox, s->wc.oy,
+               s->bd.fs, s->bd.mb, s->bd.out, s->wc.i, s->wc.w, s->wc.fs, s->wc.fn, s->wc.ox, s->wc.oy,
                s->wc.om, s->inc_off, s->inc, s->binc_off, s->binc, s->wc_off, s->cell_start,
                s->perm, s->iperm, s->scratch, s->hist, s->pr_start, s->blk, s->breaks};
   for (size_t k = 0; k < sizeof f / sizeof f[0]; k++)
