@@ -1,0 +1,1164 @@
+/* dem/static.c: static equilibrium by a sparse direct solve (issue 10; doline/dem_static.h
+ * states the linearisation, the element stiffness and the singularity rules).
+ * The force evaluation here mirrors dem/contact.c and dem/pbond.c at zero velocity; the
+ * test test_static_stiffness checks it against the engine's own step. */
+#include <cholmod.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "dem_internal.h"
+#include "doline/dem_static.h"
+#include "doline/io.h"
+
+enum { EL_BOND, EL_CONTACT, EL_WALL };
+
+/* One spring element: a bond (k indexes s->bd), a contact (s->pr) or a wall contact
+ * (s->wc) between system particles a and b (b = -1 for a wall). */
+typedef struct st_el {
+  int kind, k, a, b;
+  double nx, ny, la, lb;  /* normal a -> b (particle -> wall), lever arms, m */
+  double kN, kS, kR;      /* N/m, N/m, N m/rad */
+} st_el;
+
+struct dem_static {
+  cholmod_common cc;
+  int cc_on;
+  cholmod_sparse *A;
+  cholmod_factor *L;
+  dem_sim *sim;
+  int stamp;              /* sim->rebuilds at assembly */
+  int np, n;
+  int *ids;
+  double *rhs;
+  unsigned char *held;    /* per dof */
+  double scale[2];        /* median diagonal: translation, rotation */
+  double kreg[2];
+  st_el *el;
+  int nel, el_cap;
+  int64_t *bcol;          /* column block hi: row blocks brow[bcol[hi]..bcol[hi+1]-1] */
+  int *brow;
+  dem_static_report rep;
+};
+
+static double now(void)
+{
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+void dem_static_opts_default(dem_static_opts *o)
+{
+  memset(o, 0, sizeof *o);
+  o->reg = 1e-8;
+}
+
+/* ---------------------------------------------------------------- engine state */
+
+/* Rebuilds the sim's lists if needed (as the next engine step would). */
+static int prepare(dem_sim *s)
+{
+  int rc;
+  if (s->dirty && (rc = dem_rebuild(s)))
+    return rc;
+  if (s->bonds_dirty && (rc = dem_bond_csr(s)))
+    return rc;
+  return DOLINE_OK;
+}
+
+static inline double veff(const dem_particles *p, int i, int c)
+{
+  static const unsigned flag[3] = {DEM_FIX_X, DEM_FIX_Y, DEM_FIX_ROT};
+  if (p->fix[i] & flag[c])
+    return 0.0;
+  return c == 0 ? p->vx[i] : (c == 1 ? p->vy[i] : p->w[i]);
+}
+
+/* Wall geometry of particle i and wall w: unit normal from the particle to the wall,
+ * overlap; returns 0 when they do not overlap (as dem_wall_forces). */
+static int wall_geom(const dem_sim *s, int i, int w, double *nx, double *ny, double *ov)
+{
+  const dem_particles *p = &s->p;
+  const dem_wall *wl = &s->wall[w];
+  const double ex = wl->x1 - wl->x0, ey = wl->y1 - wl->y0;
+  double t = ((p->x[i] - wl->x0) * ex + (p->y[i] - wl->y0) * ey) / (ex * ex + ey * ey);
+  t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+  const double dx = wl->x0 + t * ex - p->x[i], dy = wl->y0 + t * ey - p->y[i];
+  const double d2 = dx * dx + dy * dy, ri = p->r[i];
+  if (d2 >= ri * ri || d2 == 0.0)
+    return 0;
+  const double d = sqrt(d2);
+  *nx = dx / d;
+  *ny = dy / d;
+  *ov = ri - d;
+  return 1;
+}
+
+/* Adds the pending increment of the last motion of the free dofs (v dt) to the incremental
+ * forces, as the next engine step would (with the Coulomb cap), then zeroes the free
+ * velocities. Velocities of fixed dofs and walls stay pending for the engine. */
+static void flush(dem_sim *s)
+{
+  dem_particles *p = &s->p;
+  const double dt = s->dt;
+  for (int k = 0; k < s->pr.n; k++) {
+    const int i = s->pr.i[k], j = s->pr.j[k];
+    const double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i], sum = p->r[i] + p->r[j];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 >= sum * sum) {
+      s->pr.fs[k] = 0.0;
+      s->pr.fn[k] = 0.0;
+      continue;
+    }
+    const dem_mix *c = &s->mix[s->pr.mix[k]];
+    const double d = sqrt(d2), nx = dx / d, ny = dy / d, ov = sum - d;
+    const double kn = dem_pair_kn(c, p->r[i], p->r[j]), ks = kn * c->inv_kratio;
+    const double li = p->r[i] - 0.5 * ov, lj = p->r[j] - 0.5 * ov;
+    const double dvx = veff(p, j, 0) - veff(p, i, 0), dvy = veff(p, j, 1) - veff(p, i, 1);
+    const double vt = -dvx * ny + dvy * nx - (veff(p, i, 2) * li + veff(p, j, 2) * lj);
+    double fs = s->pr.fs[k] - ks * vt * dt;
+    const double fmax = c->friction * kn * ov;
+    if (fabs(fs) > fmax)
+      fs = copysign(fmax, fs);
+    s->pr.fs[k] = fs;
+    s->pr.fn[k] = kn * ov;
+  }
+  for (int k = 0; k < s->bd.n; k++) {
+    if (!s->bd.state[k])
+      continue;
+    const int i = s->bd.i[k], j = s->bd.j[k];
+    const double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i];
+    const double d = sqrt(dx * dx + dy * dy), nx = dx / d, ny = dy / d;
+    const double g = d - p->r[i] - p->r[j], li = p->r[i] + 0.5 * g, lj = p->r[j] + 0.5 * g;
+    const dem_bgeom ge = dem_bond_geom(&s->mix[s->bd.mix[k]], p->r[i], p->r[j]);
+    const double dvx = veff(p, j, 0) - veff(p, i, 0), dvy = veff(p, j, 1) - veff(p, i, 1);
+    const double vn = dvx * nx + dvy * ny;
+    const double vt = -dvx * ny + dvy * nx - (veff(p, i, 2) * li + veff(p, j, 2) * lj);
+    s->bd.fn[k] += ge.knA * vn * dt;
+    s->bd.fs[k] -= ge.ksA * vt * dt;
+    s->bd.mb[k] -= ge.knI * (veff(p, j, 2) - veff(p, i, 2)) * dt;
+  }
+  for (int k = 0; k < s->wc.n; k++) {
+    const int i = s->wc.i[k];
+    double nx, ny, ov;
+    if (!wall_geom(s, i, s->wc.w[k], &nx, &ny, &ov)) {
+      s->wc.fs[k] = s->wc.fn[k] = 0.0;
+      continue;
+    }
+    const dem_wall *wl = &s->wall[s->wc.w[k]];
+    const double kn = dem_wall_kn(wl), ks = kn / wl->kratio, li = p->r[i] - 0.5 * ov;
+    const double dvx = -veff(p, i, 0), dvy = -veff(p, i, 1);
+    const double vt = -dvx * ny + dvy * nx - veff(p, i, 2) * li;
+    double fs = s->wc.fs[k] - ks * vt * dt;
+    const double fmax = wl->friction * kn * ov;
+    if (fabs(fs) > fmax)
+      fs = copysign(fmax, fs);
+    s->wc.fs[k] = fs;
+    s->wc.fn[k] = kn * ov;
+  }
+  for (int i = 0; i < p->n; i++) {
+    if (!(p->fix[i] & DEM_FIX_X))
+      p->vx[i] = 0.0;
+    if (!(p->fix[i] & DEM_FIX_Y))
+      p->vy[i] = 0.0;
+    if (!(p->fix[i] & DEM_FIX_ROT))
+      p->w[i] = 0.0;
+  }
+}
+
+/* Out-of-balance force and moment of every particle at rest (the engine's law with zero
+ * velocities): f[3i + c]. Also sets the contacts' last normal forces and the wall forces.
+ * Returns the solve ratio (PFC ratio-average over particles without fixity, as cycle.c). */
+static double forces(dem_sim *s, double *f)
+{
+  dem_particles *p = &s->p;
+  const int n = p->n;
+  double *fsum = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
+  memset(f, 0, sizeof(double) * 3 * (size_t)n);
+  for (int w = 0; w < s->nwall; w++)
+    s->wall_fx[w] = s->wall_fy[w] = 0.0;
+  for (int k = 0; k < s->pr.n; k++) {
+    const int i = s->pr.i[k], j = s->pr.j[k];
+    const double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i], sum = p->r[i] + p->r[j];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 >= sum * sum) {
+      s->pr.fn[k] = 0.0;
+      continue;
+    }
+    const dem_mix *c = &s->mix[s->pr.mix[k]];
+    const double d = sqrt(d2), nx = dx / d, ny = dy / d, ov = sum - d;
+    const double fn = dem_pair_kn(c, p->r[i], p->r[j]) * ov, fs = s->pr.fs[k];
+    const double li = p->r[i] - 0.5 * ov, lj = p->r[j] - 0.5 * ov;
+    s->pr.fn[k] = fn;
+    const double fx = fn * nx - fs * ny, fy = fn * ny + fs * nx; /* on j */
+    f[3 * j] += fx;
+    f[3 * j + 1] += fy;
+    f[3 * j + 2] += -lj * fs;
+    f[3 * i] -= fx;
+    f[3 * i + 1] -= fy;
+    f[3 * i + 2] -= li * fs;
+    if (fsum) {
+      double a = sqrt(fx * fx + fy * fy);
+      fsum[i] += a;
+      fsum[j] += a;
+    }
+  }
+  for (int k = 0; k < s->bd.n; k++) {
+    if (!s->bd.state[k])
+      continue;
+    const int i = s->bd.i[k], j = s->bd.j[k];
+    const double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i];
+    const double d = sqrt(dx * dx + dy * dy), nx = dx / d, ny = dy / d;
+    const double g = d - p->r[i] - p->r[j], li = p->r[i] + 0.5 * g, lj = p->r[j] + 0.5 * g;
+    const double fn = s->bd.fn[k], fs = s->bd.fs[k], mb = s->bd.mb[k];
+    const double fx = -fn * nx - fs * ny, fy = -fn * ny + fs * nx; /* on j */
+    f[3 * j] += fx;
+    f[3 * j + 1] += fy;
+    f[3 * j + 2] += -lj * fs + mb;
+    f[3 * i] -= fx;
+    f[3 * i + 1] -= fy;
+    f[3 * i + 2] += -li * fs - mb;
+    if (fsum) {
+      double a = sqrt(fx * fx + fy * fy);
+      fsum[i] += a;
+      fsum[j] += a;
+    }
+  }
+  for (int k = 0; k < s->wc.n; k++) {
+    const int i = s->wc.i[k];
+    double nx, ny, ov;
+    if (!wall_geom(s, i, s->wc.w[k], &nx, &ny, &ov)) {
+      s->wc.fn[k] = 0.0;
+      continue;
+    }
+    const dem_wall *wl = &s->wall[s->wc.w[k]];
+    const double fn = dem_wall_kn(wl) * ov, fs = s->wc.fs[k], li = p->r[i] - 0.5 * ov;
+    s->wc.fn[k] = fn;
+    const double ox = -(fn * nx - fs * ny), oy = -(fn * ny + fs * nx);
+    f[3 * i] += ox;
+    f[3 * i + 1] += oy;
+    f[3 * i + 2] += -li * fs;
+    s->wall_fx[s->wc.w[k]] -= ox;
+    s->wall_fy[s->wc.w[k]] -= oy;
+    if (fsum)
+      fsum[i] += sqrt(ox * ox + oy * oy);
+  }
+  double num = 0.0, den = 0.0;
+  for (int i = 0; i < n; i++) {
+    const double bx = p->m[i] * s->grav[0] + p->ex[i], by = p->m[i] * s->grav[1] + p->ey[i];
+    f[3 * i] += bx;
+    f[3 * i + 1] += by;
+    f[3 * i + 2] += p->em[i];
+    if (!p->fix[i]) {
+      num += hypot(f[3 * i], f[3 * i + 1]);
+      den += (fsum ? fsum[i] : 0.0) + hypot(bx, by);
+    }
+  }
+  free(fsum);
+  return den > 0.0 ? num / den : 0.0;
+}
+
+/* ---------------------------------------------------------------- handle */
+
+int dem_static_create(dem_static **out)
+{
+  dem_static *st = calloc(1, sizeof *st);
+  if (!st)
+    return doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the solver");
+  *out = st;
+  return DOLINE_OK;
+}
+
+static void release(dem_static *st)
+{
+  if (st->cc_on) {
+    if (st->L)
+      cholmod_l_free_factor(&st->L, &st->cc);
+    if (st->A)
+      cholmod_l_free_sparse(&st->A, &st->cc);
+    cholmod_l_finish(&st->cc);
+    st->cc_on = 0;
+  }
+  st->L = NULL;
+  st->A = NULL;
+  free(st->ids);
+  free(st->rhs);
+  free(st->held);
+  free(st->bcol);
+  free(st->brow);
+  st->ids = NULL;
+  st->rhs = NULL;
+  st->held = NULL;
+  st->bcol = NULL;
+  st->brow = NULL;
+  st->nel = 0;
+  st->np = st->n = 0;
+  st->sim = NULL;
+}
+
+void dem_static_destroy(dem_static *st)
+{
+  if (!st)
+    return;
+  release(st);
+  free(st->el);
+  free(st);
+}
+
+int dem_static_ndof(const dem_static *st) { return st->n; }
+const int *dem_static_ids(const dem_static *st) { return st->ids; }
+const double *dem_static_rhs(const dem_static *st) { return st->rhs; }
+const unsigned char *dem_static_held(const dem_static *st) { return st->held; }
+const dem_static_report *dem_static_get_report(const dem_static *st) { return &st->rep; }
+
+int dem_static_matrix(const dem_static *st, int64_t *nnz, const int64_t **colptr,
+                      const int64_t **rowind, const double **val)
+{
+  if (!st->A)
+    return doline_error(DOLINE_EINVAL, "dem static: no assembled system");
+  const int64_t *cp = st->A->p;
+  *nnz = cp[st->n];
+  *colptr = cp;
+  *rowind = st->A->i;
+  *val = st->A->x;
+  return DOLINE_OK;
+}
+
+int dem_static_matvec(const dem_static *st, const double *x, double *y)
+{
+  if (!st->A)
+    return doline_error(DOLINE_EINVAL, "dem static: no assembled system");
+  const int64_t *cp = st->A->p, *ri = st->A->i;
+  const double *v = st->A->x;
+  memset(y, 0, sizeof(double) * (size_t)st->n);
+  for (int c = 0; c < st->n; c++)
+    for (int64_t q = cp[c]; q < cp[c + 1]; q++) {
+      const int64_t r = ri[q];
+      y[r] += v[q] * x[c];
+      if (r != c)
+        y[c] += v[q] * x[r];
+    }
+  return DOLINE_OK;
+}
+
+/* ---------------------------------------------------------------- assembly */
+
+static int el_push(dem_static *st, const st_el *e)
+{
+  if (st->nel == st->el_cap) {
+    int nc = st->el_cap ? 2 * st->el_cap : 1024;
+    st_el *q = realloc(st->el, sizeof *q * (size_t)nc);
+    if (!q)
+      return doline_error(DOLINE_ENOMEM, "dem static: cannot grow the element list to %d", nc);
+    st->el = q;
+    st->el_cap = nc;
+  }
+  st->el[st->nel++] = *e;
+  return DOLINE_OK;
+}
+
+static int collect_elements(dem_static *st, dem_sim *s)
+{
+  const dem_particles *p = &s->p;
+  int rc;
+  st->nel = 0;
+  st->rep.nbonds = st->rep.ncontacts = st->rep.nwall = 0;
+  for (int k = 0; k < s->bd.n; k++) {
+    if (!s->bd.state[k])
+      continue;
+    const int i = s->bd.i[k], j = s->bd.j[k];
+    const double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i], d = sqrt(dx * dx + dy * dy);
+    const double g = d - p->r[i] - p->r[j];
+    const dem_bgeom ge = dem_bond_geom(&s->mix[s->bd.mix[k]], p->r[i], p->r[j]);
+    st_el e = {EL_BOND, k, i, j, dx / d, dy / d, p->r[i] + 0.5 * g, p->r[j] + 0.5 * g,
+               ge.knA, ge.ksA, ge.knI};
+    if ((rc = el_push(st, &e)))
+      return rc;
+    st->rep.nbonds++;
+  }
+  for (int k = 0; k < s->pr.n; k++) {
+    const int i = s->pr.i[k], j = s->pr.j[k];
+    const double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i], sum = p->r[i] + p->r[j];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 >= sum * sum)
+      continue;
+    const dem_mix *c = &s->mix[s->pr.mix[k]];
+    const double d = sqrt(d2), ov = sum - d, kn = dem_pair_kn(c, p->r[i], p->r[j]);
+    st_el e = {EL_CONTACT, k, i, j, dx / d, dy / d, p->r[i] - 0.5 * ov, p->r[j] - 0.5 * ov,
+               kn, kn * c->inv_kratio, 0.0};
+    if ((rc = el_push(st, &e)))
+      return rc;
+    st->rep.ncontacts++;
+  }
+  for (int k = 0; k < s->wc.n; k++) {
+    const int i = s->wc.i[k];
+    double nx, ny, ov;
+    if (!wall_geom(s, i, s->wc.w[k], &nx, &ny, &ov))
+      continue;
+    const dem_wall *wl = &s->wall[s->wc.w[k]];
+    const double kn = dem_wall_kn(wl);
+    st_el e = {EL_WALL, k, i, -1, nx, ny, p->r[i] - 0.5 * ov, 0.0, kn, kn / wl->kratio, 0.0};
+    if ((rc = el_push(st, &e)))
+      return rc;
+    st->rep.nwall++;
+  }
+  return DOLINE_OK;
+}
+
+/* The B rows of an element (DESIGN.md section 3; header comment): 6 entries (a then b),
+ * or 3 for a wall. */
+static void el_b(const st_el *e, double bn[6], double bs[6], double br[6])
+{
+  const double nx = e->nx, ny = e->ny, tx = -ny, ty = nx;
+  if (e->kind == EL_WALL) {
+    bn[0] = nx, bn[1] = ny, bn[2] = 0.0;
+    bs[0] = -tx, bs[1] = -ty, bs[2] = -e->la;
+    br[0] = br[1] = br[2] = 0.0;
+    return;
+  }
+  bn[0] = -nx, bn[1] = -ny, bn[2] = 0.0, bn[3] = nx, bn[4] = ny, bn[5] = 0.0;
+  bs[0] = -tx, bs[1] = -ty, bs[2] = -e->la, bs[3] = tx, bs[4] = ty, bs[5] = -e->lb;
+  br[0] = br[1] = 0.0, br[2] = -1.0, br[3] = br[4] = 0.0, br[5] = 1.0;
+}
+
+static int find_root(int *uf, int i)
+{
+  while (uf[i] != i) {
+    uf[i] = uf[uf[i]];
+    i = uf[i];
+  }
+  return i;
+}
+
+static int cmp_int(const void *a, const void *b)
+{
+  int x = *(const int *)a, y = *(const int *)b;
+  return (x > y) - (x < y);
+}
+
+/* (lo, hi) keys of the extra-block symmetry check */
+static int cmp_key2(const void *a, const void *b)
+{
+  const double *x = a, *y = b;
+  if (x[0] != y[0])
+    return (x[0] > y[0]) - (x[0] < y[0]);
+  return (x[1] > y[1]) - (x[1] < y[1]);
+}
+
+static int cmp_dbl(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* Position of entry (r, c), r <= c, in the upper CSC (the pattern holds it). */
+static int64_t entry(const dem_static *st, int r, int c)
+{
+  const int64_t *cp = st->A->p;
+  const int hi = c / 3, lo = r / 3;
+  const int64_t b0 = st->bcol[hi], nb = st->bcol[hi + 1] - b0;
+  if (lo == hi)
+    return cp[c] + 3 * nb + (r - 3 * hi);
+  int64_t a = 0, z = nb - 1;
+  while (a <= z) {
+    int64_t m = (a + z) / 2;
+    int v = st->brow[b0 + m];
+    if (v == lo)
+      return cp[c] + 3 * m + (r - 3 * lo);
+    if (v < lo)
+      a = m + 1;
+    else
+      z = m - 1;
+  }
+  return -1;
+}
+
+static void note_id(int *arr, int *count, int id)
+{
+  if (*count < DEM_STATIC_MAX_IDS)
+    arr[*count] = id;
+  (*count)++;
+}
+
+static void id_list(char *buf, size_t cap, const int *ids, int n)
+{
+  size_t k = 0;
+  buf[0] = '\0';
+  for (int q = 0; q < n && q < DEM_STATIC_MAX_IDS && k + 16 < cap; q++)
+    k += (size_t)snprintf(buf + k, cap - k, "%s%d", q ? " " : "", ids[q]);
+  if (n > DEM_STATIC_MAX_IDS && k + 5 < cap)
+    snprintf(buf + k, cap - k, " ...");
+}
+
+/* Makes dof r an identity row and column (times the median diagonal of its kind). */
+static void hold_particle(dem_static *st, int i)
+{
+  for (int c = 0; c < 3; c++)
+    st->held[3 * i + c] = 1;
+}
+
+static void impose_held(dem_static *st)
+{
+  const int64_t *cp = st->A->p, *ri = st->A->i;
+  double *v = st->A->x;
+  for (int c = 0; c < st->n; c++)
+    for (int64_t q = cp[c]; q < cp[c + 1]; q++) {
+      const int64_t r = ri[q];
+      if (r == c) {
+        if (st->held[c])
+          v[q] = st->scale[c % 3 == 2];
+      } else if (st->held[r] || st->held[c]) {
+        v[q] = 0.0;
+      }
+    }
+  for (int d = 0; d < st->n; d++)
+    if (st->held[d])
+      st->rhs[d] = 0.0;
+}
+
+int dem_static_assemble(dem_static *st, dem_sim *s, const dem_static_opts *opts)
+{
+  dem_static_opts dflt;
+  if (!opts) {
+    dem_static_opts_default(&dflt);
+    opts = &dflt;
+  }
+  if (!(opts->reg >= 0.0) || opts->nextra < 0 ||
+      (opts->nextra > 0 && (!opts->extra_i || !opts->extra_j || !opts->extra_v)))
+    return doline_error(DOLINE_EINVAL, "dem static: regularisation %g must be >= 0, extra block "
+                        "of %d entries needs its arrays", opts->reg, opts->nextra);
+  const double t0 = now();
+  release(st);
+  memset(&st->rep, 0, sizeof st->rep);
+  int rc = prepare(s);
+  if (rc)
+    return rc;
+  const dem_particles *p = &s->p;
+  const int np = p->n, n = 3 * np;
+  if (np == 0)
+    return doline_error(DOLINE_EINVAL, "dem static: the assembly has no particles");
+  flush(s);
+  st->sim = s;
+  st->stamp = s->rebuilds;
+  st->np = np;
+  st->n = n;
+  st->ids = malloc(sizeof(int) * (size_t)np);
+  st->rhs = malloc(sizeof(double) * (size_t)n);
+  st->held = calloc((size_t)n, 1);
+  int *uf = malloc(sizeof(int) * (size_t)np);
+  int *cnt = calloc((size_t)np + 1, sizeof(int));
+  unsigned char *ground = calloc((size_t)np, 1), *preg = calloc((size_t)np, 1);
+  int *nbond = calloc((size_t)np, sizeof(int)), *ncont = calloc((size_t)np, sizeof(int));
+  int64_t *xr = NULL, *xc = NULL;
+  if (!st->ids || !st->rhs || !st->held || !uf || !cnt || !ground || !preg || !nbond || !ncont) {
+    rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the system of %d dofs", n);
+    goto done;
+  }
+  memcpy(st->ids, p->id, sizeof(int) * (size_t)np);
+  if ((rc = collect_elements(st, s)))
+    goto done;
+  st->rep.ratio_before = forces(s, st->rhs);
+
+  /* extra block: map the global dofs to system dofs, check symmetry */
+  if (opts->nextra > 0) {
+    xr = malloc(sizeof(int64_t) * (size_t)opts->nextra);
+    xc = malloc(sizeof(int64_t) * (size_t)opts->nextra);
+    if (!xr || !xc) {
+      rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the extra block");
+      goto done;
+    }
+    for (int q = 0; q < opts->nextra; q++) {
+      int64_t g[2] = {opts->extra_i[q], opts->extra_j[q]}, m[2];
+      for (int a = 0; a < 2; a++) {
+        int64_t id = g[a] >= 0 ? g[a] / 3 : -1;
+        if (id < 0 || id >= s->next_id || s->idx[id] < 0 || !isfinite(opts->extra_v[q])) {
+          rc = doline_error(DOLINE_EINVAL, "dem static: extra entry %d (dof %lld, %lld, value %g) "
+                            "names no particle or is not finite", q, (long long)opts->extra_i[q],
+                            (long long)opts->extra_j[q], opts->extra_v[q]);
+          goto done;
+        }
+        m[a] = 3 * (int64_t)s->idx[id] + g[a] % 3;
+      }
+      xr[q] = m[0];
+      xc[q] = m[1];
+      if (m[0] == m[1])
+        ground[m[0] / 3] = 1;
+    }
+    /* symmetry: sum of E_ij - E_ji over sorted keys */
+    double *sv = malloc(sizeof(double) * 3 * (size_t)opts->nextra);
+    if (!sv) {
+      rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the extra block");
+      goto done;
+    }
+    double vmax = 0.0;
+    for (int q = 0; q < opts->nextra; q++) {
+      int64_t lo = xr[q] < xc[q] ? xr[q] : xc[q], hi = xr[q] < xc[q] ? xc[q] : xr[q];
+      sv[3 * q] = (double)lo;
+      sv[3 * q + 1] = (double)hi;
+      sv[3 * q + 2] = xr[q] <= xc[q] ? opts->extra_v[q] : -opts->extra_v[q];
+      if (xr[q] == xc[q])
+        sv[3 * q + 2] = 0.0;
+      vmax = fmax(vmax, fabs(opts->extra_v[q]));
+    }
+    qsort(sv, (size_t)opts->nextra, 3 * sizeof(double), cmp_key2);
+    double worst = 0.0;
+    for (int q = 0; q < opts->nextra;) {
+      int e = q;
+      double acc = 0.0;
+      while (e < opts->nextra && sv[3 * e] == sv[3 * q] && sv[3 * e + 1] == sv[3 * q + 1])
+        acc += sv[3 * e++ + 2];
+      worst = fmax(worst, fabs(acc));
+      q = e;
+    }
+    free(sv);
+    if (worst > 1e-9 * vmax) {
+      rc = doline_error(DOLINE_EINVAL, "dem static: the extra block is not symmetric "
+                        "(|E_ij - E_ji| up to %g, largest entry %g); give both (i, j) and (j, i)",
+                        worst, vmax);
+      goto done;
+    }
+  }
+
+  /* rule 1: connected components over bonds and contacts, supported or floating */
+  for (int i = 0; i < np; i++) {
+    uf[i] = i;
+    if (p->fix[i])
+      ground[i] = 1;
+  }
+  for (int q = 0; q < st->nel; q++) {
+    const st_el *e = &st->el[q];
+    if (e->kind == EL_WALL) {
+      ground[e->a] = 1;
+      ncont[e->a]++;
+      continue;
+    }
+    if (e->kind == EL_BOND) {
+      nbond[e->a]++;
+      nbond[e->b]++;
+    } else {
+      ncont[e->a]++;
+      ncont[e->b]++;
+    }
+    int ra = find_root(uf, e->a), rb = find_root(uf, e->b);
+    if (ra != rb)
+      uf[ra > rb ? ra : rb] = ra < rb ? ra : rb;
+  }
+  for (int q = 0; q < opts->nextra; q++) {
+    int ra = find_root(uf, (int)(xr[q] / 3)), rb = find_root(uf, (int)(xc[q] / 3));
+    if (ra != rb)
+      uf[ra > rb ? ra : rb] = ra < rb ? ra : rb;
+  }
+  for (int i = 0; i < np; i++)
+    if (ground[i])
+      ground[find_root(uf, i)] = 1;
+  for (int i = 0; i < np; i++) {
+    static const unsigned flag[3] = {DEM_FIX_X, DEM_FIX_Y, DEM_FIX_ROT};
+    for (int c = 0; c < 3; c++)
+      if (p->fix[i] & flag[c])
+        st->held[3 * i + c] = 1;
+    if (!ground[find_root(uf, i)]) {
+      hold_particle(st, i);
+      note_id(st->rep.floating_ids, &st->rep.nfloating, p->id[i]);
+    } else if (p->fix[i] != DEM_FIX_ALL && nbond[i] == 0 && ncont[i] < 2) {
+      preg[i] = 1;
+    }
+  }
+
+  /* block pattern of the upper triangle: for column block hi, the row blocks lo < hi */
+  for (int q = 0; q < st->nel; q++) {
+    const st_el *e = &st->el[q];
+    if (e->kind != EL_WALL)
+      cnt[(e->a > e->b ? e->a : e->b) + 1]++;
+  }
+  for (int q = 0; q < opts->nextra; q++) {
+    int a = (int)(xr[q] / 3), b = (int)(xc[q] / 3);
+    if (a != b)
+      cnt[(a > b ? a : b) + 1]++;
+  }
+  st->bcol = malloc(sizeof(int64_t) * ((size_t)np + 1));
+  if (!st->bcol) {
+    rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the pattern");
+    goto done;
+  }
+  st->bcol[0] = 0;
+  for (int i = 0; i < np; i++)
+    st->bcol[i + 1] = st->bcol[i] + cnt[i + 1];
+  st->brow = malloc(sizeof(int) * (size_t)(st->bcol[np] > 0 ? st->bcol[np] : 1));
+  if (!st->brow) {
+    rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the pattern");
+    goto done;
+  }
+  memset(cnt, 0, sizeof(int) * ((size_t)np + 1));
+  for (int q = 0; q < st->nel; q++) {
+    const st_el *e = &st->el[q];
+    if (e->kind == EL_WALL)
+      continue;
+    int lo = e->a < e->b ? e->a : e->b, hi = e->a < e->b ? e->b : e->a;
+    st->brow[st->bcol[hi] + cnt[hi]++] = lo;
+  }
+  for (int q = 0; q < opts->nextra; q++) {
+    int a = (int)(xr[q] / 3), b = (int)(xc[q] / 3);
+    if (a == b)
+      continue;
+    int lo = a < b ? a : b, hi = a < b ? b : a;
+    st->brow[st->bcol[hi] + cnt[hi]++] = lo;
+  }
+  { /* sort and deduplicate each column block's rows, compacting brow in place */
+    int64_t w = 0;
+    for (int hi = 0; hi < np; hi++) {
+      int64_t b0 = st->bcol[hi], b1 = st->bcol[hi + 1];
+      qsort(st->brow + b0, (size_t)(b1 - b0), sizeof(int), cmp_int);
+      st->bcol[hi] = w;
+      for (int64_t q = b0; q < b1; q++)
+        if (q == b0 || st->brow[q] != st->brow[q - 1])
+          st->brow[w++] = st->brow[q];
+    }
+    st->bcol[np] = w;
+  }
+  int64_t nnz = 0;
+  for (int hi = 0; hi < np; hi++)
+    nnz += 3 * (3 * (st->bcol[hi + 1] - st->bcol[hi])) + 6;
+
+  cholmod_l_start(&st->cc);
+  st->cc_on = 1;
+  st->cc.print = 0;
+  st->cc.supernodal = CHOLMOD_SUPERNODAL;
+  st->A = cholmod_l_allocate_sparse((size_t)n, (size_t)n, (size_t)nnz, 1, 1, 1, CHOLMOD_REAL,
+                                    &st->cc);
+  if (!st->A) {
+    rc = doline_error(DOLINE_ENOMEM, "dem static: CHOLMOD cannot allocate %lld entries",
+                      (long long)nnz);
+    goto done;
+  }
+  {
+    int64_t *cp = st->A->p, *ri = st->A->i;
+    double *v = st->A->x;
+    int64_t q = 0;
+    for (int hi = 0; hi < np; hi++)
+      for (int c = 0; c < 3; c++) {
+        cp[3 * hi + c] = q;
+        for (int64_t b = st->bcol[hi]; b < st->bcol[hi + 1]; b++)
+          for (int r = 0; r < 3; r++)
+            ri[q++] = 3 * (int64_t)st->brow[b] + r;
+        for (int r = 0; r <= c; r++)
+          ri[q++] = 3 * (int64_t)hi + r;
+      }
+    cp[n] = q;
+    memset(v, 0, sizeof(double) * (size_t)q);
+  }
+  st->rep.nnz = nnz;
+
+  /* element scatter: upper entries only (the element matrix is symmetric) */
+  {
+    double *v = st->A->x;
+    for (int q = 0; q < st->nel; q++) {
+      const st_el *e = &st->el[q];
+      double bn[6], bs[6], br[6];
+      el_b(e, bn, bs, br);
+      const int m = e->kind == EL_WALL ? 3 : 6;
+      int d[6];
+      for (int c = 0; c < 3; c++) {
+        d[c] = 3 * e->a + c;
+        if (m == 6)
+          d[3 + c] = 3 * e->b + c;
+      }
+      for (int a = 0; a < m; a++)
+        for (int b = 0; b < m; b++) {
+          if (d[a] > d[b])
+            continue;
+          const double k = e->kN * bn[a] * bn[b] + e->kS * bs[a] * bs[b] + e->kR * br[a] * br[b];
+          if (k != 0.0)
+            v[entry(st, d[a], d[b])] += k;
+        }
+    }
+    for (int q = 0; q < opts->nextra; q++) {
+      if (xr[q] > xc[q])
+        continue;
+      v[entry(st, (int)xr[q], (int)xc[q])] += opts->extra_v[q];
+    }
+  }
+
+  /* median diagonal stiffness (translation, rotation) of the free dofs: the scale of the
+   * held rows and of the regularisation springs */
+  {
+    double *dg = malloc(sizeof(double) * (size_t)n);
+    if (!dg) {
+      rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the diagonal");
+      goto done;
+    }
+    for (int kind = 0; kind < 2; kind++) {
+      int m = 0;
+      for (int d = 0; d < n; d++) {
+        if (st->held[d] || (d % 3 == 2) != kind)
+          continue;
+        double x = ((double *)st->A->x)[entry(st, d, d)];
+        if (x > 0.0)
+          dg[m++] = x;
+      }
+      if (m) {
+        qsort(dg, (size_t)m, sizeof(double), cmp_dbl);
+        st->scale[kind] = dg[m / 2];
+      } else {
+        st->scale[kind] = 1.0;
+      }
+      st->kreg[kind] = (opts->reg > 0.0 ? opts->reg : 1e-8) * st->scale[kind];
+    }
+    free(dg);
+  }
+
+  /* rule 2: regularisation springs on under-constrained particles */
+  {
+    double *v = st->A->x;
+    for (int i = 0; i < np; i++)
+      for (int c = 0; c < 3 && !preg[i]; c++) {
+        int d = 3 * i + c;
+        if (!st->held[d] && !(v[entry(st, d, d)] > 0.0))
+          preg[i] = 1;
+      }
+    for (int i = 0; i < np; i++) {
+      if (!preg[i])
+        continue;
+      note_id(st->rep.regularised_ids, &st->rep.nregularised, p->id[i]);
+      for (int c = 0; c < 3; c++) {
+        int d = 3 * i + c;
+        if (st->held[d])
+          continue;
+        v[entry(st, d, d)] += st->kreg[c == 2];
+        st->rhs[d] = 0.0;
+      }
+    }
+  }
+  impose_held(st);
+  st->rep.nparticles = np;
+  st->rep.ndof = n;
+  st->rep.kreg = st->kreg[0];
+  for (int d = 0; d < n; d++)
+    st->rep.nheld_dof += st->held[d];
+  {
+    double f2 = 0.0;
+    for (int d = 0; d < n; d++)
+      f2 += st->rhs[d] * st->rhs[d];
+    st->rep.fnorm = sqrt(f2);
+  }
+  if (st->rep.nfloating || st->rep.nregularised) {
+    char b1[256], b2[256];
+    id_list(b1, sizeof b1, st->rep.floating_ids, st->rep.nfloating);
+    id_list(b2, sizeof b2, st->rep.regularised_ids, st->rep.nregularised);
+    doline_log_warn("dem static: %d particles in unsupported (floating) clusters held, du = 0 "
+                    "(IDs %s); %d under-constrained particles (no bond, < 2 contacts) given "
+                    "regularisation springs %.3g N/m, %.3g N m/rad to ground and no load (IDs %s)",
+                    st->rep.nfloating, st->rep.nfloating ? b1 : "-", st->rep.nregularised,
+                    st->kreg[0], st->kreg[1], st->rep.nregularised ? b2 : "-");
+  }
+  rc = DOLINE_OK;
+done:
+  free(uf);
+  free(cnt);
+  free(ground);
+  free(preg);
+  free(nbond);
+  free(ncont);
+  free(xr);
+  free(xc);
+  st->rep.t_assemble = now() - t0;
+  if (rc)
+    release(st);
+  return rc;
+}
+
+/* ---------------------------------------------------------------- factorise, solve */
+
+int dem_static_factorize(dem_static *st)
+{
+  if (!st->A)
+    return doline_error(DOLINE_EINVAL, "dem static: factorize before assemble");
+  double t0 = now();
+  if (!st->L) {
+    st->L = cholmod_l_analyze(st->A, &st->cc);
+    if (!st->L || st->cc.status < CHOLMOD_OK)
+      return doline_error(st->cc.status == CHOLMOD_OUT_OF_MEMORY ? DOLINE_ENOMEM : DOLINE_ESINGULAR,
+                          "dem static: CHOLMOD analysis failed (status %d) for %d dofs",
+                          st->cc.status, st->n);
+  }
+  st->rep.t_analyze = now() - t0;
+  t0 = now();
+  for (int tries = 0;; tries++) {
+    int ok = cholmod_l_factorize(st->A, st->L, &st->cc);
+    if (!ok || st->cc.status < CHOLMOD_OK)
+      return doline_error(st->cc.status == CHOLMOD_OUT_OF_MEMORY ? DOLINE_ENOMEM : DOLINE_ESINGULAR,
+                          "dem static: CHOLMOD factorisation failed (status %d)", st->cc.status);
+    if (st->cc.status != CHOLMOD_NOT_POSDEF)
+      break;
+    const int64_t col = (int64_t)st->L->minor;
+    const int64_t dof = st->L->Perm ? ((const int64_t *)st->L->Perm)[col] : col;
+    const int part = (int)(dof / 3);
+    if (tries >= 64 || col >= st->n || st->held[dof]) {
+      const char *what = "xyz";
+      return doline_error(DOLINE_ESINGULAR,
+                          "dem static: stiffness matrix not positive definite at dof %c of particle "
+                          "ID %d after holding %d mechanism particles: a mechanism the rules "
+                          "(floating clusters, under-constrained particles) did not catch",
+                          what[dof % 3], st->ids[part], st->rep.nmechanism);
+    }
+    hold_particle(st, part);
+    note_id(st->rep.mechanism_ids, &st->rep.nmechanism, st->ids[part]);
+    st->rep.nheld_dof = 0;
+    for (int d = 0; d < st->n; d++)
+      st->rep.nheld_dof += st->held[d];
+    impose_held(st);
+  }
+  if (st->rep.nmechanism) {
+    char b[256];
+    id_list(b, sizeof b, st->rep.mechanism_ids, st->rep.nmechanism);
+    doline_log_warn("dem static: stiffness not positive definite; %d mechanism particles held, "
+                    "du = 0 (IDs %s)", st->rep.nmechanism, b);
+  }
+  st->rep.nnz_factor = st->L->is_super ? (int64_t)st->L->xsize : (int64_t)st->L->nzmax;
+  st->rep.t_factorize = now() - t0;
+  return DOLINE_OK;
+}
+
+int dem_static_solve_rhs(dem_static *st, const double *rhs, double *du)
+{
+  if (!st->L)
+    return doline_error(DOLINE_EINVAL, "dem static: solve before factorize");
+  double t0 = now();
+  const double *f = rhs ? rhs : st->rhs;
+  cholmod_dense *B = cholmod_l_allocate_dense((size_t)st->n, 1, (size_t)st->n, CHOLMOD_REAL, &st->cc);
+  if (!B)
+    return doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the right-hand side");
+  double *bx = B->x;
+  for (int d = 0; d < st->n; d++)
+    bx[d] = st->held[d] ? 0.0 : f[d];
+  cholmod_dense *X = cholmod_l_solve(CHOLMOD_A, st->L, B, &st->cc);
+  cholmod_l_free_dense(&B, &st->cc);
+  if (!X)
+    return doline_error(DOLINE_ESINGULAR, "dem static: CHOLMOD solve failed (status %d)",
+                        st->cc.status);
+  memcpy(du, X->x, sizeof(double) * (size_t)st->n);
+  cholmod_l_free_dense(&X, &st->cc);
+  for (int d = 0; d < st->n; d++)
+    if (!isfinite(du[d]))
+      return doline_error(DOLINE_ENUMERIC, "dem static: solution not finite at dof %d (ID %d)", d,
+                          st->ids[d / 3]);
+  st->rep.t_solve = now() - t0;
+  if (!rhs) { /* residual of the linear solve */
+    double *y = malloc(sizeof(double) * (size_t)st->n);
+    if (y) {
+      dem_static_matvec(st, du, y);
+      double r2 = 0.0, f2 = 0.0;
+      for (int d = 0; d < st->n; d++) {
+        double b = st->held[d] ? 0.0 : f[d];
+        r2 += (y[d] - b) * (y[d] - b);
+        f2 += b * b;
+      }
+      st->rep.residual = f2 > 0.0 ? sqrt(r2 / f2) : sqrt(r2);
+      free(y);
+    }
+  }
+  return DOLINE_OK;
+}
+
+/* ---------------------------------------------------------------- apply */
+
+int dem_static_apply(dem_static *st, dem_sim *s, const double *du)
+{
+  if (!st->A || st->sim != s || s->rebuilds != st->stamp || s->p.n != st->np || s->dirty)
+    return doline_error(DOLINE_EINVAL, "dem static: the sim changed since the system was "
+                        "assembled (assemble again)");
+  double t0 = now();
+  dem_particles *p = &s->p;
+  for (int q = 0; q < st->nel; q++) {
+    const st_el *e = &st->el[q];
+    double bn[6], bs[6], br[6];
+    el_b(e, bn, bs, br);
+    double un = 0.0, us = 0.0, ur = 0.0;
+    const int m = e->kind == EL_WALL ? 3 : 6;
+    for (int a = 0; a < m; a++) {
+      const int d = a < 3 ? 3 * e->a + a : 3 * e->b + (a - 3);
+      un += bn[a] * du[d];
+      us += bs[a] * du[d];
+      ur += br[a] * du[d];
+    }
+    if (e->kind == EL_BOND) {
+      s->bd.fn[e->k] += e->kN * un;
+      s->bd.fs[e->k] -= e->kS * us;
+      s->bd.mb[e->k] -= e->kR * ur;
+    } else if (e->kind == EL_CONTACT) {
+      s->pr.fs[e->k] -= e->kS * us;
+    } else {
+      s->wc.fs[e->k] -= e->kS * us;
+    }
+  }
+  double dmax = 0.0, rmax = 0.0;
+  for (int i = 0; i < st->np; i++) {
+    const double *u = du + 3 * i;
+    const unsigned char *h = st->held + 3 * i;
+    if (!h[0])
+      p->x[i] += u[0];
+    if (!h[1])
+      p->y[i] += u[1];
+    if (!h[2])
+      p->th[i] += u[2];
+    dmax = fmax(dmax, hypot(h[0] ? 0.0 : u[0], h[1] ? 0.0 : u[1]));
+    rmax = fmax(rmax, h[2] ? 0.0 : fabs(u[2]));
+  }
+  st->rep.du_max = dmax;
+  st->rep.rot_max = rmax;
+  /* the engine's caps at the new geometry: Coulomb limit, separation, bond strengths */
+  st->rep.nslip = st->rep.nopened = st->rep.noverstressed = 0;
+  for (int q = 0; q < st->nel; q++) {
+    const st_el *e = &st->el[q];
+    if (e->kind == EL_CONTACT) {
+      const int k = e->k, i = s->pr.i[k], j = s->pr.j[k];
+      const double d = hypot(p->x[j] - p->x[i], p->y[j] - p->y[i]), ov = p->r[i] + p->r[j] - d;
+      if (ov <= 0.0) {
+        s->pr.fs[k] = 0.0;
+        st->rep.nopened++;
+        continue;
+      }
+      const double fmax = s->mix[s->pr.mix[k]].friction * e->kN * ov;
+      if (fabs(s->pr.fs[k]) >= fmax) {
+        s->pr.fs[k] = copysign(fmax, s->pr.fs[k]);
+        st->rep.nslip++;
+      }
+    } else if (e->kind == EL_WALL) {
+      double nx, ny, ov;
+      const int k = e->k;
+      if (!wall_geom(s, s->wc.i[k], s->wc.w[k], &nx, &ny, &ov)) {
+        s->wc.fs[k] = 0.0;
+        st->rep.nopened++;
+        continue;
+      }
+      const double fmax = s->wall[s->wc.w[k]].friction * e->kN * ov;
+      if (fabs(s->wc.fs[k]) >= fmax) {
+        s->wc.fs[k] = copysign(fmax, s->wc.fs[k]);
+        st->rep.nslip++;
+      }
+    } else {
+      const int k = e->k;
+      const dem_mix *c = &s->mix[s->bd.mix[k]];
+      const dem_bgeom g = dem_bond_geom(c, p->r[s->bd.i[k]], p->r[s->bd.j[k]]);
+      const double fn = s->bd.fn[k];
+      const double sig = fn / g.ab + c->pb_mcf * fabs(s->bd.mb[k]) * g.rb / g.ib;
+      const double tau = fabs(s->bd.fs[k]) / g.ab, tauc = c->pb_coh - (fn / g.ab) * c->pb_tanphi;
+      if (sig >= c->pb_ten || tau >= tauc)
+        st->rep.noverstressed++;
+    }
+  }
+  /* contacts that were not active and now overlap start with zero shear force (as in the
+   * engine); rebuild the lists for the new positions, then the new out-of-balance forces */
+  s->dirty = 1;
+  int rc = dem_rebuild(s);
+  if (rc)
+    return rc;
+  double *f = malloc(sizeof(double) * 3 * (size_t)p->n);
+  if (!f)
+    return doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the force check");
+  s->ratio = forces(s, f);
+  for (int i = 0; i < p->n; i++) {
+    p->fx[i] = f[3 * i];
+    p->fy[i] = f[3 * i + 1];
+    p->mz[i] = f[3 * i + 2];
+  }
+  free(f);
+  st->rep.ratio_after = s->ratio;
+  st->stamp = -1; /* the system is spent */
+  st->rep.t_apply = now() - t0;
+  return DOLINE_OK;
+}
+
+/* ---------------------------------------------------------------- drivers */
+
+int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report *rep)
+{
+  dem_static *st;
+  int rc = dem_static_create(&st);
+  if (rc)
+    return rc;
+  double *du = NULL;
+  if ((rc = dem_static_assemble(st, s, opts)))
+    goto out;
+  if ((rc = dem_static_factorize(st)))
+    goto out;
+  du = malloc(sizeof(double) * (size_t)st->n);
+  if (!du) {
+    rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the solution");
+    goto out;
+  }
+  if ((rc = dem_static_solve_rhs(st, NULL, du)))
+    goto out;
+  rc = dem_static_apply(st, s, du);
+out:
+  if (rep)
+    *rep = st->rep;
+  free(du);
+  dem_static_destroy(st);
+  return rc;
+}
+
+int dem_static_equilibrate(dem_sim *s, const dem_static_opts *opts, double ratio_target,
+                           int64_t max_steps, dem_static_report *rep)
+{
+  dem_static_report r;
+  memset(&r, 0, sizeof r);
+  int rc = dem_static_solve(s, opts, &r);
+  if (rc) {
+    if (rep)
+      *rep = r;
+    return rc;
+  }
+  const int64_t s0 = dem_step(s);
+  double ratio = r.ratio_after;
+  if (!(ratio <= ratio_target))
+    rc = dem_cycle_to_equilibrium(s, ratio_target, max_steps, &ratio);
+  r.dyn_steps = dem_step(s) - s0;
+  r.dyn_ratio = ratio;
+  if (rep)
+    *rep = r;
+  return rc;
+}
+
+int dem_static_excavate(dem_sim *s, int n, const int *ids, const dem_static_opts *opts,
+                        dem_static_report *rep)
+{
+  int rc = prepare(s);
+  if (rc)
+    return rc;
+  flush(s);
+  const int np = s->p.n, nid = s->next_id;
+  double *f = malloc(sizeof(double) * 3 * (size_t)(np > 0 ? np : 1));
+  double *fb = calloc(2 * (size_t)(nid > 0 ? nid : 1), sizeof(double));
+  if (!f || !fb) {
+    free(f);
+    free(fb);
+    return doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the excavation load");
+  }
+  forces(s, f);
+  for (int i = 0; i < np; i++) {
+    fb[2 * s->p.id[i]] = f[3 * i];
+    fb[2 * s->p.id[i] + 1] = f[3 * i + 1];
+  }
+  if ((rc = dem_particles_delete(s, n, ids)) || (rc = prepare(s)))
+    goto out;
+  double lx = 0.0, ly = 0.0;
+  forces(s, f); /* f has room: particles were only removed */
+  for (int i = 0; i < s->p.n; i++) {
+    lx += f[3 * i] - fb[2 * s->p.id[i]];
+    ly += f[3 * i + 1] - fb[2 * s->p.id[i] + 1];
+  }
+  dem_static_report r;
+  memset(&r, 0, sizeof r);
+  rc = dem_static_solve(s, opts, &r);
+  r.load_fx = lx;
+  r.load_fy = ly;
+  if (rep)
+    *rep = r;
+out:
+  free(f);
+  free(fb);
+  return rc;
+}
