@@ -97,6 +97,18 @@ static int wall_geom(const dem_sim *s, int i, int w, double *nx, double *ny, dou
   return 1;
 }
 
+/* Bond stiffnesses as dem/pbond.c computes them (kbn precomputed by dem_bond_csr):
+ * kbn Ab, kbs Ab, kbn Ib. */
+static inline void bond_k(const dem_sim *s, int k, double *knA, double *ksA, double *knI)
+{
+  const dem_mix *c = &s->mix[s->bd.mix[k]];
+  const double ri = s->p.r[s->bd.i[k]], rj = s->p.r[s->bd.j[k]];
+  const double rb = c->pb_rmul * (ri < rj ? ri : rj), ab = 2.0 * rb;
+  *knA = s->bd.kbn[k] * ab;
+  *ksA = *knA * c->pb_inv_kratio;
+  *knI = s->bd.kbn[k] * (2.0 / 3.0) * rb * rb * rb;
+}
+
 /* Adds the pending increment of the last motion of the free dofs (v dt) to the incremental
  * forces, as the next engine step would (with the Coulomb cap), then zeroes the free
  * velocities. Velocities of fixed dofs and walls stay pending for the engine. */
@@ -115,7 +127,7 @@ static void flush(dem_sim *s)
     }
     const dem_mix *c = &s->mix[s->pr.mix[k]];
     const double d = sqrt(d2), nx = dx / d, ny = dy / d, ov = sum - d;
-    const double kn = dem_pair_kn(c, p->r[i], p->r[j]), ks = kn * c->inv_kratio;
+    const double kn = s->pr.kn[k], ks = kn * c->inv_kratio;
     const double li = p->r[i] - 0.5 * ov, lj = p->r[j] - 0.5 * ov;
     const double dvx = veff(p, j, 0) - veff(p, i, 0), dvy = veff(p, j, 1) - veff(p, i, 1);
     const double vt = -dvx * ny + dvy * nx - (veff(p, i, 2) * li + veff(p, j, 2) * lj);
@@ -133,13 +145,14 @@ static void flush(dem_sim *s)
     const double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i];
     const double d = sqrt(dx * dx + dy * dy), nx = dx / d, ny = dy / d;
     const double g = d - p->r[i] - p->r[j], li = p->r[i] + 0.5 * g, lj = p->r[j] + 0.5 * g;
-    const dem_bgeom ge = dem_bond_geom(&s->mix[s->bd.mix[k]], p->r[i], p->r[j]);
+    double knA, ksA, knI;
+    bond_k(s, k, &knA, &ksA, &knI);
     const double dvx = veff(p, j, 0) - veff(p, i, 0), dvy = veff(p, j, 1) - veff(p, i, 1);
     const double vn = dvx * nx + dvy * ny;
     const double vt = -dvx * ny + dvy * nx - (veff(p, i, 2) * li + veff(p, j, 2) * lj);
-    s->bd.fn[k] += ge.knA * vn * dt;
-    s->bd.fs[k] -= ge.ksA * vt * dt;
-    s->bd.mb[k] -= ge.knI * (veff(p, j, 2) - veff(p, i, 2)) * dt;
+    s->bd.fn[k] += knA * vn * dt;
+    s->bd.fs[k] -= ksA * vt * dt;
+    s->bd.mb[k] -= knI * (veff(p, j, 2) - veff(p, i, 2)) * dt;
   }
   for (int k = 0; k < s->wc.n; k++) {
     const int i = s->wc.i[k];
@@ -188,9 +201,8 @@ static double forces(dem_sim *s, double *f)
       s->pr.fn[k] = 0.0;
       continue;
     }
-    const dem_mix *c = &s->mix[s->pr.mix[k]];
     const double d = sqrt(d2), nx = dx / d, ny = dy / d, ov = sum - d;
-    const double fn = dem_pair_kn(c, p->r[i], p->r[j]) * ov, fs = s->pr.fs[k];
+    const double fn = s->pr.kn[k] * ov, fs = s->pr.fs[k];
     const double li = p->r[i] - 0.5 * ov, lj = p->r[j] - 0.5 * ov;
     s->pr.fn[k] = fn;
     const double fx = fn * nx - fs * ny, fy = fn * ny + fs * nx; /* on j */
@@ -372,9 +384,10 @@ static int collect_elements(dem_static *st, dem_sim *s)
     const int i = s->bd.i[k], j = s->bd.j[k];
     const double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i], d = sqrt(dx * dx + dy * dy);
     const double g = d - p->r[i] - p->r[j];
-    const dem_bgeom ge = dem_bond_geom(&s->mix[s->bd.mix[k]], p->r[i], p->r[j]);
+    double knA, ksA, knI;
+    bond_k(s, k, &knA, &ksA, &knI);
     st_el e = {EL_BOND, k, i, j, dx / d, dy / d, p->r[i] + 0.5 * g, p->r[j] + 0.5 * g,
-               ge.knA, ge.ksA, ge.knI};
+               knA, ksA, knI};
     if ((rc = el_push(st, &e)))
       return rc;
     st->rep.nbonds++;
@@ -386,7 +399,7 @@ static int collect_elements(dem_static *st, dem_sim *s)
     if (d2 >= sum * sum)
       continue;
     const dem_mix *c = &s->mix[s->pr.mix[k]];
-    const double d = sqrt(d2), ov = sum - d, kn = dem_pair_kn(c, p->r[i], p->r[j]);
+    const double d = sqrt(d2), ov = sum - d, kn = s->pr.kn[k];
     st_el e = {EL_CONTACT, k, i, j, dx / d, dy / d, p->r[i] - 0.5 * ov, p->r[j] - 0.5 * ov,
                kn, kn * c->inv_kratio, 0.0};
     if ((rc = el_push(st, &e)))
@@ -656,6 +669,8 @@ int dem_static_assemble(dem_static *st, dem_sim *s, const dem_static_opts *opts)
       ground[find_root(uf, i)] = 1;
   for (int i = 0; i < np; i++) {
     static const unsigned flag[3] = {DEM_FIX_X, DEM_FIX_Y, DEM_FIX_ROT};
+    if (opts->raw)
+      continue;
     for (int c = 0; c < 3; c++)
       if (p->fix[i] & flag[c])
         st->held[3 * i + c] = 1;
@@ -812,7 +827,7 @@ int dem_static_assemble(dem_static *st, dem_sim *s, const dem_static_opts *opts)
   /* rule 2: regularisation springs on under-constrained particles */
   {
     double *v = st->A->x;
-    for (int i = 0; i < np; i++)
+    for (int i = 0; i < np && !opts->raw; i++)
       for (int c = 0; c < 3 && !preg[i]; c++) {
         int d = 3 * i + c;
         if (!st->held[d] && !(v[entry(st, d, d)] > 0.0))
@@ -1042,10 +1057,9 @@ int dem_static_apply(dem_static *st, dem_sim *s, const double *du)
       const int k = e->k;
       const dem_mix *c = &s->mix[s->bd.mix[k]];
       const dem_bgeom g = dem_bond_geom(c, p->r[s->bd.i[k]], p->r[s->bd.j[k]]);
-      const double fn = s->bd.fn[k];
-      const double sig = fn / g.ab + c->pb_mcf * fabs(s->bd.mb[k]) * g.rb / g.ib;
-      const double tau = fabs(s->bd.fs[k]) / g.ab, tauc = c->pb_coh - (fn / g.ab) * c->pb_tanphi;
-      if (sig >= c->pb_ten || tau >= tauc)
+      double sg[3];
+      dem_bond_stress(c, &g, s->bd.fn[k], s->bd.fs[k], s->bd.mb[k], sg);
+      if (sg[0] >= c->pb_ten || sg[1] >= sg[2])
         st->rep.noverstressed++;
     }
   }

@@ -71,6 +71,8 @@ typedef struct dem_static_opts {
   int nextra;
   const int64_t *extra_i, *extra_j;
   const double *extra_v;
+  int raw;        /* 1: K exactly as assembled, for checks: no dof held (not even fixed
+                   * ones), no regularisation (the rules below are off) */
 } dem_static_opts;
 
 void dem_static_opts_default(dem_static_opts *o);

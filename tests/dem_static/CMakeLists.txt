@@ -1,0 +1,17 @@
+# Static equilibrium by sparse direct solve (issue 10).
+set(_unit test_static_stiffness test_static_cholmod)
+set(_verify test_static_gravity)
+foreach(t IN LISTS _unit _verify)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.c)
+    if(t IN_LIST _unit)
+      set(_lab unit)
+    else()
+      set(_lab verify)
+    endif()
+    doline_add_test(${t} SOURCES ${t}.c LIBS doline::dem doline_lapack LABELS ${_lab})
+  endif()
+endforeach()
+# Timings for bench/RESULTS.md (label long: CI skips it).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_static.c)
+  doline_add_test(bench_static SOURCES bench_static.c LIBS doline::dem LABELS long TIMEOUT 7200)
+endif()
