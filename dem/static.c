@@ -36,6 +36,7 @@ struct dem_static {
   unsigned char *held;    /* per dof */
   double scale[2];        /* median diagonal: translation, rotation */
   double kreg[2];
+  double reg_frac;        /* regularisation fraction in use */
   st_el *el;
   int nel, el_cap;
   int64_t *bcol;          /* column block hi: row blocks brow[bcol[hi]..bcol[hi+1]-1] */
@@ -54,6 +55,8 @@ void dem_static_opts_default(dem_static_opts *o)
 {
   memset(o, 0, sizeof *o);
   o->reg = 1e-8;
+  o->iterations = 3;
+  o->ratio = 1e-9;
 }
 
 /* ---------------------------------------------------------------- engine state */
@@ -532,7 +535,11 @@ static void impose_held(dem_static *st)
       st->rhs[d] = 0.0;
 }
 
-int dem_static_assemble(dem_static *st, dem_sim *s, const dem_static_opts *opts)
+/* acc (may be NULL): displacement accumulated by earlier static steps of one solve, by
+ * global dof; the extra block's force -E acc joins the right-hand side (the engine does not
+ * know the extra block). */
+static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts,
+                         const double *acc)
 {
   dem_static_opts dflt;
   if (!opts) {
@@ -597,6 +604,8 @@ int dem_static_assemble(dem_static *st, dem_sim *s, const dem_static_opts *opts)
       }
       xr[q] = m[0];
       xc[q] = m[1];
+      if (acc)
+        st->rhs[m[0]] -= opts->extra_v[q] * acc[g[1]];
       if (m[0] == m[1])
         ground[m[0] / 3] = 1;
     }
@@ -620,10 +629,10 @@ int dem_static_assemble(dem_static *st, dem_sim *s, const dem_static_opts *opts)
     double worst = 0.0;
     for (int q = 0; q < opts->nextra;) {
       int e = q;
-      double acc = 0.0;
+      double sum = 0.0;
       while (e < opts->nextra && sv[3 * e] == sv[3 * q] && sv[3 * e + 1] == sv[3 * q + 1])
-        acc += sv[3 * e++ + 2];
-      worst = fmax(worst, fabs(acc));
+        sum += sv[3 * e++ + 2];
+      worst = fmax(worst, fabs(sum));
       q = e;
     }
     free(sv);
@@ -819,7 +828,8 @@ int dem_static_assemble(dem_static *st, dem_sim *s, const dem_static_opts *opts)
       } else {
         st->scale[kind] = 1.0;
       }
-      st->kreg[kind] = (opts->reg > 0.0 ? opts->reg : 1e-8) * st->scale[kind];
+      st->reg_frac = opts->reg > 0.0 ? opts->reg : 1e-8;
+      st->kreg[kind] = st->reg_frac * st->scale[kind];
     }
     free(dg);
   }
@@ -884,7 +894,50 @@ done:
   return rc;
 }
 
+int dem_static_assemble(dem_static *st, dem_sim *s, const dem_static_opts *opts)
+{
+  return assemble_impl(st, s, opts, NULL);
+}
+
 /* ---------------------------------------------------------------- factorise, solve */
+
+/* Smallest pivot of the factor relative to its diagonal entry of K: returns the count of
+ * columns whose pivot is below tol times their diagonal entry and flags their particles. */
+static int small_pivots(dem_static *st, double tol, unsigned char *flag)
+{
+  const cholmod_factor *L = st->L;
+  const int64_t *perm = L->Perm;
+  const double *ax = st->A->x;
+  const double *lx = L->x;
+  int cnt = 0;
+  if (L->is_super) {
+    const int64_t *super = L->super, *pi = L->pi, *px = L->px;
+    for (size_t k = 0; k < L->nsuper; k++) {
+      const int64_t k1 = super[k], k2 = super[k + 1], nsrow = pi[k + 1] - pi[k];
+      for (int64_t j = k1; j < k2; j++) {
+        const double l = lx[px[k] + (j - k1) * nsrow + (j - k1)];
+        const int64_t d = perm ? perm[j] : j;
+        const double a = ax[entry(st, (int)d, (int)d)];
+        if (!st->held[d] && !(l * l > tol * a)) {
+          flag[d / 3] = 1;
+          cnt++;
+        }
+      }
+    }
+  } else {
+    const int64_t *lp = L->p;
+    for (int64_t j = 0; j < (int64_t)L->n; j++) {
+      const double l = lx[lp[j]], piv = L->is_ll ? l * l : l;
+      const int64_t d = perm ? perm[j] : j;
+      const double a = ax[entry(st, (int)d, (int)d)];
+      if (!st->held[d] && !(piv > tol * a)) {
+        flag[d / 3] = 1;
+        cnt++;
+      }
+    }
+  }
+  return cnt;
+}
 
 int dem_static_factorize(dem_static *st)
 {
@@ -900,31 +953,57 @@ int dem_static_factorize(dem_static *st)
   }
   st->rep.t_analyze = now() - t0;
   t0 = now();
+  /* rule 3: a failed factorisation, or a pivot below piv_tol of its diagonal entry (an
+   * exact mechanism leaves a pivot of round-off size, ~1e-16 of the diagonal; regularised
+   * modes have ~reg = 1e-8), holds the particle and the numeric factorisation is redone */
+  const double piv_tol = 1e-3 * st->reg_frac;
+  unsigned char *flag = calloc((size_t)st->np, 1);
+  if (!flag)
+    return doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the pivot flags");
+  int rc = DOLINE_OK;
   for (int tries = 0;; tries++) {
     int ok = cholmod_l_factorize(st->A, st->L, &st->cc);
-    if (!ok || st->cc.status < CHOLMOD_OK)
-      return doline_error(st->cc.status == CHOLMOD_OUT_OF_MEMORY ? DOLINE_ENOMEM : DOLINE_ESINGULAR,
-                          "dem static: CHOLMOD factorisation failed (status %d)", st->cc.status);
-    if (st->cc.status != CHOLMOD_NOT_POSDEF)
+    if (!ok || st->cc.status < CHOLMOD_OK) {
+      rc = doline_error(st->cc.status == CHOLMOD_OUT_OF_MEMORY ? DOLINE_ENOMEM : DOLINE_ESINGULAR,
+                        "dem static: CHOLMOD factorisation failed (status %d)", st->cc.status);
       break;
-    const int64_t col = (int64_t)st->L->minor;
-    const int64_t dof = st->L->Perm ? ((const int64_t *)st->L->Perm)[col] : col;
-    const int part = (int)(dof / 3);
-    if (tries >= 64 || col >= st->n || st->held[dof]) {
-      const char *what = "xyz";
-      return doline_error(DOLINE_ESINGULAR,
-                          "dem static: stiffness matrix not positive definite at dof %c of particle "
-                          "ID %d after holding %d mechanism particles: a mechanism the rules "
-                          "(floating clusters, under-constrained particles) did not catch",
-                          what[dof % 3], st->ids[part], st->rep.nmechanism);
     }
-    hold_particle(st, part);
-    note_id(st->rep.mechanism_ids, &st->rep.nmechanism, st->ids[part]);
+    int bad = 0;
+    if (st->cc.status == CHOLMOD_NOT_POSDEF) {
+      const int64_t col = (int64_t)st->L->minor;
+      const int64_t dof = st->L->Perm ? ((const int64_t *)st->L->Perm)[col] : col;
+      if (col < st->n && !st->held[dof]) {
+        flag[dof / 3] = 1;
+        bad = 1;
+      } else {
+        bad = -1;
+      }
+    } else {
+      bad = small_pivots(st, piv_tol, flag);
+    }
+    if (bad == 0)
+      break;
+    if (bad < 0 || tries >= 64) {
+      rc = doline_error(DOLINE_ESINGULAR,
+                        "dem static: stiffness matrix not positive definite after holding %d "
+                        "mechanism particles (%d tries): a mechanism the rules did not resolve",
+                        st->rep.nmechanism, tries);
+      break;
+    }
+    for (int i = 0; i < st->np; i++)
+      if (flag[i]) {
+        flag[i] = 0;
+        hold_particle(st, i);
+        note_id(st->rep.mechanism_ids, &st->rep.nmechanism, st->ids[i]);
+      }
     st->rep.nheld_dof = 0;
     for (int d = 0; d < st->n; d++)
       st->rep.nheld_dof += st->held[d];
     impose_held(st);
   }
+  free(flag);
+  if (rc)
+    return rc;
   if (st->rep.nmechanism) {
     char b[256];
     id_list(b, sizeof b, st->rep.mechanism_ids, st->rep.nmechanism);
@@ -1087,14 +1166,16 @@ int dem_static_apply(dem_static *st, dem_sim *s, const double *du)
 
 /* ---------------------------------------------------------------- drivers */
 
-int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report *rep)
+/* One static step. */
+static int static_step(dem_sim *s, const dem_static_opts *opts, dem_static_report *rep,
+                       double *acc)
 {
   dem_static *st;
   int rc = dem_static_create(&st);
   if (rc)
     return rc;
   double *du = NULL;
-  if ((rc = dem_static_assemble(st, s, opts)))
+  if ((rc = assemble_impl(st, s, opts, acc)))
     goto out;
   if ((rc = dem_static_factorize(st)))
     goto out;
@@ -1105,12 +1186,58 @@ int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report 
   }
   if ((rc = dem_static_solve_rhs(st, NULL, du)))
     goto out;
+  if (acc)
+    for (int k = 0; k < st->np; k++)
+      for (int c = 0; c < 3; c++)
+        acc[3 * (int64_t)st->ids[k] + c] += du[3 * k + c];
   rc = dem_static_apply(st, s, du);
 out:
-  if (rep)
-    *rep = st->rep;
+  *rep = st->rep;
   free(du);
   dem_static_destroy(st);
+  return rc;
+}
+
+int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report *rep)
+{
+  dem_static_opts dflt;
+  dem_static_opts_default(&dflt);
+  if (!opts)
+    opts = &dflt;
+  const int iters = opts->iterations > 0 ? opts->iterations : 3;
+  const double target = opts->ratio > 0.0 ? opts->ratio : 1e-9;
+  dem_static_report tot, r;
+  memset(&tot, 0, sizeof tot);
+  int rc = DOLINE_OK;
+  double *acc = NULL;
+  if (opts->nextra > 0 && iters > 1) {
+    acc = calloc(3 * (size_t)(s->next_id > 0 ? s->next_id : 1), sizeof(double));
+    if (!acc)
+      return doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the accumulated displacement");
+  }
+  for (int it = 0; it < iters; it++) {
+    memset(&r, 0, sizeof r);
+    rc = static_step(s, opts, &r, acc);
+    if (it == 0) {
+      tot = r;
+      tot.ratio_first = r.ratio_after;
+    } else {
+      double ta = tot.t_assemble + r.t_assemble, tn = tot.t_analyze + r.t_analyze;
+      double tf = tot.t_factorize + r.t_factorize, ts = tot.t_solve + r.t_solve;
+      double tp = tot.t_apply + r.t_apply, rb = tot.ratio_before, rf = tot.ratio_first;
+      double dm = tot.du_max + r.du_max, rm = tot.rot_max + r.rot_max;
+      tot = r;
+      tot.t_assemble = ta, tot.t_analyze = tn, tot.t_factorize = tf, tot.t_solve = ts;
+      tot.t_apply = tp, tot.ratio_before = rb, tot.ratio_first = rf;
+      tot.du_max = dm, tot.rot_max = rm; /* bounds: sums of the steps' maxima */
+    }
+    tot.iterations = it + 1;
+    if (rc || !(r.ratio_after > target))
+      break;
+  }
+  free(acc);
+  if (rep)
+    *rep = tot;
   return rc;
 }
 
