@@ -1,0 +1,170 @@
+/* Issue 10, test 3: a bonded block (40 x 20 hexagonal lattice, radii 0.24-0.3 m, bonds
+ * only, surface gaps >= 1e-4 m) on a fixed bottom row, under gravity from rest.
+ *  a) The static solution and dynamic relaxation (local damping 0.7, to solve ratio 1e-6)
+ *     agree: displacement field within 1 % of the largest displacement. The static step
+ *     leaves the engine's solve ratio tiny (printed); cycling to 1e-6 afterwards takes few
+ *     steps, against the steps of relaxation from rest.
+ *  b) A cavity (particles within 1.6 m of the block centre) removed from the equilibrium:
+ *     the load on the rest (dem_static_excavate) equals the removed weight, upwards, to
+ *     1e-6 (the removed particles were in equilibrium to ratio 1e-9); the static increment
+ *     and the dynamic relaxation of the same removal agree within 1 % of the largest
+ *     increment, with the dynamic side relaxed to 1e-6, 1e-7 and 1e-8 in turn (the increment
+ *     is small against the total forces the ratio is measured on; the printed differences
+ *     show the dynamic side converging to the static one). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "check.h"
+#include "doline/dem.h"
+#include "doline/dem_static.h"
+#include "static_util.h"
+
+enum { NX = 40, NY = 20, NP = NX * NY };
+
+static dem_sim *block(int *ids)
+{
+  dem_sim *s;
+  dem_create(&s);
+  int mat = util_material(s);
+  const double R = 0.3, gap = 1e-4, rvar = 0.2;
+  util_lattice(s, mat, NX, NY, R, gap, rvar, 0.0, 0.0, ids);
+  dem_set_gap(s, gap + 2 * R * rvar + 1e-6);
+  dem_bonds_install(s, -1.0, NULL);
+  for (int c = 0; c < NX; c++)
+    dem_particle_fix(s, ids[c], DEM_FIX_ALL);
+  dem_set_gravity(s, 0.0, -9.81);
+  dem_set_damping(s, 0.7);
+  dem_set_threads(s, 2);
+  return s;
+}
+
+static void positions(dem_sim *s, int n, const int *ids, double *x, double *y)
+{
+  dem_get_field(s, DEM_X, n, ids, x);
+  dem_get_field(s, DEM_Y, n, ids, y);
+}
+
+/* max |(a1 - a0) - (b1 - b0)| / max |b1 - b0| over the particles listed */
+static double field_diff(int n, const double *ax0, const double *ay0, const double *ax1,
+                         const double *ay1, const double *bx0, const double *by0,
+                         const double *bx1, const double *by1, double *umax)
+{
+  double e = 0.0, m = 0.0;
+  for (int k = 0; k < n; k++) {
+    double ux = ax1[k] - ax0[k], uy = ay1[k] - ay0[k];
+    double vx = bx1[k] - bx0[k], vy = by1[k] - by0[k];
+    e = fmax(e, hypot(ux - vx, uy - vy));
+    m = fmax(m, hypot(vx, vy));
+  }
+  *umax = m;
+  return e / m;
+}
+
+typedef struct zone {
+  double x, y, r;
+} zone;
+
+static int in_zone(const dem_particle *p, void *ctx)
+{
+  const zone *z = ctx;
+  return hypot(p->x - z->x, p->y - z->y) < z->r;
+}
+
+int main(void)
+{
+  static int ids[NP], ids_b[NP];
+  static double x0[NP], y0[NP], xa[NP], ya[NP], xb[NP], yb[NP];
+  dem_sim *a = block(ids), *b = block(ids_b);
+  positions(a, NP, ids, x0, y0);
+
+  /* a) static (re-linearised steps) against dynamic relaxation from rest */
+  dem_static_report rep;
+  int rc = dem_static_solve(a, NULL, &rep);
+  CHECK(rc == DOLINE_OK);
+  const double own = dem_solve_ratio(a);
+  dem_cycle(a, 1);
+  const double eng1 = dem_solve_ratio(a);
+  printf("static: %d particles, %d bonds, %d steps; solve ratio before %.3e, after the first step "
+         "%.3e, after the last %.3e (own), %.3e (engine, one step); du_max %.4e m; assembly %.3f s, "
+         "analysis %.3f s, factorisation %.3f s, solve %.3f s, apply %.3f s\n", rep.nparticles,
+         rep.nbonds, rep.iterations, rep.ratio_before, rep.ratio_first, own, eng1, rep.du_max,
+         rep.t_assemble, rep.t_analyze, rep.t_factorize, rep.t_solve, rep.t_apply);
+  CHECK(rep.ratio_first <= 1e-3);
+  CHECK(eng1 <= 1e-8);
+  double ratio = 0.0;
+  int64_t s0 = dem_step(a);
+  CHECK(dem_cycle_to_equilibrium(a, 1e-6, 100000, &ratio) == DOLINE_OK);
+  const int64_t after_static = dem_step(a) - s0;
+  positions(a, NP, ids, xa, ya);
+
+  rc = dem_cycle_to_equilibrium(b, 1e-6, 5000000, &ratio);
+  CHECK(rc == DOLINE_OK);
+  const int64_t dyn_steps = dem_step(b);
+  positions(b, NP, ids_b, xb, yb);
+  double umax = 0.0;
+  double rel = field_diff(NP, x0, y0, xa, ya, x0, y0, xb, yb, &umax);
+  printf("gravity: static vs dynamic relaxation (ratio %.2e after %lld steps): max difference "
+         "%.3e of the max displacement %.4e m; steps to 1e-6 after the static step: %lld\n",
+         ratio, (long long)dyn_steps, rel, umax, (long long)after_static);
+  CHECK(rel <= 0.01);
+  CHECK(after_static <= 20); /* checked every 10 steps: already in equilibrium */
+
+  /* b) the cavity increment: static (a) against dynamic (b), from the same equilibrium.
+   * Both copies are first brought to the static equilibrium (bitwise the same state). */
+  dem_static_opts o;
+  dem_static_opts_default(&o);
+  o.iterations = 5;
+  o.ratio = 1e-12;
+  dem_destroy(a);
+  dem_destroy(b);
+  a = block(ids);
+  b = block(ids_b);
+  CHECK(dem_static_solve(a, &o, &rep) == DOLINE_OK);
+  CHECK(dem_static_solve(b, &o, &rep) == DOLINE_OK);
+  printf("equilibrium before the cavity: solve ratio %.2e\n", rep.ratio_after);
+  zone z = {0.5 * NX * 0.6, 0.5 * NY * 0.6 * 0.866, 1.6};
+  int del[NP], nd = 0;
+  double mass_removed = 0.0;
+  for (int k = 0; k < NP; k++) {
+    dem_particle p;
+    dem_particle_get(a, ids[k], &p);
+    if (in_zone(&p, &z)) {
+      del[nd++] = ids[k];
+      mass_removed += p.mass;
+    }
+  }
+  int keep[NP], nk = 0;
+  for (int k = 0; k < NP; k++) {
+    int gone = 0;
+    for (int q = 0; q < nd; q++)
+      gone |= del[q] == ids[k];
+    if (!gone)
+      keep[nk++] = ids[k];
+  }
+  positions(a, nk, keep, x0, y0);
+  rc = dem_static_excavate(a, nd, del, NULL, &rep);
+  CHECK(rc == DOLINE_OK);
+  printf("cavity: %d particles removed, weight %.6e N; load on the rest (%.6e, %.6e) N; static "
+         "increment in %d steps, ratio after %.2e, du_max %.4e m\n", nd, mass_removed * 9.81,
+         rep.load_fx, rep.load_fy, rep.iterations, rep.ratio_after, rep.du_max);
+  CHECK_REL(rep.load_fy, mass_removed * 9.81, 1e-6);
+  CHECK(fabs(rep.load_fx) <= 1e-6 * mass_removed * 9.81);
+  positions(a, nk, keep, xa, ya);
+  int ndel = 0;
+  CHECK(dem_particles_delete_if(b, in_zone, &z, &ndel) == DOLINE_OK);
+  CHECK(ndel == nd);
+  s0 = dem_step(b);
+  for (int k = 0; k < 3; k++) {
+    static const double target[3] = {1e-6, 1e-7, 1e-8};
+    CHECK(dem_cycle_to_equilibrium(b, target[k], 5000000, &ratio) == DOLINE_OK);
+    positions(b, nk, keep, xb, yb);
+    rel = field_diff(nk, x0, y0, xa, ya, x0, y0, xb, yb, &umax);
+    printf("cavity: dynamic relaxation to %.0e (%lld steps): static - dynamic increment %.3e of "
+           "the max increment %.4e m\n", target[k], (long long)(dem_step(b) - s0), rel, umax);
+    CHECK(rel <= 0.01);
+  }
+  dem_destroy(a);
+  dem_destroy(b);
+  return check_report("test_static_gravity");
+}
