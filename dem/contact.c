@@ -28,7 +28,7 @@ static inline __attribute__((always_inline)) void pair_forces(dem_sim *s, const 
   double *restrict out = pr->out;
   const int n = p->n;
   int any_anneal = 0;
-#pragma omp parallel for schedule(static) num_threads(s->nthreads) if (DEM_PAR(n)) reduction(| : any_anneal)
+#pragma omp parallel for schedule(dynamic, DEM_CHUNK) num_threads(s->nthreads) if (DEM_PAR(n)) reduction(| : any_anneal)
   for (int i = 0; i < n; i++) {
     double sx = 0.0, sy = 0.0, sm = 0.0, sf = 0.0;
     const double xi = x[i], yi = y[i], ri = r[i], vxi = vx[i], vyi = vy[i], wi = w[i];

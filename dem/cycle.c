@@ -31,7 +31,7 @@ static inline __attribute__((always_inline)) void update_impl(dem_sim *s, const 
   const double *restrict po = pr->out, *restrict bo = bd->out;
   double *restrict blk = s->blk;
   int moved = 0;
-#pragma omp parallel for schedule(static) num_threads(s->nthreads) if (DEM_PAR(n)) reduction(| : moved)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(s->nthreads) if (DEM_PAR(n)) reduction(| : moved)
   for (int b = 0; b < nblk; b++) {
     double num = 0.0, den = 0.0, eb = 0.0, ed = 0.0, ek = 0.0;
     const int i1 = (b + 1) * DEM_BLOCK < n ? (b + 1) * DEM_BLOCK : n;

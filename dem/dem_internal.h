@@ -40,6 +40,11 @@
 /* Threads only pay for loops of some thousands of items (fork/join costs microseconds). */
 #define DEM_PAR(n) ((n) >= s->par_min)
 
+/* Particle loops are scheduled dynamically in chunks: on a shared machine a descheduled
+ * thread's work is taken over instead of stalling the barrier. Which thread computes an
+ * item never changes its result (per-item outputs, fixed-order sums). */
+#define DEM_CHUNK 512
+
 static inline uint64_t dem_key(int a, int b)
 {
   return a < b ? ((uint64_t)(uint32_t)a << 32) | (uint32_t)b

@@ -655,3 +655,60 @@ int dem_compact(dem_sim *s, const unsigned char *del)
   s->dirty = 1;
   return DOLINE_OK;
 }
+
+int dem_lists_reserve(dem_sim *s, int npair, int nbond, int nwc);
+int dem_lists_reserve(dem_sim *s, int npair, int nbond, int nwc)
+{
+  int rc;
+  if ((rc = pairs_reserve(&s->pr, npair)) || (rc = dem_bonds_reserve(&s->bd, nbond)) ||
+      (rc = wc_reserve(&s->wc, nwc)))
+    return rc;
+  return DOLINE_OK;
+}
+
+/* Rebuilds the derived lists (pair ranges, incidence CSR, wall-contact ranges, bond CSR,
+ * per-pair stiffness and dashpot coefficients) from restored pair/bond/wall-contact lists,
+ * WITHOUT sorting or re-listing (restart: the next steps must be those of the original run). */
+int dem_relink(dem_sim *s);
+int dem_relink(dem_sim *s)
+{
+  dem_particles *p = &s->p;
+  int n = p->n, rc;
+  if ((rc = perm_reserve(s, n + 1)) ||
+      (rc = dem_grow((void **)&s->pr_start, sizeof(int), &s->pr_start_cap, n + 1)) ||
+      (rc = dem_grow((void **)&s->wc_off, sizeof(int), &s->off_cap, n + 1)))
+    return rc;
+  memset(s->pr_start, 0, sizeof(int) * (size_t)(n + 1));
+  for (int k = 0; k < s->pr.n; k++) {
+    if (k && s->pr.i[k] < s->pr.i[k - 1])
+      return doline_error(DOLINE_ECORRUPT, "dem: pair list not ordered by first particle");
+    s->pr_start[s->pr.i[k] + 1]++;
+  }
+  for (int i = 0; i < n; i++)
+    s->pr_start[i + 1] += s->pr_start[i];
+  memset(s->wc_off, 0, sizeof(int) * (size_t)(n + 1));
+  for (int k = 0; k < s->wc.n; k++)
+    s->wc_off[s->wc.i[k] + 1]++;
+  for (int i = 0; i < n; i++)
+    s->wc_off[i + 1] += s->wc_off[i];
+  for (int k = 0; k < s->pr.n; k++) {
+    int i = s->pr.i[k], j = s->pr.j[k];
+    s->pr.mix[k] = p->mat[i] * s->nmat + p->mat[j];
+    const dem_mix *cm = &s->mix[s->pr.mix[k]];
+    const double kn = dem_pair_kn(cm, p->r[i], p->r[j]), mc = p->m[i] * p->m[j] / (p->m[i] + p->m[j]);
+    s->pr.kn[k] = kn;
+    s->pr.cn[k] = 2.0 * cm->damp_n * sqrt(mc * kn);
+    s->pr.cs[k] = 2.0 * cm->damp_s * sqrt(mc * kn * cm->inv_kratio);
+    s->pr.bonded[k] = 0;
+    s->pr.anneal_req[k] = 0;
+    s->pr.out[3 * k] = s->pr.out[3 * k + 1] = s->pr.out[3 * k + 2] = 0.0;
+  }
+  for (int k = 0; k < s->bd.n; k++) {
+    s->bd.brk[k] = 0;
+    s->bd.out[3 * k] = s->bd.out[3 * k + 1] = s->bd.out[3 * k + 2] = 0.0;
+  }
+  if ((rc = build_csr(s)) || (rc = dem_bond_csr(s)))
+    return rc;
+  int nblk = (n + DEM_BLOCK - 1) / DEM_BLOCK + 1;
+  return dem_grow((void **)&s->blk, sizeof(double), &s->blk_cap, 8 * nblk);
+}

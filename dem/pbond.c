@@ -31,7 +31,7 @@ void dem_bond_forces(dem_sim *s, int want_ratio)
   unsigned char *restrict state = b->state;
   const double *restrict kbn = b->kbn;
   const dem_mix *mix = s->mix;
-#pragma omp parallel for schedule(static) num_threads(s->nthreads) if (DEM_PAR(n)) reduction(| : any)
+#pragma omp parallel for schedule(dynamic, DEM_CHUNK) num_threads(s->nthreads) if (DEM_PAR(n)) reduction(| : any)
   for (int i = 0; i < n; i++) {
     double sx = 0.0, sy = 0.0, sm = 0.0, sf = 0.0;
     const double xi = x[i], yi = y[i], ri = r[i], vxi = vx[i], vyi = vy[i], wi = w[i];

@@ -203,6 +203,14 @@ int dem_breaks_count(const dem_sim *sim);
 const dem_break *dem_breaks(const dem_sim *sim);    /* valid until the next cycle */
 int dem_contacts_get(dem_sim *sim, dem_contact_info *out, int cap, int *n);
 
+/* ---- snapshot and restart ---- */
+/* Writes the complete state (particles, contacts with shear history, bonds with forces and
+ * moments, walls, break events, step, time) to a binary file, atomically, with a CRC-32.
+ * Restart on the same build gives the bitwise-identical continuation. */
+int dem_snapshot_write(const dem_sim *sim, const char *path);
+/* Creates a simulation from a snapshot (DOLINE_ECORRUPT for a damaged file). */
+int dem_snapshot_read(dem_sim **sim, const char *path);
+
 /* ---- cycling ---- */
 int dem_cycle(dem_sim *sim, int64_t nsteps);
 /* Cycles until the solve ratio (mean |unbalanced force| / mean applied force, PFC's
