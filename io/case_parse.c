@@ -866,6 +866,12 @@ static int make_case(const char *name, const char *dir, doline_case **out)
 
 int doline_case_parse_string(const char *text, const char *name, doline_case **out)
 {
+  return doline_case_parse_string_at(text, name, NULL, out);
+}
+
+int doline_case_parse_string_at(const char *text, const char *name, const char *dir,
+                                doline_case **out)
+{
   if (!out)
     return doline_error(DOLINE_EINVAL, "case: NULL output handle");
   *out = NULL;
@@ -873,8 +879,10 @@ int doline_case_parse_string(const char *text, const char *name, doline_case **o
     return doline_error(DOLINE_EINVAL, "case: NULL text");
   if (!name)
     name = "(string)";
+  if (!dir || !*dir)
+    dir = ".";
   doline_case *c = NULL;
-  int rc = make_case(name, ".", &c);
+  int rc = make_case(name, dir, &c);
   if (rc)
     return rc;
   if (!(c->text = dup_str(text))) {

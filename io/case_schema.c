@@ -37,7 +37,7 @@ static const doline_section_spec sections[] = {
 
 static const doline_key_spec keys[] = {
   /* ------------------------------------------------------------ [case] */
-  STR("case", "name", REQ, NULL, "run name; output files are named after it"),
+  STR("case", "name", REQ, NULL, "run name; the run writes into [output] directory/NAME"),
   STR("case", "description", 0, "", "free text kept with the results"),
   ENUM("case", "mode", "hybrid|dem|bem", "hybrid",
        "hybrid: DEM patch in a BEM far field (DESIGN 5); dem: full-DEM box; bem: elastic far field only"),
@@ -130,6 +130,11 @@ static const doline_key_spec keys[] = {
   DBL("bem", "far_element_size", "m", 0, 1e4, MINO, "10 m", "element length along the far box sides"),
   ENUM("bem", "load", "gravity|uniform", "gravity",
        "initial stress at the cavity: the geostatic gradient, or uniform at the centre value as Kirsch assumes (DESIGN 8)"),
+  ENUM("bem", "mode", "box|halfplane|fullplane", "box",
+       "mode = bem: the [domain] box (free top, roller sides, fixed bottom), a half plane (free surface, no box) or the full plane (cavity only, as Kirsch)"),
+  INT("bem", "cavity_elements", 8, 4096, 0, "64", "quadratic elements on the cavity (bem-bench --elements)"),
+  DBL("bem", "fixed_depth_ratio", "1", 0, 1e3, MINO, "4",
+      "d/h: the fixed point at depth d below the cavity axis of the Mindlin and half-plane displacements (paper B3: 4 or 11.43)"),
 
   /* ------------------------------------------------------------ [void] */
   ENUM("void", "method", "M1|M2|M3|M4|growth", "growth",
@@ -178,6 +183,8 @@ static const doline_key_spec keys[] = {
   ENUM("output", "picture_colour", "displacement|shear|material", "displacement",
        "colouring of particle pictures: displacement, max shear stress or material"),
   DBL("output", "profile_spacing", "m", 0, 100, MINO, "1 m", "spacing of the surface profile samples"),
+  DBL("output", "profile_half_width", "m", 0, 1e5, 0, "0 m",
+      "surface profile samples x in [-w, w] about the box centre; 0: the whole [domain] width"),
   DBL("output", "depression_threshold", "1", 0, 1, MINO | MAXO, "5 %",
       "Di is the width where subsidence exceeds this fraction of De (DESIGN 3)"),
   BOOL("output", "xdmf", "true", "write an XDMF sidecar so ParaView opens the snapshots"),

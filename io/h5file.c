@@ -688,3 +688,93 @@ int doline_h5_table_column(doline_h5 *h, const char *path, const char *column, d
     *n = d[0];
   return rc;
 }
+
+/* ---------------------------------------------------------------- string lists */
+
+int doline_h5_write_strings(doline_h5 *h, const char *path, size_t n, const char *const *strs)
+{
+  if (!h || !path || (!strs && n))
+    return doline_error(DOLINE_EINVAL, "HDF5 strings %s: NULL argument", path ? path : "(null)");
+  if (exists(h, path))
+    return doline_error(DOLINE_EINVAL, "%s: %s: dataset exists already", h->path, path);
+  for (size_t i = 0; i < n; i++)
+    if (!strs[i])
+      return doline_error(DOLINE_EINVAL, "%s: %s: string %zu is NULL", h->path, path, i);
+  int rc = DOLINE_OK;
+  hsize_t d = n;
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, H5T_VARIABLE);
+  H5Tset_cset(type, H5T_CSET_UTF8);
+  hid_t space = H5Screate_simple(1, &d, NULL);
+  hid_t lcpl = lcpl_parents();
+  hid_t ds = H5Dcreate2(h->file, path, type, space, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+  if (ds < 0)
+    rc = H5FAIL(DOLINE_EIO, h, path, "cannot create dataset");
+  else if (n && H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, strs) < 0)
+    rc = H5FAIL(DOLINE_EIO, h, path, "cannot write dataset");
+  if (ds >= 0)
+    H5Dclose(ds);
+  H5Pclose(lcpl);
+  H5Sclose(space);
+  H5Tclose(type);
+  return rc;
+}
+
+void doline_h5_free_strings(char **strs, size_t n)
+{
+  if (!strs)
+    return;
+  for (size_t i = 0; i < n; i++)
+    free(strs[i]);
+  free(strs);
+}
+
+int doline_h5_read_strings(doline_h5 *h, const char *path, char ***strs, size_t *n)
+{
+  if (!h || !path || !strs || !n)
+    return doline_error(DOLINE_EINVAL, "HDF5 strings: NULL argument");
+  *strs = NULL;
+  *n = 0;
+  if (!exists(h, path))
+    return doline_error(DOLINE_EINVAL, "%s: %s: no such dataset", h->path, path);
+  hid_t ds = H5Dopen2(h->file, path, H5P_DEFAULT);
+  if (ds < 0)
+    return H5FAIL(DOLINE_ECORRUPT, h, path, "cannot open dataset");
+  int rc = DOLINE_OK;
+  hid_t ftype = H5Dget_type(ds), space = H5Dget_space(ds);
+  hssize_t np = space >= 0 ? H5Sget_simple_extent_npoints(space) : -1;
+  if (ftype < 0 || H5Tget_class(ftype) != H5T_STRING || H5Tis_variable_str(ftype) <= 0 || np < 0 ||
+      H5Sget_simple_extent_ndims(space) != 1) {
+    rc = doline_error(DOLINE_EINVAL, "%s: %s: not a 1-D list of variable-length strings", h->path, path);
+  } else {
+    size_t cnt = (size_t)np;
+    char **raw = calloc(cnt ? cnt : 1, sizeof *raw);
+    char **out = calloc(cnt ? cnt : 1, sizeof *out);
+    hid_t mt = H5Tcopy(H5T_C_S1);
+    H5Tset_size(mt, H5T_VARIABLE);
+    H5Tset_cset(mt, H5Tget_cset(ftype));
+    if (!raw || !out)
+      rc = doline_error(DOLINE_ENOMEM, "%s: out of memory", h->path);
+    else if (cnt && H5Dread(ds, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw) < 0)
+      rc = H5FAIL(DOLINE_ECORRUPT, h, path, "cannot read dataset");
+    for (size_t i = 0; i < cnt && raw && out && !rc; i++)
+      if (!(out[i] = dup_str(raw[i] ? raw[i] : "")))
+        rc = doline_error(DOLINE_ENOMEM, "%s: out of memory", h->path);
+    if (raw && cnt)
+      H5Dvlen_reclaim(mt, space, H5P_DEFAULT, raw);
+    free(raw);
+    H5Tclose(mt);
+    if (rc) {
+      doline_h5_free_strings(out, cnt);
+    } else {
+      *strs = out;
+      *n = cnt;
+    }
+  }
+  if (space >= 0)
+    H5Sclose(space);
+  if (ftype >= 0)
+    H5Tclose(ftype);
+  H5Dclose(ds);
+  return rc;
+}

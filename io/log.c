@@ -13,6 +13,7 @@
 static doline_log_level log_level = DOLINE_LOG_INFO;
 static FILE *log_stream = NULL;
 static FILE *open_line = NULL;
+static FILE *log_copy = NULL; /* a second sink, e.g. a run's log file */
 
 static const char *const level_names[] = {"error", "warn", "info", "debug"};
 
@@ -45,6 +46,8 @@ int doline_log_level_parse(const char *word, doline_log_level *level)
 }
 
 void doline_log_set_stream(FILE *stream) { log_stream = stream; }
+
+void doline_log_set_copy(FILE *copy) { log_copy = copy; }
 
 FILE *doline__log_stream(void) { return log_stream ? log_stream : stderr; }
 
@@ -95,4 +98,8 @@ void doline_log(doline_log_level level, const char *fmt, ...)
     open_line = NULL;
   fputs(line, out);
   fflush(out);
+  if (log_copy && log_copy != out) {
+    fputs(line, log_copy);
+    fflush(log_copy);
+  }
 }

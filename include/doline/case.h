@@ -102,6 +102,21 @@ int doline_case_load(const char *path, doline_case **out);
  * relative paths are taken relative to the current directory. */
 int doline_case_parse_string(const char *text, const char *name, doline_case **out);
 
+/* The same with relative paths taken relative to dir (NULL: the current directory), as if
+ * the text had been read from a file in dir: for case texts derived from a file (overrides). */
+int doline_case_parse_string_at(const char *text, const char *name, const char *dir,
+                                doline_case **out);
+
+/* Text overrides (ensembles, `doline run --set`): *out receives a malloc'ed copy of text in
+ * which key of [section] has the raw value `value` (as it would be written in the file, units
+ * allowed). An existing `key = ...` line of the section is replaced in place (so line numbers
+ * of messages stay those of the file); otherwise the line is inserted right after the
+ * section header, or a new section is appended at the end. The result is not validated:
+ * parse it. DOLINE_EINVAL for names with characters a case file cannot hold or a value with
+ * a newline. */
+int doline_case_text_override(const char *text, const char *section, const char *key,
+                              const char *value, char **out);
+
 void doline_case_destroy(doline_case *c);
 
 /* Typed getters. section is concrete ("material.mud"); the default applies when the key is

@@ -55,6 +55,10 @@ int doline_log_level_parse(const char *word, doline_log_level *level);
 /* Stream of the log lines; NULL restores stderr. The stream is not owned (never closed). */
 void doline_log_set_stream(FILE *stream);
 
+/* A second stream that receives a copy of every line written (e.g. a run's log file, while
+ * the terminal keeps the lines too); NULL: none. Not owned (never closed). */
+void doline_log_set_copy(FILE *copy);
+
 /* Writes one message (a trailing newline is added when missing). */
 void doline_log(doline_log_level level, const char *fmt, ...) DOLINE_PRINTF(2, 3);
 
@@ -227,6 +231,14 @@ int doline_h5_table_size(doline_h5 *h, const char *path, size_t *ncol, size_t *n
 /* Reads one column by name into a malloc'ed array of *n values (caller frees). */
 int doline_h5_table_column(doline_h5 *h, const char *path, const char *column,
                            double **data, size_t *n);
+
+/* Lists of strings (names, statuses, messages of a summary): a 1-D dataset of variable-length
+ * UTF-8 strings. write: n strings (none NULL); an existing dataset is an error (DOLINE_EINVAL).
+ * read: *strs receives n malloc'ed strings in a malloc'ed array, freed with
+ * doline_h5_free_strings(*strs, *n). */
+int doline_h5_write_strings(doline_h5 *h, const char *path, size_t n, const char *const *strs);
+int doline_h5_read_strings(doline_h5 *h, const char *path, char ***strs, size_t *n);
+void doline_h5_free_strings(char **strs, size_t n);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,102 @@
+/* doline run: one case (DESIGN.md section 1). Loads and checks the case, then writes into
+ * [output] directory/NAME: run.h5 (the case text, build version, start and end time,
+ * status, results), run.log, and the mode's outputs. Without CASE it runs the built-in
+ * quick-start case (cases/quickstart-bem.ini as it was at build time). */
+#include <stdio.h>
+#include <string.h>
+
+#include "run.h"
+
+const char cmd_run_summary[] = "run a case file (mode bem; dem and hybrid come with issues 5 and 7)";
+
+static void usage(FILE *f)
+{
+  fprintf(f,
+          "usage: doline run [--output DIR] [--set SECTION.KEY=VALUE]... [--quiet] [CASE]\n"
+          "Runs the case file CASE; without CASE the built-in quick-start case (%s).\n"
+          "  --output DIR   write into DIR/NAME instead of [output] directory/NAME (NAME: [case] name)\n"
+          "  --set S.K=V    override key K of section [S] as if the file said `K = V`\n"
+          "                 (e.g. --set void.depth=30m, --set material.salt.bem_modulus=2GPa)\n"
+          "  --quiet        no progress line\n"
+          "Writes NAME/run.h5 (case text, version, times, status, /profile and /results tables),\n"
+          "run.log, profile.csv and profile.png. Modes dem and hybrid are not in this build yet.\n"
+          "Exit status: 0 ok, 1 run failed, 2 bad input (nothing is written then).\n",
+          run_default_case_name);
+}
+
+/* "material.mud.density=2 GPa" -> section "material.mud", key "density", value "2 GPa". */
+static int parse_set(char *arg, run_override *o)
+{
+  char *eq = strchr(arg, '=');
+  if (!eq)
+    return 0;
+  *eq = '\0';
+  char *dot = strrchr(arg, '.');
+  if (!dot || dot == arg || !dot[1])
+    return 0;
+  *dot = '\0';
+  o->section = arg;
+  o->key = dot + 1;
+  o->value = eq + 1;
+  return 1;
+}
+
+int cmd_run(int argc, char **argv)
+{
+  run_request rq = {0};
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+      usage(stdout);
+      return 0;
+    }
+    if (!strcmp(a, "--quiet")) {
+      rq.quiet = 1;
+    } else if (!strcmp(a, "--output") || !strcmp(a, "--set")) {
+      if (i + 1 >= argc) {
+        fprintf(stderr, "doline run: %s needs a value (see --help)\n", a);
+        return 2;
+      }
+      if (a[2] == 'o') {
+        rq.output_root = argv[++i];
+      } else {
+        if (rq.noverrides == RUN_MAX_OVERRIDES) {
+          fprintf(stderr, "doline run: at most %d --set options\n", RUN_MAX_OVERRIDES);
+          return 2;
+        }
+        char *v = argv[++i];
+        if (!parse_set(v, &rq.overrides[rq.noverrides])) {
+          fprintf(stderr, "doline run: --set '%s': expected SECTION.KEY=VALUE, e.g. void.depth=30m\n", v);
+          return 2;
+        }
+        rq.noverrides++;
+      }
+    } else if (a[0] == '-' && a[1]) {
+      fprintf(stderr, "doline run: unknown option %s (see --help)\n", a);
+      return 2;
+    } else if (rq.case_path) {
+      fprintf(stderr, "doline run: one case at a time ('%s' and '%s'); use doline ensemble for several\n",
+              rq.case_path, a);
+      return 2;
+    } else {
+      rq.case_path = a;
+    }
+  }
+  if (!rq.case_path) {
+    rq.case_text = run_default_case_text;
+    rq.case_name = run_default_case_name;
+  }
+  run_report rep;
+  int st = run_execute(&rq, &rep);
+  if (st != RUN_OK) {
+    fprintf(stderr, "doline run: %s\n", rep.message);
+    return st;
+  }
+  const run_results *r = &rep.res;
+  printf("%s: ok in %.2f s: Uy above the cavity %.4f mm, peak subsidence %.4f mm at x = %g m, "
+         "peak uplift %.4f mm, peak |Ux| %.4f mm\n",
+         rep.name, rep.wall, 1e3 * r->uy_axis, 1e3 * r->peak_subsidence, r->x_peak_subsidence,
+         1e3 * r->peak_uplift, 1e3 * r->peak_ux);
+  printf("wrote %s/{%s,%s,%s,%s}\n", rep.dir, RUN_FILE, RUN_LOG, RUN_CSV, RUN_PNG);
+  return 0;
+}

@@ -1,0 +1,469 @@
+/* The run framework (run.h): case loading with overrides, output directory, log file, HDF5
+ * run file with status, progress line, dispatch on [case] mode. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "run.h"
+
+const char *const run_result_names[RUN_NRESULTS] = {"uy_axis", "peak_subsidence", "x_peak_subsidence",
+                                                     "peak_uplift", "peak_ux", "depth", "radius"};
+const char *const run_result_units[RUN_NRESULTS] = {"m", "m", "m", "m", "m", "m", "m"};
+
+void run_results_to_row(const run_results *r, double row[RUN_NRESULTS])
+{
+  row[0] = r->uy_axis;
+  row[1] = r->peak_subsidence;
+  row[2] = r->x_peak_subsidence;
+  row[3] = r->peak_uplift;
+  row[4] = r->peak_ux;
+  row[5] = r->depth;
+  row[6] = r->radius;
+}
+
+void run_results_from_row(const double row[RUN_NRESULTS], run_results *r)
+{
+  r->uy_axis = row[0];
+  r->peak_subsidence = row[1];
+  r->x_peak_subsidence = row[2];
+  r->peak_uplift = row[3];
+  r->peak_ux = row[4];
+  r->depth = row[5];
+  r->radius = row[6];
+}
+
+double run_now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void run_utc_now(char buf[32])
+{
+  time_t t = time(NULL);
+  struct tm tm;
+  gmtime_r(&t, &tm);
+  strftime(buf, 32, "%Y-%m-%dT%H:%M:%SZ", &tm);
+}
+
+int run_mkdirs(const char *path)
+{
+  size_t n = strlen(path);
+  if (n == 0 || n >= 4096)
+    return doline_error(DOLINE_EINVAL, "output directory '%s': empty or too long", path);
+  char buf[4096];
+  memcpy(buf, path, n + 1);
+  for (size_t i = 1; i <= n; i++) {
+    if (buf[i] != '/' && buf[i] != '\0')
+      continue;
+    char keep = buf[i];
+    buf[i] = '\0';
+    struct stat st;
+    if (mkdir(buf, 0777) != 0) {
+      int e = errno;
+      if (e != EEXIST || stat(buf, &st) != 0 || !S_ISDIR(st.st_mode))
+        return doline_error(DOLINE_EIO, "cannot create the output directory %s: %s", buf,
+                            e == EEXIST ? "exists and is not a directory" : strerror(e));
+    }
+    buf[i] = keep;
+  }
+  return DOLINE_OK;
+}
+
+/* Reads a whole (small) text file; the case parser checks what it holds. */
+static int read_text(const char *path, char **text)
+{
+  *text = NULL;
+  FILE *f = fopen(path, "rb");
+  if (!f)
+    return doline_error(DOLINE_EIO, "%s: cannot open the case file: %s", path, strerror(errno));
+  struct stat st;
+  if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+    fclose(f);
+    return doline_error(DOLINE_EIO, "%s: cannot read the case file: %s", path, strerror(EISDIR));
+  }
+  size_t cap = 4096, n = 0;
+  char *buf = malloc(cap);
+  int rc = DOLINE_OK;
+  while (buf) {
+    if (n + 1 >= cap) {
+      if (cap >= (1u << 20)) {
+        rc = doline_error(DOLINE_EPARSE, "%s: too large for a case file; allowed: at most 1 MiB", path);
+        break;
+      }
+      char *nb = realloc(buf, cap * 2);
+      if (!nb)
+        break;
+      buf = nb;
+      cap *= 2;
+    }
+    size_t got = fread(buf + n, 1, cap - 1 - n, f);
+    n += got;
+    if (got == 0)
+      break;
+  }
+  if (!buf)
+    rc = doline_error(DOLINE_ENOMEM, "%s: out of memory", path);
+  else if (!rc && ferror(f))
+    rc = doline_error(DOLINE_EIO, "%s: cannot read the case file: %s", path, strerror(errno));
+  else if (!rc && memchr(buf, '\0', n))
+    rc = doline_error(DOLINE_EPARSE, "%s: binary data (a NUL byte): not a text case file; allowed: UTF-8 text", path);
+  fclose(f);
+  if (rc) {
+    free(buf);
+    return rc;
+  }
+  buf[n] = '\0';
+  *text = buf;
+  return DOLINE_OK;
+}
+
+static char *dup_s(const char *s)
+{
+  size_t n = strlen(s) + 1;
+  char *d = malloc(n);
+  if (d)
+    memcpy(d, s, n);
+  return d;
+}
+
+int run_case_text(const run_request *rq, char **text, char **dir)
+{
+  *text = NULL;
+  if (dir)
+    *dir = NULL;
+  char *t = NULL;
+  int rc;
+  if (rq->case_path) {
+    rc = read_text(rq->case_path, &t);
+  } else if (rq->case_text) {
+    t = dup_s(rq->case_text);
+    rc = t ? DOLINE_OK : doline_error(DOLINE_ENOMEM, "out of memory");
+  } else {
+    rc = doline_error(DOLINE_EINVAL, "no case given");
+  }
+  for (size_t i = 0; !rc && i < rq->noverrides; i++) {
+    char *nt = NULL;
+    const run_override *o = &rq->overrides[i];
+    rc = doline_case_text_override(t, o->section, o->key, o->value, &nt);
+    free(t);
+    t = nt;
+  }
+  if (rc) {
+    free(t);
+    return rc;
+  }
+  if (dir) {
+    const char *p = rq->case_path, *slash = p ? strrchr(p, '/') : NULL;
+    char *d = NULL;
+    if (slash) {
+      size_t n = slash == p ? 1 : (size_t)(slash - p);
+      if ((d = malloc(n + 1))) {
+        memcpy(d, p, n);
+        d[n] = '\0';
+      }
+    } else {
+      d = dup_s(".");
+    }
+    if (!d) {
+      free(t);
+      return doline_error(DOLINE_ENOMEM, "out of memory");
+    }
+    *dir = d;
+  }
+  *text = t;
+  return DOLINE_OK;
+}
+
+static int load_case(const run_request *rq, doline_case **c)
+{
+  *c = NULL;
+  if (rq->case_path && rq->noverrides == 0)
+    return doline_case_load(rq->case_path, c);
+  char *text = NULL, *dir = NULL;
+  int rc = run_case_text(rq, &text, &dir);
+  if (!rc)
+    rc = doline_case_parse_string_at(text, rq->case_path ? rq->case_path : rq->case_name, dir, c);
+  free(text);
+  free(dir);
+  return rc;
+}
+
+int run_output_dir(const run_request *rq, const doline_case *c, char **dir)
+{
+  *dir = NULL;
+  if (rq->task_dir) {
+    *dir = dup_s(rq->task_dir);
+  } else {
+    const char *root = rq->output_root, *name = "";
+    if (!root)
+      doline_case_get_string(c, "output", "directory", &root);
+    doline_case_get_string(c, "case", "name", &name);
+    size_t n = strlen(root) + strlen(name) + 2;
+    if ((*dir = malloc(n)))
+      snprintf(*dir, n, "%s/%s", root, name);
+  }
+  return *dir ? DOLINE_OK : doline_error(DOLINE_ENOMEM, "out of memory");
+}
+
+/* The case name names a directory: one plain path component. */
+static int check_name(const doline_case *c, const char *name)
+{
+  int line = doline_case_line(c, "case", "name");
+  if (!*name || !strcmp(name, ".") || !strcmp(name, "..") || strchr(name, '/') || strlen(name) > 200)
+    return doline_error(DOLINE_EPARSE, "%s:%d: [case] name: '%s' cannot name the output directory; allowed: 1-200 characters, no '/', not '.' or '..'",
+                        doline_case_path(c), line, name);
+  return DOLINE_OK;
+}
+
+static void set_msg(run_report *rep, int status, const char *msg)
+{
+  rep->status = status;
+  snprintf(rep->message, sizeof rep->message, "%s", msg);
+}
+
+int run_file_read(const char *path, char **status, char **case_text, char **message, double *wall,
+                  run_results *res, int *have_results)
+{
+  if (status)
+    *status = NULL;
+  if (case_text)
+    *case_text = NULL;
+  if (message)
+    *message = NULL;
+  if (have_results)
+    *have_results = 0;
+  doline_h5 *h = NULL;
+  int rc = doline_h5_open(path, 0, &h);
+  if (rc)
+    return rc;
+  if (status)
+    rc = doline_h5_get_attr(h, "/", "status", status);
+  if (!rc && case_text)
+    rc = doline_h5_get_case_text(h, case_text);
+  if (!rc && message && doline_h5_get_attr(h, "/", "message", message)) {
+    *message = NULL; /* only failed runs have one */
+    doline_error_clear();
+  }
+  char *w = NULL;
+  if (!rc && wall) {
+    *wall = NAN;
+    if (!doline_h5_get_attr(h, "/", "wall_time", &w))
+      *wall = strtod(w, NULL);
+    free(w);
+  }
+  if (!rc && res && doline_h5_exists(h, "/results") == 1) {
+    double row[RUN_NRESULTS];
+    int ok = 1;
+    for (int k = 0; k < RUN_NRESULTS && ok; k++) {
+      double *col = NULL;
+      size_t n = 0;
+      if (doline_h5_table_column(h, "/results", run_result_names[k], &col, &n) || n != 1)
+        ok = 0;
+      else
+        row[k] = col[0];
+      free(col);
+    }
+    if (ok) {
+      run_results_from_row(row, res);
+      char *s = NULL;
+      if (!doline_h5_get_attr(h, "/", "seed", &s))
+        res->seed = strtoll(s, NULL, 10);
+      free(s);
+      if (have_results)
+        *have_results = 1;
+    }
+    doline_error_clear();
+  }
+  doline_h5_close(h);
+  if (rc) {
+    if (status) {
+      free(*status);
+      *status = NULL;
+    }
+    if (case_text) {
+      free(*case_text);
+      *case_text = NULL;
+    }
+  }
+  return rc;
+}
+
+static int mode_unavailable(const doline_case *c, const char *mode, run_report *rep)
+{
+  const char *what = !strcmp(mode, "dem") ? "the full-DEM cavity run is built by issue 5 (full-DEM cavity benchmark and void installation M1-M4, on the DEM core of issue 4)"
+                                          : "the hybrid DEM-BEM run is built by issue 7 (hybrid DEM-BEM coupling)";
+  char msg[700];
+  snprintf(msg, sizeof msg, "%s:%d: [case] mode = %s is not available in this build: %s; allowed here: mode = bem",
+           doline_case_path(c), doline_case_line(c, "case", "mode"), mode, what);
+  set_msg(rep, RUN_BAD_INPUT, msg);
+  return rep->status;
+}
+
+/* The run proper once the output directory exists. */
+static int run_bem_mode(const doline_case *c, run_bem *b, const char *dir, int quiet, run_report *rep)
+{
+  char path[4200], t_start[32], t_end[32], buf[512];
+  snprintf(path, sizeof path, "%s/%s", dir, RUN_LOG);
+  FILE *logf = fopen(path, "w");
+  if (!logf) {
+    doline_error(DOLINE_EIO, "cannot write the log %s: %s", path, strerror(errno));
+    set_msg(rep, RUN_FAILED, doline_errmsg());
+    return rep->status;
+  }
+  doline_log_set_copy(logf);
+  double t0 = run_now();
+  run_utc_now(t_start);
+  const char *name = "";
+  doline_case_get_string(c, "case", "name", &name);
+  doline_log_info("run %s (%s): doline %s [%s], output %s", name, doline_case_path(c), doline_version(),
+                  doline_build_features(), dir);
+  run_bem_describe(b, buf, sizeof buf);
+  doline_log_info("%s", buf);
+
+  snprintf(path, sizeof path, "%s/%s", dir, RUN_FILE);
+  doline_h5 *h5 = NULL;
+  long long seed = 0;
+  doline_case_get_int(c, "case", "seed", &seed);
+  char seedtxt[32];
+  snprintf(seedtxt, sizeof seedtxt, "%lld", seed);
+  int rc = doline_h5_create(path, &h5);
+  if (!rc)
+    rc = doline_h5_set_case_text(h5, doline_case_text(c));
+  if (!rc)
+    rc = doline_h5_set_attr(h5, "/", "case_file", doline_case_path(c));
+  if (!rc)
+    rc = doline_h5_set_attr(h5, "/", "name", name);
+  if (!rc)
+    rc = doline_h5_set_attr(h5, "/", "mode", "bem");
+  if (!rc)
+    rc = doline_h5_set_attr(h5, "/", "seed", seedtxt);
+  if (!rc)
+    rc = doline_h5_set_attr(h5, "/", "doline_version", doline_version());
+  if (!rc)
+    rc = doline_h5_set_attr(h5, "/", "build_features", doline_build_features());
+  if (!rc)
+    rc = doline_h5_set_attr(h5, "/", "start_time", t_start);
+  if (!rc)
+    rc = doline_h5_set_attr(h5, "/", "status", "running");
+  if (!rc)
+    rc = doline_h5_flush(h5);
+  if (rc) {
+    set_msg(rep, RUN_FAILED, doline_errmsg());
+    doline_log_error("%s", rep->message);
+    doline_h5_close(h5);
+    doline_log_set_copy(NULL);
+    fclose(logf);
+    return rep->status;
+  }
+
+  doline_progress *pg = NULL;
+  if (doline_progress_create("bem", 3, &pg) == DOLINE_OK && quiet)
+    doline_progress_set_mode(pg, DOLINE_PROGRESS_QUIET);
+  rc = run_bem_compute(b, pg);
+  if (!rc) {
+    doline_progress_field(pg, "stage", "writing");
+    doline_progress_update(pg, 3);
+    rc = run_bem_write(b, h5, dir);
+  }
+  doline_progress_finish(pg, rc ? 0 : 3);
+  doline_progress_destroy(pg);
+  if (rc)
+    set_msg(rep, RUN_FAILED, doline_errmsg());
+  else {
+    run_bem_results(b, &rep->res);
+    rep->have_results = 1;
+  }
+  rep->wall = run_now() - t0;
+  run_utc_now(t_end);
+  char wall[64];
+  snprintf(wall, sizeof wall, "%.6f", rep->wall);
+  /* The status goes last: a run file says "ok" only when everything before it was written. */
+  int rc2 = doline_h5_set_attr(h5, "/", "end_time", t_end);
+  if (!rc2)
+    rc2 = doline_h5_set_attr(h5, "/", "wall_time", wall);
+  if (!rc2 && rc)
+    rc2 = doline_h5_set_attr(h5, "/", "message", rep->message);
+  if (!rc2)
+    rc2 = doline_h5_set_attr(h5, "/", "status", rc ? "failed" : "ok");
+  int rc3 = doline_h5_close(h5);
+  if (!rc && (rc2 || rc3)) {
+    set_msg(rep, RUN_FAILED, doline_errmsg());
+    rep->have_results = 0;
+  }
+  if (rep->status == RUN_OK) {
+    run_results *r = &rep->res;
+    doline_log_info("done in %.2f s: Uy above the cavity %.4f mm, peak subsidence %.4f mm at x = %g m, peak uplift %.4f mm, peak |Ux| %.4f mm",
+                    rep->wall, 1e3 * r->uy_axis, 1e3 * r->peak_subsidence, r->x_peak_subsidence,
+                    1e3 * r->peak_uplift, 1e3 * r->peak_ux);
+    doline_log_info("wrote %s/%s, %s, %s", dir, RUN_FILE, RUN_CSV, RUN_PNG);
+  } else {
+    doline_log_error("run failed: %s", rep->message);
+  }
+  doline_log_set_copy(NULL);
+  fclose(logf);
+  return rep->status;
+}
+
+int run_execute(const run_request *rq, run_report *rep)
+{
+  memset(rep, 0, sizeof *rep);
+  double t0 = run_now();
+  doline_case *c = NULL;
+  run_bem *b = NULL;
+  char *dir = NULL;
+  int rc = load_case(rq, &c);
+  if (rc) {
+    set_msg(rep, rc == DOLINE_ENOMEM ? RUN_FAILED : RUN_BAD_INPUT, doline_errmsg());
+    goto out;
+  }
+  const char *name = "", *mode = "", *level = "info";
+  doline_case_get_string(c, "case", "name", &name);
+  doline_case_get_string(c, "case", "mode", &mode);
+  doline_case_get_string(c, "case", "log_level", &level);
+  snprintf(rep->name, sizeof rep->name, "%s", name);
+  snprintf(rep->mode, sizeof rep->mode, "%s", mode);
+  doline_log_level lv;
+  if (!doline_log_level_parse(level, &lv))
+    doline_log_set_level(lv);
+  if (check_name(c, name)) {
+    set_msg(rep, RUN_BAD_INPUT, doline_errmsg());
+    goto out;
+  }
+  if (strcmp(mode, "bem")) {
+    mode_unavailable(c, mode, rep);
+    goto out;
+  }
+  rc = run_bem_prepare(c, &b);
+  if (rc) {
+    set_msg(rep, rc == DOLINE_ENOMEM ? RUN_FAILED : RUN_BAD_INPUT, doline_errmsg());
+    goto out;
+  }
+  long long threads = 0;
+  doline_case_get_int(c, "case", "threads", &threads);
+  run_set_blas_threads((int)threads);
+  /* Everything is checked: only now does output appear. */
+  rc = run_output_dir(rq, c, &dir);
+  if (!rc)
+    rc = run_mkdirs(dir);
+  if (rc) {
+    set_msg(rep, RUN_FAILED, doline_errmsg());
+    goto out;
+  }
+  snprintf(rep->dir, sizeof rep->dir, "%s", dir);
+  run_bem_mode(c, b, dir, rq->quiet, rep);
+out:
+  if (!rep->wall)
+    rep->wall = run_now() - t0;
+  free(dir);
+  run_bem_destroy(b);
+  doline_case_destroy(c);
+  return rep->status;
+}
