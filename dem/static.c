@@ -34,6 +34,7 @@ struct dem_static {
   int *ids;
   double *rhs;
   unsigned char *held;    /* per dof */
+  unsigned char *noload;  /* per dof: regularised, its load removed (rule 2) */
   double scale[2];        /* median diagonal: translation, rotation */
   double kreg[2];
   double reg_frac;        /* regularisation fraction in use */
@@ -55,7 +56,7 @@ void dem_static_opts_default(dem_static_opts *o)
 {
   memset(o, 0, sizeof *o);
   o->reg = 1e-8;
-  o->iterations = 3;
+  o->iterations = 4;
   o->ratio = 1e-9;
 }
 
@@ -302,6 +303,8 @@ static void release(dem_static *st)
   free(st->ids);
   free(st->rhs);
   free(st->held);
+  free(st->noload);
+  st->noload = NULL;
   free(st->bcol);
   free(st->brow);
   st->ids = NULL;
@@ -568,12 +571,13 @@ static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts
   st->ids = malloc(sizeof(int) * (size_t)np);
   st->rhs = malloc(sizeof(double) * (size_t)n);
   st->held = calloc((size_t)n, 1);
+  st->noload = calloc((size_t)n, 1);
   int *uf = malloc(sizeof(int) * (size_t)np);
   int *cnt = calloc((size_t)np + 1, sizeof(int));
   unsigned char *ground = calloc((size_t)np, 1), *preg = calloc((size_t)np, 1);
   int *nbond = calloc((size_t)np, sizeof(int)), *ncont = calloc((size_t)np, sizeof(int));
   int64_t *xr = NULL, *xc = NULL;
-  if (!st->ids || !st->rhs || !st->held || !uf || !cnt || !ground || !preg || !nbond || !ncont) {
+  if (!st->ids || !st->rhs || !st->held || !st->noload || !uf || !cnt || !ground || !preg || !nbond || !ncont) {
     rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the system of %d dofs", n);
     goto done;
   }
@@ -853,6 +857,7 @@ static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts
           continue;
         v[entry(st, d, d)] += st->kreg[c == 2];
         st->rhs[d] = 0.0;
+        st->noload[d] = 1;
       }
     }
   }
@@ -945,7 +950,42 @@ int dem_static_factorize(dem_static *st)
     return doline_error(DOLINE_EINVAL, "dem static: factorize before assemble");
   double t0 = now();
   if (!st->L) {
-    st->L = cholmod_l_analyze(st->A, &st->cc);
+    /* fill-reducing ordering on the particle graph (9 times fewer entries than the dof
+     * graph), each particle's 3 dofs kept together: METIS nested dissection by default
+     * (2-D lattices: fewer factor entries than AMD), AMD as the fallback */
+    const int np = st->np;
+    int64_t *bperm = malloc(sizeof(int64_t) * (size_t)np);
+    int64_t *perm = malloc(sizeof(int64_t) * (size_t)st->n);
+    cholmod_sparse *B = bperm && perm ? cholmod_l_allocate_sparse((size_t)np, (size_t)np,
+        (size_t)(st->bcol[np] + np), 1, 1, 1, CHOLMOD_PATTERN, &st->cc) : NULL;
+    int have = 0;
+    if (B) {
+      int64_t *bp = B->p, *bi = B->i, q = 0;
+      for (int hi = 0; hi < np; hi++) {
+        bp[hi] = q;
+        for (int64_t b = st->bcol[hi]; b < st->bcol[hi + 1]; b++)
+          bi[q++] = st->brow[b];
+        bi[q++] = hi;
+      }
+      bp[np] = q;
+      have = np > 64 && cholmod_l_metis(B, NULL, 0, 1, bperm, &st->cc) && st->cc.status == CHOLMOD_OK;
+      if (!have)
+        have = cholmod_l_amd(B, NULL, 0, bperm, &st->cc) && st->cc.status == CHOLMOD_OK;
+      cholmod_l_free_sparse(&B, &st->cc);
+    }
+    if (have) {
+      for (int k = 0; k < np; k++)
+        for (int c = 0; c < 3; c++)
+          perm[3 * k + c] = 3 * bperm[k] + c;
+      st->cc.nmethods = 1;
+      st->cc.method[0].ordering = CHOLMOD_GIVEN;
+      st->L = cholmod_l_analyze_p(st->A, perm, NULL, 0, &st->cc);
+    } else {
+      st->cc.nmethods = 0;
+      st->L = cholmod_l_analyze(st->A, &st->cc);
+    }
+    free(bperm);
+    free(perm);
     if (!st->L || st->cc.status < CHOLMOD_OK)
       return doline_error(st->cc.status == CHOLMOD_OUT_OF_MEMORY ? DOLINE_ENOMEM : DOLINE_ESINGULAR,
                           "dem static: CHOLMOD analysis failed (status %d) for %d dofs",
@@ -1058,11 +1098,9 @@ int dem_static_solve_rhs(dem_static *st, const double *rhs, double *du)
 
 /* ---------------------------------------------------------------- apply */
 
-int dem_static_apply(dem_static *st, dem_sim *s, const double *du)
+/* Applies du (in the sim's current particle order, as st->el) with held flags held[]. */
+static int apply_impl(dem_static *st, dem_sim *s, const double *du, const unsigned char *held)
 {
-  if (!st->A || st->sim != s || s->rebuilds != st->stamp || s->p.n != st->np || s->dirty)
-    return doline_error(DOLINE_EINVAL, "dem static: the sim changed since the system was "
-                        "assembled (assemble again)");
   double t0 = now();
   dem_particles *p = &s->p;
   for (int q = 0; q < st->nel; q++) {
@@ -1090,7 +1128,7 @@ int dem_static_apply(dem_static *st, dem_sim *s, const double *du)
   double dmax = 0.0, rmax = 0.0;
   for (int i = 0; i < st->np; i++) {
     const double *u = du + 3 * i;
-    const unsigned char *h = st->held + 3 * i;
+    const unsigned char *h = held + 3 * i;
     if (!h[0])
       p->x[i] += u[0];
     if (!h[1])
@@ -1164,37 +1202,111 @@ int dem_static_apply(dem_static *st, dem_sim *s, const double *du)
   return DOLINE_OK;
 }
 
-/* ---------------------------------------------------------------- drivers */
-
-/* One static step. */
-static int static_step(dem_sim *s, const dem_static_opts *opts, dem_static_report *rep,
-                       double *acc)
+int dem_static_apply(dem_static *st, dem_sim *s, const double *du)
 {
-  dem_static *st;
-  int rc = dem_static_create(&st);
+  if (!st->A || st->sim != s || s->rebuilds != st->stamp || s->p.n != st->np || s->dirty)
+    return doline_error(DOLINE_EINVAL, "dem static: the sim changed since the system was "
+                        "assembled (assemble again)");
+  return apply_impl(st, s, du, st->held);
+}
+
+/* A further static step with the factor of the first (modified Newton: K changes by the
+ * strain, ~1e-5, between steps, less than the initial-stress terms K leaves out anyway):
+ * the new out-of-balance force in the first step's dof order (particles by ID), a solve,
+ * the elements collected at the current state, du applied. */
+static int restep(dem_static *st, dem_sim *s, const dem_static_opts *opts, double *acc)
+{
+  double t0 = now();
+  int rc = prepare(s);
   if (rc)
     return rc;
-  double *du = NULL;
-  if ((rc = assemble_impl(st, s, opts, acc)))
-    goto out;
-  if ((rc = dem_static_factorize(st)))
-    goto out;
-  du = malloc(sizeof(double) * (size_t)st->n);
-  if (!du) {
-    rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the solution");
+  if (s->p.n != st->np)
+    return doline_error(DOLINE_EINVAL, "dem static: particles changed between static steps");
+  flush(s);
+  const int n = st->n, np = st->np;
+  int *cur = malloc(sizeof(int) * (size_t)np);
+  double *f = malloc(sizeof(double) * (size_t)n), *b = malloc(sizeof(double) * (size_t)n);
+  double *du = malloc(sizeof(double) * (size_t)n), *duc = malloc(sizeof(double) * (size_t)n);
+  unsigned char *hc = malloc((size_t)n);
+  if (!cur || !f || !b || !du || !duc || !hc) {
+    rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate a static step");
     goto out;
   }
-  if ((rc = dem_static_solve_rhs(st, NULL, du)))
+  for (int k = 0; k < np; k++) {
+    int id = st->ids[k];
+    cur[k] = id < s->next_id ? s->idx[id] : -1;
+    if (cur[k] < 0) {
+      rc = doline_error(DOLINE_EINVAL, "dem static: particle %d vanished between static steps", id);
+      goto out;
+    }
+  }
+  forces(s, f);
+  for (int k = 0; k < np; k++)
+    for (int c = 0; c < 3; c++) {
+      const int d = 3 * k + c;
+      b[d] = (st->held[d] || st->noload[d]) ? 0.0 : f[3 * cur[k] + c];
+      hc[3 * cur[k] + c] = st->held[d];
+    }
+  if (acc && opts->nextra > 0) {
+    /* -E acc in the first step's order: global dof -> system dof through the current index */
+    int *oldk = malloc(sizeof(int) * (size_t)np);
+    if (!oldk) {
+      rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate a static step");
+      goto out;
+    }
+    for (int k = 0; k < np; k++)
+      oldk[cur[k]] = k;
+    for (int q = 0; q < opts->nextra; q++) {
+      const int64_t gi = opts->extra_i[q], gj = opts->extra_j[q];
+      const int d = 3 * oldk[s->idx[gi / 3]] + (int)(gi % 3);
+      if (!st->held[d] && !st->noload[d])
+        b[d] -= opts->extra_v[q] * acc[gj];
+    }
+    free(oldk);
+  }
+  double ta = now() - t0;
+  if ((rc = dem_static_solve_rhs(st, b, du)))
     goto out;
-  if (acc)
-    for (int k = 0; k < st->np; k++)
-      for (int c = 0; c < 3; c++)
+  t0 = now();
+  for (int k = 0; k < np; k++)
+    for (int c = 0; c < 3; c++) {
+      duc[3 * cur[k] + c] = du[3 * k + c];
+      if (acc)
         acc[3 * (int64_t)st->ids[k] + c] += du[3 * k + c];
-  rc = dem_static_apply(st, s, du);
+    }
+  if ((rc = collect_elements(st, s)))
+    goto out;
+  st->rep.t_assemble = ta + (now() - t0);
+  rc = apply_impl(st, s, duc, hc);
 out:
-  *rep = st->rep;
+  free(cur);
+  free(f);
+  free(b);
   free(du);
-  dem_static_destroy(st);
+  free(duc);
+  free(hc);
+  return rc;
+}
+
+/* ---------------------------------------------------------------- drivers */
+
+/* A static step with a new factorisation (assembly at the current state). */
+static int full_step(dem_static *st, dem_sim *s, const dem_static_opts *opts, double *acc)
+{
+  int rc;
+  if ((rc = assemble_impl(st, s, opts, acc)) || (rc = dem_static_factorize(st)))
+    return rc;
+  double *du = malloc(sizeof(double) * (size_t)st->n);
+  if (!du)
+    return doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the solution");
+  if (!(rc = dem_static_solve_rhs(st, NULL, du))) {
+    if (acc)
+      for (int k = 0; k < st->np; k++)
+        for (int c = 0; c < 3; c++)
+          acc[3 * (int64_t)st->ids[k] + c] += du[3 * k + c];
+    rc = dem_static_apply(st, s, du);
+  }
+  free(du);
   return rc;
 }
 
@@ -1204,40 +1316,58 @@ int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report 
   dem_static_opts_default(&dflt);
   if (!opts)
     opts = &dflt;
-  const int iters = opts->iterations > 0 ? opts->iterations : 3;
+  const int iters = opts->iterations > 0 ? opts->iterations : 4;
   const double target = opts->ratio > 0.0 ? opts->ratio : 1e-9;
-  dem_static_report tot, r;
-  memset(&tot, 0, sizeof tot);
-  int rc = DOLINE_OK;
+  dem_static *st;
+  int rc = dem_static_create(&st);
+  if (rc)
+    return rc;
   double *acc = NULL;
+  dem_static_report tot;
+  memset(&tot, 0, sizeof tot);
   if (opts->nextra > 0 && iters > 1) {
     acc = calloc(3 * (size_t)(s->next_id > 0 ? s->next_id : 1), sizeof(double));
-    if (!acc)
-      return doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the accumulated displacement");
-  }
-  for (int it = 0; it < iters; it++) {
-    memset(&r, 0, sizeof r);
-    rc = static_step(s, opts, &r, acc);
-    if (it == 0) {
-      tot = r;
-      tot.ratio_first = r.ratio_after;
-    } else {
-      double ta = tot.t_assemble + r.t_assemble, tn = tot.t_analyze + r.t_analyze;
-      double tf = tot.t_factorize + r.t_factorize, ts = tot.t_solve + r.t_solve;
-      double tp = tot.t_apply + r.t_apply, rb = tot.ratio_before, rf = tot.ratio_first;
-      double dm = tot.du_max + r.du_max, rm = tot.rot_max + r.rot_max;
-      tot = r;
-      tot.t_assemble = ta, tot.t_analyze = tn, tot.t_factorize = tf, tot.t_solve = ts;
-      tot.t_apply = tp, tot.ratio_before = rb, tot.ratio_first = rf;
-      tot.du_max = dm, tot.rot_max = rm; /* bounds: sums of the steps' maxima */
+    if (!acc) {
+      rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the accumulated displacement");
+      goto out;
     }
-    tot.iterations = it + 1;
-    if (rc || !(r.ratio_after > target))
-      break;
   }
-  free(acc);
+  if ((rc = full_step(st, s, opts, acc)))
+    goto out;
+  tot = st->rep;
+  tot.ratio_first = st->rep.ratio_after;
+  tot.iterations = 1;
+  tot.nfactor = 1;
+  /* further steps reuse the factor while that reduces the ratio 100-fold per step (the
+   * stiffness changes with the geometry, ~ rotation); otherwise they re-factorise */
+  int reuse = 1;
+  while (!rc && tot.iterations < iters && st->rep.ratio_after > target) {
+    const double before = st->rep.ratio_after;
+    if (reuse) {
+      rc = restep(st, s, opts, acc);
+    } else {
+      rc = full_step(st, s, opts, acc);
+      tot.t_analyze += st->rep.t_analyze;
+      tot.t_factorize += st->rep.t_factorize;
+      tot.nfactor++;
+    }
+    const dem_static_report *r = &st->rep;
+    reuse = r->ratio_after <= 1e-2 * before;
+    tot.t_assemble += r->t_assemble;
+    tot.t_solve += r->t_solve;
+    tot.t_apply += r->t_apply;
+    tot.du_max += r->du_max; /* bounds: sums of the steps' maxima */
+    tot.rot_max += r->rot_max;
+    tot.ratio_after = r->ratio_after;
+    tot.nbonds = r->nbonds, tot.ncontacts = r->ncontacts, tot.nwall = r->nwall;
+    tot.nslip = r->nslip, tot.nopened = r->nopened, tot.noverstressed = r->noverstressed;
+    tot.iterations++;
+  }
+out:
   if (rep)
     *rep = tot;
+  free(acc);
+  dem_static_destroy(st);
   return rc;
 }
 

@@ -71,8 +71,8 @@ typedef struct dem_static_opts {
   int nextra;
   const int64_t *extra_i, *extra_j;
   const double *extra_v;
-  int iterations; /* static steps at most (each re-linearises: the dropped initial-stress
-                   * terms leave a residual of relative size ~ rotation); 0 = default 3 */
+  int iterations; /* static steps at most (the dropped initial-stress terms leave a
+                   * residual of relative size ~ rotation after one step); 0 = default 4 */
   double ratio;   /* stop the static steps once the solve ratio is <= ratio (-); 0 = 1e-9 */
   int raw;        /* 1: K exactly as assembled, for checks: no dof held (not even fixed
                    * ones), no regularisation (the rules below are off) */
@@ -103,6 +103,7 @@ typedef struct dem_static_report {
   double ratio_after;    /* solve ratio after the last static step (-) */
   double ratio_first;    /* solve ratio after the first static step (-) */
   int iterations;        /* static steps taken */
+  int nfactor;           /* factorisations done (steps that did not reuse a factor) */
   int nslip;             /* contacts whose shear force reached mu Fn after the step */
   int nopened;           /* assembled contacts no longer overlapping after the step */
   int noverstressed;     /* bonds at or beyond their strength after the step (the
@@ -115,8 +116,11 @@ typedef struct dem_static_report {
 /* ---- one call ---- */
 
 /* Linearises, solves K du = f and applies du (the static step), repeated up to
- * opts->iterations times until the solve ratio is <= opts->ratio. rep may be NULL; its
- * times and counts are sums over the steps, the rule counts those of the last step. */
+ * opts->iterations times until the solve ratio is <= opts->ratio; a further step reuses the
+ * last factor (modified Newton, only the new out-of-balance force) while that cuts the
+ * ratio 100-fold per step, else it re-assembles and re-factorises at the current state.
+ * rep may be NULL; its times are sums over the steps, the rule counts those of the last
+ * factorisation. */
 int dem_static_solve(dem_sim *sim, const dem_static_opts *opts, dem_static_report *rep);
 
 /* solver = static+dynamic: the static step as a predictor, then dem_cycle_to_equilibrium

@@ -10,7 +10,9 @@
  *     and the dynamic relaxation of the same removal agree within 1 % of the largest
  *     increment, with the dynamic side relaxed to 1e-6, 1e-7 and 1e-8 in turn (the increment
  *     is small against the total forces the ratio is measured on; the printed differences
- *     show the dynamic side converging to the static one). */
+ *     show the dynamic side converging to the static one).
+ *  c) dem_static_equilibrate (static predictor, then dem_cycle_to_equilibrium) reports its
+ *     steps: none or one check of 10 steps are needed after the predictor. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -166,5 +168,13 @@ int main(void)
   }
   dem_destroy(a);
   dem_destroy(b);
+
+  /* c) solver = static+dynamic: the predictor, then the dynamics to the ratio */
+  a = block(ids);
+  rc = dem_static_equilibrate(a, NULL, 1e-7, 100000, &rep);
+  printf("static+dynamic: %d static steps (ratio %.2e), then %lld dynamic steps to %.2e\n",
+         rep.iterations, rep.ratio_after, (long long)rep.dyn_steps, rep.dyn_ratio);
+  CHECK(rc == DOLINE_OK && rep.dyn_ratio <= 1e-7 && rep.dyn_steps <= 10);
+  dem_destroy(a);
   return check_report("test_static_gravity");
 }
