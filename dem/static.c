@@ -248,12 +248,17 @@ static double forces(dem_sim *s, double *f)
     double nx, ny, ov;
     if (!wall_geom(s, i, s->wc.w[k], &nx, &ny, &ov)) {
       s->wc.fn[k] = 0.0;
+      s->wc.ox[k] = s->wc.oy[k] = s->wc.om[k] = 0.0;
       continue;
     }
     const dem_wall *wl = &s->wall[s->wc.w[k]];
     const double fn = dem_wall_kn(wl) * ov, fs = s->wc.fs[k], li = p->r[i] - 0.5 * ov;
     s->wc.fn[k] = fn;
     const double ox = -(fn * nx - fs * ny), oy = -(fn * ny + fs * nx);
+    /* as the engine's last step would leave them (dem_contacts_get reads them) */
+    s->wc.ox[k] = ox;
+    s->wc.oy[k] = oy;
+    s->wc.om[k] = -li * fs;
     f[3 * i] += ox;
     f[3 * i + 1] += oy;
     f[3 * i + 2] += -li * fs;

@@ -68,7 +68,8 @@ int main(int argc, char **argv)
     double *xs = malloc(sizeof(double) * n), *ys = malloc(sizeof(double) * n);
     dem_get_field(s, DEM_X, n, ids, x0);
     dem_get_field(s, DEM_Y, n, ids, y0);
-    /* one linear static step, then the default re-linearised solve */
+    /* one linear static step (its breakdown), then on a fresh lattice the default solve
+     * (re-linearised steps to ratio 1e-9), whose time is compared with the dynamics */
     dem_static_opts o;
     dem_static_opts_default(&o);
     o.iterations = 1;
@@ -81,16 +82,19 @@ int main(int argc, char **argv)
       return 1;
     }
     printf("N %d: %d bonds, %d dofs, nnz(K) %lld, nnz(L) %lld; one static step %.3f s = assembly "
-           "%.3f + analysis %.3f + factorisation %.3f + solve %.3f + apply/rebuild %.3f s; solve "
-           "ratio after %.2e (build of the lattice %.2f s)\n", n, r.nbonds, r.ndof,
+           "%.3f + ordering/analysis %.3f + factorisation %.3f + solve %.3f + apply/rebuild %.3f s; "
+           "solve ratio after it %.2e (build of the lattice %.2f s)\n", n, r.nbonds, r.ndof,
            (long long)r.nnz, (long long)r.nnz_factor, t1, r.t_assemble, r.t_analyze,
            r.t_factorize, r.t_solve, r.t_apply, r.ratio_after, tbuild);
     fflush(stdout);
+    dem_destroy(s);
+    free(ids);
+    s = lattice(side, &ids);
     t0 = now();
     rc = dem_static_solve(s, NULL, &r);
     double t2 = now() - t0;
-    printf("N %d: re-linearised static steps (%d more): %.3f s, solve ratio %.2e; total static "
-           "%.3f s\n", n, r.iterations, t2, r.ratio_after, t1 + t2);
+    printf("N %d: default static solve (rc %d): %d steps, %d factorisation(s), %.3f s, solve ratio "
+           "%.2e\n", n, rc, r.iterations, r.nfactor, t2, r.ratio_after);
     fflush(stdout);
     dem_get_field(s, DEM_X, n, ids, xs);
     dem_get_field(s, DEM_Y, n, ids, ys);
@@ -111,9 +115,9 @@ int main(int argc, char **argv)
       }
       printf("N %d: dynamic relaxation to ratio %.2e (rc %d): %lld steps, %.2f s (%.3g "
              "particle-steps/s); its displacement differs from the static one by %.2e of the max "
-             "%.4e m; speed-up of the static solve (all steps) %.1f x\n", n, ratio, rc,
+             "%.4e m; speed-up of the default static solve %.1f x\n", n, ratio, rc,
              (long long)dem_step(s), td, (double)n * (double)dem_step(s) / td, e / m, m,
-             td / (t1 + t2));
+             td / t2);
       fflush(stdout);
       free(xd);
       free(yd);
