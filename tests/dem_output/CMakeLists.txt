@@ -1,0 +1,1 @@
+doline_add_test(test_dem_snapshot_h5 SOURCES test_snapshot_h5.c LIBS doline::dem LABELS unit)
