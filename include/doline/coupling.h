@@ -89,6 +89,123 @@ typedef struct cpl_depression {
 int cpl_depression_measure(const double *x, const double *uy, size_t n, double threshold_frac,
                            cpl_depression *out);
 
+
+/* ---- The hybrid driver: far field, switch, coupled cycling (DESIGN.md section 5) ----------
+ *
+ * Far field. The box [-width/2, width/2] x [-height, 0] minus the DEM patch
+ * [patch_x0, patch_x1] x [patch_y0, 0], described by a bem_ground (has_patch = 1, no cavity,
+ * mesh_patch = 0; layers become multi-region BEM): free ground surface outside the patch,
+ * roller sides, fixed bottom, the patch's left side, bottom and right side as INTERFACE parts
+ * (elements of size gd->h there, graded coarser away from the patch), geostatic gravity.
+ * The interface operator K (bem_operator_create_set over the far-field regions) is built once.
+ *
+ * Coupling (cpl_hybrid_create performs the switch). The DEM patch has been settled under
+ * gravity inside walls standing on the interface (left, bottom, right). At the switch:
+ *   - the band: particles whose centres lie within band_width of the interface; P by MLS
+ *     (cpl_transfer) from band-particle displacements to the interface nodes;
+ *   - F_w,p: each particle's wall-contact force and moment at the switch (dem_contacts_get,
+ *     id_b = -1 - wall), u0: the band positions at the switch;
+ *   - the walls are taken out of play: the engine has no wall removal, so each interface wall
+ *     is made frictionless and slid along its own line, in one step, by its length plus the
+ *     patch size (its normal force acts in that step as before, its velocity is tangential so
+ *     no dashpot responds; the tangential wall force and moment of that step are applied as
+ *     external forces instead), then stopped far from every particle;
+ *   - from then on every band particle receives the external force
+ *         F_p = F_w,p - [P^T K P (u - u0)]_p
+ *     (the far field exerts f = f0 - K u_I on the patch, bem.h; F_w replaces f0 so that the
+ *     settled state is in equilibrium at the switch, and -K du_I is the far field's resistance
+ *     to interface motion: the force opposes the displacement, test_hybrid_sign).
+ *   - time step: the far field adds to band particle p the stiffness
+ *         k_ff,p = max over its two components a of sum_q |(P^T K P)_(pa,q)|
+ *     (a Gershgorin row sum, >= the diagonal (P^T K P)_(pa,pa), which is also reported), and
+ *     with the engine's dt_dem = s min sqrt(m/k_dem) (PFC's rule) the coupled step is
+ *         1/dt^2 = 1/dt_dem^2 + max_p k_ff,p / (s^2 m_p),
+ *     i.e. dt = s min_p sqrt(m_p / (k_dem,p + k_ff,p)) bounded from below by the sum of the two
+ *     maxima. dt_dem is taken with the walls still present (their stiffness is >= what they
+ *     leave behind); the step is set fixed with dem_set_timestep and recomputed by
+ *     cpl_hybrid_update_timestep (e.g. after deleting particles).
+ *   - update_interval: the coupled force is recomputed every update_interval steps (1: every
+ *     step) and held in between.
+ * Validity guard: a bond break with its centre inside the band, or a band strain (the largest
+ * |d(du_I)/ds| between neighbouring interface nodes) above band_strain_limit, is logged as a
+ * warning (doline_log_warn), counted in cpl_hybrid_info, and, with stop_on_band_damage = 1,
+ * makes the cycling functions return DOLINE_ERANGE.
+ * Units: m, N (per metre of thickness), s. Displacements are measured from the switch. */
+#include "doline/bem.h"
+#include "doline/dem.h"
+
+typedef struct cpl_farfield cpl_farfield;
+typedef struct cpl_hybrid cpl_hybrid;
+
+/* Builds the far-field model and its operator. gd is copied. */
+int cpl_farfield_create(const bem_ground *gd, cpl_farfield **out);
+void cpl_farfield_destroy(cpl_farfield *ff);
+size_t cpl_farfield_size(const cpl_farfield *ff);       /* interface dofs n = 2 m */
+size_t cpl_farfield_node_count(const cpl_farfield *ff); /* interface nodes m */
+double cpl_farfield_build_time(const cpl_farfield *ff); /* s, wall clock: model + operator */
+const bem_operator *cpl_farfield_operator(const cpl_farfield *ff);
+const bem_ground *cpl_farfield_ground(const cpl_farfield *ff);
+/* Interface node positions (m) along the interface polyline, from the top of the left side
+ * down, along the bottom, up the right side: xy[2k]; order[k] is the operator node index of
+ * polyline node k. Both arrays live as long as ff. */
+const double *cpl_farfield_polyline(const cpl_farfield *ff);
+const int *cpl_farfield_polyline_order(const cpl_farfield *ff);
+/* Surface displacement (m) of the far field at the n ground-surface abscissae x (m, outside
+ * the patch) for the interface displacement u_I (n dofs, operator order, m): the far field
+ * solved with u_I prescribed on the interface (the perturbation from the switch state). */
+int cpl_farfield_surface(cpl_farfield *ff, const double *u_I, const double *x, size_t n, double *u);
+
+typedef struct cpl_hybrid_params {
+  double band_width;        /* m: band = particles whose centres are within this of the interface */
+  double support_radius;    /* m: MLS support (0: automatic, see cpl_transfer_params) */
+  int walls[3];             /* DEM wall indices standing on the interface: left, bottom, right */
+  int update_interval;      /* steps between coupled-force updates (>= 1; 1 = every step) */
+  double dt_safety;         /* s in the time-step rule (0.8) */
+  double band_strain_limit; /* -: guard limit on the interface strain (1e-3) */
+  int stop_on_band_damage;  /* 1: the guard makes cycling return DOLINE_ERANGE */
+  double surface_bin;       /* m: DEM surface particles = highest particle per bin of this width (0: 2 x largest radius), except one lying in a hollow (more than its radius below an overlapping neighbour bin's) */
+} cpl_hybrid_params;
+
+void cpl_hybrid_params_default(cpl_hybrid_params *p);
+
+typedef struct cpl_hybrid_info {
+  size_t n_band, n_nodes, n_dofs;  /* band particles, interface nodes, dofs 2 m */
+  size_t n_surface;                /* DEM surface particles of the profile */
+  double dt_dem, dt;               /* s: engine step with walls, coupled step in force */
+  double kff_max_over_m;           /* 1/s^2: max_p k_ff,p / m_p (row-sum rule) */
+  double kdiag_max_over_m;         /* 1/s^2: the same with the diagonal of P^T K P only */
+  double wall_force_mismatch;      /* N: |sum of the recorded per-particle wall forces + totals of dem_wall_force| */
+  double wall_force[3][2];         /* N: total force each interface wall (left, bottom, right) exerts on the patch at the switch */
+  double f0_resultant[3][2];       /* N: resultant of the far field's geostatic load f0 on each side (left, bottom, right) */
+  int64_t steps;                   /* coupled steps done */
+  int band_breaks;                 /* bond breaks inside the band since the switch */
+  int strain_events;               /* updates at which the band strain exceeded the limit */
+  double band_strain_max;          /* -: largest band strain seen */
+  double t_force;                  /* s, wall clock spent computing coupled forces */
+  double t_dem;                    /* s, wall clock spent in dem_cycle */
+} cpl_hybrid_info;
+
+/* The switch (see above). sim must outlive h; ff must outlive h. */
+int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p, cpl_hybrid **out);
+void cpl_hybrid_destroy(cpl_hybrid *h);
+/* nsteps coupled DEM steps. */
+int cpl_hybrid_cycle(cpl_hybrid *h, int64_t nsteps);
+/* Coupled steps until the engine's solve ratio (which includes the coupled forces, being
+ * external forces) is <= target, checked every 10 steps; DOLINE_ENOCONV after max_steps. */
+int cpl_hybrid_cycle_to_equilibrium(cpl_hybrid *h, double target, int64_t max_steps, double *ratio);
+/* Changes the guard: limit on the band strain (-, > 0) and whether it stops the cycling. */
+int cpl_hybrid_set_guard(cpl_hybrid *h, double band_strain_limit, int stop_on_band_damage);
+/* Recomputes dt_dem (automatic engine step) and the coupled step. */
+int cpl_hybrid_update_timestep(cpl_hybrid *h);
+int cpl_hybrid_get_info(const cpl_hybrid *h, cpl_hybrid_info *info);
+/* Current interface displacement du_I = P (u - u0), n dofs in operator order, m. */
+int cpl_hybrid_interface_displacement(const cpl_hybrid *h, double *u_I);
+/* The stitched surface profile at x_out[n] (m): DEM surface particles inside the patch
+ * (displacement since the switch, smoothed over +-window m), the far field with the current
+ * u_I outside; u_out[2i] = (ux, uy) in m; edge_jump as in cpl_profile_stitch (may be NULL). */
+int cpl_hybrid_profile(cpl_hybrid *h, const double *x_out, size_t n_out, double window,
+                       double *u_out, double edge_jump[2]);
+
 #ifdef __cplusplus
 }
 #endif

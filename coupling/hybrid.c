@@ -1,0 +1,692 @@
+/* The hybrid driver: the switch from walls to the far field, coupled cycling, the time step
+ * with the far-field stiffness, the validity guard and the stitched profile
+ * (doline/coupling.h, "The hybrid driver"; DESIGN.md section 5). */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "doline/coupling.h"
+#include "doline/io.h"
+
+/* BLAS (OpenBLAS, Fortran interface). */
+void dgemv_(const char *trans, const int *m, const int *n, const double *alpha, const double *a,
+            const int *lda, const double *x, const int *incx, const double *beta, double *y,
+            const int *incy);
+
+struct cpl_hybrid {
+  dem_sim *sim;
+  cpl_farfield *ff;
+  cpl_hybrid_params par;
+  const double *K;   /* n x n, symmetric */
+  int n;             /* interface dofs */
+  size_t m;          /* interface nodes */
+  const double *poly;
+  const int *order;
+  size_t n_all;      /* particles at the switch (the transfer's candidate array) */
+  cpl_transfer *tr;
+  size_t n_band;
+  const size_t *band;  /* band -> candidate index */
+  int *band_ids;
+  double *band_x0;     /* 2 per band particle: position at the switch */
+  double *band_mass;
+  double *fw;          /* 3 per band particle: wall force and moment at the switch, N, N m */
+  double *fw_tan;      /* 3 per band particle: its tangential part and the moment */
+  double *ubuf, *fbuf; /* 2 n_all */
+  double *upoly, *fpoly, *uop, *fop; /* 2 m each */
+  double *tx, *ty;     /* n_band scratch */
+  size_t n_surf;
+  int *surf_ids;
+  double *surf_x0;     /* 2 per surface particle */
+  double dt_dem, dt, kff_max, kdiag_max;
+  double wall_force[3][2], f0_res[3][2], wall_mismatch;
+  int64_t steps;
+  int nbreak_seen, band_breaks, strain_events, strain_over;
+  double strain_max, t_force, t_dem;
+};
+
+static double now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void cpl_hybrid_params_default(cpl_hybrid_params *p)
+{
+  memset(p, 0, sizeof *p);
+  p->band_width = 4.0;
+  p->support_radius = 0.0;
+  p->walls[0] = 0;
+  p->walls[1] = 1;
+  p->walls[2] = 2;
+  p->update_interval = 1;
+  p->dt_safety = 0.8;
+  p->band_strain_limit = 1e-3;
+  p->stop_on_band_damage = 0;
+  p->surface_bin = 0.0;
+}
+
+void cpl_hybrid_destroy(cpl_hybrid *h)
+{
+  if (!h)
+    return;
+  cpl_transfer_destroy(h->tr);
+  free(h->band_ids);
+  free(h->band_x0);
+  free(h->band_mass);
+  free(h->fw);
+  free(h->fw_tan);
+  free(h->ubuf);
+  free(h->fbuf);
+  free(h->upoly);
+  free(h->fpoly);
+  free(h->uop);
+  free(h->fop);
+  free(h->tx);
+  free(h->ty);
+  free(h->surf_ids);
+  free(h->surf_x0);
+  free(h);
+}
+
+/* Distance from (x, y) to the U-shaped interface of the patch. */
+static double iface_dist(const bem_ground *gd, double x, double y)
+{
+  double x0 = gd->patch_x0, x1 = gd->patch_x1, y0 = gd->patch_y0;
+  double yc = y > 0.0 ? 0.0 : (y < y0 ? y0 : y), xc = x < x0 ? x0 : (x > x1 ? x1 : x);
+  double dl = hypot(x - x0, y - yc), dr = hypot(x - x1, y - yc), db = hypot(x - xc, y - y0);
+  return fmin(dl, fmin(dr, db));
+}
+
+/* du_I in polyline and operator order from the current band positions. */
+static int interface_disp(cpl_hybrid *h)
+{
+  int rc = dem_get_field(h->sim, DEM_X, (int)h->n_band, h->band_ids, h->tx);
+  if (!rc)
+    rc = dem_get_field(h->sim, DEM_Y, (int)h->n_band, h->band_ids, h->ty);
+  if (rc)
+    return doline_error_prefix(rc, "hybrid: band particles: ");
+  for (size_t b = 0; b < h->n_band; b++) {
+    h->ubuf[2 * h->band[b]] = h->tx[b] - h->band_x0[2 * b];
+    h->ubuf[2 * h->band[b] + 1] = h->ty[b] - h->band_x0[2 * b + 1];
+  }
+  cpl_transfer_gather(h->tr, h->ubuf, h->upoly);
+  for (size_t k = 0; k < h->m; k++) {
+    h->uop[2 * h->order[k]] = h->upoly[2 * k];
+    h->uop[2 * h->order[k] + 1] = h->upoly[2 * k + 1];
+  }
+  return DOLINE_OK;
+}
+
+/* fbuf (band entries) = P^T (-K P u), u given in polyline order in upoly. */
+static void farfield_forces(cpl_hybrid *h)
+{
+  const double alpha = -1.0, beta = 0.0;
+  const int one = 1;
+  for (size_t k = 0; k < h->m; k++) {
+    h->uop[2 * h->order[k]] = h->upoly[2 * k];
+    h->uop[2 * h->order[k] + 1] = h->upoly[2 * k + 1];
+  }
+  dgemv_("N", &h->n, &h->n, &alpha, h->K, &h->n, h->uop, &one, &beta, h->fop, &one);
+  for (size_t k = 0; k < h->m; k++) {
+    h->fpoly[2 * k] = h->fop[2 * h->order[k]];
+    h->fpoly[2 * k + 1] = h->fop[2 * h->order[k] + 1];
+  }
+  for (size_t b = 0; b < h->n_band; b++)
+    h->fbuf[2 * h->band[b]] = h->fbuf[2 * h->band[b] + 1] = 0.0;
+  cpl_transfer_scatter_add(h->tr, h->fpoly, h->fbuf);
+}
+
+/* Largest |d(du_I)/ds| between neighbouring interface nodes (polyline order). */
+static double band_strain(const cpl_hybrid *h)
+{
+  double e = 0.0;
+  for (size_t k = 0; k + 1 < h->m; k++) {
+    double ds = hypot(h->poly[2 * k + 2] - h->poly[2 * k], h->poly[2 * k + 3] - h->poly[2 * k + 1]);
+    if (ds <= 0.0)
+      continue;
+    double du = hypot(h->upoly[2 * k + 2] - h->upoly[2 * k], h->upoly[2 * k + 3] - h->upoly[2 * k + 1]);
+    e = fmax(e, du / ds);
+  }
+  return e;
+}
+
+/* Applies F_w - P^T K P du to every band particle; checks the band strain. */
+static int update_forces(cpl_hybrid *h)
+{
+  double t0 = now();
+  int rc = interface_disp(h);
+  if (rc)
+    return rc;
+  farfield_forces(h);
+  for (size_t b = 0; b < h->n_band && !rc; b++) {
+    const double *f = h->fbuf + 2 * h->band[b], *w = h->fw + 3 * b;
+    rc = dem_particle_apply(h->sim, h->band_ids[b], w[0] + f[0], w[1] + f[1], w[2]);
+  }
+  h->t_force += now() - t0;
+  if (rc)
+    return rc;
+  double e = band_strain(h);
+  h->strain_max = fmax(h->strain_max, e);
+  if (e > h->par.band_strain_limit) {
+    if (!h->strain_over) {
+      h->strain_events++;
+      doline_log_warn("hybrid: band strain %.3g above the limit %.3g at step %lld: the far field is linear "
+                      "elastic, the patch may be too small", e, h->par.band_strain_limit,
+                      (long long)dem_step(h->sim));
+      h->strain_over = 1;
+      if (h->par.stop_on_band_damage)
+        return doline_error(DOLINE_ERANGE, "hybrid: band strain %.3g above the limit %.3g (stop_on_band_damage)",
+                            e, h->par.band_strain_limit);
+    }
+  } else {
+    h->strain_over = 0;
+  }
+  return DOLINE_OK;
+}
+
+/* Bond breaks since the last check: those inside the band are the guard's business. */
+static int check_breaks(cpl_hybrid *h)
+{
+  int nb = dem_breaks_count(h->sim);
+  if (nb <= h->nbreak_seen)
+    return DOLINE_OK;
+  const dem_break *br = dem_breaks(h->sim);
+  const bem_ground *gd = cpl_farfield_ground(h->ff);
+  int fresh = 0;
+  double bx = 0, by = 0;
+  for (int k = h->nbreak_seen; k < nb; k++)
+    if (iface_dist(gd, br[k].x, br[k].y) <= h->par.band_width) {
+      if (!fresh) {
+        bx = br[k].x;
+        by = br[k].y;
+      }
+      fresh++;
+    }
+  h->nbreak_seen = nb;
+  if (!fresh)
+    return DOLINE_OK;
+  int before = h->band_breaks;
+  h->band_breaks += fresh;
+  /* one warning at the first break and then once per decade of the count (no flood) */
+  int decade = 1;
+  while (decade <= before)
+    decade *= 10;
+  if (before == 0 || h->band_breaks >= decade)
+    doline_log_warn("hybrid: %d bond break%s inside the interface band at step %lld (first at (%.3g, %.3g) m), "
+                  "%d so far: the far field is linear elastic, the patch may be too small",
+                  fresh, fresh > 1 ? "s" : "", (long long)dem_step(h->sim), bx, by, h->band_breaks);
+  if (h->par.stop_on_band_damage)
+    return doline_error(DOLINE_ERANGE, "hybrid: %d bond break(s) inside the interface band (stop_on_band_damage)",
+                        h->band_breaks);
+  return DOLINE_OK;
+}
+
+/* k_ff per band particle from P^T K P, and the coupled time step. */
+static int compute_kff(cpl_hybrid *h)
+{
+  h->kff_max = h->kdiag_max = 0.0;
+  memset(h->ubuf, 0, 2 * h->n_all * sizeof *h->ubuf);
+  for (size_t b = 0; b < h->n_band; b++) {
+    double rows = 0.0, diag = 0.0;
+    for (int a = 0; a < 2; a++) {
+      h->ubuf[2 * h->band[b] + a] = 1.0;
+      cpl_transfer_gather(h->tr, h->ubuf, h->upoly);
+      h->ubuf[2 * h->band[b] + a] = 0.0;
+      farfield_forces(h); /* fbuf = -(P^T K P) e */
+      double s = 0.0;
+      for (size_t q = 0; q < h->n_band; q++)
+        s += fabs(h->fbuf[2 * h->band[q]]) + fabs(h->fbuf[2 * h->band[q] + 1]);
+      rows = fmax(rows, s);
+      diag = fmax(diag, -h->fbuf[2 * h->band[b] + a]);
+    }
+    h->kff_max = fmax(h->kff_max, rows / h->band_mass[b]);
+    h->kdiag_max = fmax(h->kdiag_max, diag / h->band_mass[b]);
+  }
+  return DOLINE_OK;
+}
+
+int cpl_hybrid_update_timestep(cpl_hybrid *h)
+{
+  int rc = dem_set_timestep(h->sim, 0.0);
+  double dt = 0.0;
+  if (!rc)
+    rc = dem_timestep(h->sim, &dt);
+  if (rc)
+    return rc;
+  h->dt_dem = dt;
+  double s = h->par.dt_safety;
+  h->dt = 1.0 / sqrt(1.0 / (dt * dt) + h->kff_max / (s * s));
+  return dem_set_timestep(h->sim, h->dt);
+}
+
+/* Per-particle wall forces at the switch from the wall contacts. */
+static int record_wall_forces(cpl_hybrid *h, const int *idx_of_id, int max_id)
+{
+  int cap = 8 * (int)h->n_all + 64, nc = 0, rc;
+  dem_contact_info *ci = NULL;
+  for (;;) {
+    ci = malloc((size_t)cap * sizeof *ci);
+    if (!ci)
+      return doline_error(DOLINE_ENOMEM, "hybrid: no memory for %d contacts", cap);
+    rc = dem_contacts_get(h->sim, ci, cap, &nc);
+    if (rc != DOLINE_ERANGE)
+      break;
+    free(ci);
+    cap *= 2;
+  }
+  if (rc) {
+    free(ci);
+    return rc;
+  }
+  double tot[3][2] = {{0}};
+  for (int k = 0; k < nc && !rc; k++) {
+    int w = -1 - ci[k].id_b, side = -1;
+    if (ci[k].id_b >= 0)
+      continue;
+    for (int s = 0; s < 3; s++)
+      if (h->par.walls[s] == w)
+        side = s;
+    if (side < 0)
+      continue;
+    int id = ci[k].id_a, bi = id >= 0 && id < max_id ? idx_of_id[id] : -1;
+    if (bi < 0) {
+      rc = doline_error(DOLINE_EINVAL, "hybrid: particle %d touches interface wall %d but lies outside the band "
+                        "(band width %g m): widen the band", id, w, h->par.band_width);
+      break;
+    }
+    double nx = ci[k].nx, ny = ci[k].ny, tx = -ny, ty = nx;
+    /* force on the particle: -(fn n + fs t); moment -l fs with l = r - overlap / 2 */
+    dem_particle p;
+    dem_wall wl;
+    rc = dem_particle_get(h->sim, id, &p);
+    if (!rc)
+      rc = dem_wall_get(h->sim, w, &wl);
+    if (rc)
+      break;
+    double ex = wl.x1 - wl.x0, ey = wl.y1 - wl.y0;
+    double t = ((p.x - wl.x0) * ex + (p.y - wl.y0) * ey) / (ex * ex + ey * ey);
+    t = t < 0 ? 0 : (t > 1 ? 1 : t);
+    double d = hypot(wl.x0 + t * ex - p.x, wl.y0 + t * ey - p.y), l = p.r - 0.5 * (p.r - d);
+    double *f = h->fw + 3 * bi, *ft = h->fw_tan + 3 * bi;
+    f[0] += -(ci[k].fn * nx + ci[k].fs * tx);
+    f[1] += -(ci[k].fn * ny + ci[k].fs * ty);
+    f[2] += -l * ci[k].fs;
+    ft[0] += -ci[k].fs * tx;
+    ft[1] += -ci[k].fs * ty;
+    ft[2] += -l * ci[k].fs;
+    tot[side][0] += -(ci[k].fn * nx + ci[k].fs * tx);
+    tot[side][1] += -(ci[k].fn * ny + ci[k].fs * ty);
+  }
+  free(ci);
+  if (rc)
+    return rc;
+  h->wall_mismatch = 0.0;
+  for (int s = 0; s < 3; s++) {
+    double fx, fy;
+    if ((rc = dem_wall_force(h->sim, h->par.walls[s], &fx, &fy)))
+      return rc;
+    h->wall_force[s][0] = -fx;
+    h->wall_force[s][1] = -fy;
+    h->wall_mismatch += hypot(tot[s][0] + fx, tot[s][1] + fy);
+  }
+  return DOLINE_OK;
+}
+
+/* Geostatic far-field load f0 summed per interface side (diagnostic: compare with the walls). */
+static void f0_resultants(cpl_hybrid *h)
+{
+  const bem_ground *gd = cpl_farfield_ground(h->ff);
+  const bem_operator *op = cpl_farfield_operator(h->ff);
+  const double *f0 = bem_operator_load(op), *xy = bem_operator_nodes(op);
+  double tol = 1e-6 * gd->width;
+  memset(h->f0_res, 0, sizeof h->f0_res);
+  for (size_t i = 0; i < h->m; i++) {
+    int s = fabs(xy[2 * i] - gd->patch_x0) < tol && xy[2 * i + 1] > gd->patch_y0 + tol   ? 0
+            : fabs(xy[2 * i] - gd->patch_x1) < tol && xy[2 * i + 1] > gd->patch_y0 + tol ? 2
+                                                                                          : 1;
+    h->f0_res[s][0] += f0[2 * i];
+    h->f0_res[s][1] += f0[2 * i + 1];
+  }
+}
+
+/* DEM surface particles: the highest particle top in each bin across the patch. */
+static int pick_surface(cpl_hybrid *h, const int *ids, const double *xy, const double *r)
+{
+  const bem_ground *gd = cpl_farfield_ground(h->ff);
+  double rmax = 0.0;
+  for (size_t i = 0; i < h->n_all; i++)
+    rmax = fmax(rmax, r[i]);
+  double bin = h->par.surface_bin > 0 ? h->par.surface_bin : 2.0 * rmax;
+  size_t nb = (size_t)ceil((gd->patch_x1 - gd->patch_x0) / bin);
+  int *best = malloc((nb ? nb : 1) * sizeof *best);
+  h->surf_ids = malloc((nb ? nb : 1) * sizeof *h->surf_ids);
+  h->surf_x0 = malloc(2 * (nb ? nb : 1) * sizeof *h->surf_x0);
+  if (!best || !h->surf_ids || !h->surf_x0) {
+    free(best);
+    return doline_error(DOLINE_ENOMEM, "hybrid: no memory for the surface particles");
+  }
+  for (size_t b = 0; b < nb; b++)
+    best[b] = -1;
+  for (size_t i = 0; i < h->n_all; i++) {
+    double x = xy[2 * i];
+    if (x < gd->patch_x0 || x > gd->patch_x1)
+      continue;
+    size_t b = (size_t)((x - gd->patch_x0) / bin);
+    b = b >= nb ? nb - 1 : b;
+    if (best[b] < 0 || xy[2 * i + 1] + r[i] > xy[2 * best[b] + 1] + r[best[b]])
+      best[b] = (int)i;
+  }
+  /* a bin's highest particle sitting more than its radius below a neighbour bin's one that
+   * overlaps it horizontally is in a hollow of the surface (e.g. a lattice's lower row seen
+   * through a bin without a top-row disk), not on it */
+  h->n_surf = 0;
+  for (size_t b = 0; b < nb; b++) {
+    int i = best[b];
+    if (i < 0)
+      continue;
+    int hollow = 0;
+    for (int nbh = -1; nbh <= 1; nbh += 2) {
+      long c = (long)b + nbh;
+      if (c < 0 || c >= (long)nb || best[c] < 0)
+        continue;
+      int j = best[c];
+      if (fabs(xy[2 * j] - xy[2 * i]) < r[i] + r[j] && xy[2 * j + 1] - xy[2 * i + 1] > r[i])
+        hollow = 1;
+    }
+    if (hollow)
+      continue;
+    h->surf_ids[h->n_surf] = ids[i];
+    h->surf_x0[2 * h->n_surf] = xy[2 * i];
+    h->surf_x0[2 * h->n_surf + 1] = xy[2 * i + 1];
+    h->n_surf++;
+  }
+  free(best);
+  return DOLINE_OK;
+}
+
+/* Takes the interface walls out of play (see coupling.h): frictionless, slid along their own
+ * line in one step, with the recorded tangential force applied for that step. */
+static int remove_walls(cpl_hybrid *h)
+{
+  const bem_ground *gd = cpl_farfield_ground(h->ff);
+  double span = (gd->patch_x1 - gd->patch_x0) - gd->patch_y0;
+  int rc = DOLINE_OK;
+  for (int s = 0; s < 3 && !rc; s++) {
+    dem_wall wl;
+    int w = h->par.walls[s];
+    rc = dem_wall_get(h->sim, w, &wl);
+    if (rc)
+      break;
+    double ex = wl.x1 - wl.x0, ey = wl.y1 - wl.y0, L = hypot(ex, ey), shift = L + 2.0 * span;
+    rc = dem_wall_set_friction(h->sim, w, 0.0);
+    if (!rc)
+      rc = dem_wall_set_velocity(h->sim, w, ex / L * shift / h->dt, ey / L * shift / h->dt);
+  }
+  for (size_t b = 0; b < h->n_band && !rc; b++) {
+    const double *t = h->fw_tan + 3 * b;
+    rc = dem_particle_apply(h->sim, h->band_ids[b], t[0], t[1], t[2]);
+  }
+  if (!rc)
+    rc = dem_cycle(h->sim, 1);
+  for (int s = 0; s < 3 && !rc; s++)
+    rc = dem_wall_set_velocity(h->sim, h->par.walls[s], 0.0, 0.0);
+  return rc;
+}
+
+int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p, cpl_hybrid **out)
+{
+  if (!sim || !ff || !p || !out)
+    return doline_error(DOLINE_EINVAL, "cpl_hybrid_create: NULL argument");
+  *out = NULL;
+  if (!(p->band_width > 0) || p->update_interval < 1 || !(p->dt_safety > 0 && p->dt_safety <= 1) ||
+      !(p->band_strain_limit > 0))
+    return doline_error(DOLINE_ERANGE, "cpl_hybrid_create: band_width %g m > 0, update_interval %d >= 1, dt_safety "
+                        "%g in (0, 1] and band_strain_limit %g > 0 required",
+                        p->band_width, p->update_interval, p->dt_safety, p->band_strain_limit);
+  if (dem_density_scaling(sim))
+    return doline_error(DOLINE_EUNSUP, "cpl_hybrid_create: density scaling is not supported (the far-field "
+                        "stiffness is not in the scaled masses)");
+  cpl_hybrid *h = calloc(1, sizeof *h);
+  if (!h)
+    return doline_error(DOLINE_ENOMEM, "cpl_hybrid_create: no memory");
+  h->sim = sim;
+  h->ff = ff;
+  h->par = *p;
+  const bem_operator *op = cpl_farfield_operator(ff);
+  h->K = bem_operator_K(op);
+  h->n = (int)bem_operator_size(op);
+  h->m = cpl_farfield_node_count(ff);
+  h->poly = cpl_farfield_polyline(ff);
+  h->order = cpl_farfield_polyline_order(ff);
+  int np = dem_particle_count(sim), rc = DOLINE_OK;
+  h->n_all = (size_t)np;
+  int *ids = malloc((size_t)(np ? np : 1) * sizeof *ids);
+  double *xy = malloc(2 * (size_t)(np ? np : 1) * sizeof *xy), *tmp = malloc((size_t)(np ? np : 1) * sizeof *tmp);
+  double *rad = malloc((size_t)(np ? np : 1) * sizeof *rad);
+  int *idx_of_id = NULL;
+  if (!ids || !xy || !tmp || !rad) {
+    rc = doline_error(DOLINE_ENOMEM, "cpl_hybrid_create: no memory");
+    goto done;
+  }
+  if ((rc = dem_particle_ids(sim, ids)) || (rc = dem_get_field(sim, DEM_X, np, NULL, tmp)))
+    goto done;
+  for (int i = 0; i < np; i++)
+    xy[2 * i] = tmp[i];
+  if ((rc = dem_get_field(sim, DEM_Y, np, NULL, tmp)) || (rc = dem_get_field(sim, DEM_RADIUS, np, NULL, rad)))
+    goto done;
+  for (int i = 0; i < np; i++)
+    xy[2 * i + 1] = tmp[i];
+  cpl_transfer_params tp = {p->band_width, p->support_radius};
+  if ((rc = cpl_transfer_create(h->poly, h->m, xy, h->n_all, &tp, &h->tr)))
+    goto done;
+  h->n_band = cpl_transfer_band_count(h->tr);
+  h->band = cpl_transfer_band_indices(h->tr);
+  size_t nb = h->n_band ? h->n_band : 1, m2 = 2 * h->m;
+  h->band_ids = malloc(nb * sizeof *h->band_ids);
+  h->band_x0 = malloc(2 * nb * sizeof *h->band_x0);
+  h->band_mass = malloc(nb * sizeof *h->band_mass);
+  h->fw = calloc(3 * nb, sizeof *h->fw);
+  h->fw_tan = calloc(3 * nb, sizeof *h->fw_tan);
+  h->ubuf = calloc(2 * h->n_all, sizeof *h->ubuf);
+  h->fbuf = calloc(2 * h->n_all, sizeof *h->fbuf);
+  h->upoly = calloc(m2, sizeof(double));
+  h->fpoly = calloc(m2, sizeof(double));
+  h->uop = calloc(m2, sizeof(double));
+  h->fop = calloc(m2, sizeof(double));
+  h->tx = malloc(nb * sizeof(double));
+  h->ty = malloc(nb * sizeof(double));
+  int max_id = 0;
+  for (int i = 0; i < np; i++)
+    max_id = ids[i] + 1 > max_id ? ids[i] + 1 : max_id;
+  idx_of_id = malloc((size_t)(max_id ? max_id : 1) * sizeof *idx_of_id);
+  if (!h->band_ids || !h->band_x0 || !h->band_mass || !h->fw || !h->fw_tan || !h->ubuf || !h->fbuf || !h->upoly ||
+      !h->fpoly || !h->uop || !h->fop || !h->tx || !h->ty || !idx_of_id) {
+    rc = doline_error(DOLINE_ENOMEM, "cpl_hybrid_create: no memory for %zu band particles", h->n_band);
+    goto done;
+  }
+  for (int i = 0; i < max_id; i++)
+    idx_of_id[i] = -1;
+  for (size_t b = 0; b < h->n_band; b++) {
+    size_t i = h->band[b];
+    h->band_ids[b] = ids[i];
+    idx_of_id[ids[i]] = (int)b;
+    h->band_x0[2 * b] = xy[2 * i];
+    h->band_x0[2 * b + 1] = xy[2 * i + 1];
+  }
+  if ((rc = dem_get_field(sim, DEM_MASS, (int)h->n_band, h->band_ids, h->band_mass)))
+    goto done;
+  if ((rc = record_wall_forces(h, idx_of_id, max_id)))
+    goto done;
+  f0_resultants(h);
+  if ((rc = pick_surface(h, ids, xy, rad)))
+    goto done;
+  if ((rc = compute_kff(h)) || (rc = cpl_hybrid_update_timestep(h)))
+    goto done;
+  rc = remove_walls(h);
+  if (!rc)
+    rc = cpl_hybrid_update_timestep(h);
+  h->nbreak_seen = dem_breaks_count(sim);
+done:
+  free(ids);
+  free(xy);
+  free(tmp);
+  free(rad);
+  free(idx_of_id);
+  if (rc) {
+    cpl_hybrid_destroy(h);
+    return rc;
+  }
+  *out = h;
+  return DOLINE_OK;
+}
+
+int cpl_hybrid_cycle(cpl_hybrid *h, int64_t nsteps)
+{
+  if (!h || nsteps < 0)
+    return doline_error(DOLINE_EINVAL, "cpl_hybrid_cycle: need a hybrid and nsteps >= 0");
+  int64_t done = 0;
+  while (done < nsteps) {
+    int64_t chunk = nsteps - done < h->par.update_interval ? nsteps - done : h->par.update_interval;
+    int rc = update_forces(h);
+    if (rc)
+      return rc;
+    double t0 = now();
+    rc = dem_cycle(h->sim, chunk);
+    h->t_dem += now() - t0;
+    if (rc)
+      return rc;
+    done += chunk;
+    h->steps += chunk;
+    if ((rc = check_breaks(h)))
+      return rc;
+  }
+  return DOLINE_OK;
+}
+
+int cpl_hybrid_cycle_to_equilibrium(cpl_hybrid *h, double target, int64_t max_steps, double *ratio)
+{
+  if (!h || !(target > 0.0) || max_steps < 0)
+    return doline_error(DOLINE_EINVAL, "cpl_hybrid_cycle_to_equilibrium: ratio target %g must be > 0, step cap "
+                        "%lld >= 0", target, (long long)max_steps);
+  int64_t done = 0;
+  const int64_t every = h->par.update_interval > 10 ? h->par.update_interval : 10;
+  while (done < max_steps) {
+    int64_t chunk = max_steps - done < every ? max_steps - done : every;
+    int rc = cpl_hybrid_cycle(h, chunk);
+    if (rc)
+      return rc;
+    done += chunk;
+    double r = dem_solve_ratio(h->sim);
+    if (r <= target) {
+      if (ratio)
+        *ratio = r;
+      return DOLINE_OK;
+    }
+  }
+  double r = dem_solve_ratio(h->sim);
+  if (ratio)
+    *ratio = r;
+  return doline_error(DOLINE_ENOCONV, "hybrid: solve ratio %.3g above %.3g after %lld coupled steps", r, target,
+                      (long long)max_steps);
+}
+
+int cpl_hybrid_set_guard(cpl_hybrid *h, double band_strain_limit, int stop_on_band_damage)
+{
+  if (!h || !(band_strain_limit > 0))
+    return doline_error(DOLINE_EINVAL, "cpl_hybrid_set_guard: band strain limit %g must be > 0", band_strain_limit);
+  h->par.band_strain_limit = band_strain_limit;
+  h->par.stop_on_band_damage = stop_on_band_damage != 0;
+  h->strain_over = 0;
+  return DOLINE_OK;
+}
+
+int cpl_hybrid_get_info(const cpl_hybrid *h, cpl_hybrid_info *info)
+{
+  if (!h || !info)
+    return doline_error(DOLINE_EINVAL, "cpl_hybrid_get_info: NULL argument");
+  memset(info, 0, sizeof *info);
+  info->n_band = h->n_band;
+  info->n_nodes = h->m;
+  info->n_dofs = (size_t)h->n;
+  info->n_surface = h->n_surf;
+  info->dt_dem = h->dt_dem;
+  info->dt = h->dt;
+  info->kff_max_over_m = h->kff_max;
+  info->kdiag_max_over_m = h->kdiag_max;
+  info->wall_force_mismatch = h->wall_mismatch;
+  memcpy(info->wall_force, h->wall_force, sizeof h->wall_force);
+  memcpy(info->f0_resultant, h->f0_res, sizeof h->f0_res);
+  info->steps = h->steps;
+  info->band_breaks = h->band_breaks;
+  info->strain_events = h->strain_events;
+  info->band_strain_max = h->strain_max;
+  info->t_force = h->t_force;
+  info->t_dem = h->t_dem;
+  return DOLINE_OK;
+}
+
+int cpl_hybrid_interface_displacement(const cpl_hybrid *h, double *u_I)
+{
+  if (!h || !u_I)
+    return doline_error(DOLINE_EINVAL, "cpl_hybrid_interface_displacement: NULL argument");
+  int rc = interface_disp((cpl_hybrid *)h);
+  if (rc)
+    return rc;
+  memcpy(u_I, h->uop, (size_t)h->n * sizeof *u_I);
+  return DOLINE_OK;
+}
+
+static int cmp_dbl(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+int cpl_hybrid_profile(cpl_hybrid *h, const double *x_out, size_t n_out, double window, double *u_out,
+                       double edge_jump[2])
+{
+  if (!h || (n_out && (!x_out || !u_out)))
+    return doline_error(DOLINE_EINVAL, "cpl_hybrid_profile: NULL argument");
+  const bem_ground *gd = cpl_farfield_ground(h->ff);
+  double *dx = malloc((h->n_surf + 1) * sizeof *dx), *du = malloc(2 * (h->n_surf + 1) * sizeof *du);
+  double *bx = malloc((n_out + 2) * sizeof *bx), *bu = malloc(2 * (n_out + 2) * sizeof *bu);
+  double *uI = malloc((size_t)h->n * sizeof *uI);
+  int rc = DOLINE_OK;
+  if (!dx || !du || !bx || !bu || !uI) {
+    rc = doline_error(DOLINE_ENOMEM, "cpl_hybrid_profile: no memory");
+    goto done;
+  }
+  size_t nd = 0;
+  for (size_t k = 0; k < h->n_surf; k++) {
+    dem_particle p;
+    if (dem_particle_get(h->sim, h->surf_ids[k], &p) != DOLINE_OK) { /* deleted since the switch */
+      doline_error_clear();
+      continue;
+    }
+    dx[nd] = h->surf_x0[2 * k];
+    du[2 * nd] = p.x - h->surf_x0[2 * k];
+    du[2 * nd + 1] = p.y - h->surf_x0[2 * k + 1];
+    nd++;
+  }
+  size_t nb = 0;
+  bx[nb++] = gd->patch_x0;
+  bx[nb++] = gd->patch_x1;
+  for (size_t i = 0; i < n_out; i++)
+    if (x_out[i] < gd->patch_x0 || x_out[i] > gd->patch_x1)
+      bx[nb++] = x_out[i];
+  qsort(bx, nb, sizeof *bx, cmp_dbl);
+  if ((rc = cpl_hybrid_interface_displacement(h, uI)) || (rc = cpl_farfield_surface(h->ff, uI, bx, nb, bu)))
+    goto done;
+  cpl_profile_input in = {dx, du, nd, bx, bu, nb, gd->patch_x0, gd->patch_x1, window};
+  rc = cpl_profile_stitch(&in, x_out, n_out, u_out, edge_jump);
+done:
+  free(dx);
+  free(du);
+  free(bx);
+  free(bu);
+  free(uI);
+  return rc;
+}

@@ -1,0 +1,11 @@
+# Hybrid DEM-BEM tests (issue 7): a bonded hexagonal lattice patch (lattice.h, the stand-in for a
+# generated assembly) coupled to the BEM far field.
+doline_add_test(test_hybrid_switch SOURCES test_hybrid_switch.c LIBS doline::coupling LABELS verify TIMEOUT 600)
+doline_add_test(test_hybrid_guard SOURCES test_hybrid_guard.c LIBS doline::coupling LABELS verify TIMEOUT 600)
+# R = 0.5 m lattice, 80 m x 52 m patch (4770 disks): ~30 s
+doline_add_test(test_hybrid_cavity SOURCES test_hybrid_cavity.c LIBS doline::coupling LABELS verify
+                ARGS 0.5 80 60 1e-7 5 TIMEOUT 900)
+# finer lattice, R = 0.25 m (19 000 disks)
+add_test(NAME test_hybrid_cavity_fine COMMAND test_hybrid_cavity 0.25 160 120 1e-7 5)
+set_tests_properties(test_hybrid_cavity_fine PROPERTIES LABELS long TIMEOUT 3600
+  ENVIRONMENT "DOLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=2;OPENBLAS_NUM_THREADS=1")

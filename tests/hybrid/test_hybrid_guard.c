@@ -1,0 +1,113 @@
+/* Issue 7 item 5: the validity guard fires when damage is forced into the band. A lattice patch
+ * (R = 1 m) whose disks within the band width of the interface carry their own material is
+ * settled with strong bonds and switched to the far field; then that material's bond strengths
+ * are dropped to 1 kPa (dem_material_set) and the cavity is excavated: the strains it causes
+ * (~1e-6, bond stresses of a few kPa) break band bonds. Checked: with stop_on_band_damage the
+ * cycling stops with DOLINE_ERANGE at the first band break, the break lies in the band, the
+ * warning is logged; without it the run goes on and counts; a band-strain limit below the
+ * strains of the run stops it too; interior bonds (strong) never count. */
+#define _POSIX_C_SOURCE 200809L
+#include "check.h"
+#include "doline/io.h"
+#include "hybrid_common.h"
+
+static int in_cavity(const dem_particle *p, void *ctx)
+{
+  (void)ctx;
+  return hypot(p->x, p->y + 35.0) < 5.0;
+}
+
+int main(void)
+{
+  lattice_spec sp;
+  lattice_spec_default(&sp);
+  sp.x0 = -(2 * sp.R + (sp.nx - 1) * (2 + sp.gap_frac) * sp.R) / 2;
+  const double band = 5.0 * sp.R;
+  sp.weak_band = band - sp.R; /* the weak disks lie well inside the band */
+  sp.weak_strength = 1e15;    /* strong while settling */
+  lattice L;
+  CHECK(lattice_build(&sp, &L) == 0);
+  CHECK(lattice_settle(&L, 1e-7, 1000000) == DOLINE_OK);
+  cpl_farfield *ff = NULL;
+  CHECK(lattice_farfield(&L, 2.0, &ff) == DOLINE_OK);
+  cpl_hybrid_params hp;
+  cpl_hybrid_params_default(&hp);
+  hp.band_width = band;
+  memcpy(hp.walls, L.walls, sizeof hp.walls);
+  hp.stop_on_band_damage = 1;
+  hp.band_strain_limit = 1.0; /* breaks first */
+  cpl_hybrid *hy = NULL;
+  int rc = ff ? cpl_hybrid_create(L.sim, ff, &hp, &hy) : DOLINE_EINVAL;
+  CHECK(rc == DOLINE_OK);
+  if (rc) {
+    printf("%s\n", doline_errmsg());
+    return check_report("test_hybrid_guard");
+  }
+  CHECK(cpl_hybrid_cycle(hy, 200) == DOLINE_OK); /* strong band: nothing fires */
+  cpl_hybrid_info in;
+  cpl_hybrid_get_info(hy, &in);
+  CHECK(in.band_breaks == 0 && in.strain_events == 0);
+
+  dem_material weak;
+  dem_material_get(L.sim, 1, &weak);
+  weak.pb_ten = weak.pb_coh = 1e3;
+  CHECK(dem_material_set(L.sim, 1, &weak) == DOLINE_OK);
+  int ndel = 0;
+  dem_particles_delete_if(L.sim, in_cavity, NULL, &ndel);
+  cpl_hybrid_update_timestep(hy);
+
+  FILE *log = tmpfile();
+  doline_log_set_stream(log);
+  int nb0 = dem_breaks_count(L.sim);
+  rc = cpl_hybrid_cycle_to_equilibrium(hy, 1e-7, 200000, NULL);
+  printf("stop on band damage: status %d (%s) after %lld coupled steps\n", rc, doline_errmsg(),
+         (long long)dem_step(L.sim));
+  CHECK(rc == DOLINE_ERANGE);
+  cpl_hybrid_get_info(hy, &in);
+  CHECK(in.band_breaks >= 1);
+  int nb1 = dem_breaks_count(L.sim);
+  CHECK(nb1 > nb0);
+  const dem_break *br = dem_breaks(L.sim);
+  double dmax = 0;
+  for (int k = nb0; k < nb1; k++) {
+    double dl = br[k].x - L.x0, dr = L.x1 - br[k].x, db = br[k].y + L.D;
+    dmax = fmax(dmax, fmin(dl, fmin(dr, db)));
+  }
+  printf("  %d breaks, all within %.2f m of the interface (band %.1f m); counted %d\n", nb1 - nb0, dmax, band,
+         in.band_breaks);
+  CHECK(dmax <= band);
+  CHECK(in.band_breaks == nb1 - nb0);
+
+  /* without the stop the run goes on and keeps counting */
+  CHECK(cpl_hybrid_set_guard(hy, 1.0, 0) == DOLINE_OK);
+  rc = cpl_hybrid_cycle(hy, 3000);
+  CHECK(rc == DOLINE_OK);
+  cpl_hybrid_get_info(hy, &in);
+  printf("  going on: %d band breaks after %lld coupled steps, band strain up to %.3g\n", in.band_breaks,
+         (long long)in.steps, in.band_strain_max);
+  CHECK(in.band_breaks >= nb1 - nb0);
+
+  /* the strain limit: below the strains of the run, it stops at the next update */
+  CHECK(cpl_hybrid_set_guard(hy, 0.1 * in.band_strain_max, 1) == DOLINE_OK);
+  rc = cpl_hybrid_cycle(hy, 100);
+  cpl_hybrid_get_info(hy, &in);
+  printf("  strain limit %.3g: status %d (%s), %d strain events\n", 0.1 * in.band_strain_max, rc, doline_errmsg(),
+         in.strain_events);
+  CHECK(rc == DOLINE_ERANGE);
+  CHECK(in.strain_events == 1);
+
+  /* the warnings went to the log */
+  fflush(log);
+  rewind(log);
+  char buf[4096];
+  size_t got = fread(buf, 1, sizeof buf - 1, log);
+  buf[got] = 0;
+  doline_log_set_stream(NULL);
+  fclose(log);
+  CHECK(strstr(buf, "inside the interface band") != NULL);
+  CHECK(strstr(buf, "band strain") != NULL);
+  cpl_hybrid_destroy(hy);
+  cpl_farfield_destroy(ff);
+  dem_destroy(L.sim);
+  return check_report("test_hybrid_guard");
+}
