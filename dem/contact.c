@@ -8,12 +8,14 @@
 #include <math.h>
 
 #include "dem_internal.h"
+#include "pbond_law.h"
 
-/* Loops over particles i and their pairs (i, j) with i first (pr_start ranges): the force
- * on i is summed here, in pair order, into p->fx/fy/mz (and |F| into p->fsum when the solve
- * ratio is wanted); the force on j and j's moment go to pr->out (3 per pair) for the gather
- * in cycle.c. Each particle belongs to one iteration, so there is no race. */
-static inline __attribute__((always_inline)) void pair_forces(dem_sim *s, const int want_ratio)
+/* Loops over particles i, their pairs (i, j) with i first (pr_start ranges), then their
+ * bonds with i first (pbond_law.h): the force on i is summed here, pairs then bonds, into
+ * p->fx/fy/mz (and |F| into p->fsum when the solve ratio is wanted); the forces on j and
+ * j's moments go to pr->out / bd->out (3 each) for the gather in cycle.c. Each particle
+ * belongs to one iteration, so there is no race. */
+static inline __attribute__((always_inline)) void forces(dem_sim *s, const int want_ratio)
 {
   dem_particles *p = &s->p;
   dem_pairs *pr = &s->pr;
@@ -27,8 +29,10 @@ static inline __attribute__((always_inline)) void pair_forces(dem_sim *s, const 
   double *restrict fsh = pr->fs, *restrict fnl = pr->fn;
   double *restrict out = pr->out;
   const int n = p->n;
-  int any_anneal = 0;
-#pragma omp parallel for schedule(dynamic, DEM_CHUNK) num_threads(s->nthreads) if (DEM_PAR(n)) reduction(| : any_anneal)
+  int any_anneal = 0, any_break = 0;
+  const int have_bonds = s->bd.n > 0;
+#pragma omp parallel for schedule(dynamic, DEM_CHUNK) num_threads(s->nthreads) if (DEM_PAR(n)) \
+    reduction(| : any_anneal, any_break)
   for (int i = 0; i < n; i++) {
     double sx = 0.0, sy = 0.0, sm = 0.0, sf = 0.0;
     const double xi = x[i], yi = y[i], ri = r[i], vxi = vx[i], vyi = vy[i], wi = w[i];
@@ -77,6 +81,14 @@ static inline __attribute__((always_inline)) void pair_forces(dem_sim *s, const 
         any_anneal = 1;
       }
     }
+    if (have_bonds) {
+      double acc[4] = {sx, sy, sm, sf};
+      any_break |= dem_bond_particle(s, i, want_ratio, acc);
+      sx = acc[0];
+      sy = acc[1];
+      sm = acc[2];
+      sf = acc[3];
+    }
     ax[i] = sx;
     ay[i] = sy;
     am[i] = sm;
@@ -84,14 +96,15 @@ static inline __attribute__((always_inline)) void pair_forces(dem_sim *s, const 
       af[i] = sf;
   }
   s->any_anneal = any_anneal;
+  s->any_break = any_break;
 }
 
-void dem_pair_forces(dem_sim *s, int want_ratio)
+void dem_forces(dem_sim *s, int want_ratio)
 {
   if (want_ratio)
-    pair_forces(s, 1);
+    forces(s, 1);
   else
-    pair_forces(s, 0);
+    forces(s, 0);
 }
 
 void dem_wall_forces(dem_sim *s)

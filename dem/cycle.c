@@ -175,8 +175,7 @@ static int step_once(dem_sim *s, int want_ratio)
     return rc;
   if (s->bonds_dirty && (rc = dem_bond_csr(s)))
     return rc;
-  dem_pair_forces(s, want_ratio);
-  dem_bond_forces(s, want_ratio);
+  dem_forces(s, want_ratio);
   dem_wall_forces(s);
   if (s->any_break && (rc = dem_bond_events(s)))
     return rc;

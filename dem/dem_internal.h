@@ -20,6 +20,14 @@
  *   where i is the second particle. Bonds are kept sorted by first particle (dem_bond_csr):
  *   bstart[] and binc_off/binc likewise; wc_off for wall contacts. Forces are computed per pair into pr.f* and gathered per particle in this
  *   fixed order, so results are bitwise independent of the number of threads.
+ * - One step (cycle.c step_once): rebuild if dirty; dem_forces (contact.c, one parallel
+ *   loop over i: pairs with i first, then bonds with i first via pbond_law.h; the i-side
+ *   sums go to p.fx/fy/mz, the j-side forces to pr.out/bd.out); wall contacts; serial break
+ *   and annealing bookkeeping; update (gather of the j-side forces over inc/binc, body
+ *   forces, local damping, leapfrog); walls move. Rebuild is triggered when a particle moved
+ *   more than skin/2 since the last rebuild (x0, y0), or a wall did.
+ * - Snapshots (snapshot.c) store these lists as they are and dem_relink rebuilds only the
+ *   derived data, so a restart repeats the same rebuild schedule and summation order.
  * - Nothing is allocated per step: buffers grow geometrically at rebuilds only.
  * - `dirty` set means the next cycle must rebuild (particles added/removed/moved by the
  *   user, radii or materials changed, bonds added). */
@@ -212,10 +220,9 @@ int dem_mix_build(dem_sim *s);
 int dem_rebuild(dem_sim *s);
 int dem_compact(dem_sim *s, const unsigned char *del); /* remove particles with del[i] */
 /* contact.c */
-void dem_pair_forces(dem_sim *s, int want_ratio);
+void dem_forces(dem_sim *s, int want_ratio); /* pairs and bonds */
 void dem_wall_forces(dem_sim *s);
 /* pbond.c */
-void dem_bond_forces(dem_sim *s, int want_ratio);
 int dem_bond_events(dem_sim *s);
 int dem_bond_append(dem_sim *s, int i, int j, int pair);
 int dem_bond_csr(dem_sim *s);

@@ -1,9 +1,6 @@
-/* dem/pbond.c: the parallel bond (PFC5 linearpbond, Potyondy & Cundall 2004; DESIGN.md
- * section 3). Incremental force and moment: dFn = kbn Ab dun (tension positive, dun the
- * opening), dFs = -kbs Ab dus, dM = -kbn Ib dtheta. Edge stresses
- * sigma = Fn/Ab + beta |M| Rb / Ib, tau = |Fs| / Ab; tensile failure sigma >= sigma_c,
- * shear failure tau >= c - (Fn/Ab) tan(phi). The bond centre is the middle of the gap
- * (lever arms l_i = R_i + g/2). A broken bond stops acting in the step it breaks. */
+/* dem/pbond.c: parallel-bond bookkeeping: break events, installation within the surface
+ * gap, annealing (re-bonding), accessors. The bond force law itself is in pbond_law.h
+ * (inlined into the force loop of contact.c). */
 #include <math.h>
 #include <stdlib.h>
 
@@ -11,87 +8,7 @@
 
 int dem_bonds_reserve(dem_bonds *bd, int need); /* neighbor.c */
 
-/* As dem_pair_forces: loops over particles i and their bonds with i first (bstart ranges,
- * bonds sorted by i), adding the force on i to p->fx/fy/mz/fsum in bond order; the force on
- * j goes to bd->out (3 per bond). Runs after dem_pair_forces. */
-void dem_bond_forces(dem_sim *s, int want_ratio)
-{
-  dem_particles *p = &s->p;
-  dem_bonds *b = &s->bd;
-  const double dt = s->dt;
-  const int n = p->n;
-  const int *restrict bst = s->bstart;
-  int any = 0;
-  if (b->n == 0)
-    return;
-  const double *restrict x = p->x, *restrict y = p->y, *restrict r = p->r;
-  const double *restrict vx = p->vx, *restrict vy = p->vy, *restrict w = p->w;
-  const int *restrict bj = b->j, *restrict bm = b->mix;
-  double *restrict bfn = b->fn, *restrict bfs = b->fs, *restrict bmb = b->mb, *restrict out = b->out;
-  unsigned char *restrict state = b->state;
-  const double *restrict kbn = b->kbn;
-  const dem_mix *mix = s->mix;
-#pragma omp parallel for schedule(dynamic, DEM_CHUNK) num_threads(s->nthreads) if (DEM_PAR(n)) reduction(| : any)
-  for (int i = 0; i < n; i++) {
-    double sx = 0.0, sy = 0.0, sm = 0.0, sf = 0.0;
-    const double xi = x[i], yi = y[i], ri = r[i], vxi = vx[i], vyi = vy[i], wi = w[i];
-    for (int k = bst[i]; k < bst[i + 1]; k++) {
-      double *o = out + 3 * (size_t)k;
-      if (!state[k]) {
-        o[0] = o[1] = o[2] = 0.0;
-        continue;
-      }
-      const int j = bj[k];
-      const dem_mix *c = &mix[bm[k]];
-      const double rj = r[j], dx = x[j] - xi, dy = y[j] - yi;
-      const double d = sqrt(dx * dx + dy * dy), inv = 1.0 / d, nx = dx * inv, ny = dy * inv;
-      const double g = d - ri - rj, li = ri + 0.5 * g, lj = rj + 0.5 * g;
-      /* Rb = lambda min(R1, R2), Ab = 2 Rb, Ib = 2 Rb^3 / 3 (t = 1 m); kbn precomputed */
-      const double rb = c->pb_rmul * (ri < rj ? ri : rj), ab = 2.0 * rb;
-      const double knA = kbn[k] * ab, ksA = knA * c->pb_inv_kratio;
-      const double knI = kbn[k] * (2.0 / 3.0) * rb * rb * rb;
-      const double dvx = vx[j] - vxi, dvy = vy[j] - vyi;
-      const double vn = dvx * nx + dvy * ny;
-      const double vt = -dvx * ny + dvy * nx - (wi * li + w[j] * lj);
-      const double fn = bfn[k] + knA * vn * dt;
-      const double fs = bfs[k] - ksA * vt * dt;
-      const double mb = bmb[k] - knI * (w[j] - wi) * dt;
-      bfn[k] = fn;
-      bfs[k] = fs;
-      bmb[k] = mb;
-      /* failure tests multiplied through by 2 Rb^2 > 0 (no division per step):
-       * sigma >= sigma_c  <=>  Fn Rb + 3 beta |M| >= 2 sigma_c Rb^2;
-       * tau >= c - (Fn/Ab) tan(phi)  <=>  |Fs| >= c Ab - Fn tan(phi) */
-      const int ten = fn * rb + 3.0 * c->pb_mcf * fabs(mb) >= 2.0 * c->pb_ten * rb * rb;
-      const int shr = fabs(fs) >= c->pb_coh * ab - fn * c->pb_tanphi;
-      if (ten || shr) {
-        b->brk[k] = ten ? DEM_BREAK_TENSION : DEM_BREAK_SHEAR;
-        state[k] = 0;
-        o[0] = o[1] = o[2] = 0.0;
-        any = 1;
-        continue;
-      }
-      /* force on j: -Fn n (tension pulls j back) + Fs t; moments -l Fs -/+ M */
-      const double fx = -fn * nx - fs * ny, fy = -fn * ny + fs * nx;
-      o[0] = fx;
-      o[1] = fy;
-      o[2] = -lj * fs + mb;
-      sx -= fx;
-      sy -= fy;
-      sm += -li * fs - mb;
-      if (want_ratio)
-        sf += sqrt(fx * fx + fy * fy);
-    }
-    p->fx[i] += sx;
-    p->fy[i] += sy;
-    p->mz[i] += sm;
-    if (want_ratio)
-      p->fsum[i] += sf;
-  }
-  s->any_break = any;
-}
-
-/* Records the breaks flagged by the last dem_bond_forces (serial, in bond order). */
+/* Records the breaks flagged by the last force loop (serial, in bond order). */
 int dem_bond_events(dem_sim *s)
 {
   dem_bonds *b = &s->bd;
