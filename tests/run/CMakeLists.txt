@@ -9,3 +9,14 @@ add_dependencies(test_run_bem doline)
 add_dependencies(test_run_errors doline)
 doline_add_test(test_run_io SOURCES test_run_io.c LIBS doline::io LABELS unit
   ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-io)
+doline_add_test(test_ensemble SOURCES test_ensemble.c LIBS doline::io LABELS verify
+  ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/ensemble TIMEOUT 600)
+# The same under mpirun (-np 2, then -np 3); skipped (77) without mpirun or without MPI.
+add_test(NAME test_ensemble_mpi COMMAND test_ensemble ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/ensemble-mpi mpi)
+set_tests_properties(test_ensemble_mpi PROPERTIES LABELS verify TIMEOUT 600 SKIP_RETURN_CODE 77
+  ENVIRONMENT "DOLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=2;OPENBLAS_NUM_THREADS=1")
+add_dependencies(test_ensemble doline)
+foreach(t test_run_bem test_run_errors test_run_io test_ensemble test_ensemble_mpi)
+  set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+endforeach()
