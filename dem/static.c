@@ -1195,6 +1195,14 @@ static int apply_impl(dem_static *st, dem_sim *s, const double *du, const unsign
   if (!f)
     return doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the force check");
   s->ratio = forces(s, f);
+  int nact = 0;
+  for (int k = 0; k < s->pr.n; k++)
+    nact += s->pr.fn[k] > 0.0;
+  for (int k = 0; k < s->wc.n; k++)
+    nact += s->wc.fn[k] > 0.0;
+  st->rep.nclosed = nact - (st->rep.ncontacts + st->rep.nwall - st->rep.nopened);
+  if (st->rep.nclosed < 0)
+    st->rep.nclosed = 0;
   for (int i = 0; i < p->n; i++) {
     p->fx[i] = f[3 * i];
     p->fy[i] = f[3 * i + 1];
@@ -1341,11 +1349,12 @@ int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report 
     goto out;
   tot = st->rep;
   tot.ratio_first = st->rep.ratio_after;
+  tot.ratio_steps[0] = st->rep.ratio_after;
   tot.iterations = 1;
   tot.nfactor = 1;
-  /* further steps reuse the factor while that reduces the ratio 100-fold per step (the
+  /* further steps reuse the factor while that reduces the ratio 10-fold per step (the
    * stiffness changes with the geometry, ~ rotation); otherwise they re-factorise */
-  int reuse = 1;
+  int reuse = st->rep.nclosed == 0 && st->rep.nopened == 0;
   while (!rc && tot.iterations < iters && st->rep.ratio_after > target) {
     const double before = st->rep.ratio_after;
     if (reuse) {
@@ -1357,7 +1366,8 @@ int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report 
       tot.nfactor++;
     }
     const dem_static_report *r = &st->rep;
-    reuse = r->ratio_after <= 1e-2 * before;
+    /* a reused step costs a solve, ~5 % of a factorisation; a changed contact set changes K */
+    reuse = r->ratio_after <= 0.1 * before && r->nclosed == 0 && r->nopened == 0;
     tot.t_assemble += r->t_assemble;
     tot.t_solve += r->t_solve;
     tot.t_apply += r->t_apply;
@@ -1366,6 +1376,9 @@ int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report 
     tot.ratio_after = r->ratio_after;
     tot.nbonds = r->nbonds, tot.ncontacts = r->ncontacts, tot.nwall = r->nwall;
     tot.nslip = r->nslip, tot.nopened = r->nopened, tot.noverstressed = r->noverstressed;
+    tot.nclosed = r->nclosed;
+    if (tot.iterations < 8)
+      tot.ratio_steps[tot.iterations] = r->ratio_after;
     tot.iterations++;
   }
 out:

@@ -104,8 +104,10 @@ typedef struct dem_static_report {
   double ratio_first;    /* solve ratio after the first static step (-) */
   int iterations;        /* static steps taken */
   int nfactor;           /* factorisations done (steps that did not reuse a factor) */
+  double ratio_steps[8]; /* solve ratio after each of the first 8 static steps (-) */
   int nslip;             /* contacts whose shear force reached mu Fn after the step */
   int nopened;           /* assembled contacts no longer overlapping after the step */
+  int nclosed;           /* contacts overlapping after the step that were not assembled */
   int noverstressed;     /* bonds at or beyond their strength after the step (the
                           * engine breaks them at its next step) */
   double load_fx, load_fy; /* dem_static_excavate: net load of the removal on the rest, N */
@@ -118,7 +120,8 @@ typedef struct dem_static_report {
 /* Linearises, solves K du = f and applies du (the static step), repeated up to
  * opts->iterations times until the solve ratio is <= opts->ratio; a further step reuses the
  * last factor (modified Newton, only the new out-of-balance force) while that cuts the
- * ratio 100-fold per step, else it re-assembles and re-factorises at the current state.
+ * ratio 10-fold per step and no contact opened or closed, else it re-assembles and
+ * re-factorises at the current state.
  * rep may be NULL; its times are sums over the steps, the rule counts those of the last
  * factorisation. */
 int dem_static_solve(dem_sim *sim, const dem_static_opts *opts, dem_static_report *rep);

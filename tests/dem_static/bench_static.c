@@ -23,6 +23,15 @@ static double now(void)
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* CPU time of the process: with one thread (OPENBLAS_NUM_THREADS=1, --threads 1) it is the
+ * wall time the run would take on an idle core, so it stays comparable on a loaded machine. */
+static double cpu(void)
+{
+  struct timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 static int nthreads = 1;
 
 static dem_sim *lattice(int side, int **ids_out)
@@ -61,7 +70,7 @@ int main(int argc, char **argv)
   }
   for (int q = 0; q < ns; q++) {
     int side = (int)lround(sqrt((double)sizes[q])), n = side * side, *ids;
-    double t0 = now();
+    double t0 = now(), c1 = cpu();
     dem_sim *s = lattice(side, &ids);
     double tbuild = now() - t0;
     double *x0 = malloc(sizeof(double) * n), *y0 = malloc(sizeof(double) * n);
@@ -75,26 +84,32 @@ int main(int argc, char **argv)
     o.iterations = 1;
     dem_static_report r;
     t0 = now();
+    c1 = cpu();
     int rc = dem_static_solve(s, &o, &r);
     double t1 = now() - t0;
+    c1 = cpu() - c1;
     if (rc) {
       fprintf(stderr, "static solve failed: %s\n", doline_errmsg());
       return 1;
     }
     printf("N %d: %d bonds, %d dofs, nnz(K) %lld, nnz(L) %lld; one static step %.3f s = assembly "
            "%.3f + ordering/analysis %.3f + factorisation %.3f + solve %.3f + apply/rebuild %.3f s; "
-           "solve ratio after it %.2e (build of the lattice %.2f s)\n", n, r.nbonds, r.ndof,
-           (long long)r.nnz, (long long)r.nnz_factor, t1, r.t_assemble, r.t_analyze,
-           r.t_factorize, r.t_solve, r.t_apply, r.ratio_after, tbuild);
+           "solve ratio after it %.2e (build of the lattice %.2f s); CPU %.3f s\n", n, r.nbonds,
+           r.ndof, (long long)r.nnz, (long long)r.nnz_factor, t1, r.t_assemble, r.t_analyze,
+           r.t_factorize, r.t_solve, r.t_apply, r.ratio_after, tbuild, c1);
     fflush(stdout);
     dem_destroy(s);
     free(ids);
     s = lattice(side, &ids);
     t0 = now();
+    double c0 = cpu();
     rc = dem_static_solve(s, NULL, &r);
-    double t2 = now() - t0;
-    printf("N %d: default static solve (rc %d): %d steps, %d factorisation(s), %.3f s, solve ratio "
-           "%.2e\n", n, rc, r.iterations, r.nfactor, t2, r.ratio_after);
+    double t2 = now() - t0, c2 = cpu() - c0;
+    printf("N %d: default static solve (rc %d): %d steps, %d factorisation(s), %.3f s wall, %.3f s "
+           "CPU, solve ratio %.2e (steps:", n, rc, r.iterations, r.nfactor, t2, c2, r.ratio_after);
+    for (int k = 0; k < r.iterations && k < 8; k++)
+      printf(" %.2e", r.ratio_steps[k]);
+    printf("; contacts closed by the last step %d)\n", r.nclosed);
     fflush(stdout);
     dem_get_field(s, DEM_X, n, ids, xs);
     dem_get_field(s, DEM_Y, n, ids, ys);
@@ -103,8 +118,9 @@ int main(int argc, char **argv)
       s = lattice(side, &ids);
       double ratio = 0.0;
       t0 = now();
+      c0 = cpu();
       rc = dem_cycle_to_equilibrium(s, 1e-6, 20000000, &ratio);
-      double td = now() - t0;
+      double td = now() - t0, cd = cpu() - c0;
       double e = 0.0, m = 0.0;
       double *xd = malloc(sizeof(double) * n), *yd = malloc(sizeof(double) * n);
       dem_get_field(s, DEM_X, n, ids, xd);
@@ -113,11 +129,11 @@ int main(int argc, char **argv)
         e = fmax(e, hypot((xd[k] - xs[k]), (yd[k] - ys[k])));
         m = fmax(m, hypot(xs[k] - x0[k], ys[k] - y0[k]));
       }
-      printf("N %d: dynamic relaxation to ratio %.2e (rc %d): %lld steps, %.2f s (%.3g "
-             "particle-steps/s); its displacement differs from the static one by %.2e of the max "
-             "%.4e m; speed-up of the default static solve %.1f x\n", n, ratio, rc,
-             (long long)dem_step(s), td, (double)n * (double)dem_step(s) / td, e / m, m,
-             td / t2);
+      printf("N %d: dynamic relaxation to ratio %.2e (rc %d): %lld steps, %.2f s wall, %.2f s CPU "
+             "(%.3g particle-steps per CPU s); its displacement differs from the static one by "
+             "%.2e of the max %.4e m; speed-up of the default static solve %.1f x (wall), %.1f x "
+             "(CPU)\n", n, ratio, rc, (long long)dem_step(s), td, cd,
+             (double)n * (double)dem_step(s) / cd, e / m, m, td / t2, cd / c2);
       fflush(stdout);
       free(xd);
       free(yd);
