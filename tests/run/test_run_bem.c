@@ -131,6 +131,47 @@ int main(int argc, char **argv)
   double *a1 = h5_column(file, "/profile", "uy_bem", &q1), *a2 = h5_column(file2, "/profile", "uy_bem", &q2);
   CHECK(a1 && a2 && q1 == q2 && q1 > 0 && !memcmp(a1, a2, q1 * sizeof *a1));
 
+  /* Layered ground through the multi-region BEM (bem_ground_model): the benchmark cut into two
+   * layers of the same material must give the one-layer answer. The two meshes differ (graded
+   * h = 2 m elements here, bem_benchmark_model's there), both converged to about 0.3 %
+   * (DESIGN.md section 8): 0.5 % of Uy(0) and of the peak uplift. */
+  char *bt = slurp(casefile);
+  const char *one = "[layer.all]\nmaterial = benchmark\ntop = 0 m\nbottom = 400 m\n";
+  char *at = bt ? strstr(bt, one) : NULL;
+  CHECK(at != NULL);
+  if (at) {
+    char lay[2300];
+    snprintf(lay, sizeof lay, "%s/two-layers.ini", work);
+    FILE *f = fopen(lay, "w");
+    CHECK(f != NULL);
+    if (f) {
+      fprintf(f, "%.*s[layer.top]\nmaterial = benchmark\ntop = 0 m\nbottom = 20 m\n\n"
+                 "[layer.rest]\nmaterial = benchmark\ntop = 20 m\nbottom = 400 m\n%s",
+              (int)(at - bt), bt, at + strlen(one));
+      fclose(f);
+    }
+    CHECK(sh("'%s' run --quiet --output '%s/layers' '%s'", bin, work, lay) == 0);
+    snprintf(file2, sizeof file2, "%s/layers/benchmark-cavity-bem/run.h5", work);
+    doline_h5 *hl = NULL;
+    size_t lc = 0, lr = 0, n6 = 0, n7 = 0;
+    CHECK(doline_h5_open(file2, 0, &hl) == DOLINE_OK);
+    CHECK(doline_h5_table_size(hl, "/profile", &lc, &lr) == DOLINE_OK && lc == 5 && lr == 401);
+    doline_h5_close(hl);
+    double *la = h5_column(file2, "/results", "uy_axis", &n6), *lu = h5_column(file2, "/results", "peak_uplift", &n7);
+    snprintf(file, sizeof file, "%s/run.h5", dir);
+    double *bu = h5_column(file, "/results", "peak_uplift", &n7);
+    CHECK(la && lu && bu);
+    if (la && lu && bu) {
+      CHECK_REL(la[0], uyr[0], 5e-3);
+      CHECK_REL(lu[0], bu[0], 5e-3);
+      printf("two layers: Uy(0) %.6e m (one layer %.6e), peak uplift %.6e m (%.6e)\n", la[0], uyr[0], lu[0], bu[0]);
+    }
+    free(la);
+    free(lu);
+    free(bu);
+  }
+  free(bt);
+
   free(a1);
   free(a2);
   free(qtext);
