@@ -11,6 +11,9 @@
 
 #include <stddef.h>
 
+#include <stdint.h>
+
+#include "doline/dem.h"
 #include "doline/error.h"
 
 #ifdef __cplusplus
@@ -80,6 +83,196 @@ int dem_curve_peak(const double *e, const double *q, size_t n, double window, do
 
 /* "brittle", "brittle-ductile", "ductile". */
 const char *dem_failure_style_name(dem_failure_style s);
+
+/* ======================================================================================
+ * Simulated rock tests (paper 2.4.2, Fig. 4b; dem/rocktest.c) and the calibration of one
+ * material over several assemblies (paper Table 4; dem/rocktest_cal.c).
+ *
+ * Sample: dem_assembly_generate (paper A2: placement at porosity n, radius expansion, gravity
+ * settling at low friction, friction restored) in a W x H box WITHOUT bonds; its settled
+ * particles are copied into each test, so every test of one seed starts from the same
+ * packing. A test then runs with gravity OFF (a rock test measures the material, not its
+ * weight: rho g H would be 0.2 MPa over 8 m, as large as the mud's strength):
+ *  1. four walls touching the packing (E_w, wall friction 0.01): platens (bottom, top) and
+ *     lateral walls; the walls are servo-controlled to the isotropic stress p and cycled
+ *     to equilibrium (confinement BEFORE bonding, as the paper's 5.3 says);
+ *  2. parallel bonds installed within the surface gap (zero initial force);
+ *  3. biaxial: the platens move towards each other at the axial strain rate while the
+ *     lateral walls stay servo-controlled to p; direct tension: the walls are taken away and
+ *     the particles of a top and a bottom band (grips) move apart at prescribed velocity,
+ *     fixed in x, y and rotation.
+ * The "servo": a stress-controlled wall is a rigid body of mass M driven by the sample's force
+ * against the target force -p L and integrated per step with local damping (integral control:
+ * no stress lag at a steady wall velocity); M = f N (k_w dt^2 + c_w dt) keeps it stable against
+ * N = L / (2 rmin) stiff wall contacts (k_w = 2 E_w) and their dashpots (dem/rocktest.c). All reported stresses are COMPRESSION NEGATIVE; strains are
+ * extension positive (compressive strain negative). */
+
+typedef enum dem_rocktest_kind { DEM_TEST_BIAXIAL = 0, DEM_TEST_TENSION = 1 } dem_rocktest_kind;
+
+typedef struct dem_rocktest_params {
+  double width, height;     /* generation box W x H, m (paper: 10 x 8) */
+  double rmin, rmax;        /* radius range, m (0.24, 0.40) */
+  double porosity;          /* initial (placement) porosity (-), 0.2 */
+  double gap_frac;          /* surface gap gs / rmin (-), 0.021 (Table B1) */
+  double wall_emod;         /* wall contact modulus E_w, Pa (Table 3: 5 GPa) */
+  double wall_friction;     /* wall friction (-), 0.01 */
+  double settle_gravity;    /* gravity of the generation's settling, m/s^2 (9.81); tests: 0 */
+  double damping;           /* local damping alpha (-), 0.7 */
+  double strain_rate;       /* axial strain rate of the platens / grips, 1/s (magnitude) */
+  double strain_limit;      /* stop at this axial strain magnitude (-) */
+  double peak_cutoff;       /* peak sought only up to this strain magnitude (-); the paper's
+                             * mud cut-off is 0.02 (Fig. 6a); <= 0: strain_limit */
+  double post_peak_strain;  /* stop once the strain passed the peak by this much ... (-) */
+  double post_peak_drop;    /* ... and the stress fell by this fraction of the peak (-) */
+  double tension_stop;      /* tension: stop when the stress fell below this fraction of the peak */
+  double grip_frac;         /* tension: grip bands are this fraction of the height each (-) */
+  double circle_frac;       /* measurement circle radius / min(W, H) (-), centred */
+  double servo_mass;        /* stability factor f of the wall mass (>= 1), 4 */
+  double servo_vmax;        /* wall velocity cap, m/s */
+  int servo_interval;       /* steps between servo updates: 1 (the walls integrate per step) */
+  int sample_interval;      /* steps between curve samples */
+  double confine_tol;       /* confinement done when |sigma - p| <= tol |p| + 1 kPa (-) */
+  double confine_ratio;     /* ... and the solve ratio <= this (-) */
+  int64_t confine_steps;    /* step cap of confinement */
+  int64_t max_steps;        /* step cap of the loading */
+  double elastic_lo, elastic_hi; /* elastic window, fractions of the peak deviator (0.1, 0.5) */
+  double style_window;      /* post-peak window of dem_curve_peak, strain (-) */
+  double brittle_drop, ductile_drop; /* dem_curve_peak thresholds (-) */
+  int density_scaling;      /* 1: density scaling in the tests (reported); default 0 */
+  int unbreakable;          /* 1: bond strengths set to 1e30 Pa (elastic checks) */
+  int nthreads;             /* threads of one test's sim (1 recommended: 200 particles) */
+} dem_rocktest_params;
+
+void dem_rocktest_params_default(dem_rocktest_params *p);
+
+/* A settled, unbonded sample (particle centres and radii), m. */
+typedef struct dem_rocktest_sample {
+  int n;
+  double *x, *y, *r;
+  double x0, y0, x1, y1;   /* bounding box of the particle surfaces, m */
+  double porosity;         /* bulk porosity after settling (assembly report) (-) */
+  double bulk_density;     /* kg/m^3 */
+  unsigned long seed;
+  double seconds;          /* generation wall time, s */
+} dem_rocktest_sample;
+
+/* Generates the sample of one seed with material m (friction and all) by dem_assembly_generate. */
+int dem_rocktest_sample_generate(const dem_material *m, const dem_rocktest_params *p,
+                                 unsigned long seed, dem_rocktest_sample *out);
+void dem_rocktest_sample_free(dem_rocktest_sample *s);
+
+/* Columns of a test curve (one row per sample). */
+enum {
+  DEM_RT_STEP = 0,   /* cycle number since the loading started */
+  DEM_RT_EA,         /* axial strain from the platens / grips (-), extension positive */
+  DEM_RT_EL,         /* lateral strain from the lateral walls (biaxial) or the circle (tension) */
+  DEM_RT_SA,         /* axial stress from the platen / grip forces over the width, Pa */
+  DEM_RT_SL,         /* lateral stress from the lateral wall forces over the height, Pa */
+  DEM_RT_CSXX,       /* measurement circle stress xx, Pa */
+  DEM_RT_CSYY,       /* measurement circle stress yy (axial), Pa */
+  DEM_RT_CEXX,       /* circle strain xx from the particle displacements (least squares) */
+  DEM_RT_CEYY,       /* circle strain yy */
+  DEM_RT_POROSITY,   /* circle porosity (-) */
+  DEM_RT_BREAKS_T,   /* tensile bond breaks so far */
+  DEM_RT_BREAKS_S,   /* shear bond breaks so far */
+  DEM_RT_BONDS,      /* intact bonds */
+  DEM_RT_NCOL
+};
+const char *dem_rocktest_column_name(int col);
+const char *dem_rocktest_column_unit(int col);
+
+typedef struct dem_rocktest_result {
+  dem_rocktest_kind kind;
+  double pressure;       /* nominal confining stress p, Pa (compression negative) */
+  double sigma1, sigma3; /* peak pair in the paper's convention (B4): biaxial: axial and
+                          * lateral stress at the peak (Pa, negative); tension: sigma1 = 0,
+                          * sigma3 = tensile strength (Pa, positive) */
+  double eps_peak;       /* axial strain at the peak (-) */
+  int peak_at_cutoff;    /* 1: no peak before the cut-off (hardening); the value there is used */
+  dem_peak peak;         /* of |sigma_a - sigma_a(0)| against |eps_a| (style, drop) */
+  int style_ok;          /* 0 when the post-peak part was not reached */
+  dem_elastic elastic;   /* from the platen stress and the wall strains (2-D and plane strain) */
+  int elastic_ok;
+  dem_elastic elastic_circle; /* from the circle stress yy and circle strains */
+  int elastic_circle_ok;
+  double servo_err_max;  /* biaxial: max |sigma_l - p| during loading up to the peak, Pa */
+  double servo_err_rms;  /* rms of the same, Pa */
+  int breaks_t_peak, breaks_s_peak; /* bond breaks (tension, shear) up to the peak */
+  int breaks_t, breaks_s;           /* all breaks */
+  int bonds0;            /* bonds installed */
+  double porosity0;      /* circle porosity at the start of loading (-) */
+  double width0, height0;/* sample width and height at the start of loading, m */
+  double dt;             /* time step, s */
+  int64_t steps;         /* loading cycles */
+  int64_t confine_steps; /* confinement cycles */
+  int confined;          /* 1 if the confinement reached its tolerance */
+  double seconds;        /* wall time of the test, s */
+  size_t nrows;          /* curve rows */
+  double *curve;         /* nrows x DEM_RT_NCOL, row-major (free with dem_rocktest_result_free) */
+} dem_rocktest_result;
+
+/* Runs one test on a copy of the sample. */
+int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
+                     const dem_rocktest_params *p, dem_rocktest_kind kind, double pressure,
+                     dem_rocktest_result *out);
+void dem_rocktest_result_free(dem_rocktest_result *r);
+
+/* Small-strain stiffness of the bonded sample at confinement p (independent of the servo
+ * and of the fitting): two tests with all walls fixed except one pair, which is moved by a
+ * strain of `strain` (e.g. -1e-5) and cycled to equilibrium; the stress increments give the
+ * in-plane stiffness C11 (xx), C22 (yy), C12, and the uniaxial-stress moduli of a test with
+ * sigma_xx held constant: E2D = C22 - C12 C21 / C11, nu2D = C12 / C11 (plane-strain pair via
+ * the DESIGN 8 rule in E_ps, nu_ps). Stresses from the wall forces. */
+typedef struct dem_stiffness {
+  double c11, c22, c12, c21; /* Pa */
+  dem_elastic el;            /* E2d, nu2d, E_ps, nu_ps; n_used = 0 */
+} dem_stiffness;
+int dem_rocktest_stiffness(const dem_material *m, const dem_rocktest_sample *smp,
+                           const dem_rocktest_params *p, double pressure, double strain,
+                           dem_stiffness *out);
+
+/* ---- calibration of one material (paper Table 4) ---- */
+
+typedef struct dem_calibration_params {
+  dem_rocktest_params test;
+  int npressures;
+  const double *pressures;  /* confining stresses, Pa, compression negative (0 allowed) */
+  int tension;              /* 1: direct tension test per assembly */
+  int nassemblies;          /* seeds seed0 .. seed0 + n - 1 */
+  unsigned long seed0;
+  double elastic_pressure;  /* E and nu of Table 4 from the test at this p, Pa */
+  int nworkers;             /* tests run concurrently (threads, one sim each); 0: 1 */
+  /* progress callback after every test (may be NULL): done of total tests */
+  void (*progress)(void *ctx, int done, int total, const dem_rocktest_result *last);
+  void *ctx;
+} dem_calibration_params;
+
+/* mean and standard deviation over assemblies (GSL statistics; sd 0 for one assembly) */
+typedef struct dem_stat { double mean, sd; int n; } dem_stat;
+
+typedef struct dem_calibration {
+  int nassemblies, npressures, tension;
+  double *pressures;            /* npressures, Pa */
+  dem_rocktest_sample *samples; /* nassemblies */
+  dem_rocktest_result *tests;   /* nassemblies x (npressures + tension): [a][k], k = npressures
+                                 * is the tension test */
+  dem_mohr_coulomb *mc;         /* per assembly, compression peaks only */
+  int *mc_ok;
+  dem_hoek_brown *hb;           /* per assembly, compression and tension peaks */
+  int *hb_ok;
+  /* Table 4 rows */
+  dem_stat porosity, bulk_density;       /* of the settled samples */
+  dem_stat E, nu;                        /* 2-D in-plane pair at elastic_pressure, Pa, - */
+  dem_stat E_ps, nu_ps;                  /* plane-strain equivalents */
+  dem_stat mc_ucs, mc_t, mc_c, mc_phi;   /* Pa, Pa, Pa, deg */
+  dem_stat hb_ucs, hb_t, hb_ratio;       /* Pa, Pa, - */
+  dem_stat t_direct;                     /* direct tension strength, Pa */
+  dem_stat E_tension, nu_tension;        /* 2-D pair of the tension test */
+  double seconds;
+} dem_calibration;
+
+int dem_calibrate(const dem_material *m, const dem_calibration_params *p, dem_calibration *out);
+void dem_calibration_free(dem_calibration *c);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,828 @@
+/* dem/rocktest.c: simulated biaxial compression and direct tension tests (paper 2.4.2, Fig. 4b)
+ * on a settled sample, and the small-strain stiffness of a bonded sample. The procedure is
+ * described in doline/dem_rocktest.h. Walls: 0 bottom platen, 1 top platen, 2 left, 3 right. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "dem_internal.h"
+#include "doline/dem_assembly.h"
+#include "doline/dem_measure.h"
+#include "doline/dem_rocktest.h"
+
+enum { W_BOT = 0, W_TOP = 1, W_LEFT = 2, W_RIGHT = 3 };
+
+static double now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void dem_rocktest_params_default(dem_rocktest_params *p)
+{
+  memset(p, 0, sizeof *p);
+  p->width = 10.0;
+  p->height = 8.0;
+  p->rmin = 0.24;
+  p->rmax = 0.40;
+  p->porosity = 0.2;
+  p->gap_frac = 0.021;
+  p->wall_emod = 5e9;
+  p->wall_friction = 0.01;
+  p->settle_gravity = 9.81;
+  p->damping = 0.7;
+  p->strain_rate = 0.02;
+  p->strain_limit = 0.03;
+  p->peak_cutoff = 0.0;
+  p->post_peak_strain = 0.005;
+  p->post_peak_drop = 0.2;
+  p->tension_stop = 0.1;
+  p->grip_frac = 0.15;
+  p->circle_frac = 0.35;
+  p->servo_mass = 4.0;
+  p->servo_vmax = 0.05;
+  p->servo_interval = 1;
+  p->sample_interval = 50;
+  p->confine_tol = 0.01;
+  p->confine_ratio = 1e-4;
+  p->confine_steps = 200000;
+  p->max_steps = 3000000;
+  p->elastic_lo = 0.1;
+  p->elastic_hi = 0.5;
+  p->style_window = 0.005;
+  p->brittle_drop = 0.2;
+  p->ductile_drop = 0.05;
+  p->density_scaling = 0;
+  p->unbreakable = 0;
+  p->nthreads = 1;
+}
+
+static const char *col_names[DEM_RT_NCOL] = {
+  "step", "eps_axial", "eps_lateral", "sigma_axial", "sigma_lateral", "circle_sxx", "circle_syy",
+  "circle_exx", "circle_eyy", "porosity", "breaks_tension", "breaks_shear", "bonds"};
+static const char *col_units[DEM_RT_NCOL] = {"1", "1", "1", "Pa", "Pa", "Pa", "Pa",
+                                             "1", "1", "1", "1", "1", "1"};
+
+const char *dem_rocktest_column_name(int c) { return c >= 0 && c < DEM_RT_NCOL ? col_names[c] : NULL; }
+const char *dem_rocktest_column_unit(int c) { return c >= 0 && c < DEM_RT_NCOL ? col_units[c] : NULL; }
+
+static int check_params(const dem_rocktest_params *p)
+{
+  if (!(p->width > 0 && p->height > 0 && p->rmin > 0 && p->rmax >= p->rmin))
+    return doline_error(DOLINE_EINVAL, "rocktest: sample %g x %g m, radii [%g, %g] m invalid",
+                        p->width, p->height, p->rmin, p->rmax);
+  if (!(p->strain_rate > 0 && p->strain_limit > 0 && p->servo_interval == 1 && p->servo_mass >= 1 &&
+        p->sample_interval >= 1 && p->max_steps > 0 && p->wall_emod > 0))
+    return doline_error(DOLINE_EINVAL, "rocktest: strain rate %g 1/s, strain limit %g, intervals "
+                        "%d/%d steps, step cap and wall modulus must be positive",
+                        p->strain_rate, p->strain_limit, p->servo_interval, p->sample_interval);
+  if (!(p->grip_frac > 0 && p->grip_frac < 0.4) || !(p->circle_frac > 0 && p->circle_frac <= 0.5))
+    return doline_error(DOLINE_ERANGE, "rocktest: grip fraction %g must be in (0, 0.4), circle "
+                        "fraction %g in (0, 0.5]", p->grip_frac, p->circle_frac);
+  return DOLINE_OK;
+}
+
+/* ------------------------------------------------------------------ sample */
+
+void dem_rocktest_sample_free(dem_rocktest_sample *s)
+{
+  if (!s)
+    return;
+  free(s->x);
+  free(s->y);
+  free(s->r);
+  memset(s, 0, sizeof *s);
+}
+
+int dem_rocktest_sample_generate(const dem_material *m, const dem_rocktest_params *p,
+                                 unsigned long seed, dem_rocktest_sample *out)
+{
+  memset(out, 0, sizeof *out);
+  int rc = check_params(p);
+  if (rc)
+    return rc;
+  double t0 = now();
+  dem_sim *s = NULL;
+  if ((rc = dem_create(&s)))
+    return rc;
+  int mat = 0;
+  dem_material mm = *m;
+  mm.anneal = 0; /* no bonds during generation anyway */
+  if ((rc = dem_material_add(s, &mm, &mat)) ||
+      (p->nthreads > 0 && (rc = dem_set_threads(s, p->nthreads))))
+    goto out;
+  dem_assembly_params ap;
+  dem_assembly_params_default(&ap);
+  ap.x0 = 0.0;
+  ap.y0 = 0.0;
+  ap.width = p->width;
+  ap.height = p->height;
+  ap.rmin = p->rmin;
+  ap.rmax = p->rmax;
+  ap.porosity = p->porosity;
+  ap.seed = seed;
+  ap.material = mat;
+  ap.wall_emod = p->wall_emod;
+  ap.wall_friction = p->wall_friction;
+  ap.gap = p->gap_frac * p->rmin;
+  ap.gravity = p->settle_gravity;
+  ap.damping = p->damping;
+  ap.bond = 0;
+  ap.nthreads = p->nthreads;
+  dem_assembly_report rep;
+  if ((rc = dem_assembly_generate(s, &ap, &rep))) {
+    doline_error_prefix(rc, "rocktest: sample of seed %lu: ", seed);
+    goto out;
+  }
+  int n = dem_particle_count(s);
+  out->n = n;
+  out->x = malloc(sizeof(double) * (size_t)n);
+  out->y = malloc(sizeof(double) * (size_t)n);
+  out->r = malloc(sizeof(double) * (size_t)n);
+  if (!out->x || !out->y || !out->r) {
+    rc = doline_error(DOLINE_ENOMEM, "rocktest: cannot allocate a sample of %d particles", n);
+    goto out;
+  }
+  if ((rc = dem_get_field(s, DEM_X, n, NULL, out->x)) ||
+      (rc = dem_get_field(s, DEM_Y, n, NULL, out->y)) ||
+      (rc = dem_get_field(s, DEM_RADIUS, n, NULL, out->r)))
+    goto out;
+  out->x0 = out->y0 = INFINITY;
+  out->x1 = out->y1 = -INFINITY;
+  for (int i = 0; i < n; i++) {
+    out->x0 = fmin(out->x0, out->x[i] - out->r[i]);
+    out->x1 = fmax(out->x1, out->x[i] + out->r[i]);
+    out->y0 = fmin(out->y0, out->y[i] - out->r[i]);
+    out->y1 = fmax(out->y1, out->y[i] + out->r[i]);
+  }
+  out->porosity = rep.porosity;
+  out->bulk_density = rep.bulk_density;
+  out->seed = seed;
+out:
+  dem_destroy(s);
+  if (rc)
+    dem_rocktest_sample_free(out);
+  else
+    out->seconds = now() - t0;
+  return rc;
+}
+
+/* ------------------------------------------------------------------ test state */
+
+typedef struct rt {
+  dem_sim *s;
+  const dem_rocktest_params *p;
+  int n;
+  double kw;               /* wall contact stiffness 2 E_w, N/m */
+  double xc, yc, rc;       /* measurement circle */
+  double *x0, *y0;         /* reference positions by ID (circle strain) */
+  int *cid;                /* IDs of the particles in the circle at the reference */
+  int ncid;
+  double *buf;             /* n positions */
+  double vw[4];            /* outward velocities of the stress-controlled walls, m/s */
+  double cw;               /* wall dashpot coefficient 2 beta_n sqrt(m_mean k_w), N s/m */
+  dem_material mat;        /* the test's material (annealing switched on at bonding) */
+  size_t nrows, caprows;
+  double *curve;
+} rt;
+
+/* Bonds within the surface gap at zero force; annealing (if the material has it) from now on. */
+static int rt_bond(rt *t, int *nb)
+{
+  int rc = dem_bonds_install(t->s, -1.0, nb);
+  if (!rc && t->mat.anneal)
+    rc = dem_material_set(t->s, 0, &t->mat);
+  return rc;
+}
+
+static void rt_free(rt *t)
+{
+  dem_destroy(t->s);
+  free(t->x0);
+  free(t->y0);
+  free(t->cid);
+  free(t->buf);
+  free(t->curve);
+  memset(t, 0, sizeof *t);
+}
+
+static int rt_build(rt *t, const dem_material *m, const dem_rocktest_sample *smp,
+                    const dem_rocktest_params *p)
+{
+  memset(t, 0, sizeof *t);
+  t->p = p;
+  int rc = dem_create(&t->s);
+  if (rc)
+    return rc;
+  dem_sim *s = t->s;
+  dem_material mm = *m;
+  if (p->unbreakable)
+    mm.pb_ten = mm.pb_coh = 1e30;
+  t->mat = mm;
+  mm.anneal = 0; /* no re-bonding before the bonds are installed (rt_bond) */
+  int mat;
+  if ((rc = dem_material_add(s, &mm, &mat)) || (rc = dem_set_gravity(s, 0.0, 0.0)) ||
+      (rc = dem_set_damping(s, p->damping)) || (rc = dem_set_gap(s, p->gap_frac * p->rmin)) ||
+      (p->nthreads > 0 && (rc = dem_set_threads(s, p->nthreads))))
+    return rc;
+  for (int i = 0; i < smp->n; i++)
+    if ((rc = dem_particle_add(s, smp->x[i], smp->y[i], smp->r[i], mat, NULL)))
+      return rc;
+  t->n = smp->n;
+  const double W = smp->x1 - smp->x0, H = smp->y1 - smp->y0;
+  dem_wall w;
+  memset(&w, 0, sizeof w);
+  w.emod = p->wall_emod;
+  w.kratio = 2.5;
+  w.friction = p->wall_friction;
+  t->kw = 2.0 * p->wall_emod;
+  {
+    double mbar = 0.0;
+    for (int i = 0; i < smp->n; i++)
+      mbar += m->density * M_PI * smp->r[i] * smp->r[i] / smp->n;
+    t->cw = 2.0 * m->damp_n * sqrt(mbar * t->kw);
+  }
+  /* platens overhang the sample and the lateral walls reach past the platens, so neither
+   * pair loses the sample's corners while they move */
+  double seg[4][4] = {{smp->x0 - 0.5 * W, smp->y0, smp->x1 + 0.5 * W, smp->y0},
+                      {smp->x0 - 0.5 * W, smp->y1, smp->x1 + 0.5 * W, smp->y1},
+                      {smp->x0, smp->y0 - 0.5 * H, smp->x0, smp->y1 + 0.5 * H},
+                      {smp->x1, smp->y0 - 0.5 * H, smp->x1, smp->y1 + 0.5 * H}};
+  for (int k = 0; k < 4; k++) {
+    w.x0 = seg[k][0], w.y0 = seg[k][1], w.x1 = seg[k][2], w.y1 = seg[k][3];
+    if ((rc = dem_wall_add(s, &w, NULL)))
+      return rc;
+  }
+  if (p->density_scaling && (rc = dem_set_density_scaling(s, 1)))
+    return rc;
+  t->x0 = malloc(sizeof(double) * (size_t)t->n);
+  t->y0 = malloc(sizeof(double) * (size_t)t->n);
+  t->cid = malloc(sizeof(int) * (size_t)t->n);
+  t->buf = malloc(sizeof(double) * 2 * (size_t)t->n);
+  if (!t->x0 || !t->y0 || !t->cid || !t->buf)
+    return doline_error(DOLINE_ENOMEM, "rocktest: cannot allocate the test buffers");
+  return DOLINE_OK;
+}
+
+/* Wall geometry: current sample width (lateral walls) and height (platens), m. */
+static void rt_box(const rt *t, double *W, double *H)
+{
+  const dem_wall *w = t->s->wall;
+  *W = w[W_RIGHT].x0 - w[W_LEFT].x0;
+  *H = w[W_TOP].y0 - w[W_BOT].y0;
+}
+
+/* Compressive force magnitude on each wall (positive = pushed outwards by the sample), N. */
+static void rt_wall_forces(const rt *t, double F[4])
+{
+  const dem_sim *s = t->s;
+  F[W_BOT] = -s->wall_fy[W_BOT];
+  F[W_TOP] = s->wall_fy[W_TOP];
+  F[W_LEFT] = -s->wall_fx[W_LEFT];
+  F[W_RIGHT] = s->wall_fx[W_RIGHT];
+}
+
+/* Stresses from the walls, compression negative: axial (platens over the width) and
+ * lateral (lateral walls over the height), Pa. */
+static void rt_wall_stress(const rt *t, double *sa, double *sl)
+{
+  double F[4], W, H;
+  rt_wall_forces(t, F);
+  rt_box(t, &W, &H);
+  *sa = -0.5 * (F[W_BOT] + F[W_TOP]) / W;
+  *sl = -0.5 * (F[W_LEFT] + F[W_RIGHT]) / H;
+}
+
+/* Stress-controlled walls ("servo"): each wall in mask is a rigid body of mass M pushed by the
+ * sample (F) against the target force F* = -p L, integrated with the same leapfrog and local
+ * damping as the particles: v += (dF - alpha |dF| sign(v)) / M dt. A pure integral control: at
+ * a steady wall velocity the net force, hence the stress error, vanishes. M is set so that the
+ * wall is stable with the time step against all its possible contacts (stiff walls, k_w = 2
+ * E_w, and their dashpots): M = f N (k_w dt^2 + c_w dt), N = L / (2 rmin). */
+static void rt_servo(rt *t, unsigned mask, double p)
+{
+  dem_sim *s = t->s;
+  double F[4], W, H;
+  rt_wall_forces(t, F);
+  rt_box(t, &W, &H);
+  double dt = s->dt;
+  if (!(dt > 0.0) && dem_timestep(s, &dt))
+    return;
+  for (int k = 0; k < 4; k++) {
+    if (!(mask & (1u << k)))
+      continue;
+    const double L = (k == W_BOT || k == W_TOP) ? W : H;
+    const double nmax = L / (2.0 * t->p->rmin);
+    const double M = t->p->servo_mass * nmax * (t->kw * dt * dt + t->cw * dt);
+    const double dF = F[k] - (-p * L); /* p < 0: a compressive target force */
+    double v = t->vw[k];
+    v += (dF - t->p->damping * fabs(dF) * ((v > 0) - (v < 0))) / M * dt;
+    if (v > t->p->servo_vmax)
+      v = t->p->servo_vmax;
+    if (v < -t->p->servo_vmax)
+      v = -t->p->servo_vmax;
+    t->vw[k] = v; /* outward */
+    double vx = 0.0, vy = 0.0;
+    switch (k) {
+    case W_BOT: vy = -v; break;
+    case W_TOP: vy = v; break;
+    case W_LEFT: vx = -v; break;
+    default: vx = v; break;
+    }
+    dem_wall_set_velocity(s, k, vx, vy);
+  }
+}
+
+static void rt_stop_walls(rt *t)
+{
+  for (int k = 0; k < 4; k++) {
+    dem_wall_set_velocity(t->s, k, 0.0, 0.0);
+    t->vw[k] = 0.0;
+  }
+}
+
+/* Confinement to p by servo on all four walls, then cycling: done when both wall stresses
+ * are within tol |p| + 1 kPa of p and the solve ratio is below confine_ratio. */
+static int rt_confine(rt *t, double p, int64_t *steps, int *ok)
+{
+  const dem_rocktest_params *pp = t->p;
+  const double tol = pp->confine_tol * fabs(p) + 1e3;
+  int64_t done = 0;
+  *ok = 0;
+  while (done < pp->confine_steps) {
+    rt_servo(t, 0xFu, p);
+    int rc = dem_cycle(t->s, pp->servo_interval);
+    if (rc)
+      return rc;
+    done += pp->servo_interval;
+    if (done % 100 < (int64_t)pp->servo_interval) {
+      double sa, sl;
+      rt_wall_stress(t, &sa, &sl);
+      if (fabs(sa - p) <= tol && fabs(sl - p) <= tol && dem_solve_ratio(t->s) <= pp->confine_ratio) {
+        *ok = 1;
+        break;
+      }
+    }
+  }
+  rt_stop_walls(t);
+  *steps = done;
+  return DOLINE_OK;
+}
+
+/* Reference positions (by ID) and the particles of the measurement circle. */
+static int rt_reference(rt *t)
+{
+  int rc;
+  if ((rc = dem_get_field(t->s, DEM_X, t->n, NULL, t->x0)) ||
+      (rc = dem_get_field(t->s, DEM_Y, t->n, NULL, t->y0)))
+    return rc;
+  t->ncid = 0;
+  for (int i = 0; i < t->n; i++)
+    if (hypot(t->x0[i] - t->xc, t->y0[i] - t->yc) < t->rc)
+      t->cid[t->ncid++] = i;
+  return DOLINE_OK;
+}
+
+/* Circle strain: the displacement gradient B minimising sum |u - u_mean - B (X - X_mean)|^2
+ * over the reference particles of the circle (the integral of the paper's B5.2 strain rate
+ * for small strains); exx = B_xx, eyy = B_yy. */
+static int rt_circle_strain(rt *t, double *exx, double *eyy)
+{
+  double *x = t->buf, *y = t->buf + t->n;
+  int rc;
+  if ((rc = dem_get_field(t->s, DEM_X, t->n, NULL, x)) || (rc = dem_get_field(t->s, DEM_Y, t->n, NULL, y)))
+    return rc;
+  double mX = 0, mY = 0, mu = 0, mv = 0;
+  const int m = t->ncid;
+  if (m < 3) {
+    *exx = *eyy = NAN;
+    return DOLINE_OK;
+  }
+  for (int k = 0; k < m; k++) {
+    int i = t->cid[k];
+    mX += t->x0[i] / m, mY += t->y0[i] / m;
+    mu += (x[i] - t->x0[i]) / m, mv += (y[i] - t->y0[i]) / m;
+  }
+  double axx = 0, axy = 0, ayy = 0, bux = 0, buy = 0, bvx = 0, bvy = 0;
+  for (int k = 0; k < m; k++) {
+    int i = t->cid[k];
+    double X = t->x0[i] - mX, Y = t->y0[i] - mY;
+    double u = x[i] - t->x0[i] - mu, v = y[i] - t->y0[i] - mv;
+    axx += X * X, axy += X * Y, ayy += Y * Y;
+    bux += u * X, buy += u * Y, bvx += v * X, bvy += v * Y;
+  }
+  double det = axx * ayy - axy * axy;
+  if (!(fabs(det) > 0)) {
+    *exx = *eyy = NAN;
+    return DOLINE_OK;
+  }
+  /* B = [bu; bv] A^-1, A = [[axx, axy], [axy, ayy]] */
+  *exx = (bux * ayy - buy * axy) / det;
+  *eyy = (-bvx * axy + bvy * axx) / det;
+  return DOLINE_OK;
+}
+
+static int count_breaks(const dem_sim *s, int mode)
+{
+  const dem_break *b = dem_breaks(s);
+  int n = dem_breaks_count(s), c = 0;
+  for (int k = 0; k < n; k++)
+    c += b[k].mode == mode;
+  return c;
+}
+
+/* Appends a curve row. */
+static int rt_record(rt *t, int64_t step, double ea, double el, double sa, double sl)
+{
+  if (t->nrows == t->caprows) {
+    size_t nc = t->caprows ? 2 * t->caprows : 1024;
+    double *c = realloc(t->curve, sizeof(double) * DEM_RT_NCOL * nc);
+    if (!c)
+      return doline_error(DOLINE_ENOMEM, "rocktest: cannot grow the curve to %zu rows", nc);
+    t->curve = c;
+    t->caprows = nc;
+  }
+  dem_mcircle mc;
+  int rc = dem_measure_circle(t->s, t->xc, t->yc, t->rc, &mc);
+  if (rc)
+    return rc;
+  double exx, eyy;
+  if ((rc = rt_circle_strain(t, &exx, &eyy)))
+    return rc;
+  double *row = t->curve + DEM_RT_NCOL * t->nrows++;
+  row[DEM_RT_STEP] = (double)step;
+  row[DEM_RT_EA] = ea;
+  row[DEM_RT_EL] = el;
+  row[DEM_RT_SA] = sa;
+  row[DEM_RT_SL] = sl;
+  row[DEM_RT_CSXX] = mc.sxx;
+  row[DEM_RT_CSYY] = mc.syy;
+  row[DEM_RT_CEXX] = exx;
+  row[DEM_RT_CEYY] = eyy;
+  row[DEM_RT_POROSITY] = mc.porosity;
+  row[DEM_RT_BREAKS_T] = count_breaks(t->s, DEM_BREAK_TENSION);
+  row[DEM_RT_BREAKS_S] = count_breaks(t->s, DEM_BREAK_SHEAR);
+  row[DEM_RT_BONDS] = dem_bond_count(t->s);
+  return DOLINE_OK;
+}
+
+void dem_rocktest_result_free(dem_rocktest_result *r)
+{
+  if (!r)
+    return;
+  free(r->curve);
+  r->curve = NULL;
+  r->nrows = 0;
+}
+
+/* Column c of the curve rows [0, n) into out. */
+static void column(const double *curve, size_t n, int c, double *out)
+{
+  for (size_t i = 0; i < n; i++)
+    out[i] = curve[DEM_RT_NCOL * i + c];
+}
+
+/* Peak, post-peak style and elastic moduli of a finished curve. */
+static int rt_analyse(const dem_rocktest_params *p, dem_rocktest_result *r)
+{
+  const size_t n = r->nrows;
+  if (n < 4)
+    return doline_error(DOLINE_ERANGE, "rocktest: only %zu curve samples", n);
+  double *buf = malloc(sizeof(double) * 6 * n);
+  if (!buf)
+    return doline_error(DOLINE_ENOMEM, "rocktest: no memory for the analysis");
+  double *ea = buf, *el = buf + n, *sa = buf + 2 * n, *e = buf + 3 * n, *q = buf + 4 * n,
+         *sl = buf + 5 * n;
+  column(r->curve, n, DEM_RT_EA, ea);
+  column(r->curve, n, DEM_RT_EL, el);
+  column(r->curve, n, DEM_RT_SA, sa);
+  column(r->curve, n, DEM_RT_SL, sl);
+  const int tension = r->kind == DEM_TEST_TENSION;
+  for (size_t i = 0; i < n; i++) {
+    e[i] = fabs(ea[i]);
+    /* deviator magnitude: compression sigma_l - sigma_a (axial the most compressive);
+     * tension the tensile stress itself */
+    q[i] = tension ? sa[i] : sl[i] - sa[i];
+  }
+  const double cutoff = p->peak_cutoff > 0 ? p->peak_cutoff : p->strain_limit;
+  size_t nc = 0;
+  while (nc < n && e[nc] <= cutoff)
+    nc++;
+  if (nc < 3)
+    nc = n < 3 ? n : 3;
+  size_t ip = 0;
+  for (size_t i = 1; i < nc; i++)
+    if (q[i] > q[ip])
+      ip = i;
+  r->peak_at_cutoff = ip == nc - 1 && nc < n;
+  r->eps_peak = ea[ip];
+  if (tension) {
+    r->sigma1 = 0.0;
+    r->sigma3 = q[ip];
+  } else {
+    r->sigma1 = sa[ip];
+    r->sigma3 = sl[ip];
+  }
+  /* post-peak character over the whole curve */
+  int rc = dem_curve_peak(e, q, n, p->style_window, p->brittle_drop, p->ductile_drop, &r->peak);
+  r->style_ok = rc == DOLINE_OK;
+  if (rc) {
+    doline_error_clear();
+    memset(&r->peak, 0, sizeof r->peak);
+    r->peak.q_peak = q[ip];
+    r->peak.e_peak = e[ip];
+    r->peak.i_peak = ip;
+    r->peak.style = DEM_DUCTILE; /* still hardening at the end of the test */
+  }
+  /* breaks up to the peak */
+  r->breaks_t_peak = (int)r->curve[DEM_RT_NCOL * ip + DEM_RT_BREAKS_T];
+  r->breaks_s_peak = (int)r->curve[DEM_RT_NCOL * ip + DEM_RT_BREAKS_S];
+  r->breaks_t = (int)r->curve[DEM_RT_NCOL * (n - 1) + DEM_RT_BREAKS_T];
+  r->breaks_s = (int)r->curve[DEM_RT_NCOL * (n - 1) + DEM_RT_BREAKS_S];
+  /* elastic part, up to the (cut-off) peak: platen stress and wall strains */
+  rc = dem_fit_elastic(ea, el, sa, ip + 1, p->elastic_lo, p->elastic_hi, &r->elastic);
+  r->elastic_ok = rc == DOLINE_OK; /* tension: stress and strain both positive, E > 0 too */
+  if (rc)
+    doline_error_clear();
+  column(r->curve, n, DEM_RT_CEYY, ea);
+  column(r->curve, n, DEM_RT_CEXX, el);
+  column(r->curve, n, DEM_RT_CSYY, sa);
+  rc = dem_fit_elastic(ea, el, sa, ip + 1, p->elastic_lo, p->elastic_hi, &r->elastic_circle);
+  r->elastic_circle_ok = rc == DOLINE_OK;
+  if (rc)
+    doline_error_clear();
+  free(buf);
+  return DOLINE_OK;
+}
+
+int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
+                     const dem_rocktest_params *p, dem_rocktest_kind kind, double pressure,
+                     dem_rocktest_result *out)
+{
+  memset(out, 0, sizeof *out);
+  int rc = check_params(p);
+  if (rc)
+    return rc;
+  if (kind != DEM_TEST_BIAXIAL && kind != DEM_TEST_TENSION)
+    return doline_error(DOLINE_EINVAL, "rocktest: unknown test kind %d", (int)kind);
+  if (!(pressure <= 0.0))
+    return doline_error(DOLINE_ERANGE, "rocktest: confining stress %g Pa must be <= 0 "
+                        "(compression negative)", pressure);
+  if (kind == DEM_TEST_TENSION)
+    pressure = 0.0;
+  const double t_start = now();
+  rt t;
+  if ((rc = rt_build(&t, m, smp, p)))
+    goto out;
+  dem_sim *s = t.s;
+  out->kind = kind;
+  out->pressure = pressure;
+  t.xc = 0.5 * (smp->x0 + smp->x1);
+  t.yc = 0.5 * (smp->y0 + smp->y1);
+  t.rc = p->circle_frac * fmin(smp->x1 - smp->x0, smp->y1 - smp->y0);
+
+  /* 1. confinement before bonding (paper 5.3) */
+  if ((rc = rt_confine(&t, pressure, &out->confine_steps, &out->confined)))
+    goto out;
+  /* 2. bonds at zero force */
+  if ((rc = rt_bond(&t, &out->bonds0)))
+    goto out;
+  if ((rc = dem_timestep(s, &out->dt)))
+    goto out;
+  double W0, H0;
+  rt_box(&t, &W0, &H0);
+  out->width0 = W0;
+  out->height0 = H0;
+  if ((rc = rt_reference(&t)))
+    goto out;
+  {
+    dem_mcircle mc;
+    if ((rc = dem_measure_circle(s, t.xc, t.yc, t.rc, &mc)))
+      goto out;
+    out->porosity0 = mc.porosity;
+  }
+  const double cutoff = p->peak_cutoff > 0 ? p->peak_cutoff : p->strain_limit;
+  double qpk = 0.0, epk = 0.0, err2 = 0.0;
+  int nerr = 0, past_peak = 0;
+  int64_t step = 0;
+
+  if (kind == DEM_TEST_BIAXIAL) {
+    const double vp = 0.5 * p->strain_rate * H0;
+    double sa0, sl0;
+    rt_wall_stress(&t, &sa0, &sl0);
+    if ((rc = rt_record(&t, 0, 0.0, 0.0, sa0, sl0)))
+      goto out;
+    while (step < p->max_steps) {
+      rt_servo(&t, (1u << W_LEFT) | (1u << W_RIGHT), pressure);
+      dem_wall_set_velocity(s, W_BOT, 0.0, vp);
+      dem_wall_set_velocity(s, W_TOP, 0.0, -vp);
+      if ((rc = dem_cycle(s, p->servo_interval)))
+        goto out;
+      step += p->servo_interval;
+      if (step % p->sample_interval >= p->servo_interval)
+        continue;
+      double W, H, sa, sl;
+      rt_box(&t, &W, &H);
+      rt_wall_stress(&t, &sa, &sl);
+      const double ea = (H - H0) / H0, el = (W - W0) / W0;
+      if ((rc = rt_record(&t, step, ea, el, sa, sl)))
+        goto out;
+      const double q = sl - sa;
+      if (fabs(ea) <= cutoff && q > qpk) {
+        qpk = q;
+        epk = fabs(ea);
+      }
+      if (!past_peak) {
+        err2 += (sl - pressure) * (sl - pressure);
+        nerr++;
+        out->servo_err_max = fmax(out->servo_err_max, fabs(sl - pressure));
+        /* after the peak the sample may bulge unevenly; the servo error is judged before */
+        if (q < (1.0 - p->post_peak_drop) * qpk)
+          past_peak = 1;
+      }
+      if (fabs(ea) >= p->strain_limit)
+        break;
+      if (fabs(ea) - epk >= p->post_peak_strain && q <= (1.0 - p->post_peak_drop) * qpk)
+        break;
+    }
+    out->servo_err_rms = nerr ? sqrt(err2 / nerr) : 0.0;
+  } else {
+    /* direct tension: walls away, grips of particles at the top and bottom bands */
+    for (int k = 0; k < 4; k++) {
+      dem_wall *w = &s->wall[k];
+      w->x0 += 1e6, w->x1 += 1e6;
+    }
+    s->dirty = 1;
+    const double g = p->grip_frac * H0, yb = smp->y0 + g, yt = smp->y1 - g;
+    const double L0 = yt - yb, v = 0.5 * p->strain_rate * L0;
+    int *top = malloc(sizeof(int) * (size_t)t.n), *bot = malloc(sizeof(int) * (size_t)t.n);
+    if (!top || !bot) {
+      free(top), free(bot);
+      rc = doline_error(DOLINE_ENOMEM, "rocktest: no memory for the grips");
+      goto out;
+    }
+    int ntop = 0, nbot = 0;
+    for (int i = 0; i < t.n; i++) {
+      if (t.y0[i] >= yt) {
+        top[ntop++] = i;
+        dem_particle_set_velocity(s, i, 0.0, v, 0.0);
+        dem_particle_fix(s, i, DEM_FIX_ALL);
+      } else if (t.y0[i] <= yb) {
+        bot[nbot++] = i;
+        dem_particle_set_velocity(s, i, 0.0, -v, 0.0);
+        dem_particle_fix(s, i, DEM_FIX_ALL);
+      }
+    }
+    double *fy = malloc(sizeof(double) * (size_t)(ntop + nbot + 1));
+    if (!fy) {
+      free(top), free(bot);
+      rc = doline_error(DOLINE_ENOMEM, "rocktest: no memory for the grips");
+      goto out;
+    }
+    const double W = smp->x1 - smp->x0, time0 = dem_time(s);
+    if ((rc = rt_record(&t, 0, 0.0, 0.0, 0.0, 0.0)))
+      goto tension_out;
+    while (step < p->max_steps) {
+      if ((rc = dem_cycle(s, p->sample_interval)))
+        goto tension_out;
+      step += p->sample_interval;
+      if ((rc = dem_get_field(s, DEM_FY, ntop, top, fy)) ||
+          (rc = dem_get_field(s, DEM_FY, nbot, bot, fy + ntop)))
+        goto tension_out;
+      double ft = 0.0, fb = 0.0;
+      for (int k = 0; k < ntop; k++)
+        ft += fy[k];
+      for (int k = 0; k < nbot; k++)
+        fb += fy[ntop + k];
+      /* the sample pulls the top grip down (ft < 0) and the bottom grip up: tension positive */
+      const double sa = 0.5 * (fb - ft) / W;
+      const double ea = 2.0 * v * (dem_time(s) - time0) / L0;
+      if ((rc = rt_record(&t, step, ea, NAN, sa, 0.0)))
+        goto tension_out;
+      double *row = t.curve + DEM_RT_NCOL * (t.nrows - 1);
+      row[DEM_RT_EL] = row[DEM_RT_CEXX]; /* lateral strain: no walls, the circle's */
+      if (ea <= cutoff && sa > qpk) {
+        qpk = sa;
+        epk = ea;
+      }
+      if (ea >= p->strain_limit)
+        break;
+      if (qpk > 0 && sa < p->tension_stop * qpk && ea > epk)
+        break;
+    }
+  tension_out:
+    free(top), free(bot), free(fy);
+    if (rc)
+      goto out;
+  }
+  out->steps = step;
+  out->nrows = t.nrows;
+  out->curve = t.curve;
+  t.curve = NULL;
+  rc = rt_analyse(p, out);
+out:
+  rt_free(&t);
+  out->seconds = now() - t_start;
+  if (rc) {
+    doline_error_prefix(rc, "rocktest (%s, p = %g MPa): ",
+                        kind == DEM_TEST_TENSION ? "tension" : "biaxial", pressure / 1e6);
+    dem_rocktest_result_free(out);
+  }
+  return rc;
+}
+
+/* ------------------------------------------------------------------ stiffness */
+
+/* Moves wall k outward by disp over nsteps steps, stops it, cycles to equilibrium. */
+static int move_wall(rt *t, int k, double disp, int64_t nsteps)
+{
+  double v = disp / (nsteps * t->s->dt);
+  double vx = 0, vy = 0;
+  switch (k) {
+  case W_BOT: vy = -v; break;
+  case W_TOP: vy = v; break;
+  case W_LEFT: vx = -v; break;
+  default: vx = v; break;
+  }
+  dem_wall_set_velocity(t->s, k, vx, vy);
+  int rc = dem_cycle(t->s, nsteps);
+  rt_stop_walls(t);
+  if (rc)
+    return rc;
+  rc = dem_cycle_to_equilibrium(t->s, 1e-7, 400000, NULL);
+  if (rc == DOLINE_ENOCONV) {
+    doline_error_clear();
+    rc = DOLINE_OK; /* the stress increment is read anyway; the caller judges */
+  }
+  return rc;
+}
+
+int dem_rocktest_stiffness(const dem_material *m, const dem_rocktest_sample *smp,
+                           const dem_rocktest_params *p, double pressure, double strain,
+                           dem_stiffness *out)
+{
+  memset(out, 0, sizeof *out);
+  int rc = check_params(p);
+  if (rc)
+    return rc;
+  if (!(strain < 0 && strain > -1e-2))
+    return doline_error(DOLINE_ERANGE, "rocktest: stiffness strain %g must be in (-1e-2, 0)", strain);
+  double C[2][2];
+  for (int dir = 0; dir < 2; dir++) { /* 0: strain xx (lateral walls), 1: strain yy (platens) */
+    rt t;
+    if ((rc = rt_build(&t, m, smp, p))) {
+      rt_free(&t);
+      return rc;
+    }
+    int64_t st;
+    int ok;
+    if ((rc = rt_confine(&t, pressure, &st, &ok)) || (rc = rt_bond(&t, NULL)) ||
+        (rc = dem_cycle_to_equilibrium(t.s, 1e-7, 400000, NULL))) {
+      if (rc == DOLINE_ENOCONV) {
+        doline_error_clear();
+        rc = DOLINE_OK;
+      } else {
+        rt_free(&t);
+        return rc;
+      }
+    }
+    double dt;
+    if ((rc = dem_timestep(t.s, &dt))) {
+      rt_free(&t);
+      return rc;
+    }
+    double W0, H0, sa0, sl0;
+    rt_box(&t, &W0, &H0);
+    rt_wall_stress(&t, &sa0, &sl0);
+    /* half the strain at each wall of the pair: a symmetric strain */
+    const int k0 = dir ? W_BOT : W_LEFT, k1 = dir ? W_TOP : W_RIGHT;
+    const double L = dir ? H0 : W0, d = 0.5 * strain * L;
+    if ((rc = move_wall(&t, k0, d, 2000)) || (rc = move_wall(&t, k1, d, 2000))) {
+      rt_free(&t);
+      return rc;
+    }
+    double W1, H1, sa1, sl1;
+    rt_box(&t, &W1, &H1);
+    rt_wall_stress(&t, &sa1, &sl1);
+    const double e = dir ? (H1 - H0) / H0 : (W1 - W0) / W0;
+    /* stress (tension positive in the stiffness) = -(compression-negative stress change) ... the
+     * sign cancels: sigma = C eps holds for compression-negative stress and extension-positive
+     * strain alike */
+    C[0][dir] = (sl1 - sl0) / e; /* d sigma_xx / d eps */
+    C[1][dir] = (sa1 - sa0) / e; /* d sigma_yy / d eps */
+    rt_free(&t);
+  }
+  out->c11 = C[0][0];
+  out->c21 = C[1][0];
+  out->c12 = C[0][1];
+  out->c22 = C[1][1];
+  /* uniaxial stress in y with sigma_xx fixed: eps_xx = -C12/C11 eps_yy */
+  out->el.nu2d = out->c12 / out->c11;
+  out->el.E2d = out->c22 - out->c12 * out->c21 / out->c11;
+  out->el.nu_ps = out->el.nu2d / (1.0 + out->el.nu2d);
+  out->el.E_ps = out->el.E2d * (1.0 - out->el.nu_ps * out->el.nu_ps);
+  out->el.n_used = 0;
+  return DOLINE_OK;
+}
