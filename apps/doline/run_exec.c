@@ -416,6 +416,7 @@ int run_execute(const run_request *rq, run_report *rep)
 {
   memset(rep, 0, sizeof *rep);
   double t0 = run_now();
+  doline_log_level level0 = doline_log_get_level(); /* [case] log_level holds for this run only */
   doline_case *c = NULL;
   run_bem *b = NULL;
   char *dir = NULL;
@@ -460,6 +461,7 @@ int run_execute(const run_request *rq, run_report *rep)
   snprintf(rep->dir, sizeof rep->dir, "%s", dir);
   run_bem_mode(c, b, dir, rq->quiet, rep);
 out:
+  doline_log_set_level(level0);
   if (!rep->wall)
     rep->wall = run_now() - t0;
   free(dir);
