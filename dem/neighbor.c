@@ -627,6 +627,14 @@ int dem_compact(dem_sim *s, const unsigned char *del)
     s->pr.i[q] = i;
     s->pr.j[q] = j;
     s->pr.fs[q] = s->pr.fs[k];
+    s->pr.fn[q] = s->pr.fn[k];
+    s->pr.mix[q] = s->pr.mix[k];
+    s->pr.bonded[q] = s->pr.bonded[k];
+    s->pr.anneal_req[q] = 0;
+    s->pr.kn[q] = s->pr.kn[k];
+    s->pr.cn[q] = s->pr.cn[k];
+    s->pr.cs[q] = s->pr.cs[k];
+    memmove(s->pr.out + 3 * (size_t)q, s->pr.out + 3 * (size_t)k, 3 * sizeof(double));
     q++;
   }
   s->pr.n = q;
@@ -638,6 +646,10 @@ int dem_compact(dem_sim *s, const unsigned char *del)
     s->wc.i[q] = i;
     s->wc.w[q] = s->wc.w[k];
     s->wc.fs[q] = s->wc.fs[k];
+    s->wc.fn[q] = s->wc.fn[k];
+    s->wc.ox[q] = s->wc.ox[k];
+    s->wc.oy[q] = s->wc.oy[k];
+    s->wc.om[q] = s->wc.om[k];
     q++;
   }
   s->wc.n = q;

@@ -214,7 +214,8 @@ int dem_snapshot_read(dem_sim **sim, const char *path);
 /* ---- cycling ---- */
 int dem_cycle(dem_sim *sim, int64_t nsteps);
 /* Cycles until the solve ratio (mean |unbalanced force| / mean applied force, PFC's
- * ratio-average) is <= ratio_target, checked every 10 steps. Returns DOLINE_ENOCONV
+ * ratio-average, over particles without fixity; 0 when no force acts at all) is
+ * <= ratio_target, checked every 10 steps. Returns DOLINE_ENOCONV
  * after max_steps without reaching it; *ratio gets the last ratio (may be NULL). */
 int dem_cycle_to_equilibrium(dem_sim *sim, double ratio_target, int64_t max_steps,
                              double *ratio);

@@ -18,7 +18,7 @@
 #include "check.h"
 #include "doline/dem.h"
 
-static void chain(int N, double kappa)
+static void chain(int N, double kappa, int scaling)
 {
   const double R = 0.5, g = 1e-4, d = 2 * R + g, EB = 1e9, P = 1e3;
   dem_sim *s;
@@ -34,6 +34,7 @@ static void chain(int N, double kappa)
   dem_material_add(s, &m, &mat);
   dem_set_gap(s, 2 * g);
   dem_set_damping(s, 0.7);
+  dem_set_density_scaling(s, scaling); /* quasi-static: dt = 1 s, inertia from stiffness */
   for (int k = 0; k <= N; k++)
     dem_particle_add(s, k * d, 0.0, R, mat, k == 0 ? &id0 : &tip);
   dem_particle_fix(s, id0, DEM_FIX_ALL);
@@ -50,6 +51,12 @@ static void chain(int N, double kappa)
   double Ks = kbn * ab / kappa, Kb = kbn * ib;
   double want = N * P / Ks + P * d * d * N * (4.0 * N * N - 1.0) / (12.0 * Kb);
   double eb = P * pow(N * d, 3) / (3.0 * Kb * d);
+  double dt;
+  dem_timestep(s, &dt);
+  CHECK(dem_density_scaling(s) == scaling);
+  if (scaling)
+    CHECK(dt == 1.0);
+  printf("%s", scaling ? "density scaling on, " : "");
   printf("N %d kappa_b %.1f: tip deflection %.9e m, closed form %.9e m (Euler-Bernoulli only "
          "%.6e m), ratio %.2e after %lld steps\n", N, kappa, pt.y, want, eb, ratio,
          (long long)dem_step(s));
@@ -59,8 +66,9 @@ static void chain(int N, double kappa)
 
 int main(void)
 {
-  chain(2, 2.5);  /* shear springs give 1/6 of the deflection */
-  chain(4, 10.0); /* 16 % from the shear springs */
-  chain(10, 2.5);
+  chain(2, 2.5, 0);  /* shear springs give 1/6 of the deflection */
+  chain(4, 10.0, 0); /* 16 % from the shear springs */
+  chain(10, 2.5, 0);
+  chain(10, 2.5, 1); /* the static answer does not depend on the (scaled) inertia */
   return check_report("test_dem_chain");
 }
