@@ -536,6 +536,17 @@ static int rt_analyse(const dem_rocktest_params *p, dem_rocktest_result *r)
     r->peak.i_peak = ip;
     r->peak.style = DEM_DUCTILE; /* still hardening at the end of the test */
   }
+  /* servo: lateral stress against p up to the peak (biaxial) */
+  if (!tension) {
+    double e2 = 0.0, emax = 0.0;
+    for (size_t i = 0; i <= ip; i++) {
+      double d = sl[i] - r->pressure;
+      e2 += d * d;
+      emax = fmax(emax, fabs(d));
+    }
+    r->servo_err_max = emax;
+    r->servo_err_rms = sqrt(e2 / (double)(ip + 1));
+  }
   /* breaks up to the peak */
   r->breaks_t_peak = (int)r->curve[DEM_RT_NCOL * ip + DEM_RT_BREAKS_T];
   r->breaks_s_peak = (int)r->curve[DEM_RT_NCOL * ip + DEM_RT_BREAKS_S];
@@ -604,8 +615,7 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
     out->porosity0 = mc.porosity;
   }
   const double cutoff = p->peak_cutoff > 0 ? p->peak_cutoff : p->strain_limit;
-  double qpk = 0.0, epk = 0.0, err2 = 0.0;
-  int nerr = 0, past_peak = 0;
+  double qpk = 0.0, epk = 0.0;
   int64_t step = 0;
 
   if (kind == DEM_TEST_BIAXIAL) {
@@ -614,6 +624,10 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
     rt_wall_stress(&t, &sa0, &sl0);
     if ((rc = rt_record(&t, 0, 0.0, 0.0, sa0, sl0)))
       goto out;
+    /* the wall stresses of a row are averages over its sample interval: the stiff wall
+     * contacts (k_w = 2 E_w) rattle at a period of some steps, the sample does not */
+    double acc_a = 0.0, acc_l = 0.0;
+    int nacc = 0;
     while (step < p->max_steps) {
       rt_servo(&t, (1u << W_LEFT) | (1u << W_RIGHT), pressure);
       dem_wall_set_velocity(s, W_BOT, 0.0, vp);
@@ -621,11 +635,20 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
       if ((rc = dem_cycle(s, p->servo_interval)))
         goto out;
       step += p->servo_interval;
+      {
+        double sa1, sl1;
+        rt_wall_stress(&t, &sa1, &sl1);
+        acc_a += sa1;
+        acc_l += sl1;
+        nacc++;
+      }
       if (step % p->sample_interval >= p->servo_interval)
         continue;
-      double W, H, sa, sl;
+      double W, H;
       rt_box(&t, &W, &H);
-      rt_wall_stress(&t, &sa, &sl);
+      const double sa = acc_a / nacc, sl = acc_l / nacc;
+      acc_a = acc_l = 0.0;
+      nacc = 0;
       const double ea = (H - H0) / H0, el = (W - W0) / W0;
       if ((rc = rt_record(&t, step, ea, el, sa, sl)))
         goto out;
@@ -634,20 +657,11 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
         qpk = q;
         epk = fabs(ea);
       }
-      if (!past_peak) {
-        err2 += (sl - pressure) * (sl - pressure);
-        nerr++;
-        out->servo_err_max = fmax(out->servo_err_max, fabs(sl - pressure));
-        /* after the peak the sample may bulge unevenly; the servo error is judged before */
-        if (q < (1.0 - p->post_peak_drop) * qpk)
-          past_peak = 1;
-      }
       if (fabs(ea) >= p->strain_limit)
         break;
       if (fabs(ea) - epk >= p->post_peak_strain && q <= (1.0 - p->post_peak_drop) * qpk)
         break;
     }
-    out->servo_err_rms = nerr ? sqrt(err2 / nerr) : 0.0;
   } else {
     /* direct tension: walls away, grips of particles at the top and bottom bands */
     for (int k = 0; k < 4; k++) {
@@ -685,18 +699,25 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
     if ((rc = rt_record(&t, 0, 0.0, 0.0, 0.0, 0.0)))
       goto tension_out;
     while (step < p->max_steps) {
-      if ((rc = dem_cycle(s, p->sample_interval)))
-        goto tension_out;
-      step += p->sample_interval;
-      if ((rc = dem_get_field(s, DEM_FY, ntop, top, fy)) ||
-          (rc = dem_get_field(s, DEM_FY, nbot, bot, fy + ntop)))
-        goto tension_out;
+      /* grip force averaged over 5 reads in the sample interval (see the biaxial loop) */
+      const int chunk = p->sample_interval >= 5 ? p->sample_interval / 5 : 1;
       double ft = 0.0, fb = 0.0;
-      for (int k = 0; k < ntop; k++)
-        ft += fy[k];
-      for (int k = 0; k < nbot; k++)
-        fb += fy[ntop + k];
-      /* the sample pulls the top grip down (ft < 0) and the bottom grip up: tension positive */
+      int nread = 0;
+      for (int64_t done = 0; done < p->sample_interval; done += chunk) {
+        if ((rc = dem_cycle(s, chunk)))
+          goto tension_out;
+        if ((rc = dem_get_field(s, DEM_FY, ntop, top, fy)) ||
+            (rc = dem_get_field(s, DEM_FY, nbot, bot, fy + ntop)))
+          goto tension_out;
+        for (int k = 0; k < ntop; k++)
+          ft += fy[k];
+        for (int k = 0; k < nbot; k++)
+          fb += fy[ntop + k];
+        nread++;
+      }
+      step += p->sample_interval;
+      ft /= nread;
+      fb /= nread;
       const double sa = 0.5 * (fb - ft) / W;
       const double ea = 2.0 * v * (dem_time(s) - time0) / L0;
       if ((rc = rt_record(&t, step, ea, NAN, sa, 0.0)))

@@ -166,7 +166,7 @@ int dem_calibrate(const dem_material *m, const dem_calibration_params *p, dem_ca
       nh++;
     }
     if (nh >= 2) {
-      out->hb_ok[a] = dem_fit_hoek_brown(s3, s1, (size_t)nh, &out->hb[a]) == DOLINE_OK;
+      out->hb_ok[a] = dem_fit_hoek_brown_nls(s3, s1, (size_t)nh, &out->hb[a]) == DOLINE_OK;
       if (!out->hb_ok[a])
         doline_error_clear();
     }

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 
 #include <gsl/gsl_fit.h>
+#include <gsl/gsl_multimin.h>
 
 #include "doline/dem_rocktest.h"
 
@@ -101,6 +102,95 @@ int dem_fit_hoek_brown(const double *s3, const double *s1, size_t n, dem_hoek_br
   h.tensile = s0 / h.m;
   h.ucs_over_t = h.m;
   h.r2 = r2;
+  *out = h;
+  return DOLINE_OK;
+}
+
+/* Sum of squared sigma1 residuals of Hoek-Brown (s = 1) in compression-positive variables;
+ * v = (ln sigma0, ln m) keeps both positive. A point below the envelope's tension cut-off
+ * (m sigma0 sigma3' + sigma0^2 < 0) is compared with sigma1' = sigma3'. */
+typedef struct hb_data { const double *x, *y; size_t n; double scale; } hb_data;
+
+static double hb_sse(const gsl_vector *v, void *ctx)
+{
+  const hb_data *d = ctx;
+  const double s0 = exp(gsl_vector_get(v, 0)), m = exp(gsl_vector_get(v, 1));
+  double sse = 0.0;
+  for (size_t i = 0; i < d->n; i++) {
+    double arg = m * s0 * d->x[i] + s0 * s0;
+    double pred = d->x[i] + (arg > 0 ? sqrt(arg) : 0.0);
+    double r = (d->y[i] - pred) / d->scale;
+    sse += r * r;
+  }
+  return sse;
+}
+
+int dem_fit_hoek_brown_nls(const double *s3, const double *s1, size_t n, dem_hoek_brown *out)
+{
+  const char *fn = "dem_fit_hoek_brown_nls";
+  int rc = check_peaks(fn, s3, s1, n);
+  if (rc)
+    return rc;
+  double *x = malloc(2 * n * sizeof *x), *y = x + n;
+  if (!x)
+    return doline_error(DOLINE_ENOMEM, "%s: no memory for %zu points", fn, n);
+  double scale = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    x[i] = -s3[i];
+    y[i] = -s1[i];
+    scale = fmax(scale, fabs(y[i] - x[i]));
+  }
+  /* start: the linearised regression when it works, else sigma0 from the smallest
+   * confinement and m = 5 */
+  double s0 = 0.0, m = 5.0;
+  dem_hoek_brown lin;
+  if (dem_fit_hoek_brown(s3, s1, n, &lin) == DOLINE_OK) {
+    s0 = -lin.ucs;
+    m = lin.m;
+  } else {
+    doline_error_clear();
+    size_t k = 0;
+    for (size_t i = 1; i < n; i++)
+      if (fabs(x[i]) < fabs(x[k]) && y[i] > 0)
+        k = i;
+    s0 = fmax(y[k] - x[k], 1e-3 * scale);
+  }
+  hb_data d = {x, y, n, scale > 0 ? scale : 1.0};
+  gsl_multimin_function f = {hb_sse, 2, &d};
+  gsl_vector *v = gsl_vector_alloc(2), *step = gsl_vector_alloc(2);
+  gsl_multimin_fminimizer *mz = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, 2);
+  if (!v || !step || !mz) {
+    gsl_vector_free(v), gsl_vector_free(step), gsl_multimin_fminimizer_free(mz), free(x);
+    return doline_error(DOLINE_ENOMEM, "%s: no memory for the minimiser", fn);
+  }
+  gsl_vector_set(v, 0, log(s0));
+  gsl_vector_set(v, 1, log(fmax(m, 1e-3)));
+  gsl_vector_set_all(step, 0.3);
+  gsl_multimin_fminimizer_set(mz, &f, v, step);
+  int status = GSL_CONTINUE;
+  for (int it = 0; it < 5000 && status == GSL_CONTINUE; it++) {
+    if (gsl_multimin_fminimizer_iterate(mz))
+      break;
+    status = gsl_multimin_test_size(gsl_multimin_fminimizer_size(mz), 1e-12);
+  }
+  const double ls0 = gsl_vector_get(mz->x, 0), lm = gsl_vector_get(mz->x, 1);
+  /* r2 of sigma1 */
+  s0 = exp(ls0);
+  m = exp(lm);
+  double mean = 0, sst = 0, sse = mz->fval * d.scale * d.scale;
+  for (size_t i = 0; i < n; i++)
+    mean += y[i] / n;
+  for (size_t i = 0; i < n; i++)
+    sst += (y[i] - mean) * (y[i] - mean);
+  gsl_vector_free(v), gsl_vector_free(step), gsl_multimin_fminimizer_free(mz), free(x);
+  if (!isfinite(s0) || !isfinite(m) || m > 1e6)
+    return doline_error(DOLINE_ERANGE, "%s: no Hoek-Brown envelope fits (sigma0 %g Pa, m %g)", fn, s0, m);
+  dem_hoek_brown h;
+  h.ucs = -s0;
+  h.m = m;
+  h.tensile = s0 / m;
+  h.ucs_over_t = m;
+  h.r2 = sst > 0 ? 1.0 - sse / sst : 1.0;
   *out = h;
   return DOLINE_OK;
 }

@@ -33,6 +33,7 @@ static const doline_section_spec sections[] = {
   {"void", 0, "the void: creation method (paper B1) or subrosion growth law (paper B5.1) and collapse detection"},
   {"equilibrium", 0, "quasi-static equilibrium: solve-ratio targets and step caps"},
   {"output", 0, "results: directory, snapshots, checkpoints, pictures, profile and De/Di settings"},
+  {"calibration", 0, "doline calibrate: simulated biaxial compression and direct tension tests of one material (paper 2.4.2, Table 4)"},
 };
 
 static const doline_key_spec keys[] = {
@@ -188,6 +189,34 @@ static const doline_key_spec keys[] = {
   DBL("output", "depression_threshold", "1", 0, 1, MINO | MAXO, "5 %",
       "Di is the width where subsidence exceeds this fraction of De (DESIGN 3)"),
   BOOL("output", "xdmf", "true", "write an XDMF sidecar so ParaView opens the snapshots"),
+
+  /* ------------------------------------------------------------ [calibration] (doline calibrate) */
+  STR("calibration", "pressures", 0, "0, -0.1, -0.5, -1, -1.5, -2, -3, -4, -5",
+      "confining stresses of the biaxial tests in MPa, compression negative, comma separated (paper 2.4.2)"),
+  BOOL("calibration", "tension", "true", "also a direct tension test with particle grips per assembly"),
+  DBL("calibration", "strain_rate", "1", 1e-7, 1, 0, "0.002",
+      "axial strain rate of platens and grips, per second (quasi-static: halving it changes the peak by < 5 %)"),
+  DBL("calibration", "strain_limit", "1", 0, 0.5, MINO, "0.03", "largest axial strain of a test"),
+  DBL("calibration", "peak_cutoff", "1", 0, 0.5, 0, "0",
+      "peak and elastic part sought only up to this axial strain (paper Fig. 6a: 0.02 for the mud); 0: strain_limit"),
+  DBL("calibration", "post_peak_strain", "1", 0, 0.5, 0, "0.005",
+      "a test stops once the strain passed the peak by this much and the stress fell by post_peak_drop"),
+  DBL("calibration", "post_peak_drop", "1", 0, 1, MINO | MAXO, "0.2", "fraction of the peak lost before a test may stop"),
+  DBL("calibration", "elastic_pressure", "Pa", -1e9, 0, 0, "-0.1 MPa",
+      "Table 4 E and nu come from the biaxial test at this confining stress (paper Fig. B5: -0.1 MPa)"),
+  DBL("calibration", "elastic_low", "1", 0, 1, 0, "0.1", "elastic window: from this fraction of the peak deviator ..."),
+  DBL("calibration", "elastic_high", "1", 0, 1, MINO, "0.5", "... to this fraction (before the peak)"),
+  DBL("calibration", "style_window", "1", 0, 0.5, MINO, "0.005",
+      "post-peak window (axial strain after the peak) in which the stress drop is measured"),
+  DBL("calibration", "brittle_drop", "1", 0, 1, MINO | MAXO, "0.2", "brittle: the stress drops by at least this fraction of the peak in the window"),
+  DBL("calibration", "ductile_drop", "1", 0, 1, MINO | MAXO, "0.05", "ductile: it drops by less than this; brittle-ductile between"),
+  DBL("calibration", "circle_fraction", "1", 0, 0.5, MINO, "0.35",
+      "radius of the measurement circle in the sample centre over min(width, height)"),
+  DBL("calibration", "grip_fraction", "1", 0, 0.4, MINO | MAXO, "0.15",
+      "direct tension: height of each grip band (particles moved with the grip) over the sample height"),
+  INT("calibration", "workers", 0, 64, 0, "0", "tests run at once (one thread each); 0: [case] threads, or the cores"),
+  BOOL("calibration", "rate_check", "true",
+       "repeat the first assembly's tests at -0.1 and -4 MPa at half the strain rate and report the change (quasi-static check)"),
 };
 
 const doline_key_spec *doline_case_schema(size_t *n)

@@ -49,6 +49,13 @@ typedef struct dem_hoek_brown {
 
 int dem_fit_hoek_brown(const double *sigma3, const double *sigma1, size_t n, dem_hoek_brown *out);
 
+/* The same envelope by nonlinear least squares on sigma1 itself (GSL Nelder-Mead simplex on
+ * ln sigma0, ln m, started from the linearised fit): the residuals are those of the plotted
+ * envelope (paper Fig. 7b), and it still fits when Hoek's regression gives a non-positive
+ * intercept (low-friction data whose (sigma1 - sigma3)^2 grows faster than linearly).
+ * r2 is that of sigma1. Used for Table 4. */
+int dem_fit_hoek_brown_nls(const double *sigma3, const double *sigma1, size_t n, dem_hoek_brown *out);
+
 /* Elastic part of a biaxial curve: the axial stress increment against the axial and lateral
  * strain, fitted by least squares over the samples whose deviatoric stress |s1 - s1(0)| lies
  * between lo_frac and hi_frac of its peak (e.g. 0.1 and 0.5), before the peak. For a 2-D disk
@@ -258,7 +265,7 @@ typedef struct dem_calibration {
                                  * is the tension test */
   dem_mohr_coulomb *mc;         /* per assembly, compression peaks only */
   int *mc_ok;
-  dem_hoek_brown *hb;           /* per assembly, compression and tension peaks */
+  dem_hoek_brown *hb;           /* per assembly, compression and tension peaks (nonlinear fit) */
   int *hb_ok;
   /* Table 4 rows */
   dem_stat porosity, bulk_density;       /* of the settled samples */

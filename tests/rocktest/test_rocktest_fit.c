@@ -96,5 +96,21 @@ int main(void)
   CHECK(pk.style == DEM_DUCTILE);
   CHECK(strcmp(dem_failure_style_name(pk.style), "ductile") == 0);
   CHECK(dem_curve_peak(e, qb, 20, 5e-3, 0.25, 0.05, &pk) == DOLINE_ERANGE);
+  /* 5. Hoek-Brown by nonlinear least squares on sigma1: the exact envelope of item 2 is
+   * recovered (simplex to a size of 1e-12 in ln sigma0, ln m: far below 1e-6 relative). */
+  dem_hoek_brown hn;
+  CHECK(dem_fit_hoek_brown_nls(h3, h1, 9, &hn) == DOLINE_OK);
+  CHECK_REL(hn.ucs, -s0, 1e-6);
+  CHECK_REL(hn.m, m, 1e-6);
+  CHECK_NEAR(hn.r2, 1.0, 1e-9);
+  /* Low-friction peaks (sigma1 = -0.4 MPa + 1.5 sigma3, as a bonded-disk material gives):
+   * (sigma1 - sigma3)^2 grows quadratically, Hoek's regression has a negative intercept and
+   * is refused, the direct fit still returns a positive sigma0 and m with a good sigma1 fit. */
+  double l3[6] = {0, -0.1e6, -0.5e6, -1e6, -2e6, -4e6}, l1[6];
+  for (int i = 0; i < 6; i++) l1[i] = -0.4e6 + 1.5 * l3[i];
+  CHECK(dem_fit_hoek_brown(l3, l1, 6, &hb) == DOLINE_ERANGE);
+  CHECK(dem_fit_hoek_brown_nls(l3, l1, 6, &hn) == DOLINE_OK);
+  CHECK(hn.ucs < 0 && hn.m > 0 && hn.r2 > 0.95);
+
   return check_report("test_rocktest_fit");
 }
