@@ -11,6 +11,11 @@
  *     increment, with the dynamic side relaxed to 1e-6, 1e-7 and 1e-8 in turn (the increment
  *     is small against the total forces the ratio is measured on; the printed differences
  *     show the dynamic side converging to the static one).
+ *  d) From a moving state (300 dynamic steps), the static solve takes the engine's pending
+ *     increments and reaches the same equilibrium as from rest, to 1e-5 of the displacement:
+ *     the incremental (hypoelastic) bond law is path-dependent at the order rotation x strain
+ *     (2.4e-6 seen); dropping the pending increment v dt (tried) gives 2.3e-3.
+ *  e) The block on a frictional floor wall (wall springs): static vs dynamic within 1 %.
  *  c) dem_static_equilibrate (static predictor, then dem_cycle_to_equilibrium) reports its
  *     steps: none or one check of 10 steps are needed after the predictor. */
 #include <math.h>
@@ -168,6 +173,65 @@ int main(void)
   }
   dem_destroy(a);
   dem_destroy(b);
+
+  /* d) from a moving state: 300 dynamic steps from rest (velocities and pending increments
+   * nonzero), then the static solve: the same equilibrium as from rest (bonds only, linear
+   * elastic, so path-independent), to 1e-5 of the displacement (see d) above) */
+  {
+    static double xr[NP], yr[NP];
+    a = block(ids);
+    positions(a, NP, ids, x0, y0);
+    CHECK(dem_static_solve(a, &o, &rep) == DOLINE_OK);
+    positions(a, NP, ids, xr, yr);
+    dem_destroy(a);
+    a = block(ids);
+    dem_cycle(a, 300);
+    dem_particle pm;
+    dem_particle_get(a, ids[NP - 1], &pm);
+    CHECK(dem_static_solve(a, &o, &rep) == DOLINE_OK);
+    positions(a, NP, ids, xa, ya);
+    rel = field_diff(NP, x0, y0, xa, ya, x0, y0, xr, yr, &umax);
+    printf("from a moving state (top speed %.2e m/s after 300 steps): static equilibrium differs "
+           "from the one from rest by %.2e of the max displacement (%d static steps, ratio %.2e)\n",
+           hypot(pm.vx, pm.vy), rel, rep.iterations, rep.ratio_after);
+    CHECK(rel <= 1e-5);
+    dem_destroy(a);
+  }
+
+  /* e) the block on a frictional floor wall instead of fixed particles (bottom row overlapping
+   * the wall by 1e-6 m): wall springs in the static system, against the dynamics */
+  {
+    static int idw[NP];
+    dem_sim *w[2];
+    for (int k = 0; k < 2; k++) {
+      dem_create(&w[k]);
+      int mat = util_material(w[k]);
+      util_lattice(w[k], mat, NX, NY, 0.3, 1e-4, 0.2, 0.0, 0.3 - 1e-6, idw);
+      for (int c = 0; c < NX; c++) /* bottom row: radius 0.3 m, 1e-6 m into the floor */
+        dem_particle_set_radius(w[k], idw[c], 0.3);
+      dem_set_gap(w[k], 1e-4 + 0.12 + 1e-6);
+      dem_bonds_install(w[k], -1.0, NULL);
+      dem_wall fl = {-5.0, 0.0, 30.0, 0.0, 0, 0, 5e9, 0, 2.5, 0.5};
+      dem_wall_add(w[k], &fl, NULL);
+      dem_set_gravity(w[k], 0.0, -9.81);
+      dem_set_damping(w[k], 0.7);
+      dem_set_threads(w[k], 2);
+    }
+    positions(w[0], NP, idw, x0, y0);
+    CHECK(dem_static_solve(w[0], &o, &rep) == DOLINE_OK);
+    printf("floor wall: %d wall contacts, %d bonds; static steps %d, ratio %.2e, slipping after %d\n",
+           rep.nwall, rep.nbonds, rep.iterations, rep.ratio_after, rep.nslip);
+    CHECK(rep.nwall == NX && rep.nregularised == 0 && rep.nfloating == 0);
+    positions(w[0], NP, idw, xa, ya);
+    CHECK(dem_cycle_to_equilibrium(w[1], 1e-7, 5000000, &ratio) == DOLINE_OK);
+    positions(w[1], NP, idw, xb, yb);
+    rel = field_diff(NP, x0, y0, xa, ya, x0, y0, xb, yb, &umax);
+    printf("floor wall: static vs dynamic relaxation (ratio %.1e, %lld steps): %.3e of the max "
+           "displacement %.4e m\n", ratio, (long long)dem_step(w[1]), rel, umax);
+    CHECK(rel <= 0.01);
+    dem_destroy(w[0]);
+    dem_destroy(w[1]);
+  }
 
   /* c) solver = static+dynamic: the predictor, then the dynamics to the ratio */
   a = block(ids);
