@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <time.h>
 
 #include "dem_internal.h"
@@ -1406,6 +1407,59 @@ int dem_static_equilibrate(dem_sim *s, const dem_static_opts *opts, double ratio
     rc = dem_cycle_to_equilibrium(s, ratio_target, max_steps, &ratio);
   r.dyn_steps = dem_step(s) - s0;
   r.dyn_ratio = ratio;
+  if (rep)
+    *rep = r;
+  return rc;
+}
+
+int dem_solver_parse(const char *word, dem_solver *solver)
+{
+  static const char *names[3] = {"dynamic", "static", "static+dynamic"};
+  for (int k = 0; word && k < 3; k++)
+    if (!strcasecmp(word, names[k])) {
+      *solver = (dem_solver)k;
+      return DOLINE_OK;
+    }
+  return doline_error(DOLINE_EINVAL, "solver '%s' unknown: use dynamic, static or static+dynamic",
+                      word ? word : "(null)");
+}
+
+const char *dem_solver_name(dem_solver solver)
+{
+  switch (solver) {
+  case DEM_SOLVER_DYNAMIC: return "dynamic";
+  case DEM_SOLVER_STATIC: return "static";
+  case DEM_SOLVER_STATIC_DYNAMIC: return "static+dynamic";
+  }
+  return "?";
+}
+
+int dem_equilibrate(dem_sim *s, dem_solver solver, const dem_static_opts *opts,
+                    double ratio_target, int64_t max_steps, dem_static_report *rep)
+{
+  if (!(ratio_target > 0.0) || max_steps < 0)
+    return doline_error(DOLINE_EINVAL, "dem: ratio target %g must be > 0, step cap %lld >= 0",
+                        ratio_target, (long long)max_steps);
+  dem_static_report r;
+  memset(&r, 0, sizeof r);
+  int rc;
+  if (solver == DEM_SOLVER_STATIC_DYNAMIC) {
+    rc = dem_static_equilibrate(s, opts, ratio_target, max_steps, &r);
+  } else if (solver == DEM_SOLVER_STATIC) {
+    rc = dem_static_solve(s, opts, &r);
+    r.dyn_ratio = r.ratio_after;
+    if (!rc && !(r.ratio_after <= ratio_target))
+      rc = doline_error(DOLINE_ENOCONV, "dem static: solve ratio %.3g above %.3g after %d static "
+                        "steps", r.ratio_after, ratio_target, r.iterations);
+  } else if (solver == DEM_SOLVER_DYNAMIC) {
+    const int64_t s0 = dem_step(s);
+    double ratio = 0.0;
+    rc = dem_cycle_to_equilibrium(s, ratio_target, max_steps, &ratio);
+    r.dyn_steps = dem_step(s) - s0;
+    r.dyn_ratio = ratio;
+  } else {
+    rc = doline_error(DOLINE_EINVAL, "dem: solver %d unknown", (int)solver);
+  }
   if (rep)
     *rep = r;
   return rc;

@@ -132,6 +132,24 @@ int dem_static_solve(dem_sim *sim, const dem_static_opts *opts, dem_static_repor
 int dem_static_equilibrate(dem_sim *sim, const dem_static_opts *opts, double ratio_target,
                            int64_t max_steps, dem_static_report *rep);
 
+/* The equilibrium solver of a case file: solver = dynamic | static | static+dynamic. */
+typedef enum dem_solver {
+  DEM_SOLVER_DYNAMIC = 0,        /* dem_cycle_to_equilibrium only */
+  DEM_SOLVER_STATIC = 1,         /* dem_static_solve only (elastic phases: bonds do not break) */
+  DEM_SOLVER_STATIC_DYNAMIC = 2  /* dem_static_equilibrate: predictor, then the dynamics */
+} dem_solver;
+
+/* Parses "dynamic", "static", "static+dynamic" (case-insensitive); DOLINE_EINVAL otherwise. */
+int dem_solver_parse(const char *word, dem_solver *solver);
+const char *dem_solver_name(dem_solver solver);
+
+/* Brings sim to equilibrium with the chosen solver; ratio_target and max_steps as for
+ * dem_cycle_to_equilibrium (DEM_SOLVER_STATIC: ratio_target only decides the returned
+ * status: DOLINE_ENOCONV when the static steps end above it, the state is kept). rep
+ * (may be NULL) gets the static report with dyn_steps and dyn_ratio filled for every solver. */
+int dem_equilibrate(dem_sim *sim, dem_solver solver, const dem_static_opts *opts,
+                    double ratio_target, int64_t max_steps, dem_static_report *rep);
+
 /* The increment after a cavity is installed: deletes particles ids[0..n-1], whose bond and
  * contact forces on the remaining particles become the load, and takes the static step.
  * rep->load_fx/fy get the net load (for a removal from equilibrium under gravity: the

@@ -240,5 +240,29 @@ int main(void)
          rep.iterations, rep.ratio_after, (long long)rep.dyn_steps, rep.dyn_ratio);
   CHECK(rc == DOLINE_OK && rep.dyn_ratio <= 1e-7 && rep.dyn_steps <= 10);
   dem_destroy(a);
+
+  /* the case-file switch: the three solvers reach the same state */
+  {
+    static double xs[3][NP], ys[3][NP];
+    for (int k = 0; k < 3; k++) {
+      dem_solver sv;
+      static const char *word[3] = {"dynamic", "Static", "static+dynamic"};
+      CHECK(dem_solver_parse(word[k], &sv) == DOLINE_OK && (int)sv == k);
+      a = block(ids);
+      positions(a, NP, ids, x0, y0);
+      rc = dem_equilibrate(a, sv, NULL, 1e-6, 2000000, &rep);
+      printf("solver = %s: rc %d, %d static steps, %lld dynamic steps, ratio %.2e\n",
+             dem_solver_name(sv), rc, rep.iterations, (long long)rep.dyn_steps, rep.dyn_ratio);
+      CHECK(rc == DOLINE_OK && rep.dyn_ratio <= 1e-6);
+      positions(a, NP, ids, xs[k], ys[k]);
+      dem_destroy(a);
+    }
+    for (int k = 1; k < 3; k++) {
+      rel = field_diff(NP, x0, y0, xs[k], ys[k], x0, y0, xs[0], ys[0], &umax);
+      CHECK(rel <= 0.01);
+    }
+    dem_solver sv;
+    CHECK(dem_solver_parse("implicit", &sv) == DOLINE_EINVAL);
+  }
   return check_report("test_static_gravity");
 }
