@@ -33,7 +33,7 @@ void dem_rocktest_params_default(dem_rocktest_params *p)
   p->wall_friction = 0.01;
   p->settle_gravity = 9.81;
   p->damping = 0.7;
-  p->strain_rate = 0.02;
+  p->strain_rate = 0.002;
   p->strain_limit = 0.03;
   p->peak_cutoff = 0.0;
   p->post_peak_strain = 0.005;
