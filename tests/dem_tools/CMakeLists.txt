@@ -1,12 +1,12 @@
 # Tests of the DEM tools: assembly generation, layers, void creation, measurement.
-set(_unit test_dem_measure_lattice test_dem_strain_rate test_dem_voids test_dem_history
-          test_dem_assembly_seed)
+set(_unit test_tools_measure_lattice test_tools_strain_rate test_tools_voids test_tools_history
+          test_tools_assembly_seed)
 foreach(t IN LISTS _unit)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.c)
     doline_add_test(${t} SOURCES ${t}.c LIBS doline::dem LABELS unit)
   endif()
 endforeach()
-set(_verify test_dem_column test_dem_reduce)
+set(_verify test_tools_column)
 foreach(t IN LISTS _verify)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.c)
     doline_add_test(${t} SOURCES ${t}.c LIBS doline::dem LABELS verify TIMEOUT 300)

@@ -113,12 +113,12 @@ int main(void)
   CHECK_NEAR(mc.sxy * ex + (mc.syy - mc.s1) * ey, 0.0, 1e-9 * rad);
   /* least-squares velocity gradient: v = L x0 with x = x0 + v dt is the field
    * L (I + L dt)^-1 of the current positions, L to O(|L|^2 dt) = 1e-7 (exactness: see
-   * test_dem_strain_rate) */
+   * test_tools_strain_rate) */
   CHECK_NEAR(mc.dxx, L[0][0], 3e-7);
   CHECK_NEAR(mc.dyy, L[1][1], 3e-7);
   CHECK_NEAR(mc.dxy, L[0][1], 3e-7);
   CHECK_NEAR(mc.spin, 0.0, 3e-7);
   free(ids), free(x), free(y), free(vx), free(vy);
   dem_destroy(s);
-  return check_report("test_dem_measure_lattice");
+  return check_report("test_tools_measure_lattice");
 }

@@ -2,7 +2,7 @@
  * ellipse, half ellipse, polygon, checked against an independent inside test); M2 removes the
  * same set in increments; the subrosion half ellipse hits the target area within one particle
  * area with its linear eccentricity fixed; radius reduction (M3) reaches 0.95^50 = 7.7 % in 50
- * steps after removing the zone's bonds; the growth laws f(i). A small bonded lattice, no
+ * steps after removing the zone's bonds, also incrementally (M4); the growth laws f(i). A small bonded lattice, no
  * gravity, so every equilibrium cycling is short. */
 #include <math.h>
 #include <stdio.h>
@@ -178,6 +178,27 @@ int main(void)
     dem_destroy(s);
   }
 
+  /* M4: three increments (zone scaled to sqrt(k/3)), each reduced in 50 steps */
+  {
+    dem_sim *s = lattice(26, 22, &rmax);
+    dem_bonds_install(s, -1, NULL);
+    int n = 0;
+    double a0 = 0;
+    dem_zone_particles(s, &zones[1], NULL, 0, &n, &a0);
+    dem_void_params vp;
+    dem_void_params_default(&vp);
+    vp.increments = 3;
+    dem_void_report rep;
+    CHECK(dem_void_reduce(s, &zones[1], &vp, &rep) == DOLINE_OK);
+    double f = pow(0.95, 50);
+    printf("M4: %d particles in 3 increments, %d cyclings, area %.3f m^2\n", rep.removed,
+           rep.rounds, rep.area);
+    CHECK(rep.removed == n);
+    CHECK(rep.rounds == 150);
+    CHECK_REL(rep.area, a0 * (1 - f * f), 1e-12);
+    dem_destroy(s);
+  }
+
   /* subrosion: half ellipse with e = 2.64 m, flat side at y = 4, target 16.3 m^2 */
   {
     dem_sim *s = lattice(40, 34, &rmax);
@@ -212,5 +233,5 @@ int main(void)
     dem_zone bad = {.kind = DEM_ZONE_CIRCLE, .cx = 0, .cy = 0, .a = -1};
     CHECK(dem_zone_check(&bad) == DOLINE_EINVAL);
   }
-  return check_report("test_dem_voids");
+  return check_report("test_tools_voids");
 }

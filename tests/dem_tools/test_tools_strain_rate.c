@@ -40,5 +40,5 @@ int main(void)
   CHECK_NEAR(mc.dxy, 0.5 * (L[0][1] + L[1][0]), 1e-14);
   CHECK_NEAR(mc.spin, 0.5 * (L[1][0] - L[0][1]), 1e-14);
   dem_destroy(s);
-  return check_report("test_dem_strain_rate");
+  return check_report("test_tools_strain_rate");
 }

@@ -1,0 +1,74 @@
+/* Histories (named columns, a row per call), trackers (markers, the surface particle line,
+ * displacements, deleted particles), extensometer strain, the topographic profile: each
+ * against values set by hand. */
+#include <math.h>
+#include <stdio.h>
+
+#include "check.h"
+#include "doline/dem.h"
+#include "doline/dem_measure.h"
+
+int main(void)
+{
+  dem_history *h;
+  CHECK(dem_history_create(&h) == DOLINE_OK);
+  const char *n1[] = {"step", "ratio"}, *n2[] = {"ratio", "uy"};
+  double v1[] = {10, 1e-3}, v2[] = {2e-4, -0.5};
+  for (int k = 0; k < 100; k++) {
+    v1[0] = k;
+    CHECK(dem_history_append(h, 2, n1, v1) == DOLINE_OK);
+  }
+  CHECK(dem_history_append(h, 2, n2, v2) == DOLINE_OK);
+  CHECK(dem_history_rows(h) == 101 && dem_history_columns(h) == 3);
+  const double *st = dem_history_column(h, "step"), *uy = dem_history_column(h, "uy");
+  const double *ra = dem_history_column(h, "ratio");
+  CHECK(st && uy && ra);
+  CHECK(st[99] == 99 && isnan(st[100]) && isnan(uy[0]) && uy[100] == -0.5 && ra[100] == 2e-4);
+  CHECK(dem_history_column(h, "nope") == NULL);
+  const char *dup[] = {"a", "a"};
+  CHECK(dem_history_append(h, 2, dup, v1) == DOLINE_EINVAL);
+  dem_history_destroy(h);
+
+  dem_sim *s;
+  dem_material m;
+  dem_material_default(&m);
+  dem_create(&s);
+  dem_material_add(s, &m, NULL);
+  int id[6];
+  /* a row of disks, one higher at x = 2 */
+  for (int k = 0; k < 5; k++)
+    dem_particle_add(s, 1.0 * k, k == 2 ? 1.0 : 0.5, 0.5, 0, &id[k]);
+  dem_particle_add(s, 2.0, 0.0, 0.5, 0, &id[5]);
+  double prof[5];
+  CHECK(dem_surface_profile(s, -0.5, 4.5, 5, prof) == DOLINE_OK);
+  CHECK_NEAR(prof[0], 1.0, 1e-12);
+  CHECK_NEAR(prof[2], 1.5, 1e-12);
+  dem_tracker *line;
+  CHECK(dem_tracker_create_surface(s, -0.5, 4.5, 5, &line) == DOLINE_OK);
+  CHECK(dem_tracker_ids(line)[2] == id[2] && dem_tracker_size(line) == 5);
+  dem_particle_set_position(s, id[2], 2.1, 0.7, 0.0);
+  double ux[5], uyy[5];
+  int gone = 0;
+  dem_particles_delete(s, 1, &id[4]);
+  CHECK(dem_tracker_get(line, s, NULL, NULL, ux, uyy, &gone) == DOLINE_OK);
+  CHECK_NEAR(ux[2], 0.1, 1e-12);
+  CHECK_NEAR(uyy[2], -0.3, 1e-12);
+  CHECK(gone == 1 && isnan(uyy[4]));
+  dem_tracker_destroy(line);
+  dem_tracker *mk;
+  double pts[2] = {0.1, 0.45};
+  CHECK(dem_tracker_create_near(s, 1, pts, &mk) == DOLINE_OK);
+  CHECK(dem_tracker_ids(mk)[0] == id[0]);
+  dem_tracker_destroy(mk);
+  dem_extensometer e;
+  CHECK(dem_extensometer_init(s, id[0], id[1], &e) == DOLINE_OK);
+  dem_particle_set_position(s, id[1], 1.02, 0.5, 0.0);
+  double eps, len;
+  CHECK(dem_extensometer_strain(s, &e, &eps, &len) == DOLINE_OK);
+  CHECK_NEAR(eps, 0.02, 1e-12);
+  CHECK_NEAR(len, 0.02, 1e-12);
+  CHECK(dem_extensometer_strain(s, &(dem_extensometer){id[0], id[4], 1, 1, 0}, &eps, NULL) ==
+        DOLINE_EINVAL);
+  dem_destroy(s);
+  return check_report("test_tools_history");
+}
