@@ -594,12 +594,22 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
   t.yc = 0.5 * (smp->y0 + smp->y1);
   t.rc = p->circle_frac * fmin(smp->x1 - smp->x0, smp->y1 - smp->y0);
 
-  /* 1. confinement before bonding (paper 5.3) */
-  if ((rc = rt_confine(&t, pressure, &out->confine_steps, &out->confined)))
+  /* 1. confinement before bonding (paper 5.3); optionally bonding under a seating stress
+   * (PFC's material genesis) and unloading to p afterwards */
+  const double pbond = p->seat_pressure < pressure ? p->seat_pressure : pressure;
+  if ((rc = rt_confine(&t, pbond, &out->confine_steps, &out->confined)))
     goto out;
   /* 2. bonds at zero force */
   if ((rc = rt_bond(&t, &out->bonds0)))
     goto out;
+  if (pbond < pressure) {
+    int64_t st2;
+    int ok2;
+    if ((rc = rt_confine(&t, pressure, &st2, &ok2)))
+      goto out;
+    out->confine_steps += st2;
+    out->confined = out->confined && ok2;
+  }
   if ((rc = dem_timestep(s, &out->dt)))
     goto out;
   double W0, H0;

@@ -145,6 +145,8 @@ typedef struct dem_rocktest_params {
   double elastic_lo, elastic_hi; /* elastic window, fractions of the peak deviator (0.1, 0.5) */
   double style_window;      /* post-peak window of dem_curve_peak, strain (-) */
   double brittle_drop, ductile_drop; /* dem_curve_peak thresholds (-) */
+  double seat_pressure;     /* Pa (<= 0): bond under min(p, seat_pressure), then unload to p;
+                             * 0 (default): bond at p, the paper's procedure */
   int density_scaling;      /* 1: density scaling in the tests (reported); default 0 */
   int unbreakable;          /* 1: bond strengths set to 1e30 Pa (elastic checks) */
   int nthreads;             /* threads of one test's sim (1 recommended: 200 particles) */
