@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# The main job: set-up, a Release build, then the most complete runnable capability.
-# Until the hybrid DEM-BEM run exists this is the paper's Fig. 5 benchmark with the BEM:
-# out/bem-bench.csv (surface profiles) and out/bem-bench.png (the four panels).
+# The main job: set-up, a Release build, then `doline run` on the built-in default case
+# (cases/quickstart-bem.ini compiled into the program). Until the hybrid DEM-BEM mode lands it
+# is the elastic far field of a 5 m cavity (mode bem): out/quickstart-bem/ receives run.h5,
+# run.log, profile.csv and profile.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)"
-mkdir -p out
-./build/apps/bem-bench/bem-bench --csv out/bem-bench.csv --png out/bem-bench.png
+./build/apps/doline run --output out
