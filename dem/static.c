@@ -21,7 +21,9 @@ enum { EL_BOND, EL_CONTACT, EL_WALL };
 typedef struct st_el {
   int kind, k, a, b;
   double nx, ny, la, lb;  /* normal a -> b (particle -> wall), lever arms, m */
-  double kN, kS, kR;      /* N/m, N/m, N m/rad */
+  double kN, kS, kR;      /* N/m, N/m, N m/rad: the force law (the engine's) */
+  double kSK;             /* shear stiffness in K: kS, or 0 for a sliding contact, N/m */
+  int slide;              /* 1: at the Coulomb limit when assembled */
 } st_el;
 
 struct dem_static {
@@ -384,12 +386,20 @@ static int el_push(dem_static *st, const st_el *e)
   return DOLINE_OK;
 }
 
-static int collect_elements(dem_static *st, dem_sim *s)
+/* A contact whose shear force is at the Coulomb limit mu Fn slides: it keeps no shear
+ * stiffness in K (the tangent of a sliding contact; the coupling dFs = mu dFn, not symmetric,
+ * is left out), unless stick_all. */
+static int sliding(double fs, double fmax, int stick_all)
+{
+  return !stick_all && fabs(fs) >= (1.0 - 1e-9) * fmax;
+}
+
+static int collect_elements(dem_static *st, dem_sim *s, int stick_all)
 {
   const dem_particles *p = &s->p;
   int rc;
   st->nel = 0;
-  st->rep.nbonds = st->rep.ncontacts = st->rep.nwall = 0;
+  st->rep.nbonds = st->rep.ncontacts = st->rep.nwall = st->rep.nsliding = 0;
   for (int k = 0; k < s->bd.n; k++) {
     if (!s->bd.state[k])
       continue;
@@ -399,7 +409,7 @@ static int collect_elements(dem_static *st, dem_sim *s)
     double knA, ksA, knI;
     bond_k(s, k, &knA, &ksA, &knI);
     st_el e = {EL_BOND, k, i, j, dx / d, dy / d, p->r[i] + 0.5 * g, p->r[j] + 0.5 * g,
-               knA, ksA, knI};
+               knA, ksA, knI, ksA, 0};
     if ((rc = el_push(st, &e)))
       return rc;
     st->rep.nbonds++;
@@ -412,8 +422,10 @@ static int collect_elements(dem_static *st, dem_sim *s)
       continue;
     const dem_mix *c = &s->mix[s->pr.mix[k]];
     const double d = sqrt(d2), ov = sum - d, kn = s->pr.kn[k];
+    const int sl = sliding(s->pr.fs[k], c->friction * kn * ov, stick_all);
     st_el e = {EL_CONTACT, k, i, j, dx / d, dy / d, p->r[i] - 0.5 * ov, p->r[j] - 0.5 * ov,
-               kn, kn * c->inv_kratio, 0.0};
+               kn, kn * c->inv_kratio, 0.0, sl ? 0.0 : kn * c->inv_kratio, sl};
+    st->rep.nsliding += sl;
     if ((rc = el_push(st, &e)))
       return rc;
     st->rep.ncontacts++;
@@ -425,7 +437,10 @@ static int collect_elements(dem_static *st, dem_sim *s)
       continue;
     const dem_wall *wl = &s->wall[s->wc.w[k]];
     const double kn = dem_wall_kn(wl);
-    st_el e = {EL_WALL, k, i, -1, nx, ny, p->r[i] - 0.5 * ov, 0.0, kn, kn / wl->kratio, 0.0};
+    const int sl = sliding(s->wc.fs[k], wl->friction * kn * ov, stick_all);
+    st_el e = {EL_WALL, k, i, -1, nx, ny, p->r[i] - 0.5 * ov, 0.0, kn, kn / wl->kratio, 0.0,
+               sl ? 0.0 : kn / wl->kratio, sl};
+    st->rep.nsliding += sl;
     if ((rc = el_push(st, &e)))
       return rc;
     st->rep.nwall++;
@@ -588,7 +603,7 @@ static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts
     goto done;
   }
   memcpy(st->ids, p->id, sizeof(int) * (size_t)np);
-  if ((rc = collect_elements(st, s)))
+  if ((rc = collect_elements(st, s, opts->stick_all)))
     goto done;
   st->rep.ratio_before = forces(s, st->rhs);
 
@@ -803,7 +818,7 @@ static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts
         for (int b = 0; b < m; b++) {
           if (d[a] > d[b])
             continue;
-          const double k = e->kN * bn[a] * bn[b] + e->kS * bs[a] * bs[b] + e->kR * br[a] * br[b];
+          const double k = e->kN * bn[a] * bn[b] + e->kSK * bs[a] * bs[b] + e->kR * br[a] * br[b];
           if (k != 0.0)
             v[entry(st, d[a], d[b])] += k;
         }
@@ -1147,7 +1162,7 @@ static int apply_impl(dem_static *st, dem_sim *s, const double *du, const unsign
   st->rep.du_max = dmax;
   st->rep.rot_max = rmax;
   /* the engine's caps at the new geometry: Coulomb limit, separation, bond strengths */
-  st->rep.nslip = st->rep.nopened = st->rep.noverstressed = 0;
+  st->rep.nslip = st->rep.nopened = st->rep.noverstressed = st->rep.nslip_changed = 0;
   for (int q = 0; q < st->nel; q++) {
     const st_el *e = &st->el[q];
     if (e->kind == EL_CONTACT) {
@@ -1159,10 +1174,11 @@ static int apply_impl(dem_static *st, dem_sim *s, const double *du, const unsign
         continue;
       }
       const double fmax = s->mix[s->pr.mix[k]].friction * e->kN * ov;
-      if (fabs(s->pr.fs[k]) >= fmax) {
+      if (fabs(s->pr.fs[k]) >= fmax)
         s->pr.fs[k] = copysign(fmax, s->pr.fs[k]);
-        st->rep.nslip++;
-      }
+      const int sl = sliding(s->pr.fs[k], fmax, 0);
+      st->rep.nslip += sl;
+      st->rep.nslip_changed += sl != e->slide;
     } else if (e->kind == EL_WALL) {
       double nx, ny, ov;
       const int k = e->k;
@@ -1172,10 +1188,11 @@ static int apply_impl(dem_static *st, dem_sim *s, const double *du, const unsign
         continue;
       }
       const double fmax = s->wall[s->wc.w[k]].friction * e->kN * ov;
-      if (fabs(s->wc.fs[k]) >= fmax) {
+      if (fabs(s->wc.fs[k]) >= fmax)
         s->wc.fs[k] = copysign(fmax, s->wc.fs[k]);
-        st->rep.nslip++;
-      }
+      const int sl = sliding(s->wc.fs[k], fmax, 0);
+      st->rep.nslip += sl;
+      st->rep.nslip_changed += sl != e->slide;
     } else {
       const int k = e->k;
       const dem_mix *c = &s->mix[s->bd.mix[k]];
@@ -1288,7 +1305,7 @@ static int restep(dem_static *st, dem_sim *s, const dem_static_opts *opts, doubl
       if (acc)
         acc[3 * (int64_t)st->ids[k] + c] += du[3 * k + c];
     }
-  if ((rc = collect_elements(st, s)))
+  if ((rc = collect_elements(st, s, opts->stick_all)))
     goto out;
   st->rep.t_assemble = ta + (now() - t0);
   rc = apply_impl(st, s, duc, hc);
@@ -1355,8 +1372,14 @@ int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report 
   tot.nfactor = 1;
   /* further steps reuse the factor while that reduces the ratio 10-fold per step (the
    * stiffness changes with the geometry, ~ rotation); otherwise they re-factorise */
-  int reuse = st->rep.nclosed == 0 && st->rep.nopened == 0;
+  int reuse = st->rep.nclosed == 0 && st->rep.nopened == 0 && st->rep.nslip_changed == 0;
+  /* contacts that opened or changed between sticking and sliding make the linearised steps
+   * chatter (and accumulate slip no dynamic path would): those are left to the dynamics */
   while (!rc && tot.iterations < iters && st->rep.ratio_after > target) {
+    if (!opts->persist && (st->rep.nopened > 0 || st->rep.nslip_changed > 0)) {
+      tot.stopped = 1;
+      break;
+    }
     const double before = st->rep.ratio_after;
     if (reuse) {
       rc = restep(st, s, opts, acc);
@@ -1368,7 +1391,8 @@ int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report 
     }
     const dem_static_report *r = &st->rep;
     /* a reused step costs a solve, ~5 % of a factorisation; a changed contact set changes K */
-    reuse = r->ratio_after <= 0.1 * before && r->nclosed == 0 && r->nopened == 0;
+    reuse = r->ratio_after <= 0.1 * before && r->nclosed == 0 && r->nopened == 0 &&
+            r->nslip_changed == 0;
     tot.t_assemble += r->t_assemble;
     tot.t_solve += r->t_solve;
     tot.t_apply += r->t_apply;
@@ -1378,6 +1402,7 @@ int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report 
     tot.nbonds = r->nbonds, tot.ncontacts = r->ncontacts, tot.nwall = r->nwall;
     tot.nslip = r->nslip, tot.nopened = r->nopened, tot.noverstressed = r->noverstressed;
     tot.nclosed = r->nclosed;
+    tot.nsliding = r->nsliding, tot.nslip_changed = r->nslip_changed;
     if (tot.iterations < 8)
       tot.ratio_steps[tot.iterations] = r->ratio_after;
     tot.iterations++;

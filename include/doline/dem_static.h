@@ -3,7 +3,8 @@
  *
  * The assembly is linearised about its current state: intact parallel bonds and active
  * contacts (overlapping particle pairs and particle-wall contacts) become linear springs
- * that neither slide nor open. The tangent stiffness K has 3 degrees of freedom per
+ * that do not open; a contact whose shear force is at the Coulomb limit mu Fn keeps its
+ * normal spring only (it slides; dem_static_opts.stick_all = 1 makes every contact stick). The tangent stiffness K has 3 degrees of freedom per
  * particle (ux m, uy m, theta rad); K du = f is solved with CHOLMOD (supernodal Cholesky),
  * f being the out-of-balance force (contacts + bonds + gravity + applied loads) of the
  * current state. Applying du moves the particles and updates the engine's incremental
@@ -74,6 +75,11 @@ typedef struct dem_static_opts {
   int iterations; /* static steps at most (the dropped initial-stress terms leave a
                    * residual of relative size ~ rotation after one step); 0 = default 4 */
   double ratio;   /* stop the static steps once the solve ratio is <= ratio (-); 0 = 1e-9 */
+  int persist;    /* 1: keep taking static steps when contacts open or change between
+                   * sticking and sliding; 0 (default): stop there (rep->stopped), the
+                   * linearised steps would chatter, leave those contacts to the dynamics */
+  int stick_all;  /* 1: every active contact sticks in K (the literal linearisation); 0
+                   * (default): contacts at the Coulomb limit slide, no shear stiffness in K */
   int raw;        /* 1: K exactly as assembled, for checks: no dof held (not even fixed
                    * ones), no regularisation (the rules below are off) */
 } dem_static_opts;
@@ -104,8 +110,12 @@ typedef struct dem_static_report {
   double ratio_first;    /* solve ratio after the first static step (-) */
   int iterations;        /* static steps taken */
   int nfactor;           /* factorisations done (steps that did not reuse a factor) */
+  int stopped;           /* 1: the static steps stopped because contacts opened or changed
+                          * between sticking and sliding (opts.persist = 0) */
   double ratio_steps[8]; /* solve ratio after each of the first 8 static steps (-) */
-  int nslip;             /* contacts whose shear force reached mu Fn after the step */
+  int nsliding;          /* contacts assembled as sliding (at mu Fn: no shear stiffness) */
+  int nslip;             /* contacts at the Coulomb limit mu Fn after the step */
+  int nslip_changed;     /* contacts that changed between sticking and sliding in the step */
   int nopened;           /* assembled contacts no longer overlapping after the step */
   int nclosed;           /* contacts overlapping after the step that were not assembled */
   int noverstressed;     /* bonds at or beyond their strength after the step (the
@@ -118,10 +128,11 @@ typedef struct dem_static_report {
 /* ---- one call ---- */
 
 /* Linearises, solves K du = f and applies du (the static step), repeated up to
- * opts->iterations times until the solve ratio is <= opts->ratio; a further step reuses the
+ * opts->iterations times until the solve ratio is <= opts->ratio (or, unless opts->persist,
+ * until a step opened contacts or changed them between sticking and sliding); a further step reuses the
  * last factor (modified Newton, only the new out-of-balance force) while that cuts the
- * ratio 10-fold per step and no contact opened or closed, else it re-assembles and
- * re-factorises at the current state.
+ * ratio 10-fold per step and no contact opened, closed or changed between sticking and
+ * sliding, else it re-assembles and re-factorises at the current state.
  * rep may be NULL; its times are sums over the steps, the rule counts those of the last
  * factorisation. */
 int dem_static_solve(dem_sim *sim, const dem_static_opts *opts, dem_static_report *rep);

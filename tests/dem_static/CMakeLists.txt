@@ -1,6 +1,6 @@
 # Static equilibrium by sparse direct solve (issue 10).
 set(_unit test_static_stiffness test_static_cholmod)
-set(_verify test_static_gravity)
+set(_verify test_static_gravity test_static_assembly)
 foreach(t IN LISTS _unit _verify)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.c)
     if(t IN_LIST _unit)
