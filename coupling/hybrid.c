@@ -44,6 +44,7 @@ struct cpl_hybrid {
   int64_t steps;
   int nbreak_seen, band_breaks, strain_events, strain_over;
   double strain_max, t_force, t_dem;
+  int max_interval;
 };
 
 static double now(void)
@@ -248,6 +249,29 @@ static int compute_kff(cpl_hybrid *h)
   return DOLINE_OK;
 }
 
+/* A force held for N steps integrates the far-field spring with the step N dt: explicit
+ * stability needs N dt sqrt(k_ff / m) < 2, with the safety s as for dt. strict: refuse a larger
+ * interval; otherwise (the step has changed since) clamp it with a warning. */
+static int check_interval(cpl_hybrid *h, int strict)
+{
+  if (!(h->kff_max > 0)) {
+    h->max_interval = h->par.update_interval;
+    return DOLINE_OK;
+  }
+  double nmax = 2.0 * h->par.dt_safety / (h->dt * sqrt(h->kff_max));
+  h->max_interval = nmax < 1 ? 1 : (nmax > 1e6 ? 1000000 : (int)floor(nmax));
+  if (h->par.update_interval <= h->max_interval)
+    return DOLINE_OK;
+  if (strict)
+    return doline_error(DOLINE_ERANGE, "cpl_hybrid_create: update_interval %d steps is unstable: the far-field "
+                        "force may be held for at most %d steps (2 s / (dt sqrt(max k_ff/m)))",
+                        h->par.update_interval, h->max_interval);
+  doline_log_warn("hybrid: update_interval %d lowered to %d steps (stability with the step %g s)",
+                  h->par.update_interval, h->max_interval, h->dt);
+  h->par.update_interval = h->max_interval;
+  return DOLINE_OK;
+}
+
 int cpl_hybrid_update_timestep(cpl_hybrid *h)
 {
   int rc = dem_set_timestep(h->sim, 0.0);
@@ -259,7 +283,10 @@ int cpl_hybrid_update_timestep(cpl_hybrid *h)
   h->dt_dem = dt;
   double s = h->par.dt_safety;
   h->dt = 1.0 / sqrt(1.0 / (dt * dt) + h->kff_max / (s * s));
-  return dem_set_timestep(h->sim, h->dt);
+  rc = dem_set_timestep(h->sim, h->dt);
+  if (!rc && h->max_interval > 0)
+    rc = check_interval(h, 0);
+  return rc;
 }
 
 /* Per-particle wall forces at the switch from the wall contacts. */
@@ -525,9 +552,14 @@ int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p
     goto done;
   if ((rc = compute_kff(h)) || (rc = cpl_hybrid_update_timestep(h)))
     goto done;
+  /* refused before the walls go, so that a failed create leaves the settled state alone */
+  if ((rc = check_interval(h, 1)))
+    goto done;
   rc = remove_walls(h);
   if (!rc)
     rc = cpl_hybrid_update_timestep(h);
+  if (!rc)
+    rc = check_interval(h, 0);
   h->nbreak_seen = dem_breaks_count(sim);
 done:
   free(ids);
@@ -625,6 +657,7 @@ int cpl_hybrid_get_info(const cpl_hybrid *h, cpl_hybrid_info *info)
   info->band_strain_max = h->strain_max;
   info->t_force = h->t_force;
   info->t_dem = h->t_dem;
+  info->max_interval = h->max_interval;
   return DOLINE_OK;
 }
 

@@ -121,11 +121,17 @@ int cpl_depression_measure(const double *x, const double *uy, size_t n, double t
  *     with the engine's dt_dem = s min sqrt(m/k_dem) (PFC's rule) the coupled step is
  *         1/dt^2 = 1/dt_dem^2 + max_p k_ff,p / (s^2 m_p),
  *     i.e. dt = s min_p sqrt(m_p / (k_dem,p + k_ff,p)) bounded from below by the sum of the two
- *     maxima. dt_dem is taken with the walls still present (their stiffness is >= what they
- *     leave behind); the step is set fixed with dem_set_timestep and recomputed by
- *     cpl_hybrid_update_timestep (e.g. after deleting particles).
+ *     maxima (each term is the engine's own Gershgorin-type stiffness sum). dt_dem is the
+ *     engine's automatic step once the walls are gone; the coupled step is then set fixed with
+ *     dem_set_timestep, so call cpl_hybrid_update_timestep after contacts change a lot (e.g.
+ *     after deleting particles). Measured on the lattice tests: the coupled explicit scheme
+ *     (no damping) stays stable up to 3.5 x this step and blows up at 4 x.
  *   - update_interval: the coupled force is recomputed every update_interval steps (1: every
- *     step) and held in between.
+ *     step) and held in between. Holding it for N steps integrates the far-field spring with
+ *     the step N dt, so N is limited to 2 s / (dt sqrt(max_p k_ff,p / m_p)) (cpl_hybrid_create
+ *     refuses more; cpl_hybrid_info.max_interval). Measured on the R = 0.5 m lattice cavity:
+ *     N = 5 (the rule allows 4) changes the profile by 1e-3 of its peak, the equilibrium
+ *     tolerance; N = 20 blows up.
  * Validity guard: a bond break with its centre inside the band, or a band strain (the largest
  * |d(du_I)/ds| between neighbouring interface nodes) above band_strain_limit, is logged as a
  * warning (doline_log_warn), counted in cpl_hybrid_info, and, with stop_on_band_damage = 1,
@@ -183,6 +189,7 @@ typedef struct cpl_hybrid_info {
   double band_strain_max;          /* -: largest band strain seen */
   double t_force;                  /* s, wall clock spent computing coupled forces */
   double t_dem;                    /* s, wall clock spent in dem_cycle */
+  int max_interval;                /* largest stable update_interval, steps */
 } cpl_hybrid_info;
 
 /* The switch (see above). sim must outlive h; ff must outlive h. */

@@ -1,6 +1,7 @@
 # Hybrid DEM-BEM tests (issue 7): a bonded hexagonal lattice patch (lattice.h, the stand-in for a
 # generated assembly) coupled to the BEM far field.
 doline_add_test(test_hybrid_switch SOURCES test_hybrid_switch.c LIBS doline::coupling LABELS verify TIMEOUT 600)
+doline_add_test(test_hybrid_farfield SOURCES test_hybrid_farfield.c LIBS doline::coupling LABELS unit)
 doline_add_test(test_hybrid_guard SOURCES test_hybrid_guard.c LIBS doline::coupling LABELS verify TIMEOUT 600)
 # R = 0.5 m lattice, 80 m x 52 m patch (4770 disks): ~30 s
 doline_add_test(test_hybrid_cavity SOURCES test_hybrid_cavity.c LIBS doline::coupling LABELS verify
@@ -8,4 +9,8 @@ doline_add_test(test_hybrid_cavity SOURCES test_hybrid_cavity.c LIBS doline::cou
 # finer lattice, R = 0.25 m (19 000 disks)
 add_test(NAME test_hybrid_cavity_fine COMMAND test_hybrid_cavity 0.25 160 120 1e-7 5)
 set_tests_properties(test_hybrid_cavity_fine PROPERTIES LABELS long TIMEOUT 3600
+  ENVIRONMENT "DOLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=2;OPENBLAS_NUM_THREADS=1")
+# the full-DEM box of the R = 1 m lattice (46 000 disks) against the hybrid, side by side: ~10 min
+add_test(NAME test_hybrid_fullbox COMMAND test_hybrid_cavity 1 40 30 1e-7 5 fullbox)
+set_tests_properties(test_hybrid_fullbox PROPERTIES LABELS long TIMEOUT 7200
   ENVIRONMENT "DOLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=2;OPENBLAS_NUM_THREADS=1")

@@ -54,6 +54,7 @@ static inline void print_info(const cpl_hybrid *h)
   for (int s = 0; s < 3; s++)
     printf("  %-6s wall on patch (%.6g, %.6g) N, far-field f0 (%.6g, %.6g) N\n", side[s], in.wall_force[s][0],
            in.wall_force[s][1], in.f0_resultant[s][0], in.f0_resultant[s][1]);
+  printf("  coupled-force update interval: at most %d steps\n", in.max_interval);
   printf("  per-particle wall forces vs wall totals: mismatch %.3g N\n", in.wall_force_mismatch);
   printf("  %lld coupled steps: %.3f s in the DEM, %.3f s in the coupled forces\n", (long long)in.steps, in.t_dem,
          in.t_force);
