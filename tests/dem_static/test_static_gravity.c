@@ -152,9 +152,11 @@ int main(void)
   positions(a, nk, keep, x0, y0);
   rc = dem_static_excavate(a, nd, del, NULL, &rep);
   CHECK(rc == DOLINE_OK);
-  printf("cavity: %d particles removed, weight %.6e N; load on the rest (%.6e, %.6e) N; static "
-         "increment in %d steps, ratio after %.2e, du_max %.4e m\n", nd, mass_removed * 9.81,
-         rep.load_fx, rep.load_fy, rep.iterations, rep.ratio_after, rep.du_max);
+  printf("cavity: %d particles removed, weight %.6e N; load on the rest (%.6e, %.6e) N (rel. "
+         "difference %.1e); static increment in %d steps, ratio after %.2e, du_max %.4e m\n", nd,
+         mass_removed * 9.81, rep.load_fx, rep.load_fy,
+         fabs(rep.load_fy - mass_removed * 9.81) / (mass_removed * 9.81), rep.iterations,
+         rep.ratio_after, rep.du_max);
   CHECK_REL(rep.load_fy, mass_removed * 9.81, 1e-6);
   CHECK(fabs(rep.load_fx) <= 1e-6 * mass_removed * 9.81);
   positions(a, nk, keep, xa, ya);
