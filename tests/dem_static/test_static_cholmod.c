@@ -2,7 +2,8 @@
  *  a) A 200-particle bonded hexagonal lattice (radii 0.24-0.3 m), bottom row fixed, left
  *     side on a wall, under gravity: the CHOLMOD solution equals a dense LAPACK Cholesky
  *     solve (dposv) of the same matrix to 1e-10 relative (both backward stable: the
- *     difference is ~ cond(K) eps, with cond(K) ~ 1e5 here).
+ *     difference is ~ cond(K) eps, with cond(K) ~ 1e5 here); again with a dense symmetric
+ *     extra block on 24 dofs of 8 scattered particles (the hybrid's P^T K P hook).
  *  b) The clamped bonded chain of tests/dem/test_dem_chain.c under a tip load: the static
  *     tip deflection equals the closed form N P / Ks + P d^2 N (4 N^2 - 1) / (12 Kb) of the
  *     linear system to 1e-9 (exact but for round-off); the engine's solve ratio after the
@@ -44,13 +45,39 @@ static dem_sim *lattice200(int *ids)
   return s;
 }
 
-static void cholmod_vs_dense(void)
+/* with_extra: a dense symmetric positive semi-definite block E = M M^T (1e9 N/m scale) on
+ * the 24 dofs of 8 particles spread over the lattice (the hybrid's P^T K P), given as the
+ * full list of 576 triplets */
+static void cholmod_vs_dense(int with_extra)
 {
   int ids[200];
   dem_sim *s = lattice200(ids);
   dem_static *st;
   dem_static_create(&st);
-  CHECK(dem_static_assemble(st, s, NULL) == DOLINE_OK);
+  dem_static_opts o;
+  dem_static_opts_default(&o);
+  int64_t ei[576], ej[576];
+  double ev[576], M[24][24];
+  if (with_extra) {
+    static const int pick[8] = {25, 47, 63, 88, 120, 141, 177, 199};
+    for (int a = 0; a < 24; a++)
+      for (int b = 0; b < 24; b++)
+        M[a][b] = 2.0 * util_u01((uint32_t)(1000 + 24 * a + b)) - 1.0;
+    for (int a = 0; a < 24; a++)
+      for (int b = 0; b < 24; b++) {
+        double v = 0.0;
+        for (int c = 0; c < 24; c++)
+          v += M[a][c] * M[b][c];
+        ei[24 * a + b] = DEM_STATIC_DOF(ids[pick[a / 3]], a % 3);
+        ej[24 * a + b] = DEM_STATIC_DOF(ids[pick[b / 3]], b % 3);
+        ev[24 * a + b] = 1e8 * v;
+      }
+    o.nextra = 576;
+    o.extra_i = ei;
+    o.extra_j = ej;
+    o.extra_v = ev;
+  }
+  CHECK(dem_static_assemble(st, s, &o) == DOLINE_OK);
   CHECK(dem_static_factorize(st) == DOLINE_OK);
   int n = dem_static_ndof(st);
   double *du = malloc(sizeof(double) * n), *b = malloc(sizeof(double) * n);
@@ -76,12 +103,14 @@ static void cholmod_vs_dense(void)
   printf("lattice: %d particles, %d dofs (%d held), %d bonds, %d wall contacts, nnz %lld, "
          "factor %lld; |f| = %.4e N\n", r->nparticles, n, r->nheld_dof, r->nbonds, r->nwall,
          (long long)r->nnz, (long long)r->nnz_factor, r->fnorm);
-  printf("CHOLMOD vs dense dposv: |du_chol - du_dense| / |du_dense| = %.2e; CHOLMOD residual "
-         "|K du - f| / |f| = %.2e\n", sqrt(e2 / n2), r->residual);
+  printf("CHOLMOD vs dense dposv%s: |du_chol - du_dense| / |du_dense| = %.2e; CHOLMOD residual "
+         "|K du - f| / |f| = %.2e\n", with_extra ? " (with a dense 24-dof extra block)" : "",
+         sqrt(e2 / n2), r->residual);
   CHECK(sqrt(e2 / n2) <= 1e-10);
   CHECK(r->residual <= 1e-12);
   CHECK(r->nwall == 5 && r->nfloating == 0 && r->nregularised == 0 && r->nmechanism == 0);
   CHECK(r->nheld_dof == 60);
+  CHECK(r->nnz == (with_extra ? 6069 + 9 * 28 : 6069)); /* 28 new 3x3 blocks among 8 particles */
   free(K);
   free(du);
   free(b);
@@ -238,7 +267,8 @@ static void singular_rules(void)
 
 int main(void)
 {
-  cholmod_vs_dense();
+  cholmod_vs_dense(0);
+  cholmod_vs_dense(1);
   chain_closed_form();
   singular_rules();
   return check_report("test_static_cholmod");
