@@ -4,8 +4,8 @@
  * The assembly is linearised about its current state: intact parallel bonds and active
  * contacts (overlapping particle pairs and particle-wall contacts) become linear springs
  * that do not open; a contact whose shear force is at the Coulomb limit mu Fn keeps its
- * normal spring only (it slides; dem_static_opts.stick_all = 1 makes every contact stick). The tangent stiffness K has 3 degrees of freedom per
- * particle (ux m, uy m, theta rad); K du = f is solved with CHOLMOD (supernodal Cholesky),
+ * normal spring only (it slides; dem_static_opts.stick_all = 1 makes every contact stick).
+ * The tangent stiffness K has 3 degrees of freedom per particle (ux m, uy m, theta rad); K du = f is solved with CHOLMOD (supernodal Cholesky),
  * f being the out-of-balance force (contacts + bonds + gravity + applied loads) of the
  * current state. Applying du moves the particles and updates the engine's incremental
  * state exactly as the engine's own force law would for the same displacement: bond
@@ -34,7 +34,8 @@
  *     degree of freedom with zero stiffness): a regularisation spring reg x (median
  *     diagonal stiffness) to ground on their free degrees of freedom, and their own load
  *     removed from f (the linear system has no equilibrium for them; the dynamics settles them);
- *  3. mechanisms found by the factorisation (CHOLMOD: not positive definite at a column):
+ *  3. mechanisms found by the factorisation (CHOLMOD: not positive definite at a column, or
+ *     a pivot below 1e-3 reg of its diagonal entry, i.e. round-off of an exact mechanism):
  *     that particle is held and the numeric factorisation repeated (at most 64 times);
  *     past that the solve fails with DOLINE_ESINGULAR and a message.
  * Fixed degrees of freedom (DEM_FIX_*) are held (du = 0). Walls are held at their current
@@ -64,7 +65,7 @@ enum { DEM_STATIC_MAX_IDS = 16 }; /* IDs kept per category in the report */
 
 typedef struct dem_static_opts {
   double reg;     /* regularisation spring, fraction of the median diagonal stiffness (-);
-                   * 0 = default 1e-8 */
+                   * 0 = 1e-8 (the default) */
   /* Extra symmetric block E added to K (for the hybrid: P^T K P of the far field). The
    * triplets (dof_i, dof_j, value) list the entries of the FULL matrix E (both (i, j) and
    * (j, i) off the diagonal; duplicates are summed); dofs are DEM_STATIC_DOF(id, c).
@@ -95,7 +96,7 @@ typedef struct dem_static_report {
   int nheld_dof;         /* degrees of freedom held (fixed, floating, mechanisms) */
   int nfloating;         /* particles held as floating clusters (rule 1) */
   int nregularised;      /* particles given regularisation springs (rule 2) */
-  int nmechanism;        /* particles held after a failed factorisation (rule 3) */
+  int nmechanism;        /* particles held after a failed or near-zero pivot (rule 3) */
   int floating_ids[DEM_STATIC_MAX_IDS];    /* the first of them, by ID */
   int regularised_ids[DEM_STATIC_MAX_IDS];
   int mechanism_ids[DEM_STATIC_MAX_IDS];
@@ -121,18 +122,18 @@ typedef struct dem_static_report {
   int noverstressed;     /* bonds at or beyond their strength after the step (the
                           * engine breaks them at its next step) */
   double load_fx, load_fy; /* dem_static_excavate: net load of the removal on the rest, N */
-  int64_t dyn_steps;     /* dem_static_equilibrate: dynamic steps after the predictor */
-  double dyn_ratio;      /* dem_static_equilibrate: final solve ratio */
+  int64_t dyn_steps;     /* dem_static_equilibrate, dem_equilibrate: dynamic steps taken */
+  double dyn_ratio;      /* dem_static_equilibrate, dem_equilibrate: final solve ratio */
 } dem_static_report;
 
 /* ---- one call ---- */
 
 /* Linearises, solves K du = f and applies du (the static step), repeated up to
  * opts->iterations times until the solve ratio is <= opts->ratio (or, unless opts->persist,
- * until a step opened contacts or changed them between sticking and sliding); a further step reuses the
- * last factor (modified Newton, only the new out-of-balance force) while that cuts the
- * ratio 10-fold per step and no contact opened, closed or changed between sticking and
- * sliding, else it re-assembles and re-factorises at the current state.
+ * until a step opened contacts or changed them between sticking and sliding). A further
+ * step reuses the last factor (modified Newton: only the new out-of-balance force) while
+ * that cuts the ratio 10-fold per step and no contact opened, closed or changed between
+ * sticking and sliding; else it re-assembles and re-factorises at the current state.
  * rep may be NULL; its times are sums over the steps, the rule counts those of the last
  * factorisation. */
 int dem_static_solve(dem_sim *sim, const dem_static_opts *opts, dem_static_report *rep);
