@@ -148,6 +148,9 @@ int dem_set_timestep_safety(dem_sim *sim, double safety);    /* default 0.8 */
 int dem_set_density_scaling(dem_sim *sim, int on);
 int dem_set_gap(dem_sim *sim, double gs);     /* surface gap gs, m: contact and bonding range */
 int dem_set_skin(dem_sim *sim, double skin);  /* neighbour skin, m (default 0.1 x mean radius) */
+/* OpenMP threads of the force and update loops (default: omp_get_max_threads()). Results are
+ * bitwise independent of it. On a machine shared with other jobs, OMP_WAIT_POLICY=passive in
+ * the environment keeps a descheduled thread from stalling the other at each barrier. */
 int dem_set_threads(dem_sim *sim, int nthreads);
 /* Loops over fewer than nmin items run on one thread (default 4096: fork/join costs more
  * than small loops gain). Results never depend on it. */

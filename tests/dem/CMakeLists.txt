@@ -12,3 +12,10 @@ foreach(t IN LISTS _dem_verify)
     doline_add_test(${t} SOURCES ${t}.c LIBS doline::dem LABELS verify)
   endif()
 endforeach()
+# Threads sleep rather than spin at barriers: on a busy shared machine (CI runs beside other
+# jobs) spinning makes small multi-threaded tests crawl; results do not depend on it.
+foreach(t IN LISTS _dem_unit _dem_verify)
+  if(TEST ${t})
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "OMP_WAIT_POLICY=passive")
+  endif()
+endforeach()

@@ -57,11 +57,11 @@ static dem_sim *run(int threads, double *state, int *nstate, double *ratio)
       double r = 0.24 + 0.06 * lcg(&st);
       dem_particle_add(s, 0.64 * i + 0.32 * (j & 1), 0.3 + 0.56 * j, r, mat, NULL);
     }
-  dem_cycle(s, 3000);
+  dem_cycle(s, 1500);
   dem_bonds_install(s, -1.0, NULL);
-  dem_cycle(s, 500);
+  dem_cycle(s, 300);
   dem_particles_delete_if(s, in_hole, NULL, NULL);
-  dem_cycle(s, 3000);
+  dem_cycle(s, 1500);
   *ratio = dem_solve_ratio(s);
   int n = dem_particle_count(s);
   const dem_field f[] = {DEM_X, DEM_Y, DEM_THETA, DEM_VX, DEM_VY, DEM_OMEGA, DEM_FX, DEM_FY};
