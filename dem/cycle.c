@@ -96,7 +96,7 @@ static inline __attribute__((always_inline)) void update_impl(dem_sim *s, const 
       p->y[i] += vy1 * dt;
       p->th[i] += w1 * dt;
       const double ddx = p->x[i] - p->x0[i], ddy = p->y[i] - p->y0[i];
-      if (ddx * ddx + ddy * ddy > lim2)
+      if (!(ddx * ddx + ddy * ddy <= lim2)) /* also true for NaN: the rebuild reports it */
         moved = 1;
       if (track) {
         const double ax = 0.5 * (vx0 + vx1), ay = 0.5 * (vy0 + vy1), aw = 0.5 * (w0 + w1);

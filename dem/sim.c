@@ -516,6 +516,18 @@ int dem_get_field(const dem_sim *s, dem_field f, int n, const int *ids, double *
   return DOLINE_OK;
 }
 
+static int set_one(dem_sim *s, dem_field f, double *a, int i, double v)
+{
+  if (!isfinite(v))
+    return doline_error(DOLINE_EINVAL, "dem: value %g is not finite", v);
+  if (f == DEM_RADIUS && !(v > 0.0))
+    return doline_error(DOLINE_EINVAL, "dem: radius %g m must be > 0", v);
+  a[i] = v;
+  if (f == DEM_RADIUS)
+    dem_update_mass(s, i);
+  return DOLINE_OK;
+}
+
 int dem_set_field(dem_sim *s, dem_field f, int n, const int *ids, const double *in)
 {
   if (f == DEM_MASS || f == DEM_FX || f == DEM_FY || f == DEM_MOMENT)
@@ -525,30 +537,24 @@ int dem_set_field(dem_sim *s, dem_field f, int n, const int *ids, const double *
     return doline_error(DOLINE_EINVAL, "dem: unknown field %d", (int)f);
   if (!ids && n != s->p.n)
     return doline_error(DOLINE_EINVAL, "dem: %d values given for %d particles", n, s->p.n);
-  int k = 0;
-  for (int id = 0; k < n && id < s->next_id; id++) {
-    int i = 0;
-    if (ids) {
-      int rc = lookup(s, ids[k], &i);
-      if (rc)
-        return rc;
-    } else {
-      if (s->idx[id] < 0)
-        continue;
-      i = s->idx[id];
-    }
-    if (!isfinite(in[k]))
-      return doline_error(DOLINE_EINVAL, "dem: value %d is not finite", k);
-    a[i] = in[k];
-    if (f == DEM_RADIUS) {
-      if (!(in[k] > 0.0))
-        return doline_error(DOLINE_EINVAL, "dem: radius %g m must be > 0", in[k]);
-      dem_update_mass(s, i);
-    }
-    k++;
-  }
   if (f == DEM_X || f == DEM_Y || f == DEM_RADIUS)
     s->dirty = 1;
+  if (ids) {
+    for (int k = 0; k < n; k++) {
+      int i = 0, rc = lookup(s, ids[k], &i);
+      if (rc || (rc = set_one(s, f, a, i, in[k])))
+        return rc;
+    }
+    return DOLINE_OK;
+  }
+  int k = 0;
+  for (int id = 0; id < s->next_id; id++) {
+    if (s->idx[id] < 0)
+      continue;
+    int rc = set_one(s, f, a, s->idx[id], in[k++]);
+    if (rc)
+      return rc;
+  }
   return DOLINE_OK;
 }
 

@@ -3,7 +3,7 @@
  * A disk pressed onto another and sheared builds up a shear force; deleting unrelated
  * particles (which compacts and re-sorts the arrays) must leave that force, the bond state
  * and the IDs' data untouched, bit for bit. Also: the step cap of cycle-to-equilibrium
- * reports DOLINE_ENOCONV, and the time step follows sqrt(m / k) with the safety factor. */
+ * reports DOLINE_ENOCONV. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -93,5 +93,6 @@ int main(void)
   CHECK(rc == DOLINE_ENOCONV);
   CHECK(strstr(doline_errmsg(), "solve ratio") != NULL);
   dem_destroy(s);
+
   return check_report("test_dem_history");
 }
