@@ -58,7 +58,8 @@ typedef struct dem_assembly_params {
   double wall_friction;   /* wall friction (-), 0.01, kept after settling */
   double settle_friction; /* particle friction during settling (-); < 0 (default): the
                            * materials' own friction. 0.01 follows a literal reading of A2 but
-                           * creeps for long (see the README of tests/dem_tools) */
+                           * creeps for long (10 m x 20 m, 716 particles: ratio 3.6e-5 after
+                           * 1e5 steps; at mu = 0.5 1e-6 within 7e4-1.1e5 steps) */
   double timestep_safety; /* dem_set_timestep_safety for relaxation, settling and after, 0.5:
                            * with dashpots beta_n = 0.7 the central-difference limit drops to
                            * (sqrt(1 + beta^2) - beta) = 0.52 of the undamped one, and the

@@ -1,7 +1,7 @@
 /* Assembly generation: the same seed gives bitwise the same assembly twice (positions, radii,
  * bonds), a different seed a different one; layers assign materials by depth and a particle
  * outside every layer is an error; bad parameters are errors; a step cap reports
- * DOLINE_ENOCONV instead of hanging. A small box (about 150 particles) keeps it fast. */
+ * DOLINE_ENOCONV instead of hanging. A small box (about 120 particles) keeps it fast. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -34,7 +34,10 @@ static int run(unsigned long seed, const dem_layer *lay, int nlay, snap *out, de
   p.seed = seed;
   p.layers = lay;
   p.nlayers = nlay;
-  p.settle_ratio = 1e-4;
+  /* loose targets: bitwise identity does not need a deep equilibrium, and the test stays
+   * fast under the sanitizers */
+  p.settle_ratio = 1e-3;
+  p.bonded_ratio = 1e-4;
   p.nthreads = 2;
   int rc = dem_assembly_generate(s, &p, rep);
   if (rc) {
