@@ -10,8 +10,10 @@
  *     (nx x ny particles, 158 x 158 = 24 964), every touching pair parallel-bonded, in a box
  *     of three walls; E* = Eb = 5 GPa, kappa = 2.5, mu 0.5, beta_n 0.7, sigma_c = c = 1000 MPa,
  *     phi 30 deg, local damping 0.7, gravity, automatic time step; 200 warm-up steps.
- * Both print the last line `particle_steps_per_s <value>`; bonded also prints the peak
- * resident memory per particle. */
+ * Both print the last line `particle_steps_per_s <value>` (wall clock); before it the CPU
+ * time of the timed steps and particle_steps_per_cpu_s (all threads' CPU time: on a machine
+ * shared with other jobs the wall clock measures the load as much as the code). bonded also
+ * prints the peak resident memory per particle. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -29,6 +31,16 @@ static double now(void)
   struct timespec t;
   clock_gettime(CLOCK_MONOTONIC, &t);
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* CPU time of the process (user + system, all threads), s: on a shared machine the CPU
+ * time the run got is a second, load-independent view of its cost. */
+static double cpu(void)
+{
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+         (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
 }
 
 static void usage(FILE *f)
@@ -83,11 +95,12 @@ static int contacts(int nx, int ny, long steps, int threads)
   if (dem_cycle(s, 200))
     return fail(s, "warm-up");
   int rb0 = dem_neighbor_rebuilds(s);
-  double t0 = now();
+  double t0 = now(), c0 = cpu();
   if (dem_cycle(s, steps))
     return fail(s, "cycle");
-  double t = now() - t0;
-  printf("time %.3f s, neighbour rebuilds %d\n", t, dem_neighbor_rebuilds(s) - rb0);
+  double t = now() - t0, c = cpu() - c0;
+  printf("time %.3f s, cpu %.3f s, neighbour rebuilds %d\n", t, c, dem_neighbor_rebuilds(s) - rb0);
+  printf("particle_steps_per_cpu_s %.0f\n", (double)n * (double)steps / c);
   printf("particle_steps_per_s %.0f\n", (double)n * (double)steps / t);
   dem_destroy(s);
   return 0;
@@ -131,10 +144,11 @@ static int bonded(int nx, int ny, long steps, int threads)
   if (dem_cycle(s, 200))
     return fail(s, "warm-up");
   int rb0 = dem_neighbor_rebuilds(s);
-  double t0 = now();
+  double t0 = now(), c0 = cpu();
   if (dem_cycle(s, steps))
     return fail(s, "cycle");
-  double t = now() - t0;
+  double t = now() - t0, c = cpu() - c0;
+  printf("cpu %.3f s, particle_steps_per_cpu_s %.0f\n", c, (double)n * (double)steps / c);
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   printf("time %.3f s, neighbour rebuilds %d, solve ratio %.3e, bonds %d\n", t,
