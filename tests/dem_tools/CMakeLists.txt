@@ -4,16 +4,20 @@ set(_unit test_tools_measure_lattice test_tools_strain_rate test_tools_voids tes
 foreach(t IN LISTS _unit)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.c)
     doline_add_test(${t} SOURCES ${t}.c LIBS doline::dem LABELS unit)
+    # threads that sleep when idle: spinning OpenMP threads crawl on a loaded machine
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "OMP_WAIT_POLICY=passive")
   endif()
 endforeach()
 set(_verify test_tools_column)
 foreach(t IN LISTS _verify)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.c)
     doline_add_test(${t} SOURCES ${t}.c LIBS doline::dem LABELS verify TIMEOUT 300)
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "OMP_WAIT_POLICY=passive")
   endif()
 endforeach()
 # Timing of the assembly generation (bench/RESULTS.md, section "DEM assembly").
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_dem_assembly.c)
   doline_add_test(bench_dem_assembly SOURCES bench_dem_assembly.c LIBS doline::dem LABELS long
                   TIMEOUT 7200)
+  set_property(TEST bench_dem_assembly APPEND PROPERTY ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endif()
