@@ -215,6 +215,8 @@ static const doline_key_spec keys[] = {
   DBL("calibration", "grip_fraction", "1", 0, 0.4, MINO | MAXO, "0.15",
       "direct tension: height of each grip band (particles moved with the grip) over the sample height"),
   INT("calibration", "workers", 0, 64, 0, "0", "tests run at once (one thread each); 0: [case] threads, or the cores"),
+  DBL("calibration", "seating_pressure", "Pa", -1e8, 0, 0, "0 MPa",
+      "bond under min(p, this) and unload to p before the test (PFC's seating stress); 0: bond at p, the paper's procedure (5.3)"),
   BOOL("calibration", "rate_check", "true",
        "repeat the first assembly's tests at -0.1 and -4 MPa at half the strain rate and report the change (quasi-static check)"),
 };

@@ -184,6 +184,7 @@ static int read_setup(const doline_case *c, setup *u)
   GETD(cal, "circle_fraction", tp->circle_frac);
   GETD(cal, "grip_fraction", tp->grip_frac);
   GETD(cal, "elastic_pressure", cp->elastic_pressure);
+  GETD(cal, "seating_pressure", tp->seat_pressure);
   if (!(tp->elastic_hi > tp->elastic_lo) || !(tp->brittle_drop > tp->ductile_drop))
     return doline_error(DOLINE_ERANGE, "[calibration]: need elastic_low < elastic_high and "
                         "ductile_drop < brittle_drop");
