@@ -8,12 +8,13 @@
  *  3. envelopes: Mohr-Coulomb with positive friction angle and compressive UCS, Hoek-Brown with
  *     m > 0; direct tension strength positive and below |UCS of the -0.1 MPa test|;
  *  4. an elastic sample (bonds unbreakable) at -1 MPa: E2D and nu2D of the biaxial curve (10-50 %
- *     of the deviator reached at 0.1 % strain) agree with the small-strain stiffness of the same
- *     bonded assembly (two fixed-wall tests, C11, C12, C22; no servo, no fit) within 20 % in E
- *     and 0.05 in nu. Measured: E2D 0.211 (biaxial) vs 0.245 GPa (stiffness), nu2D 0.210 vs
- *     0.233; the biaxial value is 12-14 % softer at both 0.03 % and 0.1 % strain and at half the
- *     rate, so it is neither amplitude nor rate: an open question (frictional sliding of the
- *     bonded contacts under deviatoric load is the suspect), hence the 20 %;
+ *     of the deviator reached at 0.1 % strain) agree with the stiffness of the same bonded
+ *     assembly from two fixed-wall tests (C11, C12, C22; no servo, no fit) within 10 % in E and
+ *     0.05 in nu, when the fixed-wall strain (1e-3) spans the same range as the biaxial window.
+ *     The network is not linear even at small strain: the fixed-wall secant E2D is 0.307, 0.245,
+ *     0.222 GPa at strains 1e-5, 1e-4, 1e-3 (seed 1; the biaxial 0.211 GPa), also with contact
+ *     the 1e-4 gap stays with contact friction 100 or local damping 0.3: it is the amplitude,
+ *     not sliding or damping;
  *  5. halving the strain rate changes the peak at -1 MPa by less than 8 % and E2D by less than
  *     5 % (quasi-static; a brittle peak is a sampling of a few bond breaks, hence 8 %). */
 #include <math.h>
@@ -100,16 +101,16 @@ int main(void)
     dem_rocktest_result r;
     CHECK(dem_rocktest_run(&m, &cal.samples[0], &tp, DEM_TEST_BIAXIAL, -1e6, &r) == DOLINE_OK);
     dem_stiffness st;
-    CHECK(dem_rocktest_stiffness(&m, &cal.samples[0], &tp, -1e6, -1e-4, &st) == DOLINE_OK);
+    CHECK(dem_rocktest_stiffness(&m, &cal.samples[0], &tp, -1e6, -1e-3, &st) == DOLINE_OK);
     printf("elastic: biaxial E2D %.4g GPa nu2D %.3f; stiffness C11 %.4g C22 %.4g C12 %.4g C21 %.4g GPa -> "
            "E2D %.4g GPa nu2D %.3f (plane strain E %.4g GPa nu %.3f)\n",
            r.elastic.E2d / 1e9, r.elastic.nu2d, st.c11 / 1e9, st.c22 / 1e9, st.c12 / 1e9, st.c21 / 1e9,
            st.el.E2d / 1e9, st.el.nu2d, st.el.E_ps / 1e9, st.el.nu_ps);
     CHECK(r.elastic_ok);
-    CHECK_REL(r.elastic.E2d, st.el.E2d, 0.20);
+    CHECK_REL(r.elastic.E2d, st.el.E2d, 0.10);
     CHECK_NEAR(r.elastic.nu2d, st.el.nu2d, 0.05);
-    /* nearly symmetric (an elastic network has a potential, C12 = C21); frictional sliding at
-     * the unbonded contacts and the finite strain of -1e-4 leave some 8 %: 15 % allowed */
+    /* nearly symmetric (an elastic network has a potential, C12 = C21); the nonlinearity above
+     * leaves some 5-8 %: 15 % allowed */
     CHECK_REL(st.c12, st.c21, 0.15);
     dem_rocktest_result_free(&r);
   }
