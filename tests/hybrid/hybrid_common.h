@@ -16,6 +16,15 @@ static inline double wall_now(void)
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* Process CPU time (the tests run one DEM thread and one BLAS thread: CPU time is the cost
+ * without the waiting of a loaded machine). */
+static inline double cpu_now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 /* Settles the lattice under gravity in its walls to the solve ratio `ratio`. */
 static inline int lattice_settle(lattice *L, double ratio, int64_t cap)
 {

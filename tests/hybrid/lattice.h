@@ -37,6 +37,7 @@ typedef struct lattice_spec {
   double gap_frac;   /* gap / R */
   double weak_band;  /* m: disks within this of the sides/bottom get material 1 (0: none) */
   double weak_strength; /* Pa: tensile strength and cohesion of material 1 */
+  double wall_emod;  /* Pa: wall contact modulus (kn = 2 Ew per contact) */
 } lattice_spec;
 
 typedef struct lattice {
@@ -64,6 +65,7 @@ static inline void lattice_spec_default(lattice_spec *s)
   s->gap_frac = 0.005;
   s->weak_band = 0.0;
   s->weak_strength = 1e3;
+  s->wall_emod = 5e9;
 }
 
 /* Builds the lattice, bonds it and its walls; returns 0 on success. */
@@ -132,7 +134,7 @@ static inline int lattice_build(const lattice_spec *sp, lattice *L)
     return rc;
   double e = 2 * d;
   dem_wall w = {0};
-  w.emod = sp->Eb;
+  w.emod = sp->wall_emod;
   w.kratio = sp->kappa;
   w.friction = 0.0;
   const double seg[3][4] = {{L->x0, e, L->x0, -L->D - e},        /* left, top to bottom */

@@ -45,11 +45,13 @@ int main(int argc, char **argv)
   }
   if (argc > 4)
     target = atof(argv[4]);
+  if (getenv("DOLINE_HYBRID_WALL_E")) /* experiments: wall modulus, Pa */
+    sp.wall_emod = atof(getenv("DOLINE_HYBRID_WALL_E"));
   double win_r = argc > 5 ? atof(argv[5]) : 5.0; /* profile smoothing half-width / R */
   int fullbox = argc > 6 && !strcmp(argv[6], "fullbox");
   int interval = argc > 7 ? atoi(argv[7]) : 1; /* coupled-force update interval, steps */
   sp.x0 = -(2 * sp.R + (sp.nx - 1) * (2 + sp.gap_frac) * sp.R) / 2; /* centred */
-  double t_start = wall_now();
+  double t_start = wall_now(), c_start = cpu_now();
 
   /* ---- hybrid ---- */
   lattice L;
@@ -57,7 +59,9 @@ int main(int argc, char **argv)
   CHECK(lattice_settle(&L, 1e-7, 1000000) == DOLINE_OK);
   double t_settle = wall_now() - t_start;
   cpl_farfield *ff = NULL;
-  int rc = lattice_farfield(&L, 2.0, &ff);
+  /* experiments: DOLINE_HYBRID_H = far-field element size on the interface (m, default 2) */
+  double hff = getenv("DOLINE_HYBRID_H") ? atof(getenv("DOLINE_HYBRID_H")) : 2.0;
+  int rc = lattice_farfield(&L, hff, &ff);
   CHECK(rc == DOLINE_OK);
   cpl_hybrid_params hp;
   cpl_hybrid_params_default(&hp);
@@ -94,8 +98,17 @@ int main(int argc, char **argv)
   CHECK(rc == DOLINE_OK);
   double t_cycle = wall_now() - t0;
   CHECK(cpl_hybrid_profile(hy, xs, (size_t)n, win_r * sp.R, uh, jump) == DOLINE_OK);
-  double t_hybrid = wall_now() - t_start;
+  double t_hybrid = wall_now() - t_start, c_hybrid = cpu_now() - c_start;
   print_info(hy);
+  /* the lattice gap must keep every disk-disk contact open (the medium is the bond lattice) */
+  int nct = 0, ncap = 8 * L.n, nloaded = 0;
+  dem_contact_info *ct = malloc(sizeof *ct * (size_t)ncap);
+  CHECK(dem_contacts_get(L.sim, ct, ncap, &nct) == DOLINE_OK);
+  for (int k = 0; k < nct; k++)
+    nloaded += ct[k].id_b >= 0;
+  free(ct);
+  printf("disk-disk contacts carrying force: %d\n", nloaded);
+  CHECK(nloaded == 0);
   cpl_hybrid_info info;
   cpl_hybrid_get_info(hy, &info);
   printf("hybrid: ratio %.2e after %lld coupled steps (%.2f s)\n", ratio, (long long)info.steps, t_cycle);
@@ -140,7 +153,7 @@ int main(int argc, char **argv)
   /* ---- optional: the full-DEM box of the same lattice (400 m x 400 m, walls = the BEM box's
    * rollers; the bottom wall is frictionless too, the BEM's bottom is fixed: the difference
    * is second order for the surface, see the printout against the BEM) ---- */
-  double err_full = -1, err_full_bem = -1, t_full = 0, uf[2 * (NX + 2)], conv_full = 0;
+  double err_full = -1, err_full_bem = -1, t_full = 0, uf[2 * (NX + 2)], conv_full = 0, c_full = 0;
   int64_t full_steps = 0;
   int n_full_disks = 0;
   if (fullbox) {
@@ -154,7 +167,7 @@ int main(int argc, char **argv)
     if ((fs.ny - sp.ny) % 2)
       fs.ny--; /* same row parity from the top: the same disks around the cavity */
     fs.x0 = -(2 * fs.R + (fs.nx - 1) * d) / 2;
-    double tf0 = wall_now();
+    double tf0 = wall_now(), cf0 = cpu_now();
     lattice Lf;
     CHECK(lattice_build(&fs, &Lf) == 0);
     n_full_disks = Lf.n;
@@ -171,6 +184,7 @@ int main(int argc, char **argv)
     CHECK(top_row_profile(&Lf, f0, nf, win_r * sp.R, xs, NX, uf1) == DOLINE_OK);
     CHECK(dem_cycle_to_equilibrium(Lf.sim, 0.1 * target, 5000000, NULL) == DOLINE_OK);
     t_full = wall_now() - tf0;
+    c_full = cpu_now() - cf0;
     full_steps = dem_step(Lf.sim);
     CHECK(top_row_profile(&Lf, f0, nf, win_r * sp.R, xs, NX, uf) == DOLINE_OK);
     for (int i = 0; i < 2 * NX; i++)
@@ -229,14 +243,16 @@ int main(int argc, char **argv)
            1e3 * err_full, 100 * err_full / peak, 1e3 * err_full_bem, 100 * err_full_bem / peak);
     printf("full-DEM box equilibrium: profile change from ratio %.0e to %.0e: %.2e m\n", target, 0.1 * target,
            conv_full);
-    printf("cost measured: full-DEM box %d disks, %lld steps, %.1f s; hybrid %.2f s: %.1f x cheaper\n",
-           n_full_disks, (long long)full_steps, t_full, t_hybrid, t_full / t_hybrid);
+    printf("cost measured: full-DEM box %d disks, %lld steps, %.1f s wall (%.1f s CPU); hybrid %.2f s wall "
+           "(%.2f s CPU): %.1f x cheaper in wall time, %.1f x in CPU time\n",
+           n_full_disks, (long long)full_steps, t_full, c_full, t_hybrid, c_hybrid, t_full / t_hybrid,
+           c_full / c_hybrid);
   }
   printf("walls kept (no far field): max |dUy| inside the patch %.4f mm = %.1f %% of peak |Uy|\n", 1e3 * err_walls,
          100 * err_walls / peak);
-  printf("timing: hybrid total %.2f s (settle %.2f s, far field %.3f s, coupled cycling %.2f s: DEM %.2f s, "
+  printf("timing: hybrid CPU %.2f s; wall: total %.2f s (settle %.2f s, far field %.3f s, coupled cycling %.2f s: DEM %.2f s, "
          "coupled forces %.2f s), %d disks\n",
-         t_hybrid, t_settle, cpl_farfield_build_time(ff), t_cycle, info.t_dem, info.t_force, L.n);
+         c_hybrid, t_hybrid, t_settle, cpl_farfield_build_time(ff), t_cycle, info.t_dem, info.t_force, L.n);
   /* cost of an equivalent full-DEM box of the same lattice, estimated by the disk count with the
    * same number of steps (a lower bound: the bigger box also needs more steps to settle) */
   double n_full = 400.0 * 400.0 / L.cell;

@@ -88,6 +88,26 @@ int main(void)
   double xin = 0;
   CHECK(cpl_farfield_surface(ff, u, &xin, 1, us) == DOLINE_EINVAL);
 
+  /* API errors: no patch; bad hybrid parameters; a patch with no particles in the band */
+  bem_ground g0 = gd;
+  g0.has_patch = 0;
+  cpl_farfield *bad = NULL;
+  CHECK(cpl_farfield_create(&g0, &bad) == DOLINE_EINVAL && bad == NULL);
+  dem_sim *sim = NULL;
+  dem_create(&sim);
+  cpl_hybrid_params hp;
+  cpl_hybrid_params_default(&hp);
+  cpl_hybrid *hy = NULL;
+  hp.band_width = 0;
+  CHECK(cpl_hybrid_create(sim, ff, &hp, &hy) == DOLINE_ERANGE && hy == NULL);
+  hp.band_width = 4;
+  hp.update_interval = 0;
+  CHECK(cpl_hybrid_create(sim, ff, &hp, &hy) == DOLINE_ERANGE && hy == NULL);
+  hp.update_interval = 1;
+  CHECK(cpl_hybrid_create(sim, ff, &hp, &hy) == DOLINE_EINVAL && hy == NULL);
+  printf("empty patch: %s\n", doline_errmsg());
+  dem_destroy(sim);
+
   /* 2. BEM-BEM */
   bem_ground g2 = gd;
   g2.mesh_patch = 1;
