@@ -228,7 +228,9 @@ void dem_rocktest_result_free(dem_rocktest_result *r);
 
 /* Small-strain stiffness of the bonded sample at confinement p (independent of the servo
  * and of the fitting): two tests with all walls fixed except one pair, which is moved by a
- * strain of `strain` (e.g. -1e-5) and cycled to equilibrium; the stress increments give the
+ * strain of `strain` and cycled to equilibrium (the secant stiffness of a disk network falls
+ * with the amplitude: 1e-5, 1e-4, 1e-3 give E2D 0.31, 0.25, 0.22 GPa for the alluvium at -1 MPa,
+ * so match the strain range it is compared with); the stress increments give the
  * in-plane stiffness C11 (xx), C22 (yy), C12, and the uniaxial-stress moduli of a test with
  * sigma_xx held constant: E2D = C22 - C12 C21 / C11, nu2D = C12 / C11 (plane-strain pair via
  * the DESIGN 8 rule in E_ps, nu_ps). Stresses from the wall forces. */
