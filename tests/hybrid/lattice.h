@@ -16,7 +16,8 @@
  *
  * The patch [x0, x0 + W] x [-D, 0]: even rows touch the side walls (x0 and x1 = x0 + W), the
  * bottom row touches the bottom wall (y = -D), the top of the top row is y = 0. Walls 0, 1, 2
- * are left, bottom, right, frictionless (rollers), modulus Ew, extending 2 d past the corners. */
+ * are left, bottom, right, frictionless by default (rollers), modulus Ew, extending 2 d past the
+ * corners. */
 #ifndef DOLINE_TEST_LATTICE_H
 #define DOLINE_TEST_LATTICE_H
 
@@ -38,6 +39,7 @@ typedef struct lattice_spec {
   double weak_band;  /* m: disks within this of the sides/bottom get material 1 (0: none) */
   double weak_strength; /* Pa: tensile strength and cohesion of material 1 */
   double wall_emod;  /* Pa: wall contact modulus (kn = 2 Ew per contact) */
+  double wall_friction; /* -: wall friction (0: rollers) */
 } lattice_spec;
 
 typedef struct lattice {
@@ -66,6 +68,7 @@ static inline void lattice_spec_default(lattice_spec *s)
   s->weak_band = 0.0;
   s->weak_strength = 1e3;
   s->wall_emod = 5e9;
+  s->wall_friction = 0.0;
 }
 
 /* Builds the lattice, bonds it and its walls; returns 0 on success. */
@@ -136,7 +139,7 @@ static inline int lattice_build(const lattice_spec *sp, lattice *L)
   dem_wall w = {0};
   w.emod = sp->wall_emod;
   w.kratio = sp->kappa;
-  w.friction = 0.0;
+  w.friction = sp->wall_friction;
   const double seg[3][4] = {{L->x0, e, L->x0, -L->D - e},        /* left, top to bottom */
                             {L->x0 - e, -L->D, L->x1 + e, -L->D}, /* bottom */
                             {L->x1, -L->D - e, L->x1, e}};        /* right, bottom to top */

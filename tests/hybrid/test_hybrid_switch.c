@@ -6,7 +6,8 @@
  * of its plane-strain pair (lattice.h), the weight on the bottom wall against the patch mass,
  * the per-particle wall forces against the wall totals, and the sign of the coupling: after
  * a downward kick of the whole patch the far field pushes it back to where it was (a wrong
- * sign is a negative stiffness and runs away). */
+ * sign is a negative stiffness and runs away); and the switch from frictional walls (mu 0.5), whose
+ * shear forces go through the tangential path of the wall removal. */
 #define _POSIX_C_SOURCE 200809L
 #include "check.h"
 #include "hybrid_common.h"
@@ -139,7 +140,36 @@ int main(void)
   CHECK(back < 0.05 * -umin);    /* and the far field pushed it back */
   free(ids);
   cpl_hybrid_destroy(hy);
-  cpl_farfield_destroy(ff);
   dem_destroy(L.sim);
+
+  /* frictional walls (mu 0.5, the full-DEM box's walls during settling are 0.01): the walls
+   * hold shear forces at the switch; the switch applies their tangential part in the step the
+   * walls slide away (coupling.h), so the state stays put */
+  lattice_spec sf = sp;
+  sf.wall_friction = 0.5;
+  lattice Lf;
+  CHECK(lattice_build(&sf, &Lf) == 0);
+  CHECK(lattice_settle(&Lf, 1e-7, 400000) == DOLINE_OK);
+  double shear = 0;
+  for (int k = 0; k < 3; k += 2) {
+    double wx, wy;
+    dem_wall_force(Lf.sim, Lf.walls[k], &wx, &wy);
+    shear += fabs(wy);
+  }
+  memcpy(hp.walls, Lf.walls, sizeof hp.walls);
+  CHECK(cpl_hybrid_create(Lf.sim, ff, &hp, &hy) == DOLINE_OK);
+  CHECK(cpl_hybrid_profile(hy, xs, NSURF, 3.0, u0, NULL) == DOLINE_OK);
+  CHECK(cpl_hybrid_cycle(hy, 5000) == DOLINE_OK);
+  CHECK(cpl_hybrid_profile(hy, xs, NSURF, 3.0, u1, NULL) == DOLINE_OK);
+  double drift_f = 0;
+  for (int i = 0; i < 2 * NSURF; i++)
+    drift_f = fmax(drift_f, fabs(u1[i]));
+  printf("frictional walls: vertical wall shear at the switch %.4g N (%.2f %% of the weight), surface motion "
+         "after 5000 coupled steps %.3e m\n", shear, 100 * shear / weight, drift_f);
+  CHECK(shear > 1e-4 * weight); /* the test means something */
+  CHECK(drift_f < 7.4e-7);
+  cpl_hybrid_destroy(hy);
+  dem_destroy(Lf.sim);
+  cpl_farfield_destroy(ff);
   return check_report("test_hybrid_switch");
 }
