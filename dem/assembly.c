@@ -420,10 +420,10 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
     if (e && !rc)
       rc = e;
   }
-  if (rc)
-    goto out;
+  const int settle_rc = rc;
+  rc = DOLINE_OK;
 
-  /* bulk figures of the settled assembly */
+  /* bulk figures of the settled assembly (also when settling hit its cap) */
   {
     int nb = (int)(p->width / (2.0 * p->rmax));
     double *prof = malloc(sizeof(double) * (size_t)(nb > 0 ? nb : 1));
@@ -449,6 +449,10 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
     double vol = p->width * (rep->y_surface - p->y0);
     rep->porosity = 1.0 - a2 / vol;
     rep->bulk_density = mass / vol;
+  }
+  if (settle_rc) {
+    rc = settle_rc; /* its message is still the last one recorded */
+    goto out;
   }
 
   /* 4. final layers, friction restored (above), bonds, bonded equilibrium */
