@@ -84,7 +84,21 @@ int main(void)
   size_t nk, ns;
   const doline_key_spec *k = doline_case_schema(&nk);
   const doline_section_spec *s = doline_case_sections_schema(&ns);
-  CHECK(nk > 60 && ns == 9);
+  CHECK(nk > 60);
+  /* The sections of DESIGN.md section 6 are all declared, and every declared section has keys. */
+  const char *design[] = {"case", "domain", "material.*", "layer.*", "patch", "void", "output"};
+  for (size_t d = 0; d < sizeof design / sizeof design[0]; d++) {
+    int found = 0;
+    for (size_t j = 0; j < ns; j++)
+      found |= !strcmp(s[j].name, design[d]);
+    CHECK(found);
+  }
+  for (size_t j = 0; j < ns; j++) {
+    int keys = 0;
+    for (size_t i = 0; i < nk; i++)
+      keys += !strcmp(k[i].section, s[j].name);
+    CHECK(keys > 0);
+  }
   for (size_t i = 0; i < nk; i++) {
     int sec_ok = 0;
     for (size_t j = 0; j < ns; j++)
