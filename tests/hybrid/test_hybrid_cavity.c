@@ -15,6 +15,12 @@
  * subsidence over the cavity is only 0.03 mm, so "15 % of the peak subsidence" would ask for
  * 4 um on a 0.23 mm signal; both numbers are printed.
  *
+ * Measured (bench/RESULTS.md, "Hybrid"): R = 0.5 m 7.7 % (Uy) / 4.6 % (Ux) of the peaks, edge jump
+ * 0.2 %; R = 0.25 m 7.5 % / 4.9 %; R = 1 m 22 % / 12.5 % (a 5 m hole of 2 m disks), where the
+ * full-DEM box of the same lattice is itself 18 % off the BEM and the hybrid is within 3.9 % of it.
+ * The residual at R <= 0.5 m (0.017 mm more subsidence over the cavity) does not change with the
+ * far-field element size, the patch size, the solve ratio (1e-8) or R: it is not the coupling.
+ *
  * Arguments: R (m, default 1), nx, ny (disks per even row, rows), target solve ratio, profile
  * window / R (5), "fullbox" (also run the full-DEM box of the same lattice and compare) or "-",
  * coupled-force update interval (steps, 1). */
