@@ -435,12 +435,25 @@ static int pick_surface(cpl_hybrid *h, const int *ids, const double *xy, const d
 }
 
 /* Takes the interface walls out of play (see coupling.h): frictionless, slid along their own
- * line in one step, with the recorded tangential force applied for that step. */
+ * line in one step, with the recorded tangential force applied for that step. For that one
+ * step the materials' viscous dashpots are switched off (and restored after): a particle
+ * touching a wall's end sees the slide partly as normal velocity, which a dashpot would turn
+ * into a spurious impulse; everything else is at rest, so the dashpots have nothing to do. */
+#define CPL_MAX_MAT 256
 static int remove_walls(cpl_hybrid *h)
 {
   const bem_ground *gd = cpl_farfield_ground(h->ff);
   double span = (gd->patch_x1 - gd->patch_x0) - gd->patch_y0;
-  int rc = DOLINE_OK;
+  dem_material mats[CPL_MAX_MAT];
+  int nmat = 0, rc = DOLINE_OK;
+  while (nmat < CPL_MAX_MAT && dem_material_get(h->sim, nmat, &mats[nmat]) == DOLINE_OK)
+    nmat++;
+  doline_error_clear();
+  for (int k = 0; k < nmat && !rc; k++) {
+    dem_material q = mats[k];
+    q.damp_n = q.damp_s = 0.0;
+    rc = dem_material_set(h->sim, k, &q);
+  }
   for (int s = 0; s < 3 && !rc; s++) {
     dem_wall wl;
     int w = h->par.walls[s];
@@ -460,6 +473,10 @@ static int remove_walls(cpl_hybrid *h)
     rc = dem_cycle(h->sim, 1);
   for (int s = 0; s < 3 && !rc; s++)
     rc = dem_wall_set_velocity(h->sim, h->par.walls[s], 0.0, 0.0);
+  for (int k = 0; k < nmat; k++) {
+    int r2 = dem_material_set(h->sim, k, &mats[k]);
+    rc = rc ? rc : r2;
+  }
   return rc;
 }
 

@@ -107,9 +107,10 @@ int cpl_depression_measure(const double *x, const double *uy, size_t n, double t
  *     id_b = -1 - wall), u0: the band positions at the switch;
  *   - the walls are taken out of play: the engine has no wall removal, so each interface wall
  *     is made frictionless and slid along its own line, in one step, by its length plus the
- *     patch size (its normal force acts in that step as before, its velocity is tangential so
- *     no dashpot responds; the tangential wall force and moment of that step are applied as
- *     external forces instead), then stopped far from every particle;
+ *     patch size (its normal force acts in that step as before; the tangential wall force and
+ *     moment of that step are applied as external forces instead; the materials' dashpots are
+ *     off for that one step, so a particle touching a wall's end gets no impulse from the
+ *     slide), then stopped far from every particle;
  *   - from then on every band particle receives the external force
  *         F_p = F_w,p - [P^T K P (u - u0)]_p
  *     (the far field exerts f = f0 - K u_I on the patch, bem.h; F_w replaces f0 so that the

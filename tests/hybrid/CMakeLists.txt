@@ -14,3 +14,5 @@ set_tests_properties(test_hybrid_cavity_fine PROPERTIES LABELS long TIMEOUT 3600
 add_test(NAME test_hybrid_fullbox COMMAND test_hybrid_cavity 1 40 30 1e-7 5 fullbox)
 set_tests_properties(test_hybrid_fullbox PROPERTIES LABELS long TIMEOUT 7200
   ENVIRONMENT "DOLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=2;OPENBLAS_NUM_THREADS=1")
+# a generated Table B1 assembly (dem_assembly_generate) switched to the far field: ~30 s
+doline_add_test(test_hybrid_assembly SOURCES test_hybrid_assembly.c LIBS doline::coupling LABELS verify TIMEOUT 900)
