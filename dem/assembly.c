@@ -1,3 +1,4 @@
+#define _POSIX_C_SOURCE 200809L /* clock_gettime in strict C11 */
 /* dem/assembly.c: generation of a gravity-loaded bonded assembly (paper A2) and material
  * layers. The procedure and its choices are described in doline/dem_assembly.h:
  * reduced-radius random sequential placement (GSL mt19937), radius expansion in a private

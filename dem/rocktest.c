@@ -1,3 +1,4 @@
+#define _POSIX_C_SOURCE 200809L /* clock_gettime in strict C11 */
 /* dem/rocktest.c: simulated biaxial compression and direct tension tests (paper 2.4.2, Fig. 4b)
  * on a settled sample, and the small-strain stiffness of a bonded sample. The procedure is
  * described in doline/dem_rocktest.h. Walls: 0 bottom platen, 1 top platen, 2 left, 3 right. */

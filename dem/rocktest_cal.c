@@ -1,3 +1,4 @@
+#define _POSIX_C_SOURCE 200809L /* clock_gettime in strict C11 */
 /* dem/rocktest_cal.c: calibration of one material (paper 2.4.2, Table 4): samples of several
  * seeds, biaxial tests at every confining stress and a direct tension test per sample, the
  * Mohr-Coulomb fit of each sample's compression peaks, the Hoek-Brown fit of its compression

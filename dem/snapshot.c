@@ -145,6 +145,19 @@ static int load(dem_sim *s, reader *r, const char *path)
   int next_id = (int)iv[8], n = (int)iv[9], np = (int)iv[10], nb = (int)iv[11];
   int nw = (int)iv[12], nmat = (int)iv[13], nwall = (int)iv[14], nbreak = (int)iv[15];
   s->step = iv[16];
+  /* The counts must be consistent and their arrays must fit in the bytes that are left, so a
+   * damaged or hostile file can never make the loader allocate more than the file holds (the
+   * mixed-material table grows as nmat^2, hence its own bound). */
+  enum { NPD = 21 }; /* entries of PARTICLE_DOUBLES */
+  uint64_t need = 4u * (uint64_t)next_id + (uint64_t)n * (4 + 4 + 1 + 8 * NPD) +
+                  (uint64_t)nmat * sizeof(dem_material) + (uint64_t)nwall * (sizeof(dem_wall) + 32) +
+                  (uint64_t)np * 24 + (uint64_t)nb * 37 + (uint64_t)nw * 24 +
+                  (uint64_t)nbreak * sizeof(dem_break) + sizeof(double);
+  if (n > next_id || nmat > 1024 || need > r->left)
+    return doline_error(DOLINE_ECORRUPT,
+                        "dem: snapshot %s: counts (%d particles of %d IDs, %d materials, %d pairs, "
+                        "%d bonds) do not fit the %zu bytes left", path, n, next_id, nmat, np, nb,
+                        r->left);
   s->grav[0] = dv[0];
   s->grav[1] = dv[1];
   s->alpha = dv[2];
@@ -179,6 +192,7 @@ static int load(dem_sim *s, reader *r, const char *path)
   get(r, p->mat, sizeof(int) * (size_t)n);
   get(r, p->fix, (size_t)n);
   double *pd[] = PARTICLE_DOUBLES(p);
+  _Static_assert(sizeof pd / sizeof pd[0] == NPD, "NPD must count PARTICLE_DOUBLES");
   for (size_t k = 0; k < sizeof pd / sizeof pd[0]; k++)
     get(r, pd[k], sizeof(double) * (size_t)n);
   get(r, s->mat, sizeof(dem_material) * (size_t)nmat);

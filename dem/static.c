@@ -1,3 +1,4 @@
+#define _POSIX_C_SOURCE 200809L /* clock_gettime in strict C11 */
 /* dem/static.c: static equilibrium by a sparse direct solve (issue 10; doline/dem_static.h
  * states the linearisation, the element stiffness and the singularity rules).
  * The force evaluation here mirrors dem/contact.c and dem/pbond.c at zero velocity; the

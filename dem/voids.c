@@ -1,3 +1,4 @@
+#define _POSIX_C_SOURCE 200809L /* clock_gettime in strict C11 */
 /* dem/voids.c: zones, void creation by deletion (M1, M2) and radius reduction (M3, M4) (paper
  * B1), and the subrosion growth round (paper B5.1, eq. B9). */
 #include <math.h>
