@@ -28,6 +28,19 @@ void bem_analytic_params_default(bem_analytic_params *p)
   p->fixed_depth = 4.0 * 35.0; /* d/h = 4, paper 2.2 */
 }
 
+void bem_analytic_params_from_benchmark(const bem_benchmark_params *b, bem_analytic_params *p)
+{
+  bem_analytic_params_default(p);
+  p->E = b->E;
+  p->nu = b->nu;
+  p->K0 = b->K0;
+  p->rho = b->rho;
+  p->g = b->g;
+  p->radius = b->radius;
+  p->depth = b->depth;
+  p->fixed_depth = b->dh * b->depth;
+}
+
 int bem_analytic_geostatic(const bem_analytic_params *p, double x, double y,
                            bem_analytic_field *out)
 {

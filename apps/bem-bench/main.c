@@ -72,15 +72,7 @@ static int compute(const bench_options *o, bench_profiles *pr, bem_info *info, d
     split(pts, ux, uy, n, o->dx, pr->u[MODEL_BEM], pr->du[MODEL_BEM]);
     double t0 = now();
     bem_analytic_params ap;
-    bem_analytic_params_default(&ap);
-    ap.E = o->p.E;
-    ap.nu = o->p.nu;
-    ap.K0 = o->p.K0;
-    ap.rho = o->p.rho;
-    ap.g = o->p.g;
-    ap.radius = o->p.radius;
-    ap.depth = o->p.depth;
-    ap.fixed_depth = o->p.dh * o->p.depth;
+    bem_analytic_params_from_benchmark(&o->p, &ap);
     rc = bem_analytic_kirsch_surface(&ap, np, pts, ux, uy);
     if (!rc)
       split(pts, ux, uy, n, o->dx, pr->u[MODEL_KIRSCH], pr->du[MODEL_KIRSCH]);

@@ -320,15 +320,7 @@ int run_bem_compute(run_bem *b, doline_progress *pg)
   doline_progress_update(pg, 2);
   double t0 = run_now();
   bem_analytic_params ap;
-  bem_analytic_params_default(&ap);
-  ap.E = b->p.E;
-  ap.nu = b->p.nu;
-  ap.K0 = b->p.K0;
-  ap.rho = b->p.rho;
-  ap.g = b->p.g;
-  ap.radius = b->p.radius;
-  ap.depth = b->p.depth;
-  ap.fixed_depth = b->p.dh * b->p.depth;
+  bem_analytic_params_from_benchmark(&b->p, &ap);
   /* Both are translation invariant along x: evaluate relative to the cavity axis. */
   for (size_t i = 0; i < np; i++)
     pts[i] -= b->xv;

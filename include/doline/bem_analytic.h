@@ -24,6 +24,8 @@
 
 #include <stddef.h>
 
+#include "doline/bem.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -49,6 +51,10 @@ typedef struct bem_analytic_field {
 /* The paper's benchmark (Table 1, Fig. 5): E 5 GPa, nu 0.39, K0 0.26, rho 2100 kg/m^3,
  * g 9.81 m/s^2, r 5 m, h 35 m, d = 4 h = 140 m. */
 void bem_analytic_params_default(bem_analytic_params *p);
+
+/* The analytical parameters of the BEM benchmark b (same material, cavity and loading; the
+ * Mindlin fixed point at depth b->dh x b->depth), so that BEM and references always agree. */
+void bem_analytic_params_from_benchmark(const bem_benchmark_params *b, bem_analytic_params *p);
 
 /* Geostatic initial stress at (x, y), y <= 0 below the surface: syy = rho g y,
  * sxx = K0 syy, sxy = 0 (compression negative); displacements zero. */
