@@ -371,22 +371,26 @@ int bem_solve(const bem_model *m, bem_solution **out)
     bem_system_free(&sys);
     return rc;
   }
-  double t1 = bem_wtime();
-  rc = bem_lu_solve(sys.nunk, sys.A, 1, sys.b, sys.nrow);
+  return bem_system_solve_finish(m, &sys, bem_wtime(), out);
+}
+
+int bem_system_solve_finish(const bem_model *m, bem_system *sys, double t1, bem_solution **out)
+{
+  int rc = bem_lu_solve(sys->nunk, sys->A, 1, sys->b, sys->nrow);
   double t2 = bem_wtime();
   bem_solution *sol = NULL;
   if (!rc)
     rc = bem_solution_alloc(m, &sol);
   if (rc) {
-    bem_system_free(&sys);
+    bem_system_free(sys);
     return rc;
   }
-  bem_system_extract(&sys, sys.b, sol->u, sol->t);
-  memcpy(sol->valid, sys.active_node, sys.nnodes);
-  sol->info.nunknowns = (size_t)sys.nunk;
-  sol->info.t_assemble = sys.t_assemble;
+  bem_system_extract(sys, sys->b, sol->u, sol->t);
+  memcpy(sol->valid, sys->active_node, sys->nnodes);
+  sol->info.nunknowns = (size_t)sys->nunk;
+  sol->info.t_assemble = sys->t_assemble;
   sol->info.t_solve = t2 - t1;
-  bem_system_free(&sys);
+  bem_system_free(sys);
   *out = sol;
   return DOLINE_OK;
 }

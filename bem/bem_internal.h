@@ -168,3 +168,7 @@ void bem_system_free(bem_system *sys);
 /* Nodal u, t (global; t in part convention) from the unknown vector x. */
 void bem_system_extract(const bem_system *sys, const double *x, double *u, double *t);
 int bem_solution_alloc(const bem_model *m, bem_solution **out);
+/* Solves the assembled system by LU, extracts the boundary solution into a new bem_solution
+ * and frees the system, whatever the outcome; t1 is the wall clock (bem_wtime) at which the
+ * solve phase began, for the reported solve time. */
+int bem_system_solve_finish(const bem_model *m, bem_system *sys, double t1, bem_solution **out);

@@ -364,23 +364,7 @@ int bem_solve_condensed_set(const bem_model *m, size_t nreg, const int *regions,
     }
     sys.b[row] = -sc * op->f0p[a];
   }
-  rc = bem_lu_solve(sys.nunk, sys.A, 1, sys.b, sys.nrow);
-  double t2 = bem_wtime();
-  bem_solution *sol = NULL;
-  if (!rc)
-    rc = bem_solution_alloc(m, &sol);
-  if (rc) {
-    bem_system_free(&sys);
-    return rc;
-  }
-  bem_system_extract(&sys, sys.b, sol->u, sol->t);
-  memcpy(sol->valid, sys.active_node, sys.nnodes);
-  sol->info.nunknowns = (size_t)sys.nunk;
-  sol->info.t_assemble = sys.t_assemble;
-  sol->info.t_solve = t2 - t1;
-  bem_system_free(&sys);
-  *out = sol;
-  return DOLINE_OK;
+  return bem_system_solve_finish(m, &sys, t1, out);
 }
 
 /* Adds coef * (value of local component c of u (what = 0) or t (what = 1) of node g) to the
