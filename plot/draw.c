@@ -219,3 +219,30 @@ int plt_write_png(cairo_surface_t *surf, const char *path)
   }
   return DOLINE_OK;
 }
+
+void plt_path_polyline(cairo_t *cr, const double *x, const double *y, size_t n, plt_map_fn map,
+                       const void *ctx, double x0, double y0, double x1, double y1)
+{
+  int pen = 0;
+  double px = 0, py = 0;
+  for (size_t i = 1; i < n; i++) {
+    double ax, ay, bx, by;
+    map(ctx, x[i - 1], y[i - 1], &ax, &ay);
+    map(ctx, x[i], y[i], &bx, &by);
+    if (!isfinite(ax) || !isfinite(ay) || !isfinite(bx) || !isfinite(by)) {
+      pen = 0;
+      continue;
+    }
+    double ex = bx, ey = by;
+    if (!plt_clip_segment(x0, y0, x1, y1, &ax, &ay, &bx, &by)) {
+      pen = 0;
+      continue;
+    }
+    if (!(pen && ax == px && ay == py))
+      cairo_move_to(cr, ax, ay);
+    cairo_line_to(cr, bx, by);
+    pen = bx == ex && by == ey; /* the segment reached its end: the next one continues it */
+    px = bx;
+    py = by;
+  }
+}

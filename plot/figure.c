@@ -567,33 +567,18 @@ int plot_panel_frame(const plot_figure *fig, int row, int col, double frame_px[4
 
 /* ---- drawing ----------------------------------------------------------------------------- */
 
-/* Strokes the polyline of a series, broken at non-finite or unmappable points and clipped in
- * double precision first (cairo's fixed-point coordinates overflow far outside the image). */
+static void map_series(const void *ctx, double x, double y, double *px, double *py)
+{
+  const geom *g = ctx;
+  *px = map_x(g, x);
+  *py = map_y(g, y);
+}
+
+/* Strokes the polyline of a series (gaps at non-finite points, clipped in double precision). */
 static void stroke_series(cairo_t *cr, const geom *g, const series *s)
 {
-  double cx0 = g->l - 4, cy0 = g->t - 4, cx1 = g->r + 4, cy1 = g->b + 4;
   cairo_new_path(cr);
-  int pen = 0;
-  double px = 0, py = 0;
-  for (size_t i = 1; i < s->n; i++) {
-    double ax = map_x(g, s->x[i - 1]), ay = map_y(g, s->y[i - 1]);
-    double bx = map_x(g, s->x[i]), by = map_y(g, s->y[i]);
-    if (!isfinite(ax) || !isfinite(ay) || !isfinite(bx) || !isfinite(by)) {
-      pen = 0;
-      continue;
-    }
-    double ex = bx, ey = by;
-    if (!plt_clip_segment(cx0, cy0, cx1, cy1, &ax, &ay, &bx, &by)) {
-      pen = 0;
-      continue;
-    }
-    if (!(pen && ax == px && ay == py))
-      cairo_move_to(cr, ax, ay);
-    cairo_line_to(cr, bx, by);
-    pen = bx == ex && by == ey;
-    px = bx;
-    py = by;
-  }
+  plt_path_polyline(cr, s->x, s->y, s->n, map_series, g, g->l - 4, g->t - 4, g->r + 4, g->b + 4);
   cairo_stroke(cr);
 }
 

@@ -79,6 +79,15 @@ void plt_draw_marker(cairo_t *cr, plot_marker m, double x, double y, double size
 int plt_clip_segment(double x0, double y0, double x1, double y1, double *ax, double *ay,
                      double *bx, double *by);
 
+/* Maps a data point (x, y) to pixels (*px, *py); ctx is the caller's geometry. */
+typedef void (*plt_map_fn)(const void *ctx, double x, double y, double *px, double *py);
+/* Adds to the current path the polyline through the n points (x[i], y[i]) mapped by map,
+ * broken at non-finite or unmappable points, each segment clipped to [x0,x1]x[y0,y1] in double
+ * precision first (cairo's fixed-point coordinates overflow far outside the image). The caller
+ * strokes. */
+void plt_path_polyline(cairo_t *cr, const double *x, const double *y, size_t n, plt_map_fn map,
+                       const void *ctx, double x0, double y0, double x1, double y1);
+
 /* ---- output (png.c) ---- */
 /* Writes surface to path; DOLINE_EIO with the reason on failure. */
 int plt_write_png(cairo_surface_t *s, const char *path);

@@ -749,6 +749,18 @@ static void draw_segments(cairo_t *cr, const plot_picture *pic, const pic_layout
   cairo_restore(cr);
 }
 
+typedef struct pic_map {
+  const pic_layout *L;
+  const plot_picture *pic;
+} pic_map;
+
+static void map_picture(const void *ctx, double x, double y, double *px, double *py)
+{
+  const pic_map *m = ctx;
+  *px = wx(m->L, m->pic, x);
+  *py = wy(m->L, m->pic, y);
+}
+
 static void draw_polyline(cairo_t *cr, const plot_picture *pic, const pic_layout *L,
                           const layer *l)
 {
@@ -760,27 +772,8 @@ static void draw_polyline(cairo_t *cr, const plot_picture *pic, const pic_layout
   plt_apply_line(cr, l->style.line, l->style.line_width);
   if (l->style.line != PLOT_LINE_NONE) {
     cairo_new_path(cr);
-    int pen = 0;
-    double cx = 0, cy = 0;
-    for (size_t i = 1; i < l->n; i++) {
-      double ax = wx(L, pic, l->x[i - 1]), ay = wy(L, pic, l->y[i - 1]);
-      double bx = wx(L, pic, l->x[i]), by = wy(L, pic, l->y[i]);
-      if (!isfinite(ax) || !isfinite(ay) || !isfinite(bx) || !isfinite(by)) {
-        pen = 0;
-        continue;
-      }
-      double ex = bx, ey = by;
-      if (!plt_clip_segment(bx0, by0, bx1, by1, &ax, &ay, &bx, &by)) {
-        pen = 0;
-        continue;
-      }
-      if (!(pen && ax == cx && ay == cy))
-        cairo_move_to(cr, ax, ay);
-      cairo_line_to(cr, bx, by);
-      pen = bx == ex && by == ey;
-      cx = bx;
-      cy = by;
-    }
+    const pic_map pm = {L, pic};
+    plt_path_polyline(cr, l->x, l->y, l->n, map_picture, &pm, bx0, by0, bx1, by1);
     cairo_stroke(cr);
   }
   if (l->style.marker != PLOT_MARKER_NONE || l->style.line == PLOT_LINE_NONE) {
