@@ -1,0 +1,144 @@
+/* What `doline run` modes dem and hybrid share (private to apps/doline).
+ *
+ * The flow of a DEM-based run (run_dem.c):
+ *   run_setup_read      the case -> run_setup: every key checked, FILE:LINE messages, before any
+ *                       output exists;
+ *   run_model_build     materials, the generated, settled and bonded assembly (paper A2) of the
+ *                       DEM box: the whole [domain] box (mode dem) or the [patch] (mode hybrid,
+ *                       settled inside walls standing where the interface will be);
+ *   attach              mode dem: run_dem_attach (walls stay); mode hybrid: run_hybrid_attach
+ *                       (far field, the switch); either fills the callbacks of run_model;
+ *   the void            [void] method M1-M4: run_void_execute (run_void.c); growth:
+ *                       run_growth_execute (run_growth.c, subrosion rounds); both only go through
+ *                       the callbacks, so they work alike in both modes.
+ *
+ * Coordinates (m): x = 0 at the box centre (the void's x is relative to it), y = 0 at the top of
+ * the generated box; the DEM box spans y in [-H, 0] (mode dem: [domain] height; hybrid:
+ * [patch] depth) and x in [-W/2, W/2]. Depths of the void are measured below y_surface, the mean
+ * height of the settled surface. Displacements are from the reference state (bonded
+ * equilibrium before the void, mode hybrid: the switch), up and right positive.
+ * Stresses: compression negative. */
+#ifndef DOLINE_APP_RUN_MODEL_H
+#define DOLINE_APP_RUN_MODEL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "doline/case.h"
+#include "doline/dem.h"
+#include "doline/dem_assembly.h"
+#include "doline/dem_static.h"
+#include "doline/io.h"
+#include "run.h"
+
+#define RUN_MAX_MATERIALS 16
+#define RUN_MAX_LAYERS 16
+
+/* One [material.NAME] section. */
+typedef struct run_material {
+  char name[64];          /* NAME */
+  dem_material mat;       /* micro-properties, SI, pb_phi in rad */
+  double rmin, rmax;      /* m */
+  double porosity;        /* placement porosity (-) */
+  double gap;             /* surface gap gs, m (surface_gap x radius_min) */
+  double wall_emod;       /* Pa */
+  double wall_friction;   /* (-) */
+  double damping;         /* local damping alpha (-) */
+  int has_bem;            /* 1 if bem_modulus and bem_poisson are set */
+  double bem_E, bem_nu;   /* plane-strain far-field constants, Pa, (-) */
+  double bulk_density;    /* kg/m^3 (given, or density x (1 - porosity)) */
+  double k0;              /* (-) */
+} run_material;
+
+/* Reads one [material.NAME] section (section = "material.NAME"). */
+int run_material_read(const doline_case *c, const char *section, run_material *m);
+
+typedef struct run_setup {
+  const doline_case *c;
+  int hybrid;                        /* 1: mode hybrid, 0: mode dem */
+  dem_solver solver;                 /* [case] solver */
+  long long seed;
+  int threads;                       /* 0: OpenMP default */
+  double width, height, gravity;     /* [domain], m, m/s^2 */
+  /* [patch] (mode hybrid) */
+  double patch_width, patch_depth, band_width, band_strain_limit;
+  int stop_on_band_damage;
+  /* materials and layers; layer[k].material indexes mat[] (depths below the settled top) */
+  int nmat;
+  run_material mat[RUN_MAX_MATERIALS];
+  int nlayers;
+  dem_layer layer[RUN_MAX_LAYERS];
+  char layer_name[RUN_MAX_LAYERS][64];
+  /* the DEM box: the assembly generation parameters (box, radii, seed, ratios, caps; layers
+   * point into layer[]); ap.x0 = -W/2, ap.y0 = -H */
+  dem_assembly_params ap;
+  /* [void] */
+  char method[8];                    /* "M1", "M2", "M3", "M4" or "growth" */
+  int circle;                        /* shape: 1 circle, 0 half-ellipse */
+  double void_depth, void_x, void_radius, eccentricity, area0; /* m, m, m, m, m^2 */
+  dem_growth_law law;
+  int deletion_steps, reduction_steps;
+  double reduction_factor;           /* radius multiplier per step = 1 - [void] reduction_factor */
+  int max_rounds, rounds_after_collapse;
+  double max_removed_volume, collapse_threshold; /* m^3, m */
+  /* [equilibrium] */
+  double settle_ratio, round_ratio;
+  int64_t settle_max_steps, round_max_steps;
+  int check_interval;
+  double timestep_safety;
+  int density_scaling;
+  /* [output] */
+  int snapshot_rounds, checkpoint_rounds, pictures, xdmf;
+  const char *picture_colour;        /* "displacement" | "shear" | "material" */
+  double profile_spacing, profile_half_width, depression_threshold; /* m, m, (-) */
+} run_setup;
+
+/* Reads and checks everything modes dem and hybrid need (DOLINE_EPARSE / DOLINE_ERANGE with a
+ * FILE:LINE [section] key message); s->c = c. */
+int run_setup_read(const doline_case *c, run_setup *s);
+
+typedef struct run_model run_model;
+
+/* The model a void driver works on; the attach functions fill the callbacks. */
+struct run_model {
+  const run_setup *s;
+  dem_sim *sim;
+  dem_assembly_report assembly;  /* how the DEM box was generated */
+  double y_surface;              /* m: mean settled surface height (depth reference) */
+  double x_min, x_max;           /* m: the surface profile's extent (whole box for dem; the
+                                  * [domain] width for hybrid: the stitched profile) */
+  /* Equilibrium to the solve ratio target within max_steps (mode dem: dem_equilibrate with
+   * s->solver; hybrid: coupled cycling); *ratio and *steps (may be NULL) get the last ratio
+   * and the steps taken. DOLINE_ENOCONV when the cap was reached (state kept). */
+  int (*equilibrate)(run_model *m, double target, int64_t max_steps, double *ratio, int64_t *steps);
+  /* After particles were deleted or radii changed (hybrid: the coupled time step). May be NULL. */
+  int (*changed)(run_model *m);
+  /* Surface displacement since the reference state at x[n] (ascending, m): u[2i] = (ux, uy). */
+  int (*surface)(run_model *m, const double *x, size_t n, double *u);
+  /* Resets the reference state of the surface displacements to now (before the void). */
+  int (*reset_reference)(run_model *m);
+  void *ctx;                     /* the attach function's own state */
+  void (*detach)(run_model *m);  /* frees ctx (may be NULL) */
+};
+
+/* Creates the sim, adds the materials and generates the DEM box (s->ap). rep in m->assembly. */
+int run_model_build(const run_setup *s, run_model *m, doline_progress *pg);
+/* Detaches and destroys the sim. */
+void run_model_free(run_model *m);
+
+/* mode dem (run_dem.c): the box keeps its walls; dynamic/static equilibrium by s->solver. */
+int run_dem_attach(run_model *m, doline_h5 *h5);
+/* mode hybrid (run_hybrid.c): far field from the case's layers and bem_* constants, the switch,
+ * coupled equilibrium, the stitched profile, the band guard; what it did goes into h5 (/hybrid). */
+int run_hybrid_attach(run_model *m, doline_h5 *h5);
+
+/* [void] method M1-M4 (run_void.c): installs the circular cavity, equilibrates, writes /profile,
+ * the CSV and the PNG into dir, fills res. */
+int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progress *pg,
+                     run_results *res);
+/* [void] method growth (run_growth.c): subrosion rounds (paper B5.1) to the stopping criterion,
+ * per-round records in h5 and CSV, collapse onset, T/D and De/Di; fills res. */
+int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progress *pg,
+                       run_results *res);
+
+#endif
