@@ -171,8 +171,8 @@ static const doline_key_spec keys[] = {
       "step cap of settling: reaching it is reported as non-convergence"),
   INT("equilibrium", "round_max_steps", 1, 1e12, 0, "500000", "step cap of one round"),
   INT("equilibrium", "check_interval", 1, 1e6, 0, "100", "steps between solve-ratio evaluations"),
-  DBL("equilibrium", "timestep_safety", "1", 0, 1, MINO, "0.8",
-      "dt = safety x min(sqrt(m/k), sqrt(I/k_rot)) (DESIGN 3)"),
+  DBL("equilibrium", "timestep_safety", "1", 0, 1, MINO, "0.5",
+      "dt = safety x min(sqrt(m/k), sqrt(I/k_rot)) (DESIGN 3); 0.5 because the normal dashpots (beta_n 0.7) cut the stable step to 0.52 of the undamped one and 0.8 stalls settling near ratio 0.3 (bench/RESULTS.md, DEM assembly)"),
   BOOL("equilibrium", "density_scaling", "false", "scale masses for a larger quasi-static time step (reported)"),
 
   /* ------------------------------------------------------------ [output] */
