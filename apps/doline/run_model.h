@@ -141,4 +141,19 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
 int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progress *pg,
                        run_results *res);
 
+/* ---- particle pictures (run_picture.c; any driver) ------------------------------------- */
+
+/* The particle positions (by ID) and the bond-break count of a reference state (e.g. the one
+ * reset_reference sets), for the displacement colouring and the breaks marked in a picture. */
+typedef struct run_picture_ref run_picture_ref;
+int run_picture_ref_create(const run_model *m, run_picture_ref **out);
+void run_picture_ref_destroy(run_picture_ref *ref);
+/* A PNG of the DEM box now (paper Figs. 8-11): disks coloured by s->picture_colour
+ * (displacement: |u| since ref in mm; shear: the largest shear stress of the particle's intact
+ * bonds in MPa; material: by material), bonds broken since ref marked as red segments between
+ * the two particles (or at the bond centre when one is gone). ref NULL: displacement colouring
+ * falls back to material. title may be NULL. */
+int run_picture_write(const run_model *m, const run_picture_ref *ref, const char *path,
+                      const char *title);
+
 #endif
