@@ -1,6 +1,6 @@
 # Tests of the DEM tools: assembly generation, layers, void creation, measurement.
 set(_unit test_tools_measure_lattice test_tools_strain_rate test_tools_voids test_tools_history
-          test_tools_assembly_seed)
+          test_tools_assembly_seed test_cavity)
 foreach(t IN LISTS _unit)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.c)
     doline_add_test(${t} SOURCES ${t}.c LIBS doline::dem LABELS unit)
