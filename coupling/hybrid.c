@@ -38,7 +38,8 @@ struct cpl_hybrid {
   double *tx, *ty;     /* n_band scratch */
   size_t n_surf;
   int *surf_ids;
-  double *surf_x0;     /* 2 per surface particle */
+  double *surf_x0;     /* 2 per surface particle: position at the profile reference */
+  double *uI_ref;      /* n: interface displacement at the profile reference (NULL: the switch) */
   double dt_dem, dt, kff_max, kdiag_max;
   double wall_force[3][2], f0_res[3][2], wall_mismatch;
   int64_t steps;
@@ -89,6 +90,7 @@ void cpl_hybrid_destroy(cpl_hybrid *h)
   free(h->ty);
   free(h->surf_ids);
   free(h->surf_x0);
+  free(h->uI_ref);
   free(h);
 }
 
@@ -728,7 +730,12 @@ int cpl_hybrid_profile(cpl_hybrid *h, const double *x_out, size_t n_out, double 
     if (x_out[i] < gd->patch_x0 || x_out[i] > gd->patch_x1)
       bx[nb++] = x_out[i];
   qsort(bx, nb, sizeof *bx, cmp_dbl);
-  if ((rc = cpl_hybrid_interface_displacement(h, uI)) || (rc = cpl_farfield_surface(h->ff, uI, bx, nb, bu)))
+  if ((rc = cpl_hybrid_interface_displacement(h, uI)))
+    goto done;
+  if (h->uI_ref) /* the far field is linear in u_I: its surface motion since the reference */
+    for (int k = 0; k < h->n; k++)
+      uI[k] -= h->uI_ref[k];
+  if ((rc = cpl_farfield_surface(h->ff, uI, bx, nb, bu)))
     goto done;
   cpl_profile_input in = {dx, du, nd, bx, bu, nb, gd->patch_x0, gd->patch_x1, window};
   rc = cpl_profile_stitch(&in, x_out, n_out, u_out, edge_jump);
@@ -739,4 +746,29 @@ done:
   free(bu);
   free(uI);
   return rc;
+}
+
+int cpl_hybrid_profile_reset(cpl_hybrid *h)
+{
+  if (!h)
+    return doline_error(DOLINE_EINVAL, "cpl_hybrid_profile_reset: NULL argument");
+  if (!h->uI_ref && !(h->uI_ref = malloc((size_t)(h->n ? h->n : 1) * sizeof *h->uI_ref)))
+    return doline_error(DOLINE_ENOMEM, "cpl_hybrid_profile_reset: no memory");
+  int rc = cpl_hybrid_interface_displacement(h, h->uI_ref);
+  if (rc)
+    return rc;
+  size_t k = 0;
+  for (size_t i = 0; i < h->n_surf; i++) {
+    dem_particle p;
+    if (dem_particle_get(h->sim, h->surf_ids[i], &p) != DOLINE_OK) { /* deleted: drop it */
+      doline_error_clear();
+      continue;
+    }
+    h->surf_ids[k] = h->surf_ids[i];
+    h->surf_x0[2 * k] = p.x;
+    h->surf_x0[2 * k + 1] = p.y;
+    k++;
+  }
+  h->n_surf = k;
+  return DOLINE_OK;
 }

@@ -213,6 +213,12 @@ int cpl_hybrid_interface_displacement(const cpl_hybrid *h, double *u_I);
  * u_I outside; u_out[2i] = (ux, uy) in m; edge_jump as in cpl_profile_stitch (may be NULL). */
 int cpl_hybrid_profile(cpl_hybrid *h, const double *x_out, size_t n_out, double window,
                        double *u_out, double edge_jump[2]);
+/* Makes the current state the reference of cpl_hybrid_profile (e.g. just before the void):
+ * the DEM surface particles' positions now and, the far field being linear, the current u_I
+ * subtracted before the far-field surface is solved. The coupled forces still act from the
+ * switch state (u0, F_w): only the profile's reference moves. Surface particles deleted since
+ * the switch are dropped. */
+int cpl_hybrid_profile_reset(cpl_hybrid *h);
 
 #ifdef __cplusplus
 }

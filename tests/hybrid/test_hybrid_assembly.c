@@ -80,6 +80,15 @@ int main(void)
          ratio0, ratio1, d);
   CHECK(d < 7.4e-7);
   CHECK(ratio1 < 3.0 * ratio0);
+  /* the profile's reference moved to now: the DEM part is exactly zero and the far field,
+   * linear in u_I, is solved with du_I = 0 (round-off of one BEM solve at most) */
+  CHECK(cpl_hybrid_profile_reset(hy) == DOLINE_OK);
+  CHECK(cpl_hybrid_profile(hy, xs, NS, 1.6, u1, NULL) == DOLINE_OK);
+  double d0 = 0;
+  for (int i = 0; i < 2 * NS; i++)
+    d0 = fmax(d0, fabs(u1[i]));
+  printf("profile after cpl_hybrid_profile_reset: largest |u| %.3e m\n", d0);
+  CHECK(d0 < 1e-12);
   cpl_hybrid_info in;
   cpl_hybrid_get_info(hy, &in);
   CHECK(in.band_breaks == 0 && in.strain_events == 0);
