@@ -1,9 +1,296 @@
-/* Mode hybrid of doline run (run_model.h): being built under issue 7; until then it refuses. */
+/* Mode hybrid of doline run (run_model.h; DESIGN.md section 5, issue 7): the settled, bonded
+ * DEM patch built by run_model_build inside its walls is switched to the BEM far field of the
+ * [domain] box minus the patch (layers -> multi-region BEM with each layer material's bem_*
+ * constants, bulk density and K0), and the run_model callbacks are filled with coupled cycling,
+ * the coupled time step, the stitched ground-surface profile over the whole [domain] width and
+ * the interface-band guard. What the switch did and what the guard saw go into /hybrid. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "doline/coupling.h"
 #include "run_model.h"
+
+typedef struct hybrid_ctx {
+  cpl_farfield *ff;
+  cpl_hybrid *hy;
+  doline_h5 *h5;          /* the run file (kept open by the flow for the whole run) */
+  double window;          /* m: half-width of the DEM surface smoothing */
+  double edge_jump[2];    /* m: |DEM - BEM| at the patch edge of the last profile (ux, uy) */
+  double edge_rel;        /* edge jump of uy / peak |uy| of the last profile (-) */
+  int warned;             /* the guard's warning has been written to /hybrid */
+} hybrid_ctx;
+
+static int set_num(doline_h5 *h5, const char *name, const char *fmt, double v)
+{
+  char buf[64];
+  snprintf(buf, sizeof buf, fmt, v);
+  return doline_h5_set_attr(h5, "/hybrid", name, buf);
+}
+
+/* /hybrid attributes: what the switch did and the guard's counts so far (units in the names'
+ * descriptions of the "units" attribute). */
+static int write_info(const run_model *m, hybrid_ctx *c)
+{
+  cpl_hybrid_info in;
+  int rc = cpl_hybrid_get_info(c->hy, &in);
+  doline_h5 *h = c->h5;
+  if (!h || rc)
+    return rc;
+  rc = doline_h5_create_group(h, "/hybrid");
+  if (!rc)
+    rc = set_num(h, "band_particles", "%.0f", (double)in.n_band);
+  if (!rc)
+    rc = set_num(h, "interface_nodes", "%.0f", (double)in.n_nodes);
+  if (!rc)
+    rc = set_num(h, "surface_particles", "%.0f", (double)in.n_surface);
+  if (!rc)
+    rc = set_num(h, "dt_dem", "%.6g", in.dt_dem);
+  if (!rc)
+    rc = set_num(h, "dt_coupled", "%.6g", in.dt);
+  if (!rc)
+    rc = set_num(h, "farfield_build_time", "%.4g", cpl_farfield_build_time(c->ff));
+  if (!rc)
+    rc = set_num(h, "wall_force_mismatch", "%.4g", in.wall_force_mismatch);
+  if (!rc)
+    rc = set_num(h, "coupled_steps", "%.0f", (double)in.steps);
+  if (!rc)
+    rc = set_num(h, "band_breaks", "%.0f", (double)in.band_breaks);
+  if (!rc)
+    rc = set_num(h, "strain_events", "%.0f", (double)in.strain_events);
+  if (!rc)
+    rc = set_num(h, "band_strain_max", "%.4g", in.band_strain_max);
+  if (!rc)
+    rc = set_num(h, "band_strain_limit", "%.4g", m->s->band_strain_limit);
+  if (!rc)
+    rc = set_num(h, "edge_jump_ux", "%.4g", c->edge_jump[0]);
+  if (!rc)
+    rc = set_num(h, "edge_jump_uy", "%.4g", c->edge_jump[1]);
+  if (!rc)
+    rc = set_num(h, "edge_jump_rel", "%.4g", c->edge_rel);
+  if (!rc)
+    rc = set_num(h, "time_coupled_forces", "%.4g", in.t_force);
+  if (!rc)
+    rc = set_num(h, "time_dem", "%.4g", in.t_dem);
+  if (!rc)
+    rc = doline_h5_set_attr(h, "/hybrid", "units",
+                            "counts: 1; dt_dem, dt_coupled, farfield_build_time, time_*: s; wall_force_mismatch: N "
+                            "(per m); band_strain_*: 1; edge_jump_ux, edge_jump_uy: m (|DEM - BEM| at the patch "
+                            "edge of the last profile); edge_jump_rel: edge_jump_uy / peak |uy| of that profile");
+  if (!rc && (in.band_breaks > 0 || in.strain_events > 0)) {
+    char buf[512];
+    snprintf(buf, sizeof buf,
+             "WARNING: %d bond break(s) inside the interface band, %d band-strain event(s) (largest band strain "
+             "%.3g, limit %.3g): the far field is linear elastic, the DEM patch may be too small",
+             in.band_breaks, in.strain_events, in.band_strain_max, m->s->band_strain_limit);
+    rc = doline_h5_set_attr(h, "/hybrid", "guard", buf);
+    if (!rc && !c->warned)
+      rc = doline_h5_set_attr(h, "/", "warning", buf);
+    c->warned = 1;
+  } else if (!rc && !c->warned) {
+    rc = doline_h5_set_attr(h, "/hybrid", "guard", "ok: no bond break in the interface band, band strain below the limit");
+  }
+  if (!rc)
+    rc = doline_h5_flush(h);
+  return rc ? doline_error_prefix(rc, "hybrid: run file: ") : DOLINE_OK;
+}
+
+/* Every band particle must still exist: a void reaching the band cuts the coupling. */
+static int band_intact(hybrid_ctx *c)
+{
+  size_t n = cpl_farfield_size(c->ff);
+  double *u = malloc((n ? n : 1) * sizeof *u);
+  if (!u)
+    return doline_error(DOLINE_ENOMEM, "hybrid: no memory");
+  int rc = cpl_hybrid_interface_displacement(c->hy, u);
+  free(u);
+  if (rc) {
+    doline_error_clear();
+    return doline_error(DOLINE_ERANGE, "hybrid: particles of the interface band were deleted (the void reaches the "
+                        "band): the DEM patch is too small; widen or deepen [patch]");
+  }
+  return DOLINE_OK;
+}
+
+static int hy_equilibrate(run_model *m, double target, int64_t max_steps, double *ratio, int64_t *steps)
+{
+  hybrid_ctx *c = m->ctx;
+  cpl_hybrid_info a, b;
+  cpl_hybrid_get_info(c->hy, &a);
+  double r = 0.0;
+  int rc = band_intact(c);
+  if (!rc)
+    rc = cpl_hybrid_cycle_to_equilibrium(c->hy, target, max_steps, &r);
+  if (rc == DOLINE_OK || rc == DOLINE_ENOCONV)
+    r = dem_solve_ratio(m->sim);
+  cpl_hybrid_get_info(c->hy, &b);
+  if (ratio)
+    *ratio = r;
+  if (steps)
+    *steps = b.steps - a.steps;
+  /* keep the message of rc across the run-file update */
+  char msg[1024];
+  snprintf(msg, sizeof msg, "%s", rc ? doline_errmsg() : "");
+  int rc2 = write_info(m, c);
+  if (rc == DOLINE_ERANGE)
+    return doline_error(DOLINE_ERANGE, "%s; the run stops ([patch] stop_on_band_damage = true)", msg);
+  if (rc)
+    return doline_error(rc, "%s", msg);
+  return rc2;
+}
+
+static int hy_changed(run_model *m)
+{
+  hybrid_ctx *c = m->ctx;
+  int rc = band_intact(c);
+  return rc ? rc : cpl_hybrid_update_timestep(c->hy);
+}
+
+static int hy_surface(run_model *m, const double *x, size_t n, double *u)
+{
+  hybrid_ctx *c = m->ctx;
+  double jump[2] = {0, 0};
+  int rc = cpl_hybrid_profile(c->hy, x, n, c->window, u, jump);
+  if (rc)
+    return rc;
+  double peak = 0.0;
+  for (size_t i = 0; i < n; i++)
+    peak = fmax(peak, fabs(u[2 * i + 1]));
+  c->edge_jump[0] = jump[0];
+  c->edge_jump[1] = jump[1];
+  c->edge_rel = peak > 0 ? jump[1] / peak : 0.0;
+  return write_info(m, c);
+}
+
+static int hy_reset_reference(run_model *m)
+{
+  hybrid_ctx *c = m->ctx;
+  return cpl_hybrid_profile_reset(c->hy);
+}
+
+static void hy_detach(run_model *m)
+{
+  hybrid_ctx *c = m->ctx;
+  if (!c)
+    return;
+  cpl_hybrid_destroy(c->hy);
+  cpl_farfield_destroy(c->ff);
+  free(c);
+  m->ctx = NULL;
+}
+
+/* The far field's ground: the [domain] box, the patch cut out, the case's layers. */
+static int farfield_ground(const run_setup *s, bem_ground *gd)
+{
+  const doline_case *cs = s->c;
+  bem_ground_defaults(gd);
+  gd->width = s->width;
+  gd->height = s->height;
+  gd->g = s->gravity;
+  double h = 2.0;
+  if (doline_case_get_double(cs, "bem", "element_size", &h))
+    return doline_error_prefix(DOLINE_EPARSE, "[bem] element_size: ");
+  gd->h = h;
+  gd->has_patch = 1;
+  gd->patch_x0 = -s->patch_width / 2;
+  gd->patch_x1 = s->patch_width / 2;
+  gd->patch_y0 = -s->patch_depth;
+  if (s->nlayers < 1 || s->nlayers > BEM_MAX_LAYERS)
+    return doline_error(DOLINE_EUNSUP, "%s: mode = hybrid needs 1 to %d layers, the case has %d",
+                        doline_case_path(cs), BEM_MAX_LAYERS, s->nlayers);
+  gd->nlayers = (size_t)s->nlayers;
+  int ord[RUN_MAX_LAYERS]; /* the layers from the top down */
+  for (int k = 0; k < s->nlayers; k++)
+    ord[k] = k;
+  for (int i = 1; i < s->nlayers; i++)
+    for (int j = i; j > 0 && s->layer[ord[j]].top < s->layer[ord[j - 1]].top; j--) {
+      int t = ord[j];
+      ord[j] = ord[j - 1];
+      ord[j - 1] = t;
+    }
+  for (int k = 0; k < s->nlayers; k++) {
+    const dem_layer *ly = &s->layer[ord[k]];
+    const run_material *rm = &s->mat[ly->material];
+    if (!rm->has_bem) {
+      char sec[80];
+      snprintf(sec, sizeof sec, "material.%s", rm->name);
+      return doline_error(DOLINE_EPARSE, "%s:%d: [%s] bem_modulus: missing; mode = hybrid needs bem_modulus and "
+                          "bem_poisson of every layer material (the far field)",
+                          doline_case_path(cs), doline_case_line(cs, sec, "density"), sec);
+    }
+    gd->mat[k] = (bem_material){rm->bem_E, rm->bem_nu, rm->bulk_density, rm->k0};
+    gd->y_bottom[k] = k + 1 < s->nlayers ? -ly->bottom : -s->height;
+  }
+  return DOLINE_OK;
+}
 
 int run_hybrid_attach(run_model *m, doline_h5 *h5)
 {
-  (void)m;
-  (void)h5;
-  return doline_error(DOLINE_EUNSUP, "[case] mode = hybrid: the DEM-BEM switch of doline run is not built yet (issue 7); allowed here: mode = dem or bem");
+  const run_setup *s = m->s;
+  hybrid_ctx *c = calloc(1, sizeof *c);
+  if (!c)
+    return doline_error(DOLINE_ENOMEM, "hybrid: no memory");
+  c->h5 = h5;
+  double rmax = 0.0;
+  for (int k = 0; k < s->nmat; k++)
+    rmax = fmax(rmax, s->mat[k].rmax);
+  /* DEM surface smoothing over +-5 mean radii (~2.5 diameters; test_hybrid_assembly's 1.6 m for
+   * Table B1 radii), never below half the profile spacing */
+  c->window = fmax(0.5 * s->profile_spacing, 5.0 * 0.5 * (s->ap.rmin + s->ap.rmax));
+  bem_ground gd;
+  int rc = farfield_ground(s, &gd);
+  if (!rc)
+    rc = cpl_farfield_create(&gd, &c->ff);
+  if (rc) {
+    free(c);
+    return doline_error_prefix(rc, "hybrid: far field: ");
+  }
+  doline_log_info("hybrid: far field %g m x %g m minus the %g m x %g m patch, %zu layer%s, %zu interface nodes (%zu "
+                  "dofs, elements of %g m), built in %.3f s",
+                  gd.width, gd.height, s->patch_width, s->patch_depth, gd.nlayers, gd.nlayers > 1 ? "s" : "",
+                  cpl_farfield_node_count(c->ff), cpl_farfield_size(c->ff), gd.h, cpl_farfield_build_time(c->ff));
+  cpl_hybrid_params hp;
+  cpl_hybrid_params_default(&hp);
+  hp.band_width = s->band_width;
+  hp.band_strain_limit = s->band_strain_limit;
+  hp.stop_on_band_damage = s->stop_on_band_damage;
+  hp.dt_safety = s->timestep_safety;
+  /* the assembly's walls are left, right, bottom; the interface polyline runs left, bottom, right */
+  hp.walls[0] = m->assembly.walls[0];
+  hp.walls[1] = m->assembly.walls[2];
+  hp.walls[2] = m->assembly.walls[1];
+  hp.surface_bin = 2.0 * rmax;
+  rc = cpl_hybrid_create(m->sim, c->ff, &hp, &c->hy);
+  if (rc) {
+    cpl_farfield_destroy(c->ff);
+    free(c);
+    return doline_error_prefix(rc, "hybrid: the switch: ");
+  }
+  cpl_hybrid_info in;
+  cpl_hybrid_get_info(c->hy, &in);
+  doline_log_info("hybrid: switch to the far field: %zu band particles (band %g m), %zu surface particles, dt_dem "
+                  "%.4g s, coupled dt %.4g s, wall-force mismatch %.3g N; side walls pushed (%.4g, %.4g) N and (%.4g, "
+                  "%.4g) N, bottom (%.4g, %.4g) N",
+                  in.n_band, s->band_width, in.n_surface, in.dt_dem, in.dt, in.wall_force_mismatch,
+                  in.wall_force[0][0], in.wall_force[0][1], in.wall_force[2][0], in.wall_force[2][1],
+                  in.wall_force[1][0], in.wall_force[1][1]);
+  m->ctx = c;
+  m->detach = hy_detach;
+  m->equilibrate = hy_equilibrate;
+  m->changed = hy_changed;
+  m->surface = hy_surface;
+  m->reset_reference = hy_reset_reference;
+  m->x_min = -s->width / 2;
+  m->x_max = s->width / 2;
+  rc = write_info(m, c);
+  if (rc) {
+    hy_detach(m);
+    m->detach = NULL;
+    m->equilibrate = NULL;
+    m->changed = NULL;
+    m->surface = NULL;
+    m->reset_reference = NULL;
+  }
+  return rc;
 }
