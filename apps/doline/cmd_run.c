@@ -7,7 +7,7 @@
 
 #include "run.h"
 
-const char cmd_run_summary[] = "run a case file (mode bem; dem and hybrid come with issues 5 and 7)";
+const char cmd_run_summary[] = "run a case file (modes bem, dem, hybrid)";
 
 static void usage(FILE *f)
 {
@@ -19,7 +19,8 @@ static void usage(FILE *f)
           "                 (e.g. --set void.depth=30m, --set material.salt.bem_modulus=2GPa)\n"
           "  --quiet        no progress line\n"
           "Writes NAME/run.h5 (case text, version, times, status, /profile and /results tables),\n"
-          "run.log, profile.csv and profile.png. Modes dem and hybrid are not in this build yet.\n"
+          "run.log, profile.csv and profile.png; modes dem and hybrid also /assembly, /bulk\n"
+          "(measured porosity, K0, density, E, nu) and /comparison (DEM against the BEM run with them).\n"
           "Exit status: 0 ok, 1 run failed, 2 bad input (nothing is written then).\n",
           run_default_case_name);
 }

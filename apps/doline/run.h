@@ -40,7 +40,7 @@ typedef struct run_request {
   int quiet;               /* no progress line (ensemble workers) */
 } run_request;
 
-/* Key results of a run (mode bem: the BEM surface profile), SI units. */
+/* Key results of a run (mode bem: the BEM surface profile; dem, hybrid: the DEM's), SI units. */
 typedef struct run_results {
   double uy_axis;           /* m: vertical surface displacement above the cavity centre */
   double peak_subsidence;   /* m: largest downward surface displacement (>= 0) */
@@ -49,9 +49,19 @@ typedef struct run_results {
   double peak_ux;           /* m: largest |horizontal| surface displacement */
   double depth, radius;     /* m: the cavity of the run */
   long long seed;           /* [case] seed */
+  /* appended (NAN where the mode does not produce them; run_results_init) */
+  double removed_volume;    /* m^3: particle volume removed by the void (area x 1 m) */
+  double de, di;            /* m: depression depth De and width Di (growth) */
+  double collapse;          /* 1 if the collapse onset was detected, 0 if not (growth) */
+  double collapse_volume;   /* m^3: removed volume at the collapse onset (growth) */
+  double td_crit;           /* (-): cover thickness over void width T/D at the onset (growth) */
 } run_results;
 
-#define RUN_NRESULTS 7
+/* All fields 0, the appended ones NAN. */
+void run_results_init(run_results *r);
+
+#define RUN_NRESULTS 13
+#define RUN_NRESULTS_V1 7 /* the columns every run file has (the rest came later) */
 extern const char *const run_result_names[RUN_NRESULTS]; /* columns of the /results table */
 extern const char *const run_result_units[RUN_NRESULTS];
 void run_results_to_row(const run_results *r, double row[RUN_NRESULTS]);
@@ -121,7 +131,7 @@ void run_bem_describe(const run_bem *b, char *buf, size_t size);
 /* ---- Fig. 5 picture (run_plot.c) ------------------------------------------------------- */
 
 /* The four panels (Ux, Uy, dUx, dUy against x, in mm) of nmodels profiles of n samples:
- * u[m][2i] = (ux, uy), du[m][2i] likewise (m). */
+ * u[m][2i] = (ux, uy), du[m][2i] likewise (m); at most 5 models drawn. NAN samples leave gaps. */
 int run_plot_profiles(const char *path, const char *title, size_t n, const double *x,
                       int nmodels, const double *const *u, const double *const *du,
                       const char *const *labels);

@@ -347,7 +347,7 @@ done:
 
 void run_bem_results(const run_bem *b, run_results *r)
 {
-  memset(r, 0, sizeof *r);
+  run_results_init(r);
   r->depth = b->p.depth;
   r->radius = b->p.radius;
   r->seed = b->seed;

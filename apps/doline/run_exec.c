@@ -11,10 +11,19 @@
 #include <time.h>
 
 #include "run.h"
+#include "run_model.h"
 
-const char *const run_result_names[RUN_NRESULTS] = {"uy_axis", "peak_subsidence", "x_peak_subsidence",
-                                                     "peak_uplift", "peak_ux", "depth", "radius"};
-const char *const run_result_units[RUN_NRESULTS] = {"m", "m", "m", "m", "m", "m", "m"};
+const char *const run_result_names[RUN_NRESULTS] = {
+  "uy_axis", "peak_subsidence", "x_peak_subsidence", "peak_uplift", "peak_ux", "depth", "radius",
+  "removed_volume", "de", "di", "collapse", "collapse_volume", "td_crit"};
+const char *const run_result_units[RUN_NRESULTS] = {"m", "m", "m", "m", "m", "m", "m",
+                                                     "m^3", "m", "m", "1", "m^3", "1"};
+
+void run_results_init(run_results *r)
+{
+  memset(r, 0, sizeof *r);
+  r->removed_volume = r->de = r->di = r->collapse = r->collapse_volume = r->td_crit = NAN;
+}
 
 void run_results_to_row(const run_results *r, double row[RUN_NRESULTS])
 {
@@ -25,6 +34,12 @@ void run_results_to_row(const run_results *r, double row[RUN_NRESULTS])
   row[4] = r->peak_ux;
   row[5] = r->depth;
   row[6] = r->radius;
+  row[7] = r->removed_volume;
+  row[8] = r->de;
+  row[9] = r->di;
+  row[10] = r->collapse;
+  row[11] = r->collapse_volume;
+  row[12] = r->td_crit;
 }
 
 void run_results_from_row(const double row[RUN_NRESULTS], run_results *r)
@@ -36,6 +51,12 @@ void run_results_from_row(const double row[RUN_NRESULTS], run_results *r)
   r->peak_ux = row[4];
   r->depth = row[5];
   r->radius = row[6];
+  r->removed_volume = row[7];
+  r->de = row[8];
+  r->di = row[9];
+  r->collapse = row[10];
+  r->collapse_volume = row[11];
+  r->td_crit = row[12];
 }
 
 double run_now(void)
@@ -265,10 +286,15 @@ int run_file_read(const char *path, char **status, char **case_text, char **mess
     for (int k = 0; k < RUN_NRESULTS && ok; k++) {
       double *col = NULL;
       size_t n = 0;
-      if (doline_h5_table_column(h, "/results", run_result_names[k], &col, &n) || n != 1)
-        ok = 0;
-      else
+      if (doline_h5_table_column(h, "/results", run_result_names[k], &col, &n) || n != 1) {
+        /* run files written before the columns after the first 7 existed */
+        if (k >= RUN_NRESULTS_V1)
+          row[k] = NAN;
+        else
+          ok = 0;
+      } else {
         row[k] = col[0];
+      }
       free(col);
     }
     if (ok) {
@@ -298,102 +324,105 @@ int run_file_read(const char *path, char **status, char **case_text, char **mess
 
 static int mode_unavailable(const doline_case *c, const char *mode, run_report *rep)
 {
-  const char *what = !strcmp(mode, "dem") ? "the full-DEM cavity run is built by issue 5 (full-DEM cavity benchmark and void installation M1-M4, on the DEM core of issue 4)"
-                                          : "the hybrid DEM-BEM run is built by issue 7 (hybrid DEM-BEM coupling)";
   char msg[700];
-  snprintf(msg, sizeof msg, "%s:%d: [case] mode = %s is not available in this build: %s; allowed here: mode = bem",
-           doline_case_path(c), doline_case_line(c, "case", "mode"), mode, what);
+  snprintf(msg, sizeof msg, "%s:%d: [case] mode = %s is not known to doline run; allowed: bem, dem, hybrid",
+           doline_case_path(c), doline_case_line(c, "case", "mode"), mode);
   set_msg(rep, RUN_BAD_INPUT, msg);
   return rep->status;
 }
 
-/* The run proper once the output directory exists. */
-static int run_bem_mode(const doline_case *c, run_bem *b, const char *dir, int quiet, run_report *rep)
+/* The run file session every mode shares: the log file, the HDF5 run file with the case
+ * text, build and start attributes and status "running"; closing it writes the end time,
+ * wall time, the message of a failed run and the final status. */
+typedef struct run_session {
+  FILE *logf;
+  doline_h5 *h5;
+  double t0;
+} run_session;
+
+static int session_open(const doline_case *c, const char *dir, const char *mode, const char *describe,
+                        run_session *ss, run_report *rep)
 {
-  char path[4200], t_start[32], t_end[32], buf[512];
+  memset(ss, 0, sizeof *ss);
+  char path[4200], t_start[32];
   snprintf(path, sizeof path, "%s/%s", dir, RUN_LOG);
-  FILE *logf = fopen(path, "w");
-  if (!logf) {
+  ss->logf = fopen(path, "w");
+  if (!ss->logf) {
     doline_error(DOLINE_EIO, "cannot write the log %s: %s", path, strerror(errno));
     set_msg(rep, RUN_FAILED, doline_errmsg());
     return rep->status;
   }
-  doline_log_set_copy(logf);
-  double t0 = run_now();
+  doline_log_set_copy(ss->logf);
+  ss->t0 = run_now();
   run_utc_now(t_start);
   const char *name = "";
   doline_case_get_string(c, "case", "name", &name);
   doline_log_info("run %s (%s): doline %s [%s], output %s", name, doline_case_path(c), doline_version(),
                   doline_build_features(), dir);
-  run_bem_describe(b, buf, sizeof buf);
-  doline_log_info("%s", buf);
+  if (describe && *describe)
+    doline_log_info("%s", describe);
 
   snprintf(path, sizeof path, "%s/%s", dir, RUN_FILE);
-  doline_h5 *h5 = NULL;
   long long seed = 0;
   doline_case_get_int(c, "case", "seed", &seed);
   char seedtxt[32];
   snprintf(seedtxt, sizeof seedtxt, "%lld", seed);
-  int rc = doline_h5_create(path, &h5);
+  int rc = doline_h5_create(path, &ss->h5);
   if (!rc)
-    rc = doline_h5_set_case_text(h5, doline_case_text(c));
+    rc = doline_h5_set_case_text(ss->h5, doline_case_text(c));
   if (!rc)
-    rc = doline_h5_set_attr(h5, "/", "case_file", doline_case_path(c));
+    rc = doline_h5_set_attr(ss->h5, "/", "case_file", doline_case_path(c));
   if (!rc)
-    rc = doline_h5_set_attr(h5, "/", "name", name);
+    rc = doline_h5_set_attr(ss->h5, "/", "name", name);
   if (!rc)
-    rc = doline_h5_set_attr(h5, "/", "mode", "bem");
+    rc = doline_h5_set_attr(ss->h5, "/", "mode", mode);
   if (!rc)
-    rc = doline_h5_set_attr(h5, "/", "seed", seedtxt);
+    rc = doline_h5_set_attr(ss->h5, "/", "seed", seedtxt);
   if (!rc)
-    rc = doline_h5_set_attr(h5, "/", "doline_version", doline_version());
+    rc = doline_h5_set_attr(ss->h5, "/", "doline_version", doline_version());
   if (!rc)
-    rc = doline_h5_set_attr(h5, "/", "build_features", doline_build_features());
+    rc = doline_h5_set_attr(ss->h5, "/", "build_features", doline_build_features());
   if (!rc)
-    rc = doline_h5_set_attr(h5, "/", "start_time", t_start);
+    rc = doline_h5_set_attr(ss->h5, "/", "start_time", t_start);
   if (!rc)
-    rc = doline_h5_set_attr(h5, "/", "status", "running");
+    rc = doline_h5_set_attr(ss->h5, "/", "status", "running");
   if (!rc)
-    rc = doline_h5_flush(h5);
+    rc = doline_h5_flush(ss->h5);
   if (rc) {
     set_msg(rep, RUN_FAILED, doline_errmsg());
     doline_log_error("%s", rep->message);
-    doline_h5_close(h5);
+    doline_h5_close(ss->h5);
+    ss->h5 = NULL;
     doline_log_set_copy(NULL);
-    fclose(logf);
+    fclose(ss->logf);
+    ss->logf = NULL;
     return rep->status;
   }
+  return RUN_OK;
+}
 
-  doline_progress *pg = NULL;
-  if (doline_progress_create("bem", 3, &pg) == DOLINE_OK && quiet)
-    doline_progress_set_mode(pg, DOLINE_PROGRESS_QUIET);
-  rc = run_bem_compute(b, pg);
-  if (!rc) {
-    doline_progress_field(pg, "stage", "writing");
-    doline_progress_update(pg, 3);
-    rc = run_bem_write(b, h5, dir);
-  }
-  doline_progress_finish(pg, rc ? 0 : 3);
-  doline_progress_destroy(pg);
+/* rc: the outcome of the mode's work (its message is doline_errmsg() when rc != 0). */
+static void session_close(run_session *ss, int rc, const char *dir, run_report *rep)
+{
+  char t_end[32];
   if (rc)
     set_msg(rep, RUN_FAILED, doline_errmsg());
-  else {
-    run_bem_results(b, &rep->res);
+  else
     rep->have_results = 1;
-  }
-  rep->wall = run_now() - t0;
+  rep->wall = run_now() - ss->t0;
   run_utc_now(t_end);
   char wall[64];
   snprintf(wall, sizeof wall, "%.6f", rep->wall);
   /* The status goes last: a run file says "ok" only when everything before it was written. */
-  int rc2 = doline_h5_set_attr(h5, "/", "end_time", t_end);
+  int rc2 = doline_h5_set_attr(ss->h5, "/", "end_time", t_end);
   if (!rc2)
-    rc2 = doline_h5_set_attr(h5, "/", "wall_time", wall);
+    rc2 = doline_h5_set_attr(ss->h5, "/", "wall_time", wall);
   if (!rc2 && rc)
-    rc2 = doline_h5_set_attr(h5, "/", "message", rep->message);
+    rc2 = doline_h5_set_attr(ss->h5, "/", "message", rep->message);
   if (!rc2)
-    rc2 = doline_h5_set_attr(h5, "/", "status", rc ? "failed" : "ok");
-  int rc3 = doline_h5_close(h5);
+    rc2 = doline_h5_set_attr(ss->h5, "/", "status", rc ? "failed" : "ok");
+  int rc3 = doline_h5_close(ss->h5);
+  ss->h5 = NULL;
   if (!rc && (rc2 || rc3)) {
     set_msg(rep, RUN_FAILED, doline_errmsg());
     rep->have_results = 0;
@@ -408,7 +437,45 @@ static int run_bem_mode(const doline_case *c, run_bem *b, const char *dir, int q
     doline_log_error("run failed: %s", rep->message);
   }
   doline_log_set_copy(NULL);
-  fclose(logf);
+  fclose(ss->logf);
+  ss->logf = NULL;
+}
+
+/* mode bem once the output directory exists. */
+static int run_bem_mode(const doline_case *c, run_bem *b, const char *dir, int quiet, run_report *rep)
+{
+  char buf[512];
+  run_bem_describe(b, buf, sizeof buf);
+  run_session ss;
+  if (session_open(c, dir, "bem", buf, &ss, rep))
+    return rep->status;
+  doline_progress *pg = NULL;
+  if (doline_progress_create("bem", 3, &pg) == DOLINE_OK && quiet)
+    doline_progress_set_mode(pg, DOLINE_PROGRESS_QUIET);
+  int rc = run_bem_compute(b, pg);
+  if (!rc) {
+    doline_progress_field(pg, "stage", "writing");
+    doline_progress_update(pg, 3);
+    rc = run_bem_write(b, ss.h5, dir);
+  }
+  doline_progress_finish(pg, rc ? 0 : 3);
+  doline_progress_destroy(pg);
+  if (!rc)
+    run_bem_results(b, &rep->res);
+  session_close(&ss, rc, dir, rep);
+  return rep->status;
+}
+
+/* modes dem and hybrid once the output directory exists (run_dem.c does the work). */
+static int run_dem_mode(const doline_case *c, const run_setup *s, const char *dir, int quiet, run_report *rep)
+{
+  char buf[512];
+  run_dem_describe(s, buf, sizeof buf);
+  run_session ss;
+  if (session_open(c, dir, s->hybrid ? "hybrid" : "dem", buf, &ss, rep))
+    return rep->status;
+  int rc = run_dem_execute(s, ss.h5, dir, quiet, &rep->res);
+  session_close(&ss, rc, dir, rep);
   return rep->status;
 }
 
@@ -419,6 +486,7 @@ int run_execute(const run_request *rq, run_report *rep)
   doline_log_level level0 = doline_log_get_level(); /* [case] log_level holds for this run only */
   doline_case *c = NULL;
   run_bem *b = NULL;
+  run_setup *setup = NULL;
   char *dir = NULL;
   int rc = load_case(rq, &c);
   if (rc) {
@@ -438,11 +506,19 @@ int run_execute(const run_request *rq, run_report *rep)
     set_msg(rep, RUN_BAD_INPUT, doline_errmsg());
     goto out;
   }
-  if (strcmp(mode, "bem")) {
+  if (!strcmp(mode, "dem") || !strcmp(mode, "hybrid")) {
+    setup = calloc(1, sizeof *setup);
+    rc = setup ? run_setup_read(c, setup) : doline_error(DOLINE_ENOMEM, "out of memory");
+    if (rc) {
+      set_msg(rep, rc == DOLINE_ENOMEM ? RUN_FAILED : RUN_BAD_INPUT, doline_errmsg());
+      goto out;
+    }
+  } else if (strcmp(mode, "bem")) {
     mode_unavailable(c, mode, rep);
     goto out;
+  } else {
+    rc = run_bem_prepare(c, &b);
   }
-  rc = run_bem_prepare(c, &b);
   if (rc) {
     set_msg(rep, rc == DOLINE_ENOMEM ? RUN_FAILED : RUN_BAD_INPUT, doline_errmsg());
     goto out;
@@ -459,13 +535,17 @@ int run_execute(const run_request *rq, run_report *rep)
     goto out;
   }
   snprintf(rep->dir, sizeof rep->dir, "%s", dir);
-  run_bem_mode(c, b, dir, rq->quiet, rep);
+  if (setup)
+    run_dem_mode(c, setup, dir, rq->quiet, rep);
+  else
+    run_bem_mode(c, b, dir, rq->quiet, rep);
 out:
   doline_log_set_level(level0);
   if (!rep->wall)
     rep->wall = run_now() - t0;
   free(dir);
   run_bem_destroy(b);
+  free(setup);
   doline_case_destroy(c);
   return rep->status;
 }

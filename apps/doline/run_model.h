@@ -156,4 +156,12 @@ void run_picture_ref_destroy(run_picture_ref *ref);
 int run_picture_write(const run_model *m, const run_picture_ref *ref, const char *path,
                       const char *title);
 
+/* ---- additions (run-dem) ---- */
+
+/* The whole DEM-based run into an open run file (run_exec.c calls it once the output
+ * directory, log and run file exist): build, attach (dem or hybrid), the void; res filled. */
+int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quiet, run_results *res);
+/* A one-line description of the setup for the log. */
+void run_dem_describe(const run_setup *s, char *buf, size_t size);
+
 #endif

@@ -11,8 +11,10 @@ int run_plot_profiles(const char *path, const char *title, size_t n, const doubl
   plot_figure *fig = plot_figure_create(2, 2, 1200, 900);
   if (!fig)
     return DOLINE_ENOMEM;
-  static const plot_line lines[3] = {PLOT_LINE_SOLID, PLOT_LINE_DASHED, PLOT_LINE_DOTTED};
-  static const unsigned colors[3] = {PLOT_RGB(0x000000), PLOT_RGB(0xd62728), PLOT_RGB(0x1f77b4)};
+  static const plot_line lines[5] = {PLOT_LINE_SOLID, PLOT_LINE_DASHED, PLOT_LINE_DOTTED, PLOT_LINE_DASHED,
+                                     PLOT_LINE_DOTTED};
+  static const unsigned colors[5] = {PLOT_RGB(0x000000), PLOT_RGB(0xd62728), PLOT_RGB(0x1f77b4),
+                                     PLOT_RGB(0x2ca02c), PLOT_RGB(0x9467bd)};
   static const char *const ptitle[4] = {"(a) Horizontal displacement", "(b) Vertical displacement",
                                         "(c) Horizontal displacement difference",
                                         "(d) Vertical displacement difference"};
@@ -24,7 +26,7 @@ int run_plot_profiles(const char *path, const char *title, size_t n, const doubl
     rc = plot_panel_set_labels(fig, row, col, ptitle[k], "x (m)", ylab[k]);
     if (!rc)
       rc = plot_panel_set_zero_line(fig, row, col, 1);
-    for (int m = 0; m < nmodels && m < 3 && !rc; m++) {
+    for (int m = 0; m < nmodels && m < 5 && !rc; m++) {
       const double *src = k < 2 ? u[m] : du[m];
       for (size_t i = 0; i < n; i++)
         y[i] = 1e3 * src[2 * i + comp];

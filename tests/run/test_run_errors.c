@@ -1,5 +1,5 @@
 /* doline run: bad input exits with status 2, one line naming file:line and the key, and
- * creates no output; modes dem and hybrid say which issue builds them; an output directory
+ * creates no output (modes dem and hybrid too); an output directory
  * that cannot be created or written gives one clean line and status 1.
  *   test_run_errors DOLINE_BIN WORKDIR */
 #include "run_test.h"
@@ -75,10 +75,12 @@ int main(int argc, char **argv)
   free(b);
   CHECK(sh("rm -rf '%s' && mkdir -p '%s'", work, work) == 0);
 
+  /* Modes dem and hybrid check their own setup (run_setup_read) before any output exists;
+   * tests/run/test_run_dem_errors.c has the rest. */
   write_case("dem", "mode = bem", "mode = dem");
-  expect(2, "dem", "", ":15: [case] mode = dem is not available in this build", "issue 5");
+  expect(2, "dem", "--set void.method=growth", ":53: [void] shape: circle with method = growth", "allowed: shape = half-ellipse");
   write_case("hybrid", "mode = bem", "mode = hybrid");
-  expect(2, "hybrid", "", "[case] mode = hybrid is not available in this build", "issue 7");
+  expect(2, "hybrid", "--set patch.width=12m", "[void] x: 0 m puts the zone", "[patch] width / 2");
   write_case("shape", "shape = circle", "shape = half-ellipse");
   expect(2, "shape", "", "[void] shape: 'half-ellipse': mode = bem solves a circular cavity", "allowed: shape = circle");
   write_case("typo", "radius = 5 m", "radus = 5 m");

@@ -1,0 +1,186 @@
+/* `doline run` modes dem and hybrid (run_model.h): the flow (build, attach, the void) and the
+ * mode-dem attach: the box keeps its walls, equilibrium by [case] solver (dem_equilibrate),
+ * the surface by the surface particle line (dem_tracker_create_surface) averaged locally
+ * onto the profile abscissae. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "doline/dem_measure.h"
+#include "run_model.h"
+
+/* ---- mode dem: the callbacks ---- */
+
+typedef struct dem_ctx {
+  dem_tracker *surf;   /* surface particle line, one bin per mean particle diameter */
+  int n;               /* its size */
+  double *x0, *y0;     /* reference positions, m */
+  double *ux, *uy;     /* scratch */
+  double window;       /* half-width of the local average, m */
+  dem_static_opts opts;
+} dem_ctx;
+
+static int dem_cb_equilibrate(run_model *m, double target, int64_t max_steps, double *ratio, int64_t *steps)
+{
+  dem_ctx *c = m->ctx;
+  dem_static_report rep;
+  int rc = dem_equilibrate(m->sim, m->s->solver, &c->opts, target, max_steps, &rep);
+  if (ratio)
+    *ratio = rep.dyn_ratio;
+  if (steps)
+    *steps = rep.dyn_steps;
+  return rc;
+}
+
+static int dem_cb_reset(run_model *m)
+{
+  dem_ctx *c = m->ctx;
+  int rc = dem_tracker_reset(c->surf, m->sim);
+  if (!rc)
+    rc = dem_tracker_reference(c->surf, c->x0, c->y0);
+  return rc;
+}
+
+/* Displacements of the surface particles within +-window of each x, with triangular
+ * weights 1 - |x0 - x| / window on their reference abscissae: single particles move by
+ * their own rotation and contact adjustments, the average over a few diameters is the
+ * displacement of the ground surface. Deleted particles are skipped; no particle in the
+ * window gives NAN. */
+static int dem_cb_surface(run_model *m, const double *x, size_t n, double *u)
+{
+  dem_ctx *c = m->ctx;
+  int rc = dem_tracker_get(c->surf, m->sim, NULL, NULL, c->ux, c->uy, NULL);
+  if (rc)
+    return rc;
+  for (size_t i = 0; i < n; i++) {
+    double sw = 0, sx = 0, sy = 0;
+    for (int k = 0; k < c->n; k++) {
+      double d = fabs(c->x0[k] - x[i]);
+      if (!(d < c->window) || !isfinite(c->ux[k]) || !isfinite(c->uy[k]))
+        continue;
+      double w = 1.0 - d / c->window;
+      sw += w;
+      sx += w * c->ux[k];
+      sy += w * c->uy[k];
+    }
+    u[2 * i] = sw > 0 ? sx / sw : NAN;
+    u[2 * i + 1] = sw > 0 ? sy / sw : NAN;
+  }
+  return DOLINE_OK;
+}
+
+static void dem_cb_detach(run_model *m)
+{
+  dem_ctx *c = m->ctx;
+  if (!c)
+    return;
+  dem_tracker_destroy(c->surf);
+  free(c->x0);
+  free(c->y0);
+  free(c->ux);
+  free(c->uy);
+  free(c);
+  m->ctx = NULL;
+}
+
+int run_dem_attach(run_model *m, doline_h5 *h5)
+{
+  const run_setup *s = m->s;
+  dem_ctx *c = calloc(1, sizeof *c);
+  if (!c)
+    return doline_error(DOLINE_ENOMEM, "out of memory");
+  m->ctx = c;
+  m->detach = dem_cb_detach;
+  m->equilibrate = dem_cb_equilibrate;
+  m->changed = NULL;
+  m->surface = dem_cb_surface;
+  m->reset_reference = dem_cb_reset;
+  dem_static_opts_default(&c->opts);
+  double rmean = 0.5 * (s->ap.rmin + s->ap.rmax);
+  double x0 = s->ap.x0, x1 = s->ap.x0 + s->ap.width;
+  int nbins = (int)floor((x1 - x0) / (2 * rmean));
+  if (nbins < 4)
+    nbins = 4;
+  int rc = dem_tracker_create_surface(m->sim, x0, x1, nbins, &c->surf);
+  if (rc)
+    return rc;
+  c->n = dem_tracker_size(c->surf);
+  c->x0 = malloc(sizeof(double) * (size_t)c->n);
+  c->y0 = malloc(sizeof(double) * (size_t)c->n);
+  c->ux = malloc(sizeof(double) * (size_t)c->n);
+  c->uy = malloc(sizeof(double) * (size_t)c->n);
+  if (!c->x0 || !c->y0 || !c->ux || !c->uy)
+    return doline_error(DOLINE_ENOMEM, "out of memory for %d surface particles", c->n);
+  /* Two mean diameters each side (about 5 surface particles), at least the profile spacing. */
+  c->window = fmax(4 * rmean, s->profile_spacing);
+  rc = dem_tracker_reference(c->surf, c->x0, c->y0);
+  char buf[160];
+  snprintf(buf, sizeof buf, "%d surface particles in %d bins of %g m, local average +-%g m", c->n, nbins,
+           (x1 - x0) / nbins, c->window);
+  if (!rc && h5)
+    rc = doline_h5_set_attr(h5, "/", "surface_line", buf);
+  doline_log_info("mode dem: walls kept, solver %s; surface line: %s", dem_solver_name(s->solver), buf);
+  return rc;
+}
+
+/* ---- the flow ---- */
+
+void run_dem_describe(const run_setup *s, char *buf, size_t size)
+{
+  snprintf(buf, size,
+           "%s: DEM box %g m x %g m%s, %d layer%s, %d material%s, radii %g-%g m, seed %lld, solver %s; void %s %s r = %g m at x = %g m, %g m deep; profile every %g m",
+           s->hybrid ? "hybrid" : "dem", s->ap.width, s->ap.height, s->hybrid ? " (the patch)" : "", s->nlayers,
+           s->nlayers > 1 ? "s" : "", s->nmat, s->nmat > 1 ? "s" : "", s->ap.rmin, s->ap.rmax, s->seed,
+           dem_solver_name(s->solver), s->method, s->circle ? "circle" : "half-ellipse", s->circle ? s->void_radius : NAN,
+           s->void_x, s->void_depth, s->profile_spacing);
+}
+
+static int write_assembly(doline_h5 *h5, const run_model *m)
+{
+  const dem_assembly_report *r = &m->assembly;
+  const char *names[] = {"particles", "bonds", "porosity", "bulk_density", "y_top", "y_surface", "relax_steps",
+                         "settle_steps", "settle_ratio", "bonded_steps", "bonded_ratio", "seconds"};
+  const char *units[] = {"1", "1", "1", "kg/m^3", "m", "m", "1", "1", "1", "1", "1", "s"};
+  double row[] = {r->particles, r->bonds, r->porosity, r->bulk_density, r->y_top, r->y_surface,
+                  (double)r->relax.steps, (double)r->settle.steps, r->settle.ratio, (double)r->bonded.steps,
+                  r->bonded.ratio, r->seconds};
+  int rc = doline_h5_table_create(h5, "/assembly", sizeof row / sizeof row[0], names, units);
+  if (!rc)
+    rc = doline_h5_table_append(h5, "/assembly", row);
+  if (!rc)
+    rc = doline_h5_set_attr(h5, "/assembly", "description",
+                            "the generated, settled and bonded DEM box (paper A2): porosity and bulk density over the box below the mean surface");
+  return rc;
+}
+
+int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quiet, run_results *res)
+{
+  run_results_init(res);
+  res->seed = s->seed;
+  res->depth = s->void_depth;
+  res->radius = s->circle ? s->void_radius : NAN;
+  doline_progress *pg = NULL;
+  if (doline_progress_create(s->hybrid ? "hybrid" : "dem", 0, &pg) == DOLINE_OK && quiet)
+    doline_progress_set_mode(pg, DOLINE_PROGRESS_QUIET);
+  run_model m;
+  int rc = run_model_build(s, &m, pg);
+  if (!rc)
+    rc = write_assembly(h5, &m);
+  if (!rc)
+    rc = doline_h5_flush(h5);
+  if (!rc) {
+    doline_progress_field(pg, "stage", "attach");
+    rc = s->hybrid ? run_hybrid_attach(&m, h5) : run_dem_attach(&m, h5);
+  }
+  if (!rc) {
+    if (!strcmp(s->method, "growth"))
+      rc = run_growth_execute(&m, h5, dir, pg, res);
+    else
+      rc = run_void_execute(&m, h5, dir, pg, res);
+  }
+  doline_progress_finish(pg, 0);
+  doline_progress_destroy(pg);
+  run_model_free(&m);
+  return rc;
+}

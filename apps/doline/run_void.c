@@ -1,0 +1,568 @@
+/* [void] method = M1-M4 of doline run (run_model.h; paper B1, B2, Fig. 5): the circular
+ * cavity installed through the run_model callbacks (dem_void_install), the excavation-induced
+ * surface displacement profile, the bulk properties of the assembly measured (not assumed),
+ * and the comparison with the BEM box (bem_benchmark_surface) run with those properties and
+ * with the Kirsch and Mindlin solutions.
+ *
+ * Order: reference state (bonded equilibrium; hybrid: the switch) -> measurement circles at
+ * the cavity depth (density, porosity, K0; before the void, away from walls and cavity) ->
+ * the void -> equilibrium -> the profile -> E, nu of the same material from a small-strain
+ * stiffness test (dem_rocktest_stiffness: a bonded sample of the material, 10 m x 8 m or 30 x
+ * 24 mean radii if larger, confined isotropically at the measured mean stress of the cavity
+ * depth, strain 1e-5) -> BEM with the 2-D pair and with its plane-strain equivalents,
+ * Kirsch, Mindlin -> /bulk, /profile, /comparison, /results, the CSV and the PNG. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "doline/bem.h"
+#include "doline/bem_analytic.h"
+#include "doline/dem_measure.h"
+#include "doline/dem_rocktest.h"
+#include "doline/dem_voids.h"
+#include "run_model.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* Strain of the stiffness test: the cavity's surface strains are ~1e-6-1e-5 (0.1 mm over
+ * tens of metres); a disk network's secant stiffness falls with the amplitude
+ * (dem_rocktest.h), so the test stays at the small end that its equilibrium still resolves. */
+#define RUN_STIFFNESS_STRAIN (-1e-5)
+/* Near field of the paper's comparison (B3, issue 5): |x - x_void| <= 40 m. */
+#define RUN_NEAR_FIELD 40.0
+
+enum { P_DEM = 0, P_BEM2D, P_BEMPS, P_KIRSCH, P_MINDLIN, NP };
+static const char *const pname[NP] = {"dem", "bem2d", "bemps", "kirsch", "mindlin"};
+
+typedef struct bulk {
+  int ncircles;
+  double rc;                 /* circle radius, m */
+  double porosity, sxx, syy, k0, rho_por, rho_stress; /* means over the circles */
+  double E2d, nu2d, E_ps, nu_ps, pressure, strain;
+  int stiffness_ok, sample_particles;
+  double t_stiffness;
+} bulk;
+
+/* ---- the callbacks as the dem library's void driver ---- */
+
+typedef struct drv_ctx {
+  run_model *m;
+  doline_progress *pg;
+  const char *method;
+} drv_ctx;
+
+static int drv_equilibrate(void *ctx, double ratio, int64_t max_steps, double *ratio_out, int64_t *steps)
+{
+  drv_ctx *d = ctx;
+  return d->m->equilibrate(d->m, ratio, max_steps, ratio_out, steps);
+}
+
+static int drv_changed(void *ctx)
+{
+  drv_ctx *d = ctx;
+  return d->m->changed ? d->m->changed(d->m) : DOLINE_OK;
+}
+
+static void drv_progress(void *ctx, int k, int n)
+{
+  drv_ctx *d = ctx;
+  doline_progress_field(d->pg, "stage", "%s %d/%d", d->method, k, n);
+  doline_progress_update(d->pg, k);
+}
+
+/* ---- bulk properties ---- */
+
+/* Circles at the cavity depth, halfway between the cavity and the box sides, radius as large
+ * as fits (at most 10 m), so they see neither the walls nor the cavity's own disturbance
+ * (they are measured before the void anyway). */
+static int measure_circles(run_model *m, double yc, bulk *b)
+{
+  const run_setup *s = m->s;
+  double xl = s->ap.x0, xr = s->ap.x0 + s->ap.width, xv = s->void_x, rmax = s->ap.rmax;
+  double cxs[2] = {0.5 * (xl + xv - s->void_radius), 0.5 * (xr + xv + s->void_radius)};
+  double gapw = fmin(cxs[0] - xl, xr - cxs[1]) - 2 * rmax;          /* to the wall */
+  double gapv = fmin(xv - s->void_radius - cxs[0], cxs[1] - xv - s->void_radius); /* to the cavity */
+  double rc = fmin(fmin(gapw, gapv), fmin(10.0, 0.5 * (m->y_surface - yc)));
+  rc = fmin(rc, yc - s->ap.y0 - 2 * rmax);
+  if (!(rc >= 3 * rmax))
+    return doline_error(DOLINE_ERANGE, "the measurement circles at the cavity depth would be %.3g m across, less than 3 particles; allowed: a wider DEM box", 2 * rc);
+  double xc[2] = {cxs[0], cxs[1]}, ycs[2] = {yc, yc}, rcs[2] = {rc, rc};
+  dem_mcircle out[2];
+  int rc_ = dem_measure_circles(m->sim, 2, xc, ycs, rcs, out);
+  if (rc_)
+    return rc_;
+  b->ncircles = 2;
+  b->rc = rc;
+  double rho = s->mat[s->ap.material].mat.density, g = s->gravity, h = m->y_surface - yc;
+  for (int k = 0; k < 2; k++) {
+    b->porosity += 0.5 * out[k].porosity;
+    b->sxx += 0.5 * out[k].sxx;
+    b->syy += 0.5 * out[k].syy;
+    doline_log_info("measurement circle %d at (%.2f, %.2f) m, r = %.2f m: %d particles, porosity %.4f, sxx %.4g kPa, syy %.4g kPa (compression negative)",
+                    k, xc[k], yc, rc, out[k].nparticles, out[k].porosity, out[k].sxx / 1e3, out[k].syy / 1e3);
+  }
+  /* The material of the circles: the layer at the cavity depth. */
+  for (int l = 0; l < s->nlayers; l++)
+    if (h >= s->layer[l].top && h < s->layer[l].bottom)
+      rho = s->mat[s->layer[l].material].mat.density;
+  b->k0 = b->sxx / b->syy;
+  b->rho_por = rho * (1.0 - b->porosity);
+  b->rho_stress = g > 0 ? -b->syy / (g * h) : NAN;
+  return DOLINE_OK;
+}
+
+/* E and nu: dem_rocktest_stiffness on a bonded sample of the cavity depth's material. */
+static int measure_stiffness(run_model *m, double yc, bulk *b)
+{
+  const run_setup *s = m->s;
+  double h = m->y_surface - yc;
+  int mi = s->ap.material;
+  for (int l = 0; l < s->nlayers; l++)
+    if (h >= s->layer[l].top && h < s->layer[l].bottom)
+      mi = s->layer[l].material;
+  const run_material *rm = &s->mat[mi];
+  dem_rocktest_params tp;
+  dem_rocktest_params_default(&tp);
+  double rmean = 0.5 * (rm->rmin + rm->rmax);
+  tp.width = fmax(10.0, 30 * rmean);
+  tp.height = fmax(8.0, 24 * rmean);
+  tp.rmin = rm->rmin;
+  tp.rmax = rm->rmax;
+  tp.porosity = rm->porosity;
+  tp.gap_frac = rm->gap / rm->rmin;
+  tp.wall_emod = rm->wall_emod;
+  tp.wall_friction = rm->wall_friction;
+  tp.damping = rm->damping;
+  tp.settle_gravity = s->gravity > 0 ? s->gravity : 9.81;
+  tp.nthreads = 1;
+  b->pressure = 0.5 * (b->sxx + b->syy);
+  b->strain = RUN_STIFFNESS_STRAIN;
+  double t0 = run_now();
+  dem_rocktest_sample smp;
+  memset(&smp, 0, sizeof smp);
+  int rc = dem_rocktest_sample_generate(&rm->mat, &tp, (unsigned long)s->seed, &smp);
+  dem_stiffness st;
+  if (!rc)
+    rc = dem_rocktest_stiffness(&rm->mat, &smp, &tp, b->pressure, b->strain, &st);
+  b->sample_particles = smp.n;
+  dem_rocktest_sample_free(&smp);
+  b->t_stiffness = run_now() - t0;
+  if (rc)
+    return doline_error_prefix(rc, "the stiffness test of [material.%s]: ", rm->name);
+  b->E2d = st.el.E2d;
+  b->nu2d = st.el.nu2d;
+  b->E_ps = st.el.E_ps;
+  b->nu_ps = st.el.nu_ps;
+  b->stiffness_ok = isfinite(b->E2d) && b->E2d > 0 && isfinite(b->nu2d) && b->nu2d > -1 && b->nu2d < 1;
+  doline_log_info("stiffness test of [material.%s]: %g m x %g m sample, %d particles, confined at %.4g kPa, strain %g: E2D %.4g GPa, nu2D %.4f; plane strain E %.4g GPa, nu %.4f (%.1f s)",
+                  rm->name, tp.width, tp.height, b->sample_particles, b->pressure / 1e3, b->strain, b->E2d / 1e9,
+                  b->nu2d, b->E_ps / 1e9, b->nu_ps, b->t_stiffness);
+  if (!b->stiffness_ok)
+    return doline_error(DOLINE_ERANGE, "the stiffness test of [material.%s] gave E2D %g Pa, nu2D %g: not an elastic solid",
+                        rm->name, b->E2d, b->nu2d);
+  return DOLINE_OK;
+}
+
+/* ---- the profile ---- */
+
+typedef struct profile {
+  size_t n;
+  double *x, *pts;   /* samples; 2n + 2 evaluation points: samples, mid-points, the axis */
+  double *u[NP], *du[NP];
+  double axis_uy[NP];
+  int have[NP];
+} profile;
+
+static void profile_free(profile *p)
+{
+  free(p->x);
+  free(p->pts);
+  for (int k = 0; k < NP; k++) {
+    free(p->u[k]);
+    free(p->du[k]);
+  }
+}
+
+/* u at the 2n + 2 points (ux, uy pairs) -> samples and dU = U(x + dx/2) - U(x - dx/2) per dx
+ * (bem-bench: mid-points clamped to the box edge, differences scaled to the spacing). */
+static void split(const profile *p, const double *v, double dx, int k)
+{
+  size_t n = p->n;
+  const double *s = p->pts + n;
+  for (size_t i = 0; i < n; i++) {
+    double scale = dx / (s[i + 1] - s[i]);
+    p->u[k][2 * i] = v[2 * i];
+    p->u[k][2 * i + 1] = v[2 * i + 1];
+    p->du[k][2 * i] = scale * (v[2 * (n + i + 1)] - v[2 * (n + i)]);
+    p->du[k][2 * i + 1] = scale * (v[2 * (n + i + 1) + 1] - v[2 * (n + i) + 1]);
+  }
+}
+
+static int bem_run(const bem_benchmark_params *bp, const profile *p, double xv, double *v, double *ux, double *uy,
+                   bem_info *info)
+{
+  size_t np = 2 * p->n + 2;
+  double *xs = malloc(np * sizeof *xs);
+  if (!xs)
+    return doline_error(DOLINE_ENOMEM, "out of memory");
+  for (size_t i = 0; i < np; i++)
+    xs[i] = p->pts[i] - xv; /* the benchmark's cavity is on its axis */
+  int rc = bem_benchmark_surface(bp, BEM_MODE_BOX, BEM_LOAD_GRAVITY, xs, np, ux, uy, info);
+  for (size_t i = 0; !rc && i < np; i++) {
+    v[2 * i] = ux[i];
+    v[2 * i + 1] = uy[i];
+  }
+  free(xs);
+  return rc;
+}
+
+/* max |a - b| over the near field, component comp. */
+static double near_diff(const profile *p, const double *a, const double *b, int comp, double xv)
+{
+  double d = 0;
+  for (size_t i = 0; i < p->n; i++)
+    if (fabs(p->x[i] - xv) <= RUN_NEAR_FIELD && isfinite(a[2 * i + comp]))
+      d = fmax(d, fabs(a[2 * i + comp] - b[2 * i + comp]));
+  return d;
+}
+
+static double peak_abs(const profile *p, const double *a, int comp, int down)
+{
+  double v = 0;
+  for (size_t i = 0; i < p->n; i++)
+    v = fmax(v, down ? -a[2 * i + comp] : fabs(a[2 * i + comp]));
+  return v;
+}
+
+static int write_outputs(const run_model *m, const profile *p, const bulk *b, const dem_void_report *vr,
+                         const double near[2][2], const double peaks[2][2], doline_h5 *h5, const char *dir,
+                         const run_results *res)
+{
+  const run_setup *s = m->s;
+  int rc;
+  /* /bulk */
+  {
+    const char *names[] = {"circles", "circle_radius", "porosity", "sxx", "syy", "k0", "bulk_density",
+                           "bulk_density_stress", "pressure", "strain", "sample_particles", "E2d", "nu2d", "E_ps",
+                           "nu_ps", "stiffness_seconds"};
+    const char *units[] = {"1", "m", "1", "Pa", "Pa", "1", "kg/m^3", "kg/m^3", "Pa", "1", "1", "Pa", "1", "Pa", "1", "s"};
+    double row[] = {b->ncircles, b->rc, b->porosity, b->sxx, b->syy, b->k0, b->rho_por, b->rho_stress, b->pressure,
+                    b->strain, b->sample_particles, b->E2d, b->nu2d, b->E_ps, b->nu_ps, b->t_stiffness};
+    rc = doline_h5_table_create(h5, "/bulk", sizeof row / sizeof row[0], names, units);
+    if (!rc)
+      rc = doline_h5_table_append(h5, "/bulk", row);
+    if (!rc)
+      rc = doline_h5_set_attr(h5, "/bulk", "description",
+                              "bulk properties measured in the assembly: porosity, stresses (compression negative), K0 = sxx/syy, bulk density (1 - n) rho and -syy / (g h) from measurement circles at the cavity depth before the void; E, nu: dem_rocktest_stiffness of a bonded sample of the same material confined at (sxx + syy)/2, strain 'strain' (2-D pair and plane-strain equivalents nu = nu2D/(1+nu2D), E = E2D (1 - nu^2))");
+    if (rc)
+      return rc;
+  }
+  /* /profile and the CSV: x, then u of each model, then du of each model. */
+  int ncol = 1 + 4 * NP;
+  char nbuf[4 * NP][24];
+  const char *names[1 + 4 * NP], *units[1 + 4 * NP];
+  names[0] = "x";
+  for (int k = 0; k < NP; k++) {
+    snprintf(nbuf[2 * k], sizeof nbuf[0], "ux_%s", pname[k]);
+    snprintf(nbuf[2 * k + 1], sizeof nbuf[0], "uy_%s", pname[k]);
+    snprintf(nbuf[2 * NP + 2 * k], sizeof nbuf[0], "dux_%s", pname[k]);
+    snprintf(nbuf[2 * NP + 2 * k + 1], sizeof nbuf[0], "duy_%s", pname[k]);
+  }
+  for (int k = 0; k < 4 * NP; k++)
+    names[1 + k] = nbuf[k];
+  for (int k = 0; k < ncol; k++)
+    units[k] = "m";
+  rc = doline_h5_table_create(h5, "/profile", (size_t)ncol, names, units);
+  if (!rc)
+    rc = doline_h5_set_attr(h5, "/profile", "description",
+                            "excavation-induced ground-surface displacement from the reference state (bonded equilibrium before the void): u at x, du = U(x + dx/2) - U(x - dx/2); x to the right from the box centre, y up; "
+                            "dem: the surface particle line averaged over +-2 mean diameters; bem2d: BEM box with the measured 2-D pair E2D, nu2D; bemps: with the plane-strain equivalents; kirsch, mindlin: with the plane-strain pair; all with the measured K0 and bulk density");
+  double row[1 + 4 * NP];
+  for (size_t i = 0; i < p->n && !rc; i++) {
+    row[0] = p->x[i];
+    for (int k = 0; k < NP; k++) {
+      row[1 + 2 * k] = p->u[k][2 * i];
+      row[2 + 2 * k] = p->u[k][2 * i + 1];
+      row[1 + 2 * NP + 2 * k] = p->du[k][2 * i];
+      row[2 + 2 * NP + 2 * k] = p->du[k][2 * i + 1];
+    }
+    rc = doline_h5_table_append(h5, "/profile", row);
+  }
+  /* /comparison: near-field agreement of the DEM with each BEM */
+  if (!rc) {
+    const char *cn[] = {"model", "max_duy", "max_dux", "peak_subsidence", "peak_ux", "rel_uy", "rel_ux"};
+    const char *cu[] = {"1", "m", "m", "m", "m", "1", "1"};
+    rc = doline_h5_table_create(h5, "/comparison", 7, cn, cu);
+    for (int k = 0; k < 2 && !rc; k++) {
+      double r2[7] = {k, near[k][1], near[k][0], peaks[k][1], peaks[k][0], near[k][1] / peaks[k][1], near[k][0] / peaks[k][0]};
+      rc = doline_h5_table_append(h5, "/comparison", r2);
+    }
+    if (!rc)
+      rc = doline_h5_set_attr(h5, "/comparison", "description",
+                              "near field |x - x_void| <= 40 m: max |DEM - BEM| of Uy and Ux, the BEM's peak subsidence and peak |Ux| over the whole profile, and their ratios; model 0: BEM with the 2-D pair (E2D, nu2D), 1: with the plane-strain equivalents");
+  }
+  double rrow[RUN_NRESULTS];
+  run_results_to_row(res, rrow);
+  if (!rc)
+    rc = doline_h5_table_create(h5, "/results", RUN_NRESULTS, run_result_names, run_result_units);
+  if (!rc)
+    rc = doline_h5_table_append(h5, "/results", rrow);
+  char a[256];
+  const char *better = near[0][1] / peaks[0][1] + near[0][0] / peaks[0][0] <= near[1][1] / peaks[1][1] + near[1][0] / peaks[1][0]
+                           ? "2-D pair (E2D, nu2D)"
+                           : "plane-strain equivalents";
+  struct { const char *k; double v; } at[] = {
+    {"nearfield_uy_bem2d", near[0][1] / peaks[0][1]}, {"nearfield_ux_bem2d", near[0][0] / peaks[0][0]},
+    {"nearfield_uy_bemps", near[1][1] / peaks[1][1]}, {"nearfield_ux_bemps", near[1][0] / peaks[1][0]},
+    {"E2d", b->E2d}, {"nu2d", b->nu2d}, {"E_ps", b->E_ps}, {"nu_ps", b->nu_ps}, {"k0", b->k0},
+    {"bulk_density", b->rho_por}, {"porosity", b->porosity}, {"particles_removed", vr->removed},
+    {"void_seconds", vr->seconds}, {"void_steps", (double)vr->steps}, {"void_equilibria", vr->rounds},
+    {"void_ratio", vr->ratio}, {"void_converged", vr->converged}};
+  for (size_t k = 0; !rc && k < sizeof at / sizeof at[0]; k++) {
+    snprintf(a, sizeof a, "%.10g", at[k].v);
+    rc = doline_h5_set_attr(h5, "/results", at[k].k, a);
+  }
+  if (!rc)
+    rc = doline_h5_set_attr(h5, "/results", "better_moduli", better);
+  if (!rc)
+    rc = doline_h5_set_attr(h5, "/results", "method", s->method);
+  if (rc)
+    return rc;
+
+  char path[4200];
+  snprintf(path, sizeof path, "%s/%s", dir, RUN_CSV);
+  doline_atomic *at_ = NULL;
+  if ((rc = doline_atomic_begin(path, &at_, NULL)))
+    return rc;
+  FILE *f = doline_atomic_stream(at_);
+  for (int k = 0; k < ncol; k++)
+    fprintf(f, "%s%s", k ? "," : "", names[k]);
+  fputc('\n', f);
+  for (size_t i = 0; i < p->n; i++) {
+    fprintf(f, "%.10g", p->x[i]);
+    for (int k = 0; k < NP; k++)
+      fprintf(f, ",%.10e,%.10e", p->u[k][2 * i], p->u[k][2 * i + 1]);
+    for (int k = 0; k < NP; k++)
+      fprintf(f, ",%.10e,%.10e", p->du[k][2 * i], p->du[k][2 * i + 1]);
+    fputc('\n', f);
+  }
+  if (ferror(f)) {
+    doline_atomic_abort(at_);
+    return doline_error(DOLINE_EIO, "%s: write error", path);
+  }
+  if ((rc = doline_atomic_commit(at_)))
+    return rc;
+
+  snprintf(path, sizeof path, "%s/%s", dir, RUN_PNG);
+  const char *name = "";
+  doline_case_get_string(s->c, "case", "name", &name);
+  char title[512], l0[80], l1[80], l2[80];
+  snprintf(title, sizeof title, "%s: %s cavity r = %g m at h = %g m, DEM (%d particles) vs BEM box with measured E, nu, K0 = %.3f",
+           name, s->method, s->void_radius, s->void_depth, m->assembly.particles, b->k0);
+  snprintf(l0, sizeof l0, "DEM (%s)", s->method);
+  snprintf(l1, sizeof l1, "BEM E2D %.3g GPa, nu2D %.3f", b->E2d / 1e9, b->nu2d);
+  snprintf(l2, sizeof l2, "BEM plane strain %.3g GPa, %.3f", b->E_ps / 1e9, b->nu_ps);
+  const char *labels[NP] = {l0, l1, l2, "Kirsch (plane strain)", "Mindlin (plane strain)"};
+  const double *u[NP], *du[NP];
+  for (int k = 0; k < NP; k++) {
+    u[k] = p->u[k];
+    du[k] = p->du[k];
+  }
+  return run_plot_profiles(path, title, p->n, p->x, NP, u, du, labels);
+}
+
+int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progress *pg, run_results *res)
+{
+  const run_setup *s = m->s;
+  dem_void_method method = !strcmp(s->method, "M1")   ? DEM_VOID_M1
+                           : !strcmp(s->method, "M2") ? DEM_VOID_M2
+                           : !strcmp(s->method, "M3") ? DEM_VOID_M3
+                           : !strcmp(s->method, "M4") ? DEM_VOID_M4
+                                                      : 0;
+  if (!method || !s->circle)
+    return doline_error(DOLINE_EINVAL, "[void] method = %s shape %s: run_void_execute installs M1-M4 circles", s->method,
+                        s->circle ? "circle" : "half-ellipse");
+  double yc = m->y_surface - s->void_depth;
+  dem_zone z = {.kind = DEM_ZONE_CIRCLE, .cx = s->void_x, .cy = yc, .a = s->void_radius};
+  bulk b;
+  memset(&b, 0, sizeof b);
+  profile p;
+  memset(&p, 0, sizeof p);
+  double *v = NULL, *ux = NULL, *uy = NULL;
+  int rc = m->reset_reference(m);
+  if (!rc)
+    rc = measure_circles(m, yc, &b);
+  if (rc)
+    goto out;
+  doline_log_info("bulk at the cavity depth (%g m): porosity %.4f, K0 %.4f, bulk density %.1f kg/m^3 ((1 - n) rho), %.1f kg/m^3 (-syy / g h)",
+                  s->void_depth, b.porosity, b.k0, b.rho_por, b.rho_stress);
+
+  /* The void. */
+  dem_void_params vp;
+  dem_void_params_default(&vp);
+  vp.increments = s->deletion_steps;
+  vp.reductions = s->reduction_steps;
+  vp.factor = s->reduction_factor;
+  vp.ratio = s->round_ratio;
+  vp.max_steps = s->round_max_steps;
+  drv_ctx dc = {m, pg, s->method};
+  dem_void_driver drv = {drv_equilibrate, drv_changed, drv_progress, &dc};
+  dem_void_report vr;
+  doline_progress_field(pg, "stage", "%s", s->method);
+  rc = dem_void_install(m->sim, &z, method, &vp, &drv, &vr);
+  doline_log_info("void %s: %d particles %s, area %.4f m^2 (%.4f of the circle), %d bonds removed, %d equilibria, %lld steps, last ratio %.3g%s, %.2f s",
+                  s->method, vr.removed, method <= DEM_VOID_M2 ? "deleted" : "reduced", vr.area,
+                  vr.area / (M_PI * s->void_radius * s->void_radius), vr.bonds_removed, vr.rounds, (long long)vr.steps,
+                  vr.ratio, vr.converged ? "" : " (NOT converged)", vr.seconds);
+  if (rc == DOLINE_ENOCONV) {
+    doline_log_warn("%s; the profile is of the state reached", doline_errmsg());
+    doline_error_clear();
+    rc = DOLINE_OK;
+  }
+  if (rc)
+    goto out;
+  res->removed_volume = vr.area * 1.0; /* unit thickness */
+
+  /* Samples (bem-bench's): x = xc - w .. xc + w about the box centre, mid-points clamped. */
+  double dx = s->profile_spacing;
+  double xmax = s->profile_half_width > 0 ? s->profile_half_width : 0.5 * (m->x_max - m->x_min);
+  double xcen = 0.5 * (m->x_min + m->x_max), edge = 0.5 * (m->x_max - m->x_min);
+  p.n = (size_t)(2 * xmax / dx + 0.5) + 1;
+  size_t np = 2 * p.n + 2;
+  p.x = malloc(p.n * sizeof *p.x);
+  p.pts = malloc(np * sizeof *p.pts);
+  v = malloc(2 * np * sizeof *v);
+  ux = malloc(np * sizeof *ux);
+  uy = malloc(np * sizeof *uy);
+  rc = p.x && p.pts && v && ux && uy ? DOLINE_OK : doline_error(DOLINE_ENOMEM, "out of memory for %zu samples", p.n);
+  for (int k = 0; k < NP && !rc; k++) {
+    p.u[k] = malloc(2 * p.n * sizeof(double));
+    p.du[k] = malloc(2 * p.n * sizeof(double));
+    if (!p.u[k] || !p.du[k])
+      rc = doline_error(DOLINE_ENOMEM, "out of memory for %zu samples", p.n);
+  }
+  if (rc)
+    goto out;
+  for (size_t i = 0; i < p.n; i++)
+    p.pts[i] = p.x[i] = xcen - xmax + (double)i * dx;
+  for (size_t j = 0; j <= p.n; j++)
+    p.pts[p.n + j] = fmin(xcen + edge, fmax(xcen - edge, xcen - xmax - 0.5 * dx + (double)j * dx));
+  p.pts[np - 1] = s->void_x;
+  if ((rc = m->surface(m, p.pts, np, v)))
+    goto out;
+  split(&p, v, dx, P_DEM);
+  p.axis_uy[P_DEM] = v[2 * (np - 1) + 1];
+
+  /* E, nu of the material, then the continuum solutions with the measured constants. */
+  doline_progress_field(pg, "stage", "stiffness test");
+  if ((rc = measure_stiffness(m, yc, &b)))
+    goto out;
+  doline_progress_field(pg, "stage", "BEM");
+  bem_benchmark_params bp;
+  bem_benchmark_defaults(&bp);
+  bp.radius = s->void_radius;
+  bp.depth = s->void_depth;
+  bp.width = m->x_max - m->x_min;
+  bp.height = s->hybrid ? s->height : m->y_surface - s->ap.y0;
+  bp.K0 = b.k0;
+  bp.rho = b.rho_por;
+  bp.g = s->gravity;
+  double dh = 4;
+  long long ne = 64;
+  doline_case_get_double(s->c, "bem", "fixed_depth_ratio", &dh);
+  doline_case_get_int(s->c, "bem", "cavity_elements", &ne);
+  bp.dh = dh;
+  bp.elements = (int)ne;
+  bem_info info;
+  for (int k = P_BEM2D; k <= P_BEMPS && !rc; k++) {
+    bp.E = k == P_BEM2D ? b.E2d : b.E_ps;
+    bp.nu = k == P_BEM2D ? b.nu2d : b.nu_ps;
+    if (!(bp.nu >= 0 && bp.nu < 0.5)) {
+      rc = doline_error(DOLINE_ERANGE, "measured Poisson ratio %g (%s) outside [0, 0.5) of the BEM", bp.nu, pname[k]);
+      break;
+    }
+    if (!(rc = bem_run(&bp, &p, s->void_x, v, ux, uy, &info))) {
+      split(&p, v, dx, k);
+      p.axis_uy[k] = v[2 * (np - 1) + 1];
+      doline_log_info("BEM box (%s: E %.4g GPa, nu %.4f, K0 %.4f, rho %.1f kg/m^3): %zu unknowns, %.2f s", pname[k],
+                      bp.E / 1e9, bp.nu, bp.K0, bp.rho, info.nunknowns, info.t_assemble + info.t_solve);
+    }
+  }
+  if (!rc) {
+    /* Kirsch and Mindlin with the plane-strain pair (both are plane-strain solutions). */
+    bem_analytic_params ap;
+    bem_analytic_params_from_benchmark(&bp, &ap);
+    double *xs = malloc(np * sizeof *xs);
+    bem_analytic_mindlin *md = NULL;
+    rc = xs ? DOLINE_OK : doline_error(DOLINE_ENOMEM, "out of memory");
+    for (size_t i = 0; !rc && i < np; i++)
+      xs[i] = p.pts[i] - s->void_x;
+    if (!rc)
+      rc = bem_analytic_kirsch_surface(&ap, np, xs, ux, uy);
+    for (size_t i = 0; !rc && i < np; i++) {
+      v[2 * i] = ux[i];
+      v[2 * i + 1] = uy[i];
+    }
+    if (!rc)
+      split(&p, v, dx, P_KIRSCH);
+    if (!rc)
+      rc = bem_analytic_mindlin_create(&ap, 0, &md);
+    if (!rc)
+      rc = bem_analytic_mindlin_surface(md, np, xs, ux, uy);
+    for (size_t i = 0; !rc && i < np; i++) {
+      v[2 * i] = ux[i];
+      v[2 * i + 1] = uy[i];
+    }
+    if (!rc)
+      split(&p, v, dx, P_MINDLIN);
+    bem_analytic_mindlin_destroy(md);
+    free(xs);
+    if (rc)
+      doline_error_prefix(rc, "analytical solutions: ");
+  }
+  if (rc)
+    goto out;
+
+  /* Results (the DEM's) and the near-field agreement. */
+  res->uy_axis = p.axis_uy[P_DEM];
+  res->peak_subsidence = res->peak_uplift = res->peak_ux = 0;
+  for (size_t i = 0; i < p.n; i++) {
+    double uyi = p.u[P_DEM][2 * i + 1], uxi = p.u[P_DEM][2 * i];
+    if (-uyi > res->peak_subsidence) {
+      res->peak_subsidence = -uyi;
+      res->x_peak_subsidence = p.x[i];
+    }
+    if (uyi > res->peak_uplift)
+      res->peak_uplift = uyi;
+    if (fabs(uxi) > res->peak_ux)
+      res->peak_ux = fabs(uxi);
+  }
+  double near[2][2], peaks[2][2];
+  for (int k = 0; k < 2; k++) {
+    const double *bu = p.u[P_BEM2D + k];
+    near[k][0] = near_diff(&p, p.u[P_DEM], bu, 0, s->void_x);
+    near[k][1] = near_diff(&p, p.u[P_DEM], bu, 1, s->void_x);
+    peaks[k][0] = peak_abs(&p, bu, 0, 0);
+    peaks[k][1] = peak_abs(&p, bu, 1, 1);
+    doline_log_info("near field |x| <= %g m, DEM vs BEM %s: max |dUy| %.4g mm = %.1f %% of the BEM peak subsidence %.4g mm; max |dUx| %.4g mm = %.1f %% of the BEM peak |Ux| %.4g mm",
+                    RUN_NEAR_FIELD, k ? "(plane-strain equivalents)" : "(2-D pair)", 1e3 * near[k][1],
+                    100 * near[k][1] / peaks[k][1], 1e3 * peaks[k][1], 1e3 * near[k][0], 100 * near[k][0] / peaks[k][0],
+                    1e3 * peaks[k][0]);
+  }
+  double rho_p = s->mat[s->ap.material].mat.density;
+  doline_log_info("removed weight %.4g kN/m (particles, %.1f kg/m^3) vs %.4g kN/m of the BEM's bulk circle; DEM Uy above the cavity %.4f mm, BEM %.4f mm (2-D pair), %.4f mm (plane strain)",
+                  rho_p * s->gravity * vr.area / 1e3, rho_p,
+                  b.rho_por * s->gravity * M_PI * s->void_radius * s->void_radius / 1e3, 1e3 * p.axis_uy[P_DEM],
+                  1e3 * p.axis_uy[P_BEM2D], 1e3 * p.axis_uy[P_BEMPS]);
+  doline_progress_field(pg, "stage", "writing");
+  rc = write_outputs(m, &p, &b, &vr, (const double(*)[2])near, (const double(*)[2])peaks, h5, dir, res);
+out:
+  profile_free(&p);
+  free(v);
+  free(ux);
+  free(uy);
+  return rc;
+}
