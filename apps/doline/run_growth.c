@@ -1,13 +1,807 @@
-/* [void] method = growth of doline run (run_model.h): being built under issue 8; until then it refuses. */
-#include "run_model.h"
+/* [void] method = growth of doline run (run_model.h): subrosion rounds (paper B5.1, DESIGN 3).
+ *
+ * Round i: the vertical half-ellipse of fixed linear eccentricity e with its flat side at the
+ * zone depth below m->y_surface grows until the particles inside reach f(i) A0 of area, which
+ * are deleted (dem_subrosion_step); m->changed; m->equilibrate to [equilibrium] round_ratio
+ * within round_max_steps (a cap reached is logged and recorded, the run goes on). Then the
+ * round is measured (run_growth_int.h columns) and written: a row of /rounds, rounds.csv, the
+ * surface displacements /profiles/rNNNN, pictures on the snapshot rounds. Stop at
+ * max_removed_volume, max_rounds, rounds_after_collapse rounds after the onset, or when the
+ * half plane above the zone's flat side holds less than the round's area.
+ *
+ * Definitions (README "Sinkhole growth"):
+ *  - surface motion of a round: largest |du| of the surface samples within
+ *    max(5 m, depth/2, a) of the zone's axis; subsurface motion: largest |du| of the marker
+ *    particles on three verticals above the zone (axis and +-2 m, every 2 m, from 1 m above
+ *    the first zone's crown to 2 m below the surface); collapse onset (DESIGN 3, paper 3.4):
+ *    the first round in which both exceed [void] collapse_threshold;
+ *  - cavity (dem_sinkhole.h): the connected empty region around the zone; sustained when it is
+ *    closed (not open to the surface) and its empty area is at least half of the particle area
+ *    removed so far (the removed volume has not been filled by the surrounding material);
+ *  - T/D (paper 2.3): sustained cavity: T/D_cav = roof (surface above the crown minus the
+ *    crown) / cavity width; otherwise T/D_col = T / D_col with T the thickness of the cover
+ *    above the zone's layer when that layer is buried under another material (the "strong
+ *    material" of the layered models), else the overburden above the zone's crown, and D_col
+ *    the width of the particles displaced more than collapse_threshold since the reference,
+ *    in a 3 m band at depth T (dem_destabilised_width, 1 m bins);
+ *  - De, Di: cpl_depression_measure of the surface uy profile with [output]
+ *    depression_threshold, every round; De/Di only where De >= collapse_threshold (a shallower
+ *    depression is elastic settlement, not a sinkhole); the stages of Table 6 (100, 160, 220 m^3) by linear
+ *    interpolation between the rounds bracketing the volume (NAN when the run stopped before). */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "doline/coupling.h"
+#include "doline/dem_measure.h"
+#include "doline/dem_output.h"
+#include "doline/dem_sinkhole.h"
+#include "doline/plot.h"
+#include "run_growth_int.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#define GROWTH_NSTAGES 3
+static const double stage_volume[GROWTH_NSTAGES] = {100.0, 160.0, 220.0}; /* m^3, Table 6 */
+
+static const char *const col_base[GR_CIRCLES] = {
+  "round", "target_area", "removed_area", "removed_particles", "removed_volume", "zone_a", "zone_b",
+  "zone_top_depth", "cavity_found", "cavity_open", "cavity_area", "cavity_height", "cavity_width",
+  "cavity_roof_depth", "cavity_roof", "cavity_sustained", "surface_motion", "subsurface_motion",
+  "collapse", "breaks_tension", "breaks_shear", "breaks_tension_total", "breaks_shear_total",
+  "bonds", "uy_axis", "peak_subsidence", "subsurface_uy_mid", "subsurface_subsidence_max",
+  "De", "Di", "De_Di", "T", "D_col", "TD_cav", "TD_col", "steps", "ratio", "capped",
+  "time", "wall"};
+static const char *const unit_base[GR_CIRCLES] = {
+  "1", "m^2", "m^2", "1", "m^3", "m", "m", "m", "1", "1", "m^2", "m", "m", "m", "m", "1", "m",
+  "m", "1", "1", "1", "1", "1", "1", "m", "m", "m", "m", "m", "m", "1", "m", "m", "1", "1", "1",
+  "1", "1", "s", "s"};
+static const char *const circ_part[4] = {"sxx", "syy", "sxy", "tau_max"};
+
+typedef struct growth_ctx {
+  run_model *m;
+  const run_setup *s;
+  doline_h5 *h5;
+  const char *dir;
+  char *names[GR_NCOL];
+  const char *units[GR_NCOL];
+  FILE *csv;
+  double xc, yf;           /* zone axis and flat side, m */
+  double rmin;             /* smallest radius of the materials, m */
+  double cx[GROWTH_NCIRCLES], cy[GROWTH_NCIRCLES], cr[GROWTH_NCIRCLES];
+  double T_cover;          /* m: cover thickness above the zone's layer (0: uniform) */
+  double win[4];           /* picture window x0, x1, y0, y1 */
+  double t0;               /* wall clock at the start */
+  int64_t break0;          /* breaks before the first round */
+  growth_state st;
+} growth_ctx;
+
+static void state_free(growth_state *st)
+{
+  free(st->rows), free(st->ref_id), free(st->ref_x), free(st->ref_y);
+  free(st->prof_x), free(st->prof_u), free(st->mark_id), free(st->mark_u);
+  memset(st, 0, sizeof *st);
+}
+
+static void ctx_free(growth_ctx *g)
+{
+  for (int k = 0; k < GR_NCOL; k++)
+    free(g->names[k]);
+  if (g->csv)
+    fclose(g->csv);
+  state_free(&g->st);
+}
+
+static int mkdir_p1(const char *path)
+{
+  if (mkdir(path, 0777) && errno != EEXIST)
+    return doline_error(DOLINE_EIO, "%s: cannot create the directory: %s", path, strerror(errno));
+  return DOLINE_OK;
+}
+
+static int ctx_columns(growth_ctx *g)
+{
+  for (int k = 0; k < GR_CIRCLES; k++) {
+    g->names[k] = strdup(col_base[k]);
+    g->units[k] = unit_base[k];
+  }
+  for (int c = 0; c < GROWTH_NCIRCLES; c++)
+    for (int q = 0; q < 4; q++) {
+      char b[32];
+      snprintf(b, sizeof b, "c%d_%s", c, circ_part[q]);
+      g->names[GR_CIRCLES + 4 * c + q] = strdup(b);
+      g->units[GR_CIRCLES + 4 * c + q] = "Pa";
+    }
+  for (int k = 0; k < GR_NCOL; k++)
+    if (!g->names[k])
+      return doline_error(DOLINE_ENOMEM, "growth: cannot allocate the column names");
+  return DOLINE_OK;
+}
+
+/* Reference positions of every particle (ascending IDs, as dem_particle_ids gives them). */
+static int take_reference(growth_ctx *g)
+{
+  growth_state *st = &g->st;
+  int n = dem_particle_count(g->m->sim);
+  st->nref = n;
+  st->ref_id = malloc(sizeof(int) * (size_t)(n + 1));
+  st->ref_x = malloc(sizeof(double) * (size_t)(n + 1));
+  st->ref_y = malloc(sizeof(double) * (size_t)(n + 1));
+  if (!st->ref_id || !st->ref_x || !st->ref_y)
+    return doline_error(DOLINE_ENOMEM, "growth: cannot allocate the reference of %d particles", n);
+  int rc;
+  if ((rc = dem_particle_ids(g->m->sim, st->ref_id)) ||
+      (n && ((rc = dem_get_field(g->m->sim, DEM_X, n, NULL, st->ref_x)) ||
+             (rc = dem_get_field(g->m->sim, DEM_Y, n, NULL, st->ref_y)))))
+    return rc;
+  return DOLINE_OK;
+}
+
+/* Marker particles on three verticals above the zone (axis, +-2 m), every 2 m. */
+static int place_markers(growth_ctx *g, double crown)
+{
+  growth_state *st = &g->st;
+  int cap = 3 * (int)((g->m->y_surface - crown) / 2.0 + 2);
+  st->mark_id = malloc(sizeof(int) * (size_t)(cap + 1));
+  st->mark_u = calloc((size_t)(2 * cap + 2), sizeof(double));
+  if (!st->mark_id || !st->mark_u)
+    return doline_error(DOLINE_ENOMEM, "growth: cannot allocate %d markers", cap);
+  st->nmark = 0;
+  for (double yy = crown + 1.0; yy <= g->m->y_surface - 2.0 && st->nmark < cap; yy += 2.0)
+    for (int k = -1; k <= 1 && st->nmark < cap; k++) {
+      double xy[2] = {g->xc + 2.0 * k, yy};
+      dem_tracker *t = NULL;
+      int rc = dem_tracker_create_near(g->m->sim, 1, xy, &t);
+      if (rc)
+        return rc;
+      int id = dem_tracker_ids(t)[0];
+      dem_tracker_destroy(t);
+      int dup = 0;
+      for (int q = 0; q < st->nmark; q++)
+        dup |= st->mark_id[q] == id;
+      if (!dup)
+        st->mark_id[st->nmark++] = id;
+    }
+  return DOLINE_OK;
+}
+
+/* Displacement of a particle since the reference (NAN when it is gone). */
+static void particle_u(const growth_ctx *g, int id, double *ux, double *uy)
+{
+  dem_particle p;
+  double x0, y0;
+  if (dem_particle_get(g->m->sim, id, &p) != DOLINE_OK || !growth_ref_find(&g->st, id, &x0, &y0)) {
+    *ux = *uy = NAN;
+    return;
+  }
+  *ux = p.x - x0;
+  *uy = p.y - y0;
+}
+
+/* The surface samples of the profile: [x_min, x_max] or +-profile_half_width about the box
+ * centre, every profile_spacing. */
+static int profile_init(growth_ctx *g)
+{
+  growth_state *st = &g->st;
+  double x0 = g->m->x_min, x1 = g->m->x_max, sp = g->s->profile_spacing;
+  if (g->s->profile_half_width > 0) {
+    x0 = fmax(x0, -g->s->profile_half_width);
+    x1 = fmin(x1, g->s->profile_half_width);
+  }
+  int n = (int)floor((x1 - x0) / sp + 1e-9) + 1;
+  if (n < 3)
+    return doline_error(DOLINE_ERANGE, "growth: the surface profile [%g, %g] m at %g m has fewer than 3 samples",
+                        x0, x1, sp);
+  st->nprof = n;
+  st->prof_x = malloc(sizeof(double) * (size_t)n);
+  st->prof_u = calloc((size_t)(2 * n), sizeof(double));
+  if (!st->prof_x || !st->prof_u)
+    return doline_error(DOLINE_ENOMEM, "growth: cannot allocate the profile");
+  double off = 0.5 * ((x1 - x0) - (n - 1) * sp);
+  for (int i = 0; i < n; i++)
+    st->prof_x[i] = x0 + off + i * sp;
+  return DOLINE_OK;
+}
+
+/* T of T/D_col for layered cases: the depth of the top of the zone's layer when a different
+ * material lies above it (the cover of alluvium/salt on mud, paper 3.2), else 0. */
+static double cover_thickness(const run_setup *s, double depth)
+{
+  int k = -1;
+  for (int i = 0; i < s->nlayers; i++)
+    if (depth - 0.5 >= s->layer[i].top && depth - 0.5 < s->layer[i].bottom) {
+      k = i;
+      break;
+    }
+  if (k < 0 || !(s->layer[k].top > 0))
+    return 0.0;
+  for (int i = 0; i < s->nlayers; i++)
+    if (s->layer[i].bottom <= s->layer[k].top + 1e-9 && s->layer[i].material != s->layer[k].material)
+      return s->layer[k].top;
+  return 0.0;
+}
+
+/* Width of the destabilised zone (|u| > threshold since the reference) in a 3 m band at
+ * depth T below m->y_surface. */
+static int destabilised(growth_ctx *g, double T, double *D)
+{
+  dem_sim *sim = g->m->sim;
+  int n = dem_particle_count(sim), rc;
+  int *ids = malloc(sizeof(int) * (size_t)(n + 1));
+  double *x = malloc(sizeof(double) * (size_t)(n + 1)), *y = malloc(sizeof(double) * (size_t)(n + 1)),
+         *u = malloc(sizeof(double) * (size_t)(n + 1));
+  if (!ids || !x || !y || !u) {
+    free(ids), free(x), free(y), free(u);
+    return doline_error(DOLINE_ENOMEM, "growth: cannot allocate %d particles", n);
+  }
+  if (!(rc = dem_particle_ids(sim, ids)) && !(rc = dem_get_field(sim, DEM_X, n, NULL, x)) &&
+      !(rc = dem_get_field(sim, DEM_Y, n, NULL, y))) {
+    for (int i = 0; i < n; i++) {
+      double x0, y0;
+      u[i] = growth_ref_find(&g->st, ids[i], &x0, &y0) ? hypot(x[i] - x0, y[i] - y0) : NAN;
+    }
+    double yb = g->m->y_surface - T, xl, xr;
+    *D = dem_destabilised_width(x, y, u, n, yb - 1.5, yb + 1.5, g->s->collapse_threshold, g->xc, 1.0,
+                                &xl, &xr);
+  }
+  free(ids), free(x), free(y), free(u);
+  return rc;
+}
+
+static int write_csv_header(growth_ctx *g)
+{
+  char path[4200];
+  snprintf(path, sizeof path, "%s/rounds.csv", g->dir);
+  g->csv = fopen(path, "w");
+  if (!g->csv)
+    return doline_error(DOLINE_EIO, "%s: cannot write: %s", path, strerror(errno));
+  for (int k = 0; k < GR_NCOL; k++)
+    fprintf(g->csv, "%s%s [%s]", k ? "," : "", g->names[k], g->units[k]);
+  fputc('\n', g->csv);
+  fflush(g->csv);
+  return DOLINE_OK;
+}
+
+static int append_row(growth_ctx *g, const double *row)
+{
+  growth_state *st = &g->st;
+  if (st->nrows == st->caprows) {
+    int cap = st->caprows ? 2 * st->caprows : 64;
+    double *r = realloc(st->rows, sizeof(double) * GR_NCOL * (size_t)cap);
+    if (!r)
+      return doline_error(DOLINE_ENOMEM, "growth: cannot grow the round table");
+    st->rows = r, st->caprows = cap;
+  }
+  memcpy(st->rows + (size_t)st->nrows * GR_NCOL, row, sizeof(double) * GR_NCOL);
+  st->nrows++;
+  int rc = doline_h5_table_append(g->h5, "/rounds", row);
+  if (rc)
+    return rc;
+  for (int k = 0; k < GR_NCOL; k++)
+    fprintf(g->csv, "%s%.9g", k ? "," : "", row[k]);
+  fputc('\n', g->csv);
+  fflush(g->csv);
+  return doline_h5_flush(g->h5);
+}
+
+/* Pictures of the DEM box now, in dir/pictures. */
+static int pictures(growth_ctx *g, int round, int all)
+{
+  if (!g->s->pictures)
+    return DOLINE_OK;
+  char d[4200], path[4400], title[256];
+  snprintf(d, sizeof d, "%s/pictures", g->dir);
+  int rc = mkdir_p1(d);
+  if (rc)
+    return rc;
+  static const char *const cols[3] = {"material", "displacement", "shear"};
+  for (int k = 0; k < 3; k++) {
+    if (!all && strcmp(cols[k], g->s->picture_colour ? g->s->picture_colour : "displacement"))
+      continue;
+    snprintf(path, sizeof path, "%s/round%04d-%s.png", d, round, cols[k]);
+    const char *name = g->s->c ? doline_case_path(g->s->c) : NULL, *sl = name ? strrchr(name, '/') : NULL;
+    snprintf(title, sizeof title, "%s: round %d, ΔV = %.1f m^3 (%s)", sl ? sl + 1 : name ? name : "growth",
+             round, g->st.removed, cols[k]);
+    if ((rc = growth_picture_write(g->m, &g->st, cols[k], 4.0, g->win[0], g->win[1], g->win[2], g->win[3],
+                                   g->break0, path, title)))
+      return rc;
+  }
+  return DOLINE_OK;
+}
+
+static int snapshot(growth_ctx *g, int round)
+{
+  char grp[64];
+  snprintf(grp, sizeof grp, "/snapshots/%06d", round);
+  dem_snapshot_ref ref = {g->st.nref, g->st.ref_id, g->st.ref_x, g->st.ref_y};
+  return dem_h5_write_snapshot(g->m->sim, g->h5, grp, &ref);
+}
+
+/* De/Di of the profile u (finite points only). */
+static void depression(const growth_ctx *g, const double *u, double *De, double *Di)
+{
+  int n = g->st.nprof, k = 0;
+  double *x = malloc(sizeof(double) * (size_t)n), *uy = malloc(sizeof(double) * (size_t)n);
+  *De = *Di = NAN;
+  if (!x || !uy) {
+    free(x), free(uy);
+    return;
+  }
+  for (int i = 0; i < n; i++)
+    if (isfinite(u[2 * i + 1]))
+      x[k] = g->st.prof_x[i], uy[k++] = u[2 * i + 1];
+  cpl_depression d;
+  int rc = k >= 3 ? cpl_depression_measure(x, uy, (size_t)k, g->s->depression_threshold, &d) : DOLINE_EINVAL;
+  if (rc == DOLINE_OK)
+    *De = d.De, *Di = d.Di;
+  else if (rc == DOLINE_ERANGE && k >= 3) {
+    double mn = 0;
+    for (int i = 0; i < k; i++)
+      mn = fmin(mn, uy[i]);
+    *De = -mn; /* the width is not measurable: the depression reaches the profile's end */
+  }
+  free(x), free(uy);
+}
+
+/* Measures round i into row (after equilibrium). */
+static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t steps, double ratio,
+                   int capped, double *row)
+{
+  growth_state *st = &g->st;
+  const run_setup *s = g->s;
+  run_model *m = g->m;
+  int rc;
+  for (int k = 0; k < GR_NCOL; k++)
+    row[k] = NAN;
+  row[GR_ROUND] = i;
+  row[GR_TARGET] = sr->target;
+  row[GR_AREA] = sr->area;
+  row[GR_REMOVED] = sr->removed;
+  row[GR_VOLUME] = st->removed;
+  row[GR_A] = sr->a;
+  row[GR_B] = sr->b;
+  row[GR_ZONE_TOP] = m->y_surface - (g->yf + sr->b);
+  /* surface */
+  int n = st->nprof;
+  double *u = malloc(sizeof(double) * 2 * (size_t)n);
+  if (!u)
+    return doline_error(DOLINE_ENOMEM, "growth: cannot allocate the profile");
+  if ((rc = m->surface(m, st->prof_x, (size_t)n, u))) {
+    free(u);
+    return rc;
+  }
+  double near = fmax(5.0, fmax(0.5 * s->void_depth, sr->a)), smove = 0.0, sub = 0.0;
+  for (int k = 0; k < n; k++)
+    if (fabs(st->prof_x[k] - g->xc) <= near)
+      smove = fmax(smove, dem_motion_max(st->prof_u + 2 * k, st->prof_u + 2 * k + 1, u + 2 * k, u + 2 * k + 1, 1, 0));
+  double uax[2];
+  if ((rc = m->surface(m, &g->xc, 1, uax))) {
+    free(u);
+    return rc;
+  }
+  row[GR_UY_AXIS] = uax[1];
+  double peak = 0;
+  for (int k = 0; k < n; k++)
+    if (isfinite(u[2 * k + 1]))
+      peak = fmax(peak, -u[2 * k + 1]);
+  row[GR_SUBSIDENCE] = peak;
+  depression(g, u, &row[GR_DE], &row[GR_DI]);
+  /* a depression shallower than the collapse threshold is no sinkhole: no De/Di */
+  row[GR_DEDI] = row[GR_DI] > 0 && row[GR_DE] >= s->collapse_threshold ? row[GR_DE] / row[GR_DI] : NAN;
+  /* profile dataset of the round */
+  {
+    char path[64];
+    snprintf(path, sizeof path, "/profiles/r%04d", i);
+    size_t dims[2] = {(size_t)n, 2};
+    if ((rc = doline_h5_write_double(g->h5, path, 2, dims, u, "m"))) {
+      free(u);
+      return rc;
+    }
+  }
+  memcpy(st->prof_u, u, sizeof(double) * 2 * (size_t)n);
+  free(u);
+  /* subsurface markers */
+  double mid_uy = NAN, sub_max = 0, ymid = 0.5 * (g->yf + m->y_surface), best = INFINITY;
+  for (int k = 0; k < st->nmark; k++) {
+    double ux, uy;
+    particle_u(g, st->mark_id[k], &ux, &uy);
+    sub = fmax(sub, dem_motion_max(st->mark_u + 2 * k, st->mark_u + 2 * k + 1, &ux, &uy, 1, 0));
+    st->mark_u[2 * k] = ux, st->mark_u[2 * k + 1] = uy;
+    if (isfinite(uy)) {
+      sub_max = fmax(sub_max, -uy);
+      double x0, y0;
+      if (growth_ref_find(st, st->mark_id[k], &x0, &y0) && fabs(y0 - ymid) + fabs(x0 - g->xc) < best)
+        best = fabs(y0 - ymid) + fabs(x0 - g->xc), mid_uy = uy;
+    }
+  }
+  row[GR_SUB_UY] = mid_uy;
+  row[GR_SUB_UY_MAX] = sub_max;
+  row[GR_SURF_MOVE] = smove;
+  row[GR_SUB_MOVE] = sub;
+  row[GR_COLLAPSE] = smove > s->collapse_threshold && sub > s->collapse_threshold;
+  /* breaks by mode */
+  int nb = dem_breaks_count(m->sim);
+  const dem_break *br = dem_breaks(m->sim);
+  int bt = 0, bs = 0, at = 0, as = 0;
+  for (int k = (int)g->break0; k < nb; k++) {
+    int t = br[k].mode == DEM_BREAK_TENSION;
+    at += t, as += !t;
+    if (k >= st->breaks_seen)
+      bt += t, bs += !t;
+  }
+  st->breaks_seen = nb;
+  row[GR_BREAK_T] = bt, row[GR_BREAK_S] = bs, row[GR_BREAK_T_ALL] = at, row[GR_BREAK_S_ALL] = as;
+  row[GR_BONDS] = dem_bond_count(m->sim);
+  /* cavity */
+  dem_cavity_params cp = {0};
+  double half = fmin(0.5 * (m->x_max - m->x_min), fmax(20.0, 1.5 * s->void_depth));
+  cp.x0 = g->xc - half, cp.x1 = g->xc + half;
+  cp.y0 = g->yf - 3.0, cp.y1 = m->y_surface + 2.0;
+  cp.cell = 0.25 * g->rmin;
+  cp.probe = 0.5 * g->rmin;
+  cp.seed_x = g->xc, cp.seed_y = g->yf + 0.5 * sr->b;
+  cp.seed_radius = fmax(sr->b, 1.0);
+  dem_cavity cav;
+  if ((rc = dem_cavity_measure(m->sim, &cp, &cav)))
+    return rc;
+  row[GR_CAV_FOUND] = cav.found, row[GR_CAV_OPEN] = cav.open, row[GR_CAV_AREA] = cav.area;
+  row[GR_CAV_HEIGHT] = cav.height, row[GR_CAV_WIDTH] = cav.width;
+  row[GR_CAV_ROOF_DEPTH] = cav.cells ? m->y_surface - cav.y_top : NAN;
+  row[GR_CAV_ROOF] = cav.roof;
+  int sustained = cav.found && !cav.open && cav.area >= 0.5 * st->removed;
+  row[GR_SUSTAINED] = sustained;
+  row[GR_TD_CAV] = sustained && cav.width > 0 ? cav.roof / cav.width : NAN;
+  double T = g->T_cover > 0 ? g->T_cover : row[GR_ZONE_TOP], D = 0;
+  if ((rc = destabilised(g, T, &D)))
+    return rc;
+  row[GR_T] = T, row[GR_D_COL] = D;
+  row[GR_TD_COL] = D > 0 ? T / D : NAN;
+  /* measurement circles */
+  dem_mcircle mc[GROWTH_NCIRCLES];
+  if ((rc = dem_measure_circles(m->sim, GROWTH_NCIRCLES, g->cx, g->cy, g->cr, mc)))
+    return rc;
+  for (int c = 0; c < GROWTH_NCIRCLES; c++) {
+    double *q = row + GR_CIRCLES + 4 * c;
+    q[0] = mc[c].sxx, q[1] = mc[c].syy, q[2] = mc[c].sxy, q[3] = mc[c].tau_max;
+  }
+  row[GR_STEPS] = (double)steps, row[GR_RATIO] = ratio, row[GR_CAPPED] = capped;
+  row[GR_TIME] = dem_time(m->sim);
+  row[GR_WALL] = run_now() - g->t0;
+  return DOLINE_OK;
+}
+
+/* Value of column c at removed volume v by linear interpolation between the bracketing rounds
+ * (NAN when the run did not reach v or a bracketing value is missing). */
+static double at_volume(const growth_state *st, int c, double v)
+{
+  double pv = 0.0, pc = 0.0;
+  for (int k = 0; k < st->nrows; k++) {
+    const double *r = st->rows + (size_t)k * GR_NCOL;
+    if (r[GR_VOLUME] >= v) {
+      if (k == 0)
+        return r[c]; /* the first round is already past v: its value */
+      double t = (v - pv) / (r[GR_VOLUME] - pv);
+      return pc + t * (r[c] - pc);
+    }
+    pv = r[GR_VOLUME], pc = r[c];
+  }
+  return NAN;
+}
+
+/* The surface profiles of the Table 6 stages, the onset and the last round (paper Fig. 14). */
+static int stage_profiles_png(growth_ctx *g, const int *rounds, const char *const *labels, int nr)
+{
+  if (!g->s->pictures || nr == 0)
+    return DOLINE_OK;
+  plot_figure *f = plot_figure_create(1, 1, 1200, 600);
+  if (!f)
+    return DOLINE_ENOMEM;
+  plot_panel_set_labels(f, 0, 0, "Surface profiles of the stages (paper Fig. 14)", "x (m)", "U_y (m)");
+  plot_panel_set_zero_line(f, 0, 0, 1);
+  int n = g->st.nprof, rc = DOLINE_OK;
+  double *uy = malloc(sizeof(double) * (size_t)n);
+  for (int k = 0; k < nr && uy && !rc; k++) {
+    char path[64];
+    snprintf(path, sizeof path, "/profiles/r%04d", rounds[k]);
+    double *u = NULL;
+    size_t dims[2];
+    int rank;
+    if ((rc = doline_h5_read_double(g->h5, path, &rank, dims, &u)))
+      break;
+    for (int i = 0; i < n; i++)
+      uy[i] = u[2 * i + 1];
+    free(u);
+    plot_style st = {0};
+    rc = plot_panel_add_series(f, 0, 0, g->st.prof_x, uy, (size_t)n, labels[k], st);
+  }
+  if (!uy)
+    rc = DOLINE_ENOMEM;
+  char path[4200];
+  snprintf(path, sizeof path, "%s/profiles.png", g->dir);
+  if (!rc)
+    rc = plot_figure_write_png(f, path);
+  free(uy);
+  plot_figure_destroy(f);
+  return rc;
+}
+
+static int finish(growth_ctx *g, run_results *res)
+{
+  growth_state *st = &g->st;
+  int rc;
+  /* Table 6 stages */
+  {
+    static const char *const nm[6] = {"volume", "De", "Di", "De_Di", "round", "reached"};
+    static const char *const un[6] = {"m^3", "m", "m", "1", "1", "1"};
+    if ((rc = doline_h5_table_create(g->h5, "/stages", 6, nm, un)))
+      return rc;
+    for (int k = 0; k < GROWTH_NSTAGES; k++) {
+      double v = stage_volume[k], row[6];
+      row[0] = v;
+      row[1] = at_volume(st, GR_DE, v);
+      row[2] = at_volume(st, GR_DI, v);
+      row[3] = row[2] > 0 && row[1] >= g->s->collapse_threshold ? row[1] / row[2] : NAN;
+      row[4] = NAN;
+      for (int q = 0; q < st->nrows; q++)
+        if (st->rows[(size_t)q * GR_NCOL + GR_VOLUME] >= v) {
+          row[4] = q + 1;
+          break;
+        }
+      row[5] = isfinite(row[4]);
+      if ((rc = doline_h5_table_append(g->h5, "/stages", row)))
+        return rc;
+    }
+  }
+  /* the one-row summary */
+  {
+    static const char *const nm[10] = {"rounds", "removed_volume", "collapse", "onset_round",
+                                       "onset_volume", "td_crit", "td_kind", "T", "D", "steps"};
+    static const char *const un[10] = {"1", "m^3", "1", "1", "m^3", "1", "1", "m", "m", "1"};
+    double row[10] = {st->nrows, st->removed, st->onset > 0, st->onset > 0 ? st->onset : NAN,
+                      st->onset > 0 ? st->onset_volume : NAN, st->onset > 0 ? st->td_crit : NAN,
+                      st->td_kind, st->onset > 0 ? st->T : NAN, st->onset > 0 ? st->D : NAN,
+                      (double)st->steps};
+    if ((rc = doline_h5_table_create(g->h5, "/growth", 10, nm, un)) ||
+        (rc = doline_h5_table_append(g->h5, "/growth", row)))
+      return rc;
+    doline_h5_set_attr(g->h5, "/growth", "td_kind",
+                       "1: T/D_cav (sustained cavity: roof over cavity width), 2: T/D_col (cover or overburden thickness over the destabilised-zone width)");
+  }
+  /* Fig. 14 stage profiles */
+  int rounds[GROWTH_NSTAGES + 2], nr = 0;
+  char lab[GROWTH_NSTAGES + 2][64];
+  const char *labels[GROWTH_NSTAGES + 2];
+  for (int k = 0; k < GROWTH_NSTAGES; k++)
+    for (int q = 0; q < st->nrows; q++)
+      if (st->rows[(size_t)q * GR_NCOL + GR_VOLUME] >= stage_volume[k]) {
+        rounds[nr] = q + 1;
+        snprintf(lab[nr], sizeof lab[nr], "ΔV = %.0f m^3 (round %d)", st->rows[(size_t)q * GR_NCOL + GR_VOLUME], q + 1);
+        nr++;
+        break;
+      }
+  if (st->onset > 0) {
+    rounds[nr] = st->onset;
+    snprintf(lab[nr], sizeof lab[nr], "onset, ΔV = %.0f m^3", st->onset_volume);
+    nr++;
+  }
+  if (st->nrows > 0) {
+    rounds[nr] = st->nrows;
+    snprintf(lab[nr], sizeof lab[nr], "last, ΔV = %.0f m^3", st->removed);
+    nr++;
+  }
+  for (int k = 0; k < nr; k++)
+    labels[k] = lab[k];
+  if ((rc = stage_profiles_png(g, rounds, labels, nr)))
+    return rc;
+  /* results */
+  if (st->nrows > 0) {
+    const double *last = st->rows + (size_t)(st->nrows - 1) * GR_NCOL;
+    res->uy_axis = last[GR_UY_AXIS];
+    res->peak_subsidence = last[GR_SUBSIDENCE];
+    double px = NAN, pu = 0, pup = 0, pux = 0;
+    for (int i = 0; i < st->nprof; i++) {
+      double ux = st->prof_u[2 * i], uy = st->prof_u[2 * i + 1];
+      if (!isfinite(uy))
+        continue;
+      if (-uy > pu)
+        pu = -uy, px = st->prof_x[i];
+      pup = fmax(pup, uy);
+      pux = fmax(pux, fabs(ux));
+    }
+    res->x_peak_subsidence = px;
+    res->peak_uplift = pup;
+    res->peak_ux = pux;
+    res->de = last[GR_DE];
+    res->di = last[GR_DI];
+  }
+  res->depth = g->s->void_depth;
+  res->radius = st->nrows ? st->rows[(size_t)(st->nrows - 1) * GR_NCOL + GR_A] : NAN;
+  res->removed_volume = st->removed;
+  res->collapse = st->onset > 0;
+  res->collapse_volume = st->onset > 0 ? st->onset_volume : NAN;
+  res->td_crit = st->onset > 0 ? st->td_crit : NAN;
+  return DOLINE_OK;
+}
 
 int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progress *pg,
                        run_results *res)
 {
-  (void)m;
-  (void)h5;
-  (void)dir;
-  (void)pg;
-  (void)res;
-  return doline_error(DOLINE_EUNSUP, "[void] method = growth: subrosion rounds in doline run are not built yet (issue 8); allowed here: method = M1, M2, M3 or M4");
+  const run_setup *s = m->s;
+  if (!m->equilibrate || !m->surface)
+    return doline_error(DOLINE_EINVAL, "growth: the model has no equilibrate/surface callbacks");
+  growth_ctx g;
+  memset(&g, 0, sizeof g);
+  g.m = m, g.s = s, g.h5 = h5, g.dir = dir;
+  g.t0 = run_now();
+  g.xc = s->void_x;
+  g.yf = m->y_surface - s->void_depth;
+  g.rmin = INFINITY;
+  for (int k = 0; k < s->nmat; k++)
+    g.rmin = fmin(g.rmin, s->mat[k].rmin);
+  if (!isfinite(g.rmin))
+    g.rmin = s->ap.rmin;
+  g.T_cover = cover_thickness(s, s->void_depth);
+  int rc;
+  if ((rc = ctx_columns(&g)))
+    goto out;
+  if (m->reset_reference && (rc = m->reset_reference(m)))
+    goto out;
+  if ((rc = take_reference(&g)) || (rc = profile_init(&g)))
+    goto out;
+  g.break0 = g.st.breaks_seen = dem_breaks_count(m->sim);
+  /* the first zone's crown: the half-ellipse of A0 at packing fraction ~0.8 */
+  {
+    double e = s->eccentricity, A = s->area0 / 0.8;
+    /* pi a b / 2 = A with b^2 = a^2 + e^2: solve for a by a few Newton steps */
+    double a = sqrt(2 * A / M_PI);
+    for (int it = 0; it < 30; it++) {
+      double b = sqrt(a * a + e * e), f = 0.5 * M_PI * a * b - A, df = 0.5 * M_PI * (b + a * a / b);
+      a -= f / df;
+    }
+    double crown = g.yf + sqrt(a * a + e * e);
+    if ((rc = place_markers(&g, crown)))
+      goto out;
+  }
+  /* measurement circles: three on the axis, two beside the zone */
+  {
+    double H = m->y_surface - g.yf, r = fmin(2.5, fmax(1.0, 0.1 * s->void_depth));
+    for (int c = 0; c < 3; c++)
+      g.cx[c] = g.xc, g.cy[c] = g.yf + H * 0.25 * (c + 1), g.cr[c] = r;
+    g.cx[3] = g.xc - 8.0, g.cx[4] = g.xc + 8.0;
+    g.cy[3] = g.cy[4] = g.yf + 2.0;
+    g.cr[3] = g.cr[4] = r;
+  }
+  /* picture window: the zone's surroundings up to the surface */
+  {
+    double hw = fmin(0.5 * (m->x_max - m->x_min), fmax(25.0, 1.25 * s->void_depth));
+    g.win[0] = g.xc - hw, g.win[1] = g.xc + hw;
+    g.win[2] = fmax(g.yf - 0.4 * s->void_depth - 2.0, s->ap.y0);
+    g.win[3] = m->y_surface + 3.0;
+  }
+  if ((rc = doline_h5_table_create(h5, "/rounds", GR_NCOL, (const char *const *)g.names, g.units)) ||
+      (rc = doline_h5_create_group(h5, "/profiles")))
+    goto out;
+  {
+    size_t dims[1] = {(size_t)g.st.nprof};
+    if ((rc = doline_h5_write_double(h5, "/profiles/x", 1, dims, g.st.prof_x, "m")))
+      goto out;
+  }
+  doline_h5_set_attr(h5, "/rounds", "description",
+                     "one row per subrosion round (paper B5.1): zone, cavity, motions, collapse flag, breaks, De/Di, T/D, equilibrium, measurement circles c0-c2 on the axis at 1/4, 1/2, 3/4 of the overburden and c3/c4 8 m left/right of the axis 2 m above the flat side (stresses compression negative)");
+  if ((rc = write_csv_header(&g)))
+    goto out;
+  if (s->pictures && (rc = pictures(&g, 0, 1)))
+    goto out;
+  if (s->snapshot_rounds >= 0 && (rc = snapshot(&g, 0)))
+    goto out;
+  doline_log_info("growth: zone at depth %g m (flat side y = %.3f m, x = %g m), e = %g m, A0 = %g m^2, law %d; "
+                  "stop at %g m^3 / %d rounds / %d rounds after the onset; T cover %g m; %d markers",
+                  s->void_depth, g.yf, g.xc, s->eccentricity, s->area0, (int)s->law, s->max_removed_volume,
+                  s->max_rounds, s->rounds_after_collapse, g.T_cover, g.st.nmark);
+  if (pg)
+    doline_progress_set_total(pg, s->max_rounds);
+  growth_state *st = &g.st;
+  const char *why = "max_rounds";
+  double *row = malloc(sizeof(double) * GR_NCOL);
+  if (!row) {
+    rc = doline_error(DOLINE_ENOMEM, "growth: cannot allocate a row");
+    goto out;
+  }
+  for (;;) {
+    int i = st->round + 1;
+    if (s->max_removed_volume > 0 && st->removed >= s->max_removed_volume) {
+      why = "max_removed_volume";
+      break;
+    }
+    if (i > s->max_rounds) {
+      why = "max_rounds";
+      break;
+    }
+    if (st->onset > 0 && i > st->onset + s->rounds_after_collapse) {
+      why = "rounds_after_collapse";
+      break;
+    }
+    double target = dem_growth_factor(s->law, i) * s->area0;
+    dem_subrosion_result sr;
+    rc = dem_subrosion_step(m->sim, g.xc, g.yf, s->eccentricity, 1, target, &sr);
+    if (rc == DOLINE_ERANGE) {
+      doline_log_warn("growth: round %d: %s; stopping", i, doline_errmsg());
+      rc = DOLINE_OK;
+      why = "no material left above the zone";
+      break;
+    }
+    if (rc)
+      break;
+    st->removed += sr.area;
+    if (m->changed && (rc = m->changed(m)))
+      break;
+    double ratio = NAN;
+    int64_t steps = 0;
+    rc = m->equilibrate(m, s->round_ratio, s->round_max_steps, &ratio, &steps);
+    int capped = rc == DOLINE_ENOCONV;
+    if (capped) {
+      doline_log_warn("growth: round %d: step cap %lld reached at ratio %.3g (recorded, going on)", i,
+                      (long long)s->round_max_steps, ratio);
+      rc = DOLINE_OK;
+    }
+    if (rc)
+      break;
+    st->steps += steps;
+    if ((rc = measure(&g, i, &sr, steps, ratio, capped, row)))
+      break;
+    st->round = i;
+    if (row[GR_COLLAPSE] > 0 && st->onset == 0) {
+      st->onset = i;
+      st->onset_volume = st->removed;
+      if (row[GR_SUSTAINED] > 0 && isfinite(row[GR_TD_CAV])) {
+        st->td_kind = 1, st->td_crit = row[GR_TD_CAV];
+        st->T = row[GR_CAV_ROOF], st->D = row[GR_CAV_WIDTH];
+      } else {
+        st->td_kind = 2, st->td_crit = row[GR_TD_COL];
+        st->T = row[GR_T], st->D = row[GR_D_COL];
+      }
+      doline_log_info("growth: collapse onset at round %d, dV = %.1f m^3: T/D_%s = %.3g (T %.2f m, D %.2f m)", i,
+                      st->removed, st->td_kind == 1 ? "cav" : "col", st->td_crit, st->T, st->D);
+    }
+    if ((rc = append_row(&g, row)))
+      break;
+    doline_log_info("growth: round %d: dV %.2f m^3 (%d particles), a %.2f b %.2f m, cavity %s h %.2f w %.2f m, "
+                    "motion surf %.3f sub %.3f m%s, breaks %d+%d, De %.3f Di %.2f m, %lld steps ratio %.2g%s",
+                    i, st->removed, sr.removed, sr.a, sr.b,
+                    row[GR_CAV_FOUND] > 0 ? (row[GR_CAV_OPEN] > 0 ? "open" : "closed") : "none",
+                    row[GR_CAV_HEIGHT], row[GR_CAV_WIDTH], row[GR_SURF_MOVE], row[GR_SUB_MOVE],
+                    row[GR_COLLAPSE] > 0 ? " COLLAPSE" : "", (int)row[GR_BREAK_T], (int)row[GR_BREAK_S],
+                    row[GR_DE], row[GR_DI], (long long)steps, ratio, capped ? " (cap)" : "");
+    int snap = s->snapshot_rounds > 0 && i % s->snapshot_rounds == 0;
+    if (snap && (rc = snapshot(&g, i)))
+      break;
+    if ((snap || i == st->onset) && (rc = pictures(&g, i, i == st->onset)))
+      break;
+    if (pg) {
+      doline_progress_field(pg, "dV", "%.1f m^3", st->removed);
+      doline_progress_field(pg, "SR", "%.1e", ratio);
+      doline_progress_update(pg, i);
+    }
+  }
+  free(row);
+  if (rc)
+    goto out;
+  doline_log_info("growth: stopped after %d rounds (%s), %.1f m^3 removed, %lld steps, %.1f s", st->round, why,
+                  st->removed, (long long)st->steps, run_now() - g.t0);
+  doline_h5_set_attr(h5, "/rounds", "stopped", why);
+  int last_snap = s->snapshot_rounds > 0 && st->round % s->snapshot_rounds == 0;
+  if (st->round > 0 && !last_snap && (rc = snapshot(&g, st->round)))
+    goto out;
+  if (st->round > 0 && (rc = pictures(&g, st->round, 1)))
+    goto out;
+  rc = finish(&g, res);
+out:
+  ctx_free(&g);
+  return rc;
 }
