@@ -7,6 +7,14 @@ doline_add_test(test_run_errors SOURCES test_run_errors.c LIBS doline::io LABELS
   ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/run-errors TIMEOUT 120)
 add_dependencies(test_run_bem doline)
 add_dependencies(test_run_errors doline)
+# Mode dem (issue 5): the coarse benchmark end to end (about 15 s on 2 loaded cores), and
+# the setup's refusals.
+doline_add_test(test_run_dem SOURCES test_run_dem.c LIBS doline::io LABELS verify
+  ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/run-dem TIMEOUT 600)
+doline_add_test(test_run_dem_errors SOURCES test_run_dem_errors.c LIBS doline::io LABELS unit
+  ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/run-dem-errors TIMEOUT 120)
+add_dependencies(test_run_dem doline)
+add_dependencies(test_run_dem_errors doline)
 doline_add_test(test_run_io SOURCES test_run_io.c LIBS doline::io LABELS unit
   ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-io)
 doline_add_test(test_ensemble SOURCES test_ensemble.c LIBS doline::io LABELS verify
@@ -16,7 +24,15 @@ add_test(NAME test_ensemble_mpi COMMAND test_ensemble ${_bin} ${CMAKE_CURRENT_BI
 set_tests_properties(test_ensemble_mpi PROPERTIES LABELS verify TIMEOUT 600 SKIP_RETURN_CODE 77
   ENVIRONMENT "DOLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=2;OPENBLAS_NUM_THREADS=1")
 add_dependencies(test_ensemble doline)
-foreach(t test_run_bem test_run_errors test_run_io test_ensemble test_ensemble_mpi)
+foreach(t test_run_bem test_run_errors test_run_dem test_run_dem_errors test_run_io test_ensemble test_ensemble_mpi)
   set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT
     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 endforeach()
+# [void] method = growth (issue 8): the round loop of run_growth.c through the run_model
+# callbacks, on a small bonded packing (strong: cavity sustained; weak: collapse detected).
+doline_add_test(test_run_growth SOURCES test_run_growth.c ${PROJECT_SOURCE_DIR}/apps/doline/run_growth.c
+  ${PROJECT_SOURCE_DIR}/apps/doline/run_growth_picture.c
+  LIBS doline::dem doline::io doline::plot doline::coupling LABELS verify
+  ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-growth TIMEOUT 600)
+target_include_directories(test_run_growth PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
+set_property(TEST test_run_growth APPEND PROPERTY ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
