@@ -6,10 +6,11 @@
  *
  * Order: reference state (bonded equilibrium; hybrid: the switch) -> measurement circles at
  * the cavity depth (density, porosity, K0; before the void, away from walls and cavity) ->
- * the void -> equilibrium -> the profile -> E, nu of the same material from a small-strain
- * stiffness test (dem_rocktest_stiffness: a bonded sample of the material, 10 m x 8 m or 30 x
- * 24 mean radii if larger, confined isotropically at the measured mean stress of the cavity
- * depth, strain 1e-5) -> BEM with the 2-D pair and with its plane-strain equivalents,
+ * E, nu of the assembly itself: an oedometric load step on a copy (measure_oedometer) ->
+ * the void -> equilibrium -> the profile -> a cross-check of E, nu on a separately generated
+ * sample of the material (dem_rocktest_stiffness: 10 m x 8 m or 30 x 24 mean radii if larger,
+ * confined isotropically at the measured mean stress, strain 1e-5; logged and in /bulk, not
+ * used) -> BEM with the 2-D pair and with its plane-strain equivalents,
  * Kirsch, Mindlin -> /bulk, /profile, /comparison, /results, the CSV and the PNG. */
 #include <math.h>
 #include <stdio.h>
@@ -41,9 +42,14 @@ typedef struct bulk {
   int ncircles;
   double rc;                 /* circle radius, m */
   double porosity, sxx, syy, k0, rho_por, rho_stress; /* means over the circles */
-  double E2d, nu2d, E_ps, nu_ps, pressure, strain;
+  double E2d, nu2d, E_ps, nu_ps;           /* used by the BEM: the oedometric step's */
+  double s_E2d, s_nu2d, s_E_ps, s_nu_ps, pressure, strain; /* the sample's (cross-check) */
   int stiffness_ok, sample_particles;
   double t_stiffness;
+  double cx[2], cy;          /* circle centres, m */
+  /* the oedometric loading of the assembly itself (a copy, before the void) */
+  double q, eps_yy, eps_xx, dsxx, dsyy, M, oed_E2d, oed_nu2d, oed_E_ps, oed_nu_ps, t_oed;
+  int oed_particles;
 } bulk;
 
 /* ---- the callbacks as the dem library's void driver ---- */
@@ -96,6 +102,9 @@ static int measure_circles(run_model *m, double yc, bulk *b)
     return rc_;
   b->ncircles = 2;
   b->rc = rc;
+  b->cx[0] = xc[0];
+  b->cx[1] = xc[1];
+  b->cy = yc;
   double rho = s->mat[s->ap.material].mat.density, g = s->gravity, h = m->y_surface - yc;
   for (int k = 0; k < 2; k++) {
     b->porosity += 0.5 * out[k].porosity;
@@ -152,18 +161,148 @@ static int measure_stiffness(run_model *m, double yc, bulk *b)
   b->t_stiffness = run_now() - t0;
   if (rc)
     return doline_error_prefix(rc, "the stiffness test of [material.%s]: ", rm->name);
-  b->E2d = st.el.E2d;
-  b->nu2d = st.el.nu2d;
-  b->E_ps = st.el.E_ps;
-  b->nu_ps = st.el.nu_ps;
-  b->stiffness_ok = isfinite(b->E2d) && b->E2d > 0 && isfinite(b->nu2d) && b->nu2d > -1 && b->nu2d < 1;
+  b->s_E2d = st.el.E2d;
+  b->s_nu2d = st.el.nu2d;
+  b->s_E_ps = st.el.E_ps;
+  b->s_nu_ps = st.el.nu_ps;
+  b->stiffness_ok = isfinite(b->s_E2d) && b->s_E2d > 0 && isfinite(b->s_nu2d) && b->s_nu2d > -1 && b->s_nu2d < 1;
   doline_log_info("stiffness test of [material.%s]: %g m x %g m sample, %d particles, confined at %.4g kPa, strain %g: E2D %.4g GPa, nu2D %.4f; plane strain E %.4g GPa, nu %.4f (%.1f s)",
-                  rm->name, tp.width, tp.height, b->sample_particles, b->pressure / 1e3, b->strain, b->E2d / 1e9,
-                  b->nu2d, b->E_ps / 1e9, b->nu_ps, b->t_stiffness);
+                  rm->name, tp.width, tp.height, b->sample_particles, b->pressure / 1e3, b->strain, b->s_E2d / 1e9,
+                  b->s_nu2d, b->s_E_ps / 1e9, b->s_nu_ps, b->t_stiffness);
   if (!b->stiffness_ok)
-    return doline_error(DOLINE_ERANGE, "the stiffness test of [material.%s] gave E2D %g Pa, nu2D %g: not an elastic solid",
-                        rm->name, b->E2d, b->nu2d);
+    doline_log_warn("the stiffness test of [material.%s] gave E2D %g Pa, nu2D %g: not an elastic solid", rm->name,
+                    b->s_E2d, b->s_nu2d);
   return DOLINE_OK;
+}
+
+/* E and nu of the assembly itself: an oedometric load step on a copy of the bonded
+ * assembly before the void. A uniform vertical load q on the surface particles (the surface
+ * line, one per bin of a mean diameter; q = 1e-5 contact_modulus, so the strain is ~1e-5,
+ * that of the cavity), equilibrium by [case] solver; the box walls (friction 0.01) keep the
+ * sides from moving, so the column is in 1-D compression:
+ *   M = dsyy / eps_yy (constrained modulus), dsxx / dsyy = nu / (1 - nu) (plane strain),
+ *   E = M (1 + nu)(1 - 2 nu) / (1 - nu), and the 2-D pair nu2D = nu / (1 - nu), E2D = E / (1 - nu^2)
+ * (the inverse of DESIGN.md 8's rule). eps_yy: least-squares slope of uy against y of the
+ * particles in the middle half of the width and depths 20-80 % of the box; dsxx, dsyy: the
+ * change of the measurement circles' stresses. */
+static int measure_oedometer(run_model *m, const char *dir, bulk *b)
+{
+  const run_setup *s = m->s;
+  double t0 = run_now();
+  char path[4200];
+  snprintf(path, sizeof path, "%s/.oedometer.snap", dir);
+  dem_sim *c = NULL;
+  dem_tracker *tr = NULL;
+  int *ids = NULL;
+  double *x0 = NULL, *y0 = NULL, *y1 = NULL;
+  int rc = dem_snapshot_write(m->sim, path);
+  if (!rc)
+    rc = dem_snapshot_read(&c, path);
+  remove(path);
+  if (!rc && s->threads > 0)
+    rc = dem_set_threads(c, s->threads);
+  double rmean = 0.5 * (s->ap.rmin + s->ap.rmax), xl = s->ap.x0, xr = s->ap.x0 + s->ap.width;
+  int nb = (int)floor((xr - xl) / (2 * rmean));
+  if (!rc)
+    rc = dem_tracker_create_surface(c, xl, xr, nb, &tr);
+  const dem_material *mat = &s->mat[s->ap.material].mat;
+  b->q = 1e-5 * mat->emod;
+  if (!rc) {
+    int nt = dem_tracker_size(tr);
+    const int *tid = dem_tracker_ids(tr);
+    int nload = 0;
+    for (int k = 0; k < nt; k++)
+      nload += tid[k] >= 0;
+    /* the load q W shared by the surface particles */
+    double f = -b->q * (xr - xl) / (nload > 0 ? nload : 1);
+    for (int k = 0; k < nt && !rc; k++)
+      if (tid[k] >= 0)
+        rc = dem_particle_apply(c, tid[k], 0.0, f, 0.0);
+  }
+  dem_mcircle before[2], after[2];
+  double rcs[2] = {b->rc, b->rc}, ycs[2] = {b->cy, b->cy};
+  if (!rc)
+    rc = dem_measure_circles(c, 2, b->cx, ycs, rcs, before);
+  int n = dem_particle_count(m->sim);
+  if (!rc) {
+    ids = malloc(sizeof(int) * (size_t)n);
+    x0 = malloc(sizeof(double) * (size_t)n);
+    y0 = malloc(sizeof(double) * (size_t)n);
+    y1 = malloc(sizeof(double) * (size_t)n);
+    if (!ids || !x0 || !y0 || !y1)
+      rc = doline_error(DOLINE_ENOMEM, "out of memory");
+  }
+  if (!rc)
+    rc = dem_particle_ids(c, ids);
+  if (!rc)
+    rc = dem_get_field(c, DEM_X, n, ids, x0);
+  if (!rc)
+    rc = dem_get_field(c, DEM_Y, n, ids, y0);
+  double *x1 = NULL;
+  if (!rc) {
+    dem_static_opts o;
+    dem_static_opts_default(&o);
+    dem_static_report rep;
+    rc = dem_equilibrate(c, s->solver, &o, s->round_ratio, s->round_max_steps, &rep);
+    if (rc == DOLINE_ENOCONV) {
+      doline_log_warn("oedometric step: %s (the state reached is used)", doline_errmsg());
+      doline_error_clear();
+      rc = DOLINE_OK;
+    }
+  }
+  if (!rc)
+    rc = dem_measure_circles(c, 2, b->cx, ycs, rcs, after);
+  if (!rc && !(x1 = malloc(sizeof(double) * (size_t)n)))
+    rc = doline_error(DOLINE_ENOMEM, "out of memory");
+  if (!rc)
+    rc = dem_get_field(c, DEM_Y, n, ids, y1);
+  if (!rc)
+    rc = dem_get_field(c, DEM_X, n, ids, x1);
+  if (!rc) {
+    /* least squares uy = a + eps_yy y, ux = c + eps_xx x over the middle block */
+    double ytop = m->y_surface, H = ytop - s->ap.y0, xm = 0.5 * (xl + xr), W = xr - xl;
+    double sy = 0, syy = 0, su = 0, syu = 0, sx = 0, sxx = 0, sv = 0, sxv = 0;
+    int k = 0;
+    for (int i = 0; i < n; i++) {
+      double d = ytop - y0[i];
+      if (fabs(x0[i] - xm) > 0.25 * W || d < 0.2 * H || d > 0.8 * H)
+        continue;
+      double u = y1[i] - y0[i], v = x1[i] - x0[i];
+      sy += y0[i], syy += y0[i] * y0[i], su += u, syu += y0[i] * u;
+      sx += x0[i], sxx += x0[i] * x0[i], sv += v, sxv += x0[i] * v;
+      k++;
+    }
+    b->oed_particles = k;
+    b->eps_yy = k > 2 ? (k * syu - sy * su) / (k * syy - sy * sy) : NAN;
+    b->eps_xx = k > 2 ? (k * sxv - sx * sv) / (k * sxx - sx * sx) : NAN;
+    b->dsxx = 0.5 * (after[0].sxx - before[0].sxx + after[1].sxx - before[1].sxx);
+    b->dsyy = 0.5 * (after[0].syy - before[0].syy + after[1].syy - before[1].syy);
+    /* compression negative: dsyy < 0 and eps_yy: uy grows upwards (less settlement at depth), > 0 slope
+     * of u against y means shortening: eps_yy = d uy / dy is negative in compression */
+    b->M = b->dsyy / b->eps_yy;
+    double r = b->dsxx / b->dsyy, nu = r / (1 + r);
+    b->oed_nu_ps = nu;
+    b->oed_E_ps = b->M * (1 + nu) * (1 - 2 * nu) / (1 - nu);
+    b->oed_nu2d = nu / (1 - nu);
+    b->oed_E2d = b->oed_E_ps / (1 - nu * nu);
+    b->t_oed = run_now() - t0;
+    doline_log_info("oedometric step of the assembly (q = %.4g kPa on %d surface particles): eps_yy %.4g, eps_xx %.3g over %d particles, dsyy %.4g kPa, dsxx %.4g kPa: M %.4g GPa, plane strain E %.4g GPa, nu %.4f; 2-D E2D %.4g GPa, nu2D %.4f (%.1f s)",
+                    b->q / 1e3, nb, b->eps_yy, b->eps_xx, k, b->dsyy / 1e3, b->dsxx / 1e3, b->M / 1e9, b->oed_E_ps / 1e9,
+                    b->oed_nu_ps, b->oed_E2d / 1e9, b->oed_nu2d, b->t_oed);
+    if (!(b->M > 0) || !(nu > 0 && nu < 0.5))
+      rc = doline_error(DOLINE_ERANGE, "the oedometric step of the assembly gave M = %g Pa, nu = %g: not an elastic solid (eps_yy %g, dsxx %g Pa, dsyy %g Pa)",
+                        b->M, nu, b->eps_yy, b->dsxx, b->dsyy);
+  }
+  free(ids);
+  free(x0);
+  free(y0);
+  free(x1);
+  free(y1);
+  dem_tracker_destroy(tr);
+  dem_destroy(c);
+  if (rc)
+    doline_error_prefix(rc, "the oedometric step of the assembly: ");
+  return rc;
 }
 
 /* ---- the profile ---- */
@@ -246,17 +385,23 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
   /* /bulk */
   {
     const char *names[] = {"circles", "circle_radius", "porosity", "sxx", "syy", "k0", "bulk_density",
-                           "bulk_density_stress", "pressure", "strain", "sample_particles", "E2d", "nu2d", "E_ps",
-                           "nu_ps", "stiffness_seconds"};
-    const char *units[] = {"1", "m", "1", "Pa", "Pa", "1", "kg/m^3", "kg/m^3", "Pa", "1", "1", "Pa", "1", "Pa", "1", "s"};
-    double row[] = {b->ncircles, b->rc, b->porosity, b->sxx, b->syy, b->k0, b->rho_por, b->rho_stress, b->pressure,
-                    b->strain, b->sample_particles, b->E2d, b->nu2d, b->E_ps, b->nu_ps, b->t_stiffness};
+                           "bulk_density_stress", "q", "eps_yy", "eps_xx", "dsxx", "dsyy", "M", "E2d", "nu2d", "E_ps",
+                           "nu_ps", "oedometer_particles", "oedometer_seconds", "pressure", "strain", "sample_particles",
+                           "sample_E2d", "sample_nu2d", "sample_E_ps", "sample_nu_ps", "sample_seconds"};
+    const char *units[] = {"1", "m", "1", "Pa", "Pa", "1", "kg/m^3", "kg/m^3", "Pa", "1", "1", "Pa", "Pa", "Pa", "Pa", "1",
+                           "Pa", "1", "1", "s", "Pa", "1", "1", "Pa", "1", "Pa", "1", "s"};
+    double row[] = {b->ncircles, b->rc, b->porosity, b->sxx, b->syy, b->k0, b->rho_por, b->rho_stress, b->q, b->eps_yy,
+                    b->eps_xx, b->dsxx, b->dsyy, b->M, b->E2d, b->nu2d, b->E_ps, b->nu_ps, b->oed_particles, b->t_oed,
+                    b->pressure, b->strain, b->sample_particles, b->s_E2d, b->s_nu2d, b->s_E_ps, b->s_nu_ps,
+                    b->t_stiffness};
     rc = doline_h5_table_create(h5, "/bulk", sizeof row / sizeof row[0], names, units);
     if (!rc)
       rc = doline_h5_table_append(h5, "/bulk", row);
     if (!rc)
       rc = doline_h5_set_attr(h5, "/bulk", "description",
-                              "bulk properties measured in the assembly: porosity, stresses (compression negative), K0 = sxx/syy, bulk density (1 - n) rho and -syy / (g h) from measurement circles at the cavity depth before the void; E, nu: dem_rocktest_stiffness of a bonded sample of the same material confined at (sxx + syy)/2, strain 'strain' (2-D pair and plane-strain equivalents nu = nu2D/(1+nu2D), E = E2D (1 - nu^2))");
+                              "bulk properties measured in the assembly: porosity, stresses (compression negative), K0 = sxx/syy, bulk density (1 - n) rho and -syy / (g h) from measurement circles at the cavity depth before the void; "
+                              "E, nu (used by the BEM): an oedometric load step q on the surface of a copy of the assembly before the void: M = dsyy/eps_yy, dsxx/dsyy = nu/(1-nu) (plane strain), E = M (1+nu)(1-2nu)/(1-nu), 2-D pair nu2D = nu/(1-nu), E2D = E/(1-nu^2); "
+                              "sample_*: cross-check, dem_rocktest_stiffness of a separately generated bonded sample of the same material confined at (sxx + syy)/2, strain 'strain'");
     if (rc)
       return rc;
   }
@@ -360,8 +505,8 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
   const char *name = "";
   doline_case_get_string(s->c, "case", "name", &name);
   char title[512], l0[80], l1[80], l2[80];
-  snprintf(title, sizeof title, "%s: %s cavity r = %g m at h = %g m, DEM (%d particles) vs BEM box with measured E, nu, K0 = %.3f",
-           name, s->method, s->void_radius, s->void_depth, m->assembly.particles, b->k0);
+  snprintf(title, sizeof title, "%s: %s, r = %g m at h = %g m, %d particles; measured K0 %.3f", name, s->method,
+           s->void_radius, s->void_depth, m->assembly.particles, b->k0);
   snprintf(l0, sizeof l0, "DEM (%s)", s->method);
   snprintf(l1, sizeof l1, "BEM E2D %.3g GPa, nu2D %.3f", b->E2d / 1e9, b->nu2d);
   snprintf(l2, sizeof l2, "BEM plane strain %.3g GPa, %.3f", b->E_ps / 1e9, b->nu_ps);
@@ -395,8 +540,16 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   int rc = m->reset_reference(m);
   if (!rc)
     rc = measure_circles(m, yc, &b);
+  if (!rc) {
+    doline_progress_field(pg, "stage", "oedometric step");
+    rc = measure_oedometer(m, dir, &b);
+  }
   if (rc)
     goto out;
+  b.E2d = b.oed_E2d;
+  b.nu2d = b.oed_nu2d;
+  b.E_ps = b.oed_E_ps;
+  b.nu_ps = b.oed_nu_ps;
   doline_log_info("bulk at the cavity depth (%g m): porosity %.4f, K0 %.4f, bulk density %.1f kg/m^3 ((1 - n) rho), %.1f kg/m^3 (-syy / g h)",
                   s->void_depth, b.porosity, b.k0, b.rho_por, b.rho_stress);
 

@@ -1,0 +1,170 @@
+/* doline run mode dem end to end (issue 5): cases/benchmark-cavity-coarse.ini through the real
+ * binary: generate, settle, bond, M1, equilibrium, the profile, the measured bulk properties and
+ * the BEM box run with them. Asserts the files and the run file's contents, and the physics:
+ *   - the removed particles' weight against the weight of the bulk circle the BEM removes
+ *     (both from measured quantities: the cavity's own particles vs the circles' porosity);
+ *   - the assembly's measured porosity, K0 and bulk density against what the generation
+ *     reports and what a bonded granular column under gravity can give;
+ *   - the DEM surface profile against the BEM with the measured constants: Uy above the
+ *     cavity, the near-field max |DEM - BEM| of Uy, the sign pattern of Ux (the surface moves
+ *     towards the cavity), the far field at rest.
+ * Tolerances are from 5 seeds of this case (bench/RESULTS.md, "Full-DEM benchmark (doline run
+ * mode dem)"), not from one run: see the comments at each check.
+ *   test_run_dem DOLINE_BIN WORKDIR */
+#include "run_test.h"
+
+#include <math.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static double col1(const char *file, const char *table, const char *name)
+{
+  size_t n = 0;
+  double *d = h5_column(file, table, name, &n);
+  double v = d && n >= 1 ? d[0] : NAN;
+  free(d);
+  return v;
+}
+
+static char *attr_of(const char *file, const char *obj, const char *name)
+{
+  doline_h5 *h = NULL;
+  char *v = NULL;
+  if (doline_h5_open(file, 0, &h) || doline_h5_get_attr(h, obj, name, &v))
+    fprintf(stderr, "attr %s %s %s: %s\n", file, obj, name, doline_errmsg());
+  doline_h5_close(h);
+  return v;
+}
+
+int main(int argc, char **argv)
+{
+  if (argc < 3)
+    return 2;
+  const char *bin = argv[1], *work = argv[2], *src = getenv("DOLINE_SOURCE_DIR");
+  if (!src)
+    return 2;
+  char casefile[4096], dir[4200], file[4400];
+  snprintf(casefile, sizeof casefile, "%s/cases/benchmark-cavity-coarse.ini", src);
+  CHECK(sh("rm -rf '%s' && mkdir -p '%s'", work, work) == 0);
+  CHECK(sh("'%s' run --quiet --output '%s' '%s'", bin, work, casefile) == 0);
+  CHECK(strstr(out_buf, "benchmark-cavity-coarse: ok in") != NULL);
+  snprintf(dir, sizeof dir, "%s/benchmark-cavity-coarse", work);
+  CHECK(path_exists("%s/run.h5", dir) && path_exists("%s/run.log", dir));
+  CHECK(path_exists("%s/profile.csv", dir) && path_exists("%s/profile.png", dir));
+  snprintf(file, sizeof file, "%s/run.h5", dir);
+  char *status = h5_attr(file, "status"), *mode = h5_attr(file, "mode");
+  CHECK(status && !strcmp(status, "ok"));
+  CHECK(mode && !strcmp(mode, "dem"));
+  free(status);
+  free(mode);
+
+  /* The assembly: 80 m x 60 m at radii 0.6-1.0 m and porosity 0.2 is (1 - 0.2) 4800 /
+   * (pi E[R^2] = pi 0.653) = 1871 particles; bonded, settled to a porosity a little below
+   * the placement's (0.191 in every generation measured, bench/RESULTS.md). */
+  double np = col1(file, "/assembly", "particles"), por_a = col1(file, "/assembly", "porosity");
+  CHECK(np > 1700 && np < 2050);
+  CHECK(por_a > 0.17 && por_a < 0.2);
+  CHECK(col1(file, "/assembly", "bonds") > np); /* a connected bonded network: > 1 bond per particle */
+
+  /* Bulk properties at the cavity depth: the circles' porosity agrees with the whole box's
+   * (2 circles of ~120 particles: +-0.01); (1 - n) rho against -syy / (g h): the stress
+   * carries the column's weight (the walls take a little of it by friction 0.01, the circles'
+   * porosity scatters by 0.01; 5 seeds: within 4.2 %): 7 %. K0 of the settled, then bonded
+   * disk column: 5 seeds 0.72-0.90. */
+  double por = col1(file, "/bulk", "porosity"), rho = col1(file, "/bulk", "bulk_density");
+  double rho_s = col1(file, "/bulk", "bulk_density_stress"), k0 = col1(file, "/bulk", "k0");
+  double E2d = col1(file, "/bulk", "E2d"), nu2d = col1(file, "/bulk", "nu2d");
+  double Eps = col1(file, "/bulk", "E_ps"), nups = col1(file, "/bulk", "nu_ps");
+  double q = col1(file, "/bulk", "q"), dsyy = col1(file, "/bulk", "dsyy"), dsxx = col1(file, "/bulk", "dsxx");
+  double eyy = col1(file, "/bulk", "eps_yy"), exx = col1(file, "/bulk", "eps_xx"), M = col1(file, "/bulk", "M");
+  printf("bulk: porosity %.4f (box %.4f), rho %.1f / %.1f kg/m^3, K0 %.3f; oedometric step q %.4g Pa: dsyy %.4g Pa, "
+         "eps_yy %.4g, eps_xx %.3g: M %.4g GPa, E2D %.3g GPa nu2D %.3f, plane strain %.3g GPa %.3f\n",
+         por, por_a, rho, rho_s, k0, q, dsyy, eyy, exx, M / 1e9, E2d / 1e9, nu2d, Eps / 1e9, nups);
+  CHECK_NEAR(por, por_a, 0.015);
+  CHECK_REL(rho, 2500 * (1 - por), 1e-12);
+  CHECK_REL(rho_s, rho, 0.07);
+  CHECK(k0 > 0.5 && k0 < 1.0);
+  /* The oedometric step: the load q on the surface reaches the cavity depth (vertical
+   * equilibrium of the column, less the wall friction: 5 seeds 0.97-1.05 of q) and the walls
+   * keep the sides (eps_xx below 5 % of eps_yy); the strain is the intended 1e-5 order. */
+  CHECK_REL(-dsyy, q, 0.10);
+  CHECK(fabs(exx) < 0.05 * fabs(eyy));
+  CHECK(eyy < -3e-6 && eyy > -3e-5);
+  CHECK_REL(M, dsyy / eyy, 1e-9);
+  /* The plane-strain rule nu = nu2D/(1+nu2D), E = E2D(1-nu^2) (DESIGN.md 8) exactly, and
+   * nu from the oedometric stress ratio dsxx/dsyy = nu/(1-nu); E of the order of the
+   * contact and bond moduli (5 GPa): 5 seeds E_ps 4.68-4.76 GPa, nu 0.19-0.20. */
+  CHECK_REL(nups, nu2d / (1 + nu2d), 1e-9);
+  CHECK_REL(Eps, E2d * (1 - nups * nups), 1e-9);
+  CHECK_REL(dsxx / dsyy, nups / (1 - nups), 1e-9);
+  CHECK(Eps > 3.5e9 && Eps < 6e9);
+  CHECK(nups > 0.1 && nups < 0.3);
+
+  /* The void: the deleted particles' weight against the bulk circle the BEM removes; the
+   * cavity's ~30 particles against the circles' porosity: 5 seeds -3 % to +7 %; 10 %. */
+  double vol = col1(file, "/results", "removed_volume");
+  double circle = M_PI * 25.0;
+  printf("removed %.3f m^2 of particles, (1 - n) pi r^2 = %.3f m^2\n", vol, (1 - por) * circle);
+  CHECK_REL(vol * 2500, rho * circle, 0.10);
+
+  /* The profile: DEM and BEM columns, bem-bench's layout. */
+  size_t n = 0, n2 = 0, n3 = 0;
+  double *x = h5_column(file, "/profile", "x", &n);
+  double *uyd = h5_column(file, "/profile", "uy_dem", &n2), *uxd = h5_column(file, "/profile", "ux_dem", &n3);
+  size_t n4 = 0, n5 = 0;
+  double *uyb = h5_column(file, "/profile", "uy_bem2d", &n4), *uxb = h5_column(file, "/profile", "ux_bem2d", &n5);
+  CHECK(x && uyd && uxd && uyb && uxb && n == 81 && n2 == n && n3 == n && n4 == n && n5 == n);
+  char path[4400];
+  snprintf(path, sizeof path, "%s/profile.csv", dir);
+  char *csv = slurp(path);
+  CHECK(csv && !strncmp(csv, "x,ux_dem,uy_dem,ux_bem2d,uy_bem2d,ux_bemps,uy_bemps,ux_kirsch,uy_kirsch,ux_mindlin,uy_mindlin,dux_dem,duy_dem", 103));
+  free(csv);
+  if (x && uyd && uxd && uyb && uxb && n == 81) {
+    double peak = 0, dmax = 0, lx = 0, rx = 0, far = 0;
+    for (size_t i = 0; i < n; i++) {
+      peak = fmax(peak, -uyb[i]);
+      dmax = fmax(dmax, fabs(uyd[i] - uyb[i]));
+      if (x[i] >= -20 && x[i] <= -5)
+        lx += uxd[i];
+      if (x[i] >= 5 && x[i] <= 20)
+        rx += uxd[i];
+      if (fabs(x[i]) >= 35)
+        far = fmax(far, fabs(uyd[i]));
+    }
+    double uy_axis = col1(file, "/results", "uy_axis");
+    printf("BEM peak subsidence %.4f mm, DEM Uy(0) %.4f mm, near-field max |dUy| %.4f mm (%.1f %%), far field |Uy| <= %.4f mm\n",
+           1e3 * peak, 1e3 * uy_axis, 1e3 * dmax, 100 * dmax / peak, 1e3 * far);
+    /* The magnitude: the BEM with the measured constants gives 0.15-0.20 mm for this case
+     * (5 seeds). The DEM subsides MORE than the BEM with its own measured constants: 5 seeds
+     * Uy(0) DEM / BEM peak 1.49-3.18 (mean 2.4), near-field max |DEM - BEM| 0.75-2.86 of the
+     * BEM peak (bench/RESULTS.md; the issue's 15 % is for the paper's fine box, not this
+     * coarse one: 9 particle diameters of cover). These bounds guard that state (a sign or
+     * factor error in either side breaks them); they are not the issue's acceptance. */
+    CHECK(peak > 0.1e-3 && peak < 0.3e-3);
+    CHECK(uy_axis < 0);
+    CHECK(-uy_axis >= 1.0 * peak && -uy_axis <= 3.5 * peak);
+    CHECK(dmax <= 3.0 * peak);
+    /* The surface moves towards the cavity: Ux > 0 on the left, < 0 on the right. */
+    CHECK(lx > 0 && rx < 0);
+    /* Far from the cavity the surface moves little: 5 seeds |Uy| at |x| >= 35 m below 0.25 of
+     * the DEM's own subsidence above the cavity. */
+    CHECK(far < 0.25 * -uy_axis);
+  }
+  free(x), free(uyd), free(uxd), free(uyb), free(uxb);
+
+  /* /comparison (two rows: the 2-D pair, the plane-strain pair) and the attributes. */
+  size_t nc = 0;
+  double *rel = h5_column(file, "/comparison", "rel_uy", &nc);
+  CHECK(rel && nc == 2);
+  free(rel);
+  char *better = attr_of(file, "/results", "better_moduli");
+  CHECK(better && (strstr(better, "2-D") || strstr(better, "plane-strain")));
+  free(better);
+  snprintf(path, sizeof path, "%s/run.log", dir);
+  char *log = slurp(path);
+  CHECK(log && strstr(log, "near field |x| <= 40 m") && strstr(log, "stiffness test") && strstr(log, "done in"));
+  free(log);
+  return check_report("test_run_dem");
+}
