@@ -301,6 +301,7 @@ static int pictures(growth_ctx *g, int round, int all)
   if (rc)
     return rc;
   static const char *const cols[3] = {"material", "displacement", "shear"};
+  double t0 = run_now();
   for (int k = 0; k < 3; k++) {
     if (!all && strcmp(cols[k], g->s->picture_colour ? g->s->picture_colour : "displacement"))
       continue;
@@ -312,6 +313,7 @@ static int pictures(growth_ctx *g, int round, int all)
                                    g->break0, path, title)))
       return rc;
   }
+  doline_log_debug("growth: pictures of round %d in %.2f s", round, run_now() - t0);
   return DOLINE_OK;
 }
 

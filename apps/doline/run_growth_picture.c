@@ -29,6 +29,12 @@ int growth_ref_find(const growth_state *st, int id, double *x0, double *y0)
   return 1;
 }
 
+static int cmp_ll(const void *a, const void *b)
+{
+  long long x = *(const long long *)a, y = *(const long long *)b;
+  return (x > y) - (x < y);
+}
+
 static int index_of(const int *ids, int n, int id)
 {
   const int *p = bsearch(&id, ids, (size_t)n, sizeof(int), cmp_int);
@@ -174,25 +180,46 @@ int growth_picture_write(const run_model *m, const growth_state *st, const char 
   }
   if (rc)
     goto out;
-  /* broken bonds since from_break: between the two particles now, or a short tick at the
+  /* broken bonds since from_break, each particle pair once (annealed mud re-forms and breaks
+   * the same bonds again and again): between the two particles now, or a short tick at the
    * break's position when one of them is gone */
   int nbr = dem_breaks_count(sim);
   const dem_break *br = dem_breaks(sim);
   if (nbr > from_break) {
-    size_t ns = 0;
-    seg = malloc(sizeof(double) * 4 * (size_t)(nbr - from_break));
-    if (!seg) {
+    size_t nk = (size_t)(nbr - from_break), ns = 0;
+    long long *key = malloc(sizeof(long long) * nk);
+    seg = malloc(sizeof(double) * 4 * nk);
+    if (!seg || !key) {
+      free(key);
       rc = doline_error(DOLINE_ENOMEM, "growth picture: cannot allocate %d breaks", nbr);
       goto out;
     }
-    for (int k = (int)from_break; k < nbr; k++) {
-      int ia = index_of(ids, n, br[k].id_a), ib = index_of(ids, n, br[k].id_b);
-      double *q = seg + 4 * ns++;
-      if (ia >= 0 && ib >= 0)
-        q[0] = x[ia], q[1] = y[ia], q[2] = x[ib], q[3] = y[ib];
-      else
-        q[0] = br[k].x - 0.15, q[1] = br[k].y, q[2] = br[k].x + 0.15, q[3] = br[k].y;
+    for (size_t k = 0; k < nk; k++) {
+      const dem_break *b = &br[from_break + (int64_t)k];
+      key[k] = ((long long)b->id_a << 32) | (unsigned)b->id_b;
     }
+    qsort(key, nk, sizeof *key, cmp_ll);
+    size_t nu = 0;
+    for (size_t k = 0; k < nk; k++)
+      if (k == 0 || key[k] != key[k - 1])
+        key[nu++] = key[k];
+    for (size_t k = 0; k < nu; k++) {
+      int a = (int)(key[k] >> 32), b = (int)(key[k] & 0xffffffffLL);
+      int ia = index_of(ids, n, a), ib = index_of(ids, n, b);
+      double *q = seg + 4 * ns;
+      if (ia >= 0 && ib >= 0)
+        q[0] = x[ia], q[1] = y[ia], q[2] = x[ib], q[3] = y[ib], ns++;
+      else {
+        double px, py;
+        int ip = ia >= 0 ? ia : ib;
+        if (ip < 0 && !growth_ref_find(st, a, &px, &py))
+          continue;
+        if (ip >= 0)
+          px = x[ip], py = y[ip];
+        q[0] = px - 0.15, q[1] = py, q[2] = px + 0.15, q[3] = py, ns++;
+      }
+    }
+    free(key);
     rc = plot_picture_add_segments(pic, seg, ns, 0xd62728, 1.5);
     if (rc)
       goto out;

@@ -1,0 +1,205 @@
+/* doline report on synthetic run files: growth runs of known T/D_crit and De/Di (the /growth
+ * and /stages tables run_growth.c writes, the case text of cases/deadsea/NAME.ini with the
+ * depth and seed set) in an ensemble-like directory, plus a failed run and a run that is not
+ * a growth run (both skipped). Checks the means and sample standard deviations of table5.csv
+ * and table6.csv against the values put in, the collapse counts, the paper's values beside
+ * them, and the late-stage ordering line of report.md. Usage: test DOLINE_BINARY WORKDIR. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "check.h"
+#include "doline/io.h"
+
+static char *slurp(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f)
+    return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *s = malloc((size_t)n + 1);
+  if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
+    free(s);
+    s = NULL;
+  }
+  if (s)
+    s[n] = 0;
+  fclose(f);
+  return s;
+}
+
+/* the case text with "depth = 30 m" and "seed = 1" replaced */
+static char *case_text(const char *src, const char *name, int depth, int seed)
+{
+  char path[2048];
+  snprintf(path, sizeof path, "%s/cases/deadsea/%s.ini", src, name);
+  char *t = slurp(path);
+  if (!t)
+    return NULL;
+  char *out = malloc(strlen(t) + 64);
+  char *d = strstr(t, "depth = 30 m\nx = 0 m"), *s = strstr(t, "seed = 1\n");
+  if (!out || !d || !s) {
+    free(t), free(out);
+    return NULL;
+  }
+  /* s comes before d in the file */
+  size_t a = (size_t)(s - t), b = (size_t)(d - t);
+  int k = sprintf(out, "%.*s", (int)a, t);
+  k += sprintf(out + k, "seed = %d\n", seed);
+  k += sprintf(out + k, "%.*s", (int)(b - a - strlen("seed = 1\n")), s + strlen("seed = 1\n"));
+  k += sprintf(out + k, "depth = %d m\n%s", depth, d + strlen("depth = 30 m\n"));
+  free(t);
+  return out;
+}
+
+static void write_run(const char *root, const char *src, const char *name, int depth, int seed,
+                      const char *status, int growth, int collapse, double td, double onset, const double dedi[3])
+{
+  char dir[2048], path[2100];
+  snprintf(dir, sizeof dir, "%s/%s-d%dm-s%d", root, name, depth, seed);
+  mkdir(dir, 0777);
+  snprintf(path, sizeof path, "%s/run.h5", dir);
+  doline_h5 *h = NULL;
+  CHECK(doline_h5_create(path, &h) == DOLINE_OK);
+  char *text = case_text(src, name, depth, seed);
+  CHECK(text != NULL);
+  doline_h5_set_case_text(h, text ? text : "");
+  free(text);
+  doline_h5_set_attr(h, "/", "status", status);
+  if (growth) {
+    static const char *const nm[10] = {"rounds", "removed_volume", "collapse", "onset_round",
+                                       "onset_volume", "td_crit", "td_kind", "T", "D", "steps"};
+    double row[10] = {20, 326, collapse, collapse ? 5 : NAN, collapse ? onset : NAN, collapse ? td : NAN,
+                      collapse ? 2 : 0, 10, 20, 1e6};
+    CHECK(doline_h5_table_create(h, "/growth", 10, nm, NULL) == DOLINE_OK);
+    CHECK(doline_h5_table_append(h, "/growth", row) == DOLINE_OK);
+    static const char *const sn[6] = {"volume", "De", "Di", "De_Di", "round", "reached"};
+    CHECK(doline_h5_table_create(h, "/stages", 6, sn, NULL) == DOLINE_OK);
+    const double vol[3] = {100, 160, 220};
+    for (int k = 0; k < 3; k++) {
+      double r[6] = {vol[k], dedi[k] * 20, 20, dedi[k], 7 + 4 * k, 1};
+      CHECK(doline_h5_table_append(h, "/stages", r) == DOLINE_OK);
+    }
+  }
+  doline_h5_close(h);
+}
+
+/* the row of table5.csv / table6.csv starting with key: its comma-separated fields */
+static int csv_row(const char *path, const char *key, double *v, int nv)
+{
+  FILE *f = fopen(path, "r");
+  if (!f)
+    return 0;
+  char line[2048];
+  int found = 0;
+  while (fgets(line, sizeof line, f))
+    if (!strncmp(line, key, strlen(key))) {
+      char *p = line + strlen(key);
+      for (int k = 0; k < nv; k++) {
+        v[k] = strtod(p, &p);
+        if (*p == ',')
+          p++;
+      }
+      found = 1;
+      break;
+    }
+  fclose(f);
+  return found;
+}
+
+int main(int argc, char **argv)
+{
+  if (argc < 3) {
+    fprintf(stderr, "usage: %s DOLINE WORKDIR\n", argv[0]);
+    return 2;
+  }
+  const char *src = getenv("DOLINE_SOURCE_DIR");
+  if (!src)
+    src = ".";
+  char root[2048], cmd[8192];
+  snprintf(root, sizeof root, "%s", argv[2]);
+  snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", root, root);
+  CHECK(system(cmd) == 0);
+  /* per seed: De/Di early, middle, late; late 0.10, 0.15, 0.20 (mean 0.15, sd 0.05) */
+  const double d_mud[3][3] = {{0.08, 0.12, 0.10}, {0.11, 0.15, 0.15}, {0.10, 0.13, 0.20}};
+  const double d_aom[2][3] = {{0.1, 0.2, 0.3}, {0.2, 0.3, 0.4}};
+  /* mud, 30 m: T/D 0.5, 0.6, 0.7 (mean 0.6, sd 0.1), onset 40, 50, 60 m^3 */
+  for (int s = 0; s < 3; s++)
+    write_run(root, src, "mud", 30, s + 1, "ok", 1, 1, 0.5 + 0.1 * s, 40 + 10 * s, d_mud[s]);
+  /* alluvium on mud, 30 m: T/D 0.3, 0.4 (sd 0.0707); a third seed without collapse */
+  for (int s = 0; s < 2; s++)
+    write_run(root, src, "alluvium-on-mud", 30, s + 1, "ok", 1, 1, 0.3 + 0.1 * s, 90, d_aom[s]);
+  const double nanv[3] = {NAN, NAN, NAN};
+  write_run(root, src, "alluvium-on-mud", 30, 3, "ok", 1, 0, NAN, NAN, nanv);
+  /* salt at 20 m, one seed; a failed salt run and a non-growth run: skipped */
+  write_run(root, src, "salt", 20, 1, "ok", 1, 1, 0.02, 400, nanv);
+  write_run(root, src, "salt", 20, 2, "failed", 1, 1, 9.0, 1, nanv);
+  write_run(root, src, "salt", 40, 1, "ok", 0, 0, NAN, NAN, nanv);
+
+  snprintf(cmd, sizeof cmd, "'%s' report '%s' > '%s/out.txt' 2>&1", argv[1], root, root);
+  int st = system(cmd);
+  CHECK(st == 0);
+  char p5[2100], p6[2100], pm[2100];
+  snprintf(p5, sizeof p5, "%s/table5.csv", root);
+  snprintf(p6, sizeof p6, "%s/table6.csv", root);
+  snprintf(pm, sizeof pm, "%s/report.md", root);
+  /* setup,depth,runs,collapsed,td_mean,td_sd,td_n,paper,paper_err,onset_mean,onset_sd,cav,col */
+  double v[12];
+  CHECK(csv_row(p5, "mud,30,", v, 11));
+  CHECK_NEAR(v[0], 3, 0);
+  CHECK_NEAR(v[1], 3, 0);
+  CHECK_NEAR(v[2], 0.6, 1e-9);
+  CHECK_NEAR(v[3], 0.1, 1e-9);
+  CHECK_NEAR(v[5], 0.57, 1e-12);
+  CHECK_NEAR(v[6], 0.05, 1e-12);
+  CHECK_NEAR(v[7], 50, 1e-9);
+  CHECK_NEAR(v[8], 10, 1e-9);
+  CHECK_NEAR(v[10], 3, 0); /* T/D_col runs */
+  CHECK(csv_row(p5, "alluvium-on-mud,30,", v, 11));
+  CHECK_NEAR(v[0], 3, 0);
+  CHECK_NEAR(v[1], 2, 0);
+  CHECK_NEAR(v[2], 0.35, 1e-9);
+  CHECK_NEAR(v[3], sqrt(0.005), 1e-9);
+  CHECK_NEAR(v[5], 0.32, 1e-12);
+  CHECK(csv_row(p5, "salt,20,", v, 11));
+  CHECK_NEAR(v[0], 1, 0); /* the failed run is not counted */
+  CHECK_NEAR(v[2], 0.02, 1e-12);
+  CHECK(isnan(v[3]));     /* one run: no sd */
+  CHECK_NEAR(v[5], 0.02, 1e-12);
+  CHECK(!csv_row(p5, "salt,40,", v, 1)); /* not a growth run */
+  /* Table 6: setup,depth,stage,volume,mean,sd,n,paper,err (stage is text: skip it by key) */
+  CHECK(csv_row(p6, "mud,30,Late,", v, 6));
+  CHECK_NEAR(v[0], 220, 0);
+  CHECK_NEAR(v[1], 0.15, 1e-9);
+  CHECK_NEAR(v[2], 0.05, 1e-9);
+  CHECK_NEAR(v[3], 3, 0);
+  CHECK_NEAR(v[4], 0.15, 1e-12);
+  CHECK(csv_row(p6, "mud,30,Early,", v, 6));
+  CHECK_NEAR(v[1], (0.08 + 0.11 + 0.10) / 3, 1e-9);
+  CHECK(csv_row(p6, "alluvium-on-mud,30,Late,", v, 6));
+  CHECK_NEAR(v[1], 0.35, 1e-9);
+  CHECK_NEAR(v[3], 2, 0); /* the run without values does not count */
+  CHECK_NEAR(v[4], 0.37, 1e-12);
+  char *md = slurp(pm);
+  CHECK(md != NULL);
+  if (md) {
+    CHECK(strstr(md, "Lacustrine mud") != NULL);
+    CHECK(strstr(md, "0.60 ± 0.10 (3) \\| 0.57 ± 0.05") != NULL);
+    CHECK(strstr(md, "holds (0.150 vs 0.350)") != NULL);
+    CHECK(strstr(md, "7 finished growth runs read (2 skipped") != NULL);
+    free(md);
+  }
+  /* usage errors */
+  snprintf(cmd, sizeof cmd, "'%s' report > /dev/null 2>&1", argv[1]);
+  st = system(cmd);
+  CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 2);
+  snprintf(cmd, sizeof cmd, "'%s' report '%s/nonexistent' > /dev/null 2>&1", argv[1], root);
+  st = system(cmd);
+  CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 2);
+  return check_report("test_run_growth_report");
+}
