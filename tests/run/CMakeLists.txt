@@ -36,3 +36,7 @@ doline_add_test(test_run_growth SOURCES test_run_growth.c ${PROJECT_SOURCE_DIR}/
   ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-growth TIMEOUT 600)
 target_include_directories(test_run_growth PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
 set_property(TEST test_run_growth APPEND PROPERTY ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+# doline report (issue 8): Tables 5 and 6 from synthetic growth run files.
+doline_add_test(test_run_growth_report SOURCES test_run_growth_report.c LIBS doline::io LABELS unit
+  ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/run-growth-report TIMEOUT 120)
+add_dependencies(test_run_growth_report doline)
