@@ -47,6 +47,7 @@ typedef struct bulk {
   int stiffness_ok, sample_particles;
   double t_stiffness;
   double cx[2], cy;          /* circle centres, m */
+  double cav_sxx, cav_syy;   /* stress in the cavity's circle before the void, Pa */
   /* the oedometric loading of the assembly itself (a copy, before the void) */
   double q, eps_yy, eps_xx, dsxx, dsyy, M, oed_E2d, oed_nu2d, oed_E_ps, oed_nu_ps, t_oed;
   int oed_particles;
@@ -112,6 +113,14 @@ static int measure_circles(run_model *m, double yc, bulk *b)
     b->syy += 0.5 * out[k].syy;
     doline_log_info("measurement circle %d at (%.2f, %.2f) m, r = %.2f m: %d particles, porosity %.4f, sxx %.4g kPa, syy %.4g kPa (compression negative)",
                     k, xc[k], yc, rc, out[k].nparticles, out[k].porosity, out[k].sxx / 1e3, out[k].syy / 1e3);
+  }
+  /* The stress where the cavity will be (what its excavation releases), for the log. */
+  dem_mcircle cav;
+  if (!dem_measure_circle(m->sim, xv, yc, s->void_radius, &cav)) {
+    b->cav_sxx = cav.sxx;
+    b->cav_syy = cav.syy;
+    doline_log_info("the cavity's circle before the void (r = %g m): %d particles, porosity %.4f, sxx %.4g kPa, syy %.4g kPa, K0 %.4f",
+                    s->void_radius, cav.nparticles, cav.porosity, cav.sxx / 1e3, cav.syy / 1e3, cav.sxx / cav.syy);
   }
   /* The material of the circles: the layer at the cavity depth. */
   for (int l = 0; l < s->nlayers; l++)
@@ -543,6 +552,20 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   if (!rc) {
     doline_progress_field(pg, "stage", "oedometric step");
     rc = measure_oedometer(m, dir, &b);
+    const run_material *cm = &s->mat[s->ap.material];
+    if (rc && rc != DOLINE_ENOMEM && s->hybrid && cm->has_bem) {
+      /* A patch whose walls were taken away at the switch is no oedometer: the far field's
+       * constants of the case stand in (said so in the log and in /bulk: M is NAN). */
+      doline_log_warn("%s; the BEM comparison uses [material.%s] bem_modulus and bem_poisson instead", doline_errmsg(),
+                      cm->name);
+      doline_error_clear();
+      rc = DOLINE_OK;
+      b.M = NAN;
+      b.oed_E_ps = cm->bem_E;
+      b.oed_nu_ps = cm->bem_nu;
+      b.oed_nu2d = cm->bem_nu / (1 - cm->bem_nu);
+      b.oed_E2d = cm->bem_E / (1 - cm->bem_nu * cm->bem_nu);
+    }
   }
   if (rc)
     goto out;
