@@ -11,8 +11,9 @@
  *
  * Definitions (README "Sinkhole growth"):
  *  - surface motion of a round: largest |du| of the surface samples within
- *    max(5 m, depth/2, a) of the zone's axis; subsurface motion: largest |du| of the marker
- *    particles on three verticals above the zone (axis and +-2 m, every 2 m, from 1 m above
+ *    max(5 m, depth/2, a) of the zone's axis; subsurface motion: the second largest |du| of the
+ *    marker particles (so that one loose particle falling off a cavity wall does not count) on
+ *    three verticals above the zone (axis and +-2 m, every 2 m, from 1 m above
  *    the first zone's crown to 2 m below the surface); collapse onset (DESIGN 3, paper 3.4):
  *    the first round in which both exceed [void] collapse_threshold;
  *  - cavity (dem_sinkhole.h): the connected empty region around the zone; sustained when it is
@@ -378,7 +379,7 @@ static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t
     free(u);
     return rc;
   }
-  double near = fmax(5.0, fmax(0.5 * s->void_depth, sr->a)), smove = 0.0, sub = 0.0;
+  double near = fmax(5.0, fmax(0.5 * s->void_depth, sr->a)), smove = 0.0, sub = 0.0, sub1 = 0.0;
   for (int k = 0; k < n; k++)
     if (fabs(st->prof_x[k] - g->xc) <= near)
       smove = fmax(smove, dem_motion_max(st->prof_u + 2 * k, st->prof_u + 2 * k + 1, u + 2 * k, u + 2 * k + 1, 1, 0));
@@ -413,7 +414,12 @@ static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t
   for (int k = 0; k < st->nmark; k++) {
     double ux, uy;
     particle_u(g, st->mark_id[k], &ux, &uy);
-    sub = fmax(sub, dem_motion_max(st->mark_u + 2 * k, st->mark_u + 2 * k + 1, &ux, &uy, 1, 0));
+    double d = dem_motion_max(st->mark_u + 2 * k, st->mark_u + 2 * k + 1, &ux, &uy, 1, 0);
+    /* the second largest: one loose marker falling off a cavity wall is no subsurface motion */
+    if (d > sub1)
+      sub = sub1, sub1 = d;
+    else if (d > sub)
+      sub = d;
     st->mark_u[2 * k] = ux, st->mark_u[2 * k + 1] = uy;
     if (isfinite(uy)) {
       sub_max = fmax(sub_max, -uy);
