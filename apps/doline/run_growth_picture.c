@@ -181,8 +181,7 @@ int growth_picture_write(const run_model *m, const growth_state *st, const char 
   if (rc)
     goto out;
   /* broken bonds since from_break, each particle pair once (annealed mud re-forms and breaks
-   * the same bonds again and again): between the two particles now, or a short tick at the
-   * break's position when one of them is gone */
+   * the same bonds again and again), as segments between the two particles now */
   int nbr = dem_breaks_count(sim);
   const dem_break *br = dem_breaks(sim);
   if (nbr > from_break) {
@@ -207,17 +206,9 @@ int growth_picture_write(const run_model *m, const growth_state *st, const char 
       int a = (int)(key[k] >> 32), b = (int)(key[k] & 0xffffffffLL);
       int ia = index_of(ids, n, a), ib = index_of(ids, n, b);
       double *q = seg + 4 * ns;
+      /* a pair with a deleted particle (the removal zone) is no crack: not drawn */
       if (ia >= 0 && ib >= 0)
         q[0] = x[ia], q[1] = y[ia], q[2] = x[ib], q[3] = y[ib], ns++;
-      else {
-        double px, py;
-        int ip = ia >= 0 ? ia : ib;
-        if (ip < 0 && !growth_ref_find(st, a, &px, &py))
-          continue;
-        if (ip >= 0)
-          px = x[ip], py = y[ip];
-        q[0] = px - 0.15, q[1] = py, q[2] = px + 0.15, q[3] = py, ns++;
-      }
     }
     free(key);
     rc = plot_picture_add_segments(pic, seg, ns, 0xd62728, 1.5);
