@@ -83,20 +83,13 @@ typedef struct growth_ctx {
   growth_state st;
 } growth_ctx;
 
-static void state_free(growth_state *st)
-{
-  free(st->rows), free(st->ref_id), free(st->ref_x), free(st->ref_y);
-  free(st->prof_x), free(st->prof_u), free(st->mark_id), free(st->mark_u);
-  memset(st, 0, sizeof *st);
-}
-
 static void ctx_free(growth_ctx *g)
 {
   for (int k = 0; k < GR_NCOL; k++)
     free(g->names[k]);
   if (g->csv)
     fclose(g->csv);
-  state_free(&g->st);
+  growth_state_free(&g->st);
 }
 
 static int mkdir_p1(const char *path)

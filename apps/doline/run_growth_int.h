@@ -53,6 +53,32 @@ typedef struct growth_state {
   double *mark_u;
 } growth_state;
 
+/* ---- the state as checkpoint sections (run_growth_state.c) ----
+ * The round loop's whole state is growth_state: GROWTH_NSECTIONS named byte blobs, the
+ * scalars first ("growth.scalars": a growth_scalars), then the arrays. Restart = restore the
+ * DEM sim from its snapshot, this state from the sections, and go on with round + 1 (the
+ * /rounds rows and /profiles already written stay in the run file). */
+#define GROWTH_NSECTIONS 8
+
+typedef struct growth_scalars {
+  int32_t version;         /* 1 */
+  int32_t round, onset, td_kind, nrows, nref, nprof, nmark;
+  int32_t ncol, pad;       /* GR_NCOL when written */
+  double removed, onset_volume, td_crit, T, D;
+  int64_t breaks_seen, steps;
+} growth_scalars;
+
+/* Fills the section table; sc is the caller's buffer the first section points to. */
+void growth_state_sections(const growth_state *st, growth_scalars *sc, const char *names[GROWTH_NSECTIONS],
+                           const void *data[GROWTH_NSECTIONS], size_t sizes[GROWTH_NSECTIONS]);
+/* Rebuilds st (freshly zeroed, owning new arrays) from sections found by get(ctx, name, &data,
+ * &size). DOLINE_ECORRUPT with a message when a section is missing or its size disagrees with
+ * the counts. */
+int growth_state_restore(growth_state *st,
+                         int (*get)(void *ctx, const char *name, const void **data, size_t *size),
+                         void *ctx);
+void growth_state_free(growth_state *st);
+
 /* Reference position of a particle ID (0 when the reference lacks it). */
 int growth_ref_find(const growth_state *st, int id, double *x0, double *y0);
 
