@@ -31,6 +31,7 @@ endforeach()
 # [void] method = growth (issue 8): the round loop of run_growth.c through the run_model
 # callbacks, on a small bonded packing (strong: cavity sustained; weak: collapse detected).
 doline_add_test(test_run_growth SOURCES test_run_growth.c ${PROJECT_SOURCE_DIR}/apps/doline/run_growth.c
+  ${PROJECT_SOURCE_DIR}/apps/doline/run_growth_state.c
   ${PROJECT_SOURCE_DIR}/apps/doline/run_growth_picture.c
   LIBS doline::dem doline::io doline::plot doline::coupling LABELS verify
   ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-growth TIMEOUT 600)
@@ -40,3 +41,7 @@ set_property(TEST test_run_growth APPEND PROPERTY ENVIRONMENT "OMP_NUM_THREADS=1
 doline_add_test(test_run_growth_report SOURCES test_run_growth_report.c LIBS doline::io LABELS unit
   ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/run-growth-report TIMEOUT 120)
 add_dependencies(test_run_growth_report doline)
+# The growth state as checkpoint sections (issue 8; for the checkpoints of issue 10).
+doline_add_test(test_run_growth_state SOURCES test_run_growth_state.c
+  ${PROJECT_SOURCE_DIR}/apps/doline/run_growth_state.c LIBS doline::io doline::dem LABELS unit)
+target_include_directories(test_run_growth_state PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
