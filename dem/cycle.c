@@ -4,8 +4,14 @@
  * with local non-viscous damping Fd = -alpha |F| sign(v) per degree of freedom.
  * Per-particle forces are gathered over the incidence lists in a fixed order and every
  * reduction is summed per fixed block of DEM_BLOCK particles, then over blocks in order,
- * so the state and the solve ratio do not depend on the number of threads. */
+ * so the state and the solve ratio do not depend on the number of threads.
+ * The blow-up check (dem.h, dem_set_blowup_limit) is folded into the motion loop: each block
+ * sums q = vx^2 + vy^2 + (omega Rmin)^2 of its particles (values already in registers; NaN and
+ * infinity propagate into the sum). Every q of a block is <= its sum, so a block whose sum is
+ * below the limit is clean; only a block at or above it is rescanned particle by particle
+ * (rare: the RMS speed of its 1024 particles must reach limit / 32). No extra pass per step. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "dem_internal.h"
@@ -14,9 +20,14 @@ int dem_anneal(dem_sim *s); /* pbond.c */
 
 static inline double sgn(double v) { return (v > 0.0) - (v < 0.0); }
 
-/* Inlined with constant flags (see update) so the common path has no flag tests. */
-static inline __attribute__((always_inline)) void update_impl(dem_sim *s, const int want_ratio,
-                                                              const int track, const int applied)
+enum { BLK = 6 }; /* per-block partial sums: ratio num, den, body work, damping work, E_k, q */
+
+/* Inlined with constant flags (see update) so the common path has no flag tests.
+ * Returns 1 when the sum of q over some block is not below vlim2 (see above). (A non-finite
+ * force on a free degree of freedom makes its velocity non-finite; fixed ones: fixed_bad.) */
+static inline __attribute__((always_inline)) int update_impl(dem_sim *s, const int want_ratio,
+                                                             const int track, const int applied,
+                                                             const double vlim2, const double rmin)
 {
   dem_particles *p = &s->p;
   const dem_pairs *pr = &s->pr;
@@ -33,7 +44,7 @@ static inline __attribute__((always_inline)) void update_impl(dem_sim *s, const 
   int moved = 0;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(s->nthreads) if (DEM_PAR(n)) reduction(| : moved)
   for (int b = 0; b < nblk; b++) {
-    double num = 0.0, den = 0.0, eb = 0.0, ed = 0.0, ek = 0.0;
+    double num = 0.0, den = 0.0, eb = 0.0, ed = 0.0, ek = 0.0, qs = 0.0;
     const int i1 = (b + 1) * DEM_BLOCK < n ? (b + 1) * DEM_BLOCK : n;
     for (int i = b * DEM_BLOCK; i < i1; i++) {
       /* fixed order: i-side sums of the force loops, then pairs and bonds with i second */
@@ -96,8 +107,10 @@ static inline __attribute__((always_inline)) void update_impl(dem_sim *s, const 
       p->y[i] += vy1 * dt;
       p->th[i] += w1 * dt;
       const double ddx = p->x[i] - p->x0[i], ddy = p->y[i] - p->y0[i];
-      if (!(ddx * ddx + ddy * ddy <= lim2)) /* also true for NaN: the rebuild reports it */
+      if (!(ddx * ddx + ddy * ddy <= lim2)) /* also true for NaN */
         moved = 1;
+      const double wr = w1 * rmin;
+      qs += vx1 * vx1 + vy1 * vy1 + wr * wr;
       if (track) {
         const double ax = 0.5 * (vx0 + vx1), ay = 0.5 * (vy0 + vy1), aw = 0.5 * (w0 + w1);
         eb += (bx * ax + by * ay + (applied ? p->em[i] * aw : 0.0)) * dt;
@@ -105,39 +118,144 @@ static inline __attribute__((always_inline)) void update_impl(dem_sim *s, const 
         ek += 0.5 * p->m[i] * (ax * ax + ay * ay) + 0.5 * p->inertia[i] * aw * aw;
       }
     }
-    blk[5 * b + 0] = num;
-    blk[5 * b + 1] = den;
-    blk[5 * b + 2] = eb;
-    blk[5 * b + 3] = ed;
-    blk[5 * b + 4] = ek;
+    blk[BLK * b + 0] = num;
+    blk[BLK * b + 1] = den;
+    blk[BLK * b + 2] = eb;
+    blk[BLK * b + 3] = ed;
+    blk[BLK * b + 4] = ek;
+    blk[BLK * b + 5] = qs;
   }
   if (moved)
     s->dirty = 1;
   if (want_ratio) {
     double num = 0.0, den = 0.0;
     for (int b = 0; b < nblk; b++) {
-      num += blk[5 * b];
-      den += blk[5 * b + 1];
+      num += blk[BLK * b];
+      den += blk[BLK * b + 1];
     }
     s->ratio = den > 0.0 ? num / den : 0.0;
   }
   if (track) {
     double ek = 0.0;
     for (int b = 0; b < nblk; b++) {
-      s->e_body += blk[5 * b + 2];
-      s->e_damp += blk[5 * b + 3];
-      ek += blk[5 * b + 4];
+      s->e_body += blk[BLK * b + 2];
+      s->e_damp += blk[BLK * b + 3];
+      ek += blk[BLK * b + 4];
     }
     s->e_kin_sync = ek;
   }
+  int bad = 0;
+  for (int b = 0; b < nblk; b++)
+    bad |= !(blk[BLK * b + 5] < vlim2);
+  return bad;
 }
 
-static void update(dem_sim *s, int want_ratio)
+/* The displacement limit f (dem.h): default when not set, <= 0 off. */
+static double blowup_f(const dem_sim *s)
 {
+  return s->blowup_f == 0.0 ? DEM_BLOWUP_DEFAULT : s->blowup_f;
+}
+
+/* The limit of this step: vlim2 = (f Rmin / dt)^2, and *rmin = Rmin (the lever arm that turns
+ * the rotation rate into a surface speed). Infinite when the runaway test is off, so that only
+ * NaN and infinity fail. */
+static void blowup_limits(dem_sim *s, double *vlim2, double *rmin)
+{
+  const double f = blowup_f(s);
+  if (!(f > 0.0) || s->p.n == 0) {
+    *vlim2 = INFINITY;
+    *rmin = 1.0;
+    return;
+  }
+  if (!(s->blowup_rmin > 0.0) || s->blowup_rebuilds != s->rebuilds) {
+    /* radii change only through calls that force a rebuild: one scan per rebuild */
+    double r = INFINITY;
+    for (int i = 0; i < s->p.n; i++)
+      r = s->p.r[i] < r ? s->p.r[i] : r;
+    s->blowup_rmin = r;
+    s->blowup_rebuilds = s->rebuilds;
+  }
+  const double vl = f * s->blowup_rmin / s->dt;
+  *vlim2 = vl * vl;
+  *rmin = s->blowup_rmin;
+}
+
+static int force_finite(const dem_particles *p, int i)
+{
+  return isfinite(p->fx[i]) && isfinite(p->fy[i]) && isfinite(p->mz[i]);
+}
+
+/* A non-finite force on a fixed degree of freedom changes no state (a free one makes the
+ * velocity non-finite at once): tested once per dem_cycle call, in the step that computes the
+ * solve ratio, by this pass over the fixity bytes. */
+static int fixed_bad(const dem_sim *s)
+{
+  const dem_particles *p = &s->p;
+  int bad = 0;
+  for (int i = 0; i < p->n; i++)
+    if (p->fix[i])
+      bad |= !force_finite(p, i);
+  return bad;
+}
+
+/* After a flagged step: the first particle (storage order) that fails the test of each
+ * particle, and why; DOLINE_OK when none does (the block sum alone was at the limit). */
+static int blowup_report(const dem_sim *s, double vlim2, double rmin)
+{
+  const dem_particles *p = &s->p;
+  const int off = !(blowup_f(s) > 0.0);
+  for (int i = 0; i < p->n; i++) {
+    const int flagged = !(s->blk[BLK * (i / DEM_BLOCK) + 5] < vlim2);
+    if (!flagged && !p->fix[i])
+      continue; /* a clean block; fixed particles: the force test */
+    const double vx = p->vx[i], vy = p->vy[i], w = p->w[i], wr = w * rmin;
+    const double q = vx * vx + vy * vy + wr * wr;
+    char why[240];
+    if (!force_finite(p, i)) {
+      snprintf(why, sizeof why, "force or moment not finite");
+    } else if (!isfinite(vx) || !isfinite(vy) || !isfinite(w)) {
+      snprintf(why, sizeof why, "velocity not finite");
+    } else if (q < vlim2 || !flagged) {
+      continue;
+    } else if (off) {
+      snprintf(why, sizeof why, "speed %.4g m/s, rotation %.4g rad/s overflow", hypot(vx, vy), w);
+    } else {
+      snprintf(why, sizeof why, "runaway motion: speed %.4g m/s, rotation %.4g rad/s x smallest radius "
+               "%.4g m: moves %.4g m in one step, limit %.3g x the smallest radius",
+               hypot(vx, vy), w, rmin, sqrt(q) * s->dt, blowup_f(s));
+    }
+    return doline_error(DOLINE_ENUMERIC,
+                        "dem: blow-up at step %lld (t = %.6g s, dt = %.4g s): particle ID %d: %s; "
+                        "position (%.6g, %.6g) m, velocity (%.4g, %.4g) m/s, omega %.4g rad/s, "
+                        "force (%.4g, %.4g) N, moment %.4g N m",
+                        (long long)s->step, s->time, s->dt, p->id[i], why, p->x[i], p->y[i], vx, vy,
+                        w, p->fx[i], p->fy[i], p->mz[i]);
+  }
+  return DOLINE_OK;
+}
+
+/* Motion of one step; returns the blow-up flag and the limits it was tested against. */
+static int update(dem_sim *s, int want_ratio, double *vlim2, double *rmin)
+{
+  blowup_limits(s, vlim2, rmin);
   if (!want_ratio && !s->track_energy && !s->any_applied)
-    update_impl(s, 0, 0, 0);
-  else
-    update_impl(s, want_ratio, s->track_energy, s->any_applied);
+    return update_impl(s, 0, 0, 0, *vlim2, *rmin);
+  const int bad = update_impl(s, want_ratio, s->track_energy, s->any_applied, *vlim2, *rmin);
+  return bad | (want_ratio && fixed_bad(s));
+}
+
+int dem_set_blowup_limit(dem_sim *s, double f)
+{
+  if (!isfinite(f))
+    return doline_error(DOLINE_ERANGE, "dem: blow-up limit %g must be finite (<= 0: off)", f);
+  s->blowup_f = f > 0.0 ? f : -1.0;
+  return DOLINE_OK;
+}
+
+double dem_blowup_limit(const dem_sim *s)
+{
+  const double f = blowup_f(s);
+  return f > 0.0 ? f : 0.0;
 }
 
 /* Forces on the walls (serial, fixed order), wall work, wall motion. */
@@ -181,11 +299,13 @@ static int step_once(dem_sim *s, int want_ratio)
     return rc;
   if (s->any_anneal && (rc = dem_anneal(s)))
     return rc;
-  update(s, want_ratio);
+  double vlim2, rmin;
+  const int bad = update(s, want_ratio, &vlim2, &rmin);
   walls_step(s);
   s->time += s->dt;
   s->step++;
-  return DOLINE_OK;
+  /* the step is complete (the state is the blown-up one); the message names it */
+  return bad ? blowup_report(s, vlim2, rmin) : DOLINE_OK;
 }
 
 int dem_cycle(dem_sim *s, int64_t nsteps)

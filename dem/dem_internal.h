@@ -161,6 +161,11 @@ struct dem_sim {
   dem_break *breaks;
   int any_break, any_anneal;
   int any_applied;  /* some particle has an applied force (dem_particle_apply) */
+
+  /* blow-up check (cycle.c): limit f of dem_set_blowup_limit (0 = not set: the default,
+   * < 0: off), smallest radius and the rebuild count it was taken at */
+  double blowup_f, blowup_rmin;
+  int blowup_rebuilds;
 };
 
 /* Contact normal stiffness (PFC5 linear): kn = A E* / L with A = 2 min(R1, R2) t,

@@ -8,7 +8,8 @@
  * follows the same rebuild schedule and summation order as the uninterrupted one: the states
  * agree bitwise on the same build and thread count (the thread count never matters here).
  * Layout: "DOLDEM01", counts, scalars, arrays, CRC-32 of all preceding bytes. Written
- * atomically (doline_atomic_*). The format is for restart on the same build, not archival. */
+ * atomically (doline_atomic_*), or to memory (the same bytes, e.g. a section of a checkpoint,
+ * doline/io.h). The format is for restart on the same build, not archival. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,8 +24,12 @@ static const char MAGIC[8] = {'D', 'O', 'L', 'D', 'E', 'M', '0', '1'};
 
 enum { NI = 17, ND = 13 };
 
+/* The bytes go to an atomic file (a != NULL) or to a growing memory buffer: one encoder
+ * (emit) serves dem_snapshot_write and dem_snapshot_write_mem. */
 typedef struct writer {
   doline_atomic *a;
+  unsigned char *mem;
+  size_t len, cap;
   uint32_t crc;
   int rc;
 } writer;
@@ -34,7 +39,24 @@ static void put(writer *w, const void *p, size_t n)
   if (w->rc || n == 0)
     return;
   w->crc = doline_crc32(w->crc, p, n);
-  w->rc = doline_atomic_write(w->a, p, n);
+  if (w->a) {
+    w->rc = doline_atomic_write(w->a, p, n);
+    return;
+  }
+  if (n > w->cap - w->len) {
+    size_t nc = w->cap ? w->cap : 1 << 16;
+    while (nc - w->len < n)
+      nc *= 2;
+    unsigned char *q = realloc(w->mem, nc);
+    if (!q) {
+      w->rc = doline_error(DOLINE_ENOMEM, "out of memory for %zu bytes", nc);
+      return;
+    }
+    w->mem = q;
+    w->cap = nc;
+  }
+  memcpy(w->mem + w->len, p, n);
+  w->len += n;
 }
 
 typedef struct reader {
@@ -60,14 +82,8 @@ static void get(reader *r, void *dst, size_t n)
   {p->x, p->y, p->th, p->vx, p->vy, p->w, p->fx, p->fy, p->mz, p->r, p->m, p->inertia, p->im, \
    p->iI, p->ex, p->ey, p->em, p->x0, p->y0, p->ktr, p->krot}
 
-int dem_snapshot_write(const dem_sim *s, const char *path)
+static void emit(const dem_sim *s, writer *w)
 {
-  if (!path)
-    return doline_error(DOLINE_EINVAL, "dem: snapshot path is NULL");
-  writer w = {NULL, 0, 0};
-  int rc = doline_atomic_begin(path, &w.a, NULL);
-  if (rc)
-    return doline_error_prefix(rc, "dem: snapshot %s: ", path);
   const dem_particles *p = &s->p;
   int n = p->n;
   int64_t iv[NI] = {s->skin_set, s->density_scaling, s->track_energy, s->par_min, s->dirty,
@@ -75,42 +91,53 @@ int dem_snapshot_write(const dem_sim *s, const char *path)
                     s->bd.n, s->wc.n, s->nmat, s->nwall, s->nbreak, s->step};
   double dv[ND] = {s->grav[0], s->grav[1], s->alpha, s->dt_user, s->safety, s->gs, s->skin,
                    s->time, s->dt, s->ratio, s->e_body, s->e_damp, s->e_wall};
-  put(&w, MAGIC, sizeof MAGIC);
-  put(&w, iv, sizeof iv);
-  put(&w, dv, sizeof dv);
-  put(&w, &s->e_kin_sync, sizeof(double));
-  put(&w, s->idx, sizeof(int) * (size_t)s->next_id);
-  put(&w, p->id, sizeof(int) * (size_t)n);
-  put(&w, p->mat, sizeof(int) * (size_t)n);
-  put(&w, p->fix, (size_t)n);
+  put(w, MAGIC, sizeof MAGIC);
+  put(w, iv, sizeof iv);
+  put(w, dv, sizeof dv);
+  put(w, &s->e_kin_sync, sizeof(double));
+  put(w, s->idx, sizeof(int) * (size_t)s->next_id);
+  put(w, p->id, sizeof(int) * (size_t)n);
+  put(w, p->mat, sizeof(int) * (size_t)n);
+  put(w, p->fix, (size_t)n);
   double *pd[] = PARTICLE_DOUBLES(p);
   for (size_t k = 0; k < sizeof pd / sizeof pd[0]; k++)
-    put(&w, pd[k], sizeof(double) * (size_t)n);
-  put(&w, s->mat, sizeof(dem_material) * (size_t)s->nmat);
-  put(&w, s->wall, sizeof(dem_wall) * (size_t)s->nwall);
-  put(&w, s->wall_x0, sizeof(double) * (size_t)s->nwall);
-  put(&w, s->wall_y0, sizeof(double) * (size_t)s->nwall);
-  put(&w, s->wall_fx, sizeof(double) * (size_t)s->nwall);
-  put(&w, s->wall_fy, sizeof(double) * (size_t)s->nwall);
+    put(w, pd[k], sizeof(double) * (size_t)n);
+  put(w, s->mat, sizeof(dem_material) * (size_t)s->nmat);
+  put(w, s->wall, sizeof(dem_wall) * (size_t)s->nwall);
+  put(w, s->wall_x0, sizeof(double) * (size_t)s->nwall);
+  put(w, s->wall_y0, sizeof(double) * (size_t)s->nwall);
+  put(w, s->wall_fx, sizeof(double) * (size_t)s->nwall);
+  put(w, s->wall_fy, sizeof(double) * (size_t)s->nwall);
   size_t np = (size_t)s->pr.n, nb = (size_t)s->bd.n, nw = (size_t)s->wc.n;
-  put(&w, s->pr.i, sizeof(int) * np);
-  put(&w, s->pr.j, sizeof(int) * np);
-  put(&w, s->pr.fs, sizeof(double) * np);
-  put(&w, s->pr.fn, sizeof(double) * np);
-  put(&w, s->bd.i, sizeof(int) * nb);
-  put(&w, s->bd.j, sizeof(int) * nb);
-  put(&w, s->bd.mix, sizeof(int) * nb);
-  put(&w, s->bd.state, nb);
-  put(&w, s->bd.fn, sizeof(double) * nb);
-  put(&w, s->bd.fs, sizeof(double) * nb);
-  put(&w, s->bd.mb, sizeof(double) * nb);
-  put(&w, s->wc.i, sizeof(int) * nw);
-  put(&w, s->wc.w, sizeof(int) * nw);
-  put(&w, s->wc.fs, sizeof(double) * nw);
-  put(&w, s->wc.fn, sizeof(double) * nw);
-  put(&w, s->breaks, sizeof(dem_break) * (size_t)s->nbreak);
-  uint32_t crc = w.crc;
-  put(&w, &crc, sizeof crc);
+  put(w, s->pr.i, sizeof(int) * np);
+  put(w, s->pr.j, sizeof(int) * np);
+  put(w, s->pr.fs, sizeof(double) * np);
+  put(w, s->pr.fn, sizeof(double) * np);
+  put(w, s->bd.i, sizeof(int) * nb);
+  put(w, s->bd.j, sizeof(int) * nb);
+  put(w, s->bd.mix, sizeof(int) * nb);
+  put(w, s->bd.state, nb);
+  put(w, s->bd.fn, sizeof(double) * nb);
+  put(w, s->bd.fs, sizeof(double) * nb);
+  put(w, s->bd.mb, sizeof(double) * nb);
+  put(w, s->wc.i, sizeof(int) * nw);
+  put(w, s->wc.w, sizeof(int) * nw);
+  put(w, s->wc.fs, sizeof(double) * nw);
+  put(w, s->wc.fn, sizeof(double) * nw);
+  put(w, s->breaks, sizeof(dem_break) * (size_t)s->nbreak);
+  uint32_t crc = w->crc;
+  put(w, &crc, sizeof crc);
+}
+
+int dem_snapshot_write(const dem_sim *s, const char *path)
+{
+  if (!path)
+    return doline_error(DOLINE_EINVAL, "dem: snapshot path is NULL");
+  writer w = {0};
+  int rc = doline_atomic_begin(path, &w.a, NULL);
+  if (rc)
+    return doline_error_prefix(rc, "dem: snapshot %s: ", path);
+  emit(s, &w);
   if (w.rc) {
     doline_atomic_abort(w.a);
     return doline_error_prefix(w.rc, "dem: snapshot %s: ", path);
@@ -118,6 +145,23 @@ int dem_snapshot_write(const dem_sim *s, const char *path)
   rc = doline_atomic_commit(w.a);
   if (rc)
     return doline_error_prefix(rc, "dem: snapshot %s: ", path);
+  return DOLINE_OK;
+}
+
+int dem_snapshot_write_mem(const dem_sim *s, void **buf, size_t *size)
+{
+  if (!s || !buf || !size)
+    return doline_error(DOLINE_EINVAL, "dem: snapshot to memory: NULL argument");
+  *buf = NULL;
+  *size = 0;
+  writer w = {0};
+  emit(s, &w);
+  if (w.rc) {
+    free(w.mem);
+    return doline_error_prefix(w.rc, "dem: snapshot to memory: ");
+  }
+  *buf = w.mem;
+  *size = w.len;
   return DOLINE_OK;
 }
 
@@ -249,6 +293,29 @@ static int load(dem_sim *s, reader *r, const char *path)
   return DOLINE_OK;
 }
 
+/* Verifies the trailing CRC-32 of buf[0..len) and decodes it; path labels the messages. */
+static int decode(dem_sim **out, const unsigned char *buf, size_t len, const char *path)
+{
+  uint32_t crc;
+  if (len < sizeof MAGIC + sizeof crc)
+    return doline_error(DOLINE_ECORRUPT, "dem: snapshot %s is truncated", path);
+  memcpy(&crc, buf + len - sizeof crc, sizeof crc);
+  if (doline_crc32(0, buf, len - sizeof crc) != crc)
+    return doline_error(DOLINE_ECORRUPT, "dem: snapshot %s: checksum mismatch", path);
+  dem_sim *s;
+  int rc = dem_create(&s);
+  if (rc)
+    return rc;
+  reader r = {buf, len - sizeof crc, 0};
+  rc = load(s, &r, path);
+  if (rc) {
+    dem_destroy(s);
+    return rc;
+  }
+  *out = s;
+  return DOLINE_OK;
+}
+
 int dem_snapshot_read(dem_sim **out, const char *path)
 {
   *out = NULL;
@@ -279,29 +346,17 @@ int dem_snapshot_read(dem_sim **out, const char *path)
     free(buf);
     return doline_error(DOLINE_EIO, "dem: error reading snapshot %s", path);
   }
-  uint32_t crc;
-  if (len < sizeof MAGIC + sizeof crc) {
-    free(buf);
-    return doline_error(DOLINE_ECORRUPT, "dem: snapshot %s is truncated", path);
-  }
-  memcpy(&crc, buf + len - sizeof crc, sizeof crc);
-  if (doline_crc32(0, buf, len - sizeof crc) != crc) {
-    free(buf);
-    return doline_error(DOLINE_ECORRUPT, "dem: snapshot %s: checksum mismatch", path);
-  }
-  dem_sim *s;
-  int rc = dem_create(&s);
-  if (rc) {
-    free(buf);
-    return rc;
-  }
-  reader r = {buf, len - sizeof crc, 0};
-  rc = load(s, &r, path);
+  int rc = decode(out, buf, len, path);
   free(buf);
-  if (rc) {
-    dem_destroy(s);
-    return rc;
-  }
-  *out = s;
-  return DOLINE_OK;
+  return rc;
+}
+
+int dem_snapshot_read_mem(dem_sim **out, const void *buf, size_t size, const char *label)
+{
+  if (!out)
+    return doline_error(DOLINE_EINVAL, "dem: snapshot from memory: NULL result pointer");
+  *out = NULL;
+  if (!buf && size)
+    return doline_error(DOLINE_EINVAL, "dem: snapshot from memory: NULL buffer");
+  return decode(out, buf, size, label ? label : "(memory)");
 }

@@ -14,6 +14,7 @@
 #ifndef DOLINE_DEM_H
 #define DOLINE_DEM_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "doline/error.h"
@@ -213,8 +214,43 @@ int dem_contacts_get(dem_sim *sim, dem_contact_info *out, int cap, int *n);
 int dem_snapshot_write(const dem_sim *sim, const char *path);
 /* Creates a simulation from a snapshot (DOLINE_ECORRUPT for a damaged file). */
 int dem_snapshot_read(dem_sim **sim, const char *path);
+/* The same snapshot bytes to and from memory (a section of a checkpoint, doline/io.h).
+ * write_mem: *buf is malloc'ed (the caller frees it), *size bytes. read_mem: label names the
+ * data in messages (NULL: "(memory)"); the buffer is only read. */
+int dem_snapshot_write_mem(const dem_sim *sim, void **buf, size_t *size);
+int dem_snapshot_read_mem(dem_sim **sim, const void *buf, size_t size, const char *label);
 
 /* ---- cycling ---- */
+/* Blow-up check (issue 9), after every step, folded into the motion loop (no extra pass):
+ * each particle's velocities must be finite and its motion in one step must stay below f
+ * times the smallest radius R_min of the sim,
+ *     sqrt(vx^2 + vy^2 + (omega R_min)^2) dt < f R_min
+ * (translation plus the surface speed of its rotation at the smallest radius). A non-finite
+ * force or moment on a free degree of freedom makes the velocity non-finite at once; on a
+ * fixed one it changes no state and is caught in the last step of the dem_cycle call (the one
+ * that computes the solve ratio, by one pass over the fixity flags). Why this rule: a particle that crosses a sizeable part of a radius
+ * in one step makes overlaps the explicit scheme cannot resolve; with a stable step
+ * (dt <= 2 / omega_max) even the largest contact force moves a particle by far less than a
+ * radius per step, so only an unstable step or a numerical fault gets there. It is a
+ * kinetic-energy bound per particle, E_k < 1/2 m (f R_min / dt)^2 (rotation counted at R_min),
+ * and scale-free: with the automatic step and f = 1 the speed limit is about
+ * 1.25 sqrt(E* / (pi rho)) (~1000 m/s for the Table B1 material), far above gravity-driven
+ * speeds (free fall from 1 km: 140 m/s). A NaN check alone is not enough: an unstable step
+ * can throw disks off at thousands of m/s without ever producing a non-finite value
+ * (tests/dem/test_dem_blowup.c). The default is f = DEM_BLOWUP_DEFAULT; f <= 0 switches the
+ * runaway test off (non-finite values are still caught). f is not stored in snapshots (a
+ * loaded sim has the default).
+ * On failure dem_cycle (and dem_cycle_to_equilibrium) returns DOLINE_ENUMERIC with one line:
+ *   dem: blow-up at step S (t = T s, dt = D s): particle ID I: runaway motion: speed V m/s,
+ *   rotation W rad/s x smallest radius R m: moves X m in one step, limit F x the smallest
+ *   radius; position (x, y) m, velocity (vx, vy) m/s, omega W rad/s, force (fx, fy) N,
+ *   moment M N m
+ * (or "force or moment not finite", "velocity not finite"), naming the first failing particle
+ * in storage order. The failing step is completed, not undone (its state is the blown-up
+ * one): the caller falls back to its last checkpoint. */
+#define DEM_BLOWUP_DEFAULT 1.0
+int dem_set_blowup_limit(dem_sim *sim, double f); /* f (-): displacement per step / R_min */
+double dem_blowup_limit(const dem_sim *sim);      /* f in force, 0 when off */
 int dem_cycle(dem_sim *sim, int64_t nsteps);
 /* Cycles until the solve ratio (mean |unbalanced force| / mean applied force, PFC's
  * ratio-average, over particles without fixity; 0 when no force acts at all) is
