@@ -158,6 +158,46 @@ int doline_atomic_commit(doline_atomic *a);
 /* Removes the temporary file and frees the handle; the target is untouched. NULL is fine. */
 void doline_atomic_abort(doline_atomic *a);
 
+/* ---------------------------------------------------------------- checkpoints
+ * A checkpoint file holds named binary sections (a DEM snapshot, a driver's state, ...):
+ * a header (magic "DOLINECK", format version, section count, total data length, one entry per
+ * section with its name, size and CRC-32), a CRC-32 over the header, then the section data,
+ * each padded to 8 bytes. Written atomically (doline_atomic_*): a crash leaves the old file.
+ * The loader reads the file once and checks every count and length against the bytes that are
+ * left before it allocates, then every checksum: a truncated, bit-flipped or foreign file
+ * gives DOLINE_ECORRUPT and one line "FILE: section 'NAME': what is wrong" (or "FILE: header:
+ * ..."), never a crash. Integers are little-endian; section bytes are the caller's (a
+ * snapshot is for restart on the same build, dem.h). */
+typedef struct doline_ckpt doline_ckpt;
+
+#define DOLINE_CKPT_VERSION 1
+#define DOLINE_CKPT_NAME_MAX 63 /* section names: 1-63 characters of A-Z a-z 0-9 _ . - */
+
+/* Writes n sections (names[k], sizes[k] bytes at data[k]; data[k] may be NULL when
+ * sizes[k] == 0) to path atomically. Names must be valid and distinct (DOLINE_EINVAL). */
+int doline_ckpt_write(const char *path, size_t n, const char *const *names,
+                      const void *const *data, const size_t *sizes);
+
+/* Reads and verifies a checkpoint file. DOLINE_EIO when it cannot be read, DOLINE_ECORRUPT
+ * when damaged. Free with doline_ckpt_destroy. */
+int doline_ckpt_read(const char *path, doline_ckpt **out);
+
+/* The same from memory (the bytes are copied); label names the data in messages (NULL:
+ * "(memory)"). flags DOLINE_CKPT_SKIP_CRC skips the checksums (fuzzing the structure checks
+ * behind them); every length is still checked. */
+enum { DOLINE_CKPT_SKIP_CRC = 1 };
+int doline_ckpt_parse(const void *buf, size_t size, const char *label, unsigned flags,
+                      doline_ckpt **out);
+
+/* A section by name: *data (8-byte aligned, valid until doline_ckpt_destroy) and *size
+ * (either may be NULL). DOLINE_ECORRUPT "FILE: no section 'NAME'" when it is missing. */
+int doline_ckpt_section(const doline_ckpt *ck, const char *name, const void **data, size_t *size);
+
+size_t doline_ckpt_count(const doline_ckpt *ck);                /* number of sections */
+const char *doline_ckpt_name(const doline_ckpt *ck, size_t i);   /* NULL past the end */
+const char *doline_ckpt_path(const doline_ckpt *ck);             /* the file (or label) */
+void doline_ckpt_destroy(doline_ckpt *ck);                       /* NULL is fine */
+
 /* ---------------------------------------------------------------- HDF5 run files
  * An opaque handle on one HDF5 file. Objects are named by absolute or relative paths
  * ("/rounds", "snapshots/0003/x"); "/" is the root group. Numeric datasets carry a string
