@@ -3,6 +3,8 @@ doline_add_test(test_crc_atomic SOURCES test_crc_atomic.c LIBS doline::io LABELS
 doline_add_test(test_log_progress SOURCES test_log_progress.c LIBS doline::io LABELS unit)
 doline_add_test(test_h5file SOURCES test_h5file.c LIBS doline::io LABELS unit)
 doline_add_test(test_case SOURCES test_case.c LIBS doline::io LABELS unit)
+doline_add_test(test_checkpoint SOURCES test_checkpoint.c LIBS doline::io LABELS unit)
+doline_add_test(test_checkpoint_damage SOURCES test_checkpoint_damage.c LIBS doline::dem doline::io LABELS unit)
 
 # Bad-input tests of the real `doline config --check`: each runs the program through
 # run_check, which asserts the exit status, a one-line message containing FILE:LINE, the
