@@ -164,4 +164,39 @@ int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quie
 /* A one-line description of the setup for the log. */
 void run_dem_describe(const run_setup *s, char *buf, size_t size);
 
+/* ---- checkpoints and restart (ckpt, run_checkpoint.c; issue 9) --------------------------- */
+
+#define RUN_CHECKPOINT "checkpoint.ck"           /* the newest good checkpoint of a run */
+#define RUN_CHECKPOINT_PREV "checkpoint.prev.ck" /* the one before it */
+
+/* Writes DIR/checkpoint.ck (doline/io.h container) with the sections "meta" (stage, round,
+ * doline version), "sim" (the DEM snapshot, dem_snapshot_write_mem), "model" and "driver"
+ * (the callers' blobs, bytes as given; NULL with size 0: empty). stage: 1-31 characters naming
+ * where the run is ("void", "growth", ...); round: the driver's counter. The new file is
+ * written completely (atomically) before the previous checkpoint.ck is renamed to
+ * checkpoint.prev.ck and the new one into place, so a crash at any moment leaves at least one
+ * complete checkpoint. */
+int run_checkpoint_write(const char *dir, const char *stage, long long round, const dem_sim *sim,
+                         const void *model_blob, size_t model_size, const void *driver_blob,
+                         size_t driver_size);
+
+/* A checkpoint read back; the caller owns sim, model and driver (run_checkpoint_free). */
+typedef struct run_checkpoint {
+  char stage[32];
+  long long round;
+  dem_sim *sim;
+  void *model;           /* malloc'ed copy (NULL when empty) */
+  size_t model_size;
+  void *driver;          /* malloc'ed copy (NULL when empty) */
+  size_t driver_size;
+  char path[4200];       /* the file it came from */
+  int fallback;          /* 1: checkpoint.ck was missing or damaged, checkpoint.prev.ck used */
+} run_checkpoint;
+
+/* Reads DIR/checkpoint.ck; when it is missing or damaged (any section, the snapshot included)
+ * logs a warning with the reason and falls back to DIR/checkpoint.prev.ck. Both unusable:
+ * DOLINE_ECORRUPT (DOLINE_EIO when neither exists) with a message naming both files and why. */
+int run_checkpoint_read(const char *dir, run_checkpoint *ck);
+void run_checkpoint_free(run_checkpoint *ck); /* frees the contents, leaves ck zeroed */
+
 #endif
