@@ -375,9 +375,10 @@ int cmd_report(int argc, char **argv)
     fprintf(fm, "---|");
   fprintf(fm, "\n");
   for (size_t d = 0; d < nd; d++) {
-    fprintf(fm, "| %s |", d < 3 ? row_title[d] : "");
-    if (d >= 3)
-      fprintf(fm, " %g m |", drow[d]);
+    if (d < 3)
+      fprintf(fm, "| %s |", row_title[d]);
+    else
+      fprintf(fm, "| %g m |", drow[d]);
     for (size_t k = 0; k < ns; k++) {
       double s = 0, s2 = 0, v = 0, v2 = 0;
       int n = 0, nv = 0, runs_n = 0, coll = 0, ncav = 0, ncol = 0;
