@@ -179,6 +179,12 @@ void run_dem_describe(const run_setup *s, char *buf, size_t size);
 int run_checkpoint_write(const char *dir, const char *stage, long long round, const dem_sim *sim,
                          const void *model_blob, size_t model_size, const void *driver_blob,
                          size_t driver_size);
+/* The same with any n named sections of the caller's instead of "model" and "driver" (e.g. the
+ * GROWTH_NSECTIONS of run_growth_int.h); names must not be "meta" or "sim". Read them back
+ * with run_checkpoint_section. */
+int run_checkpoint_write_sections(const char *dir, const char *stage, long long round,
+                                  const dem_sim *sim, size_t n, const char *const *names,
+                                  const void *const *data, const size_t *sizes);
 
 /* A checkpoint read back; the caller owns sim, model and driver (run_checkpoint_free). */
 typedef struct run_checkpoint {
@@ -191,12 +197,18 @@ typedef struct run_checkpoint {
   size_t driver_size;
   char path[4200];       /* the file it came from */
   int fallback;          /* 1: checkpoint.ck was missing or damaged, checkpoint.prev.ck used */
+  doline_ckpt *file;     /* the verified file, for run_checkpoint_section */
 } run_checkpoint;
 
 /* Reads DIR/checkpoint.ck; when it is missing or damaged (any section, the snapshot included)
  * logs a warning with the reason and falls back to DIR/checkpoint.prev.ck. Both unusable:
- * DOLINE_ECORRUPT (DOLINE_EIO when neither exists) with a message naming both files and why. */
+ * DOLINE_ECORRUPT (DOLINE_EIO when neither exists) with a message naming both files and why.
+ * "meta" and "sim" must be there; "model" and "driver" are empty when absent. */
 int run_checkpoint_read(const char *dir, run_checkpoint *ck);
+/* A section of the checkpoint read (doline_ckpt_section: DOLINE_ECORRUPT when missing); the
+ * data stay valid until run_checkpoint_free. Its ctx form suits growth_state_restore. */
+int run_checkpoint_section(const run_checkpoint *ck, const char *name, const void **data, size_t *size);
+int run_checkpoint_get(void *ck, const char *name, const void **data, size_t *size);
 void run_checkpoint_free(run_checkpoint *ck); /* frees the contents, leaves ck zeroed */
 
 #endif
