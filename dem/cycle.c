@@ -308,6 +308,12 @@ static int step_once(dem_sim *s, int want_ratio)
   return bad ? blowup_report(s, vlim2, rmin) : DOLINE_OK;
 }
 
+void dem_set_step_hook(dem_sim *s, void (*fn)(dem_sim *s, void *ctx), void *ctx)
+{
+  s->step_hook = fn;
+  s->step_hook_ctx = fn ? ctx : NULL;
+}
+
 int dem_cycle(dem_sim *s, int64_t nsteps)
 {
   if (nsteps < 0)
@@ -316,6 +322,8 @@ int dem_cycle(dem_sim *s, int64_t nsteps)
     int rc = step_once(s, k == nsteps - 1);
     if (rc)
       return rc;
+    if (s->step_hook)
+      s->step_hook(s, s->step_hook_ctx);
   }
   return DOLINE_OK;
 }

@@ -146,6 +146,8 @@ struct dem_sim {
   /* parameters */
   double grav[2], alpha, dt_user, safety, gs, skin;
   int skin_set, density_scaling, nthreads, track_energy, par_min;
+  void (*step_hook)(dem_sim *s, void *ctx); /* after every step of dem_cycle; NULL: none */
+  void *step_hook_ctx;
 
   /* state */
   double time, dt;
@@ -227,6 +229,10 @@ int dem_compact(dem_sim *s, const unsigned char *del); /* remove particles with 
 /* contact.c */
 void dem_forces(dem_sim *s, int want_ratio); /* pairs and bonds */
 void dem_wall_forces(dem_sim *s);
+/* cycle.c: fn(s, ctx) runs after every step of dem_cycle (NULL: none), e.g. the rock tests'
+ * wall servo (rocktest.c): a servo-controlled phase then cycles in chunks, and only the last
+ * step of a chunk pays the solve ratio. fn must not add or remove particles, walls or bonds. */
+void dem_set_step_hook(dem_sim *s, void (*fn)(dem_sim *s, void *ctx), void *ctx);
 /* pbond.c */
 int dem_bond_events(dem_sim *s);
 int dem_bond_append(dem_sim *s, int i, int j, int pair);

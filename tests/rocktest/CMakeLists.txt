@@ -1,4 +1,5 @@
 doline_add_test(test_rocktest_fit SOURCES test_rocktest_fit.c LIBS doline::dem LABELS unit)
+doline_add_test(test_rocktest_hook SOURCES test_rocktest_hook.c LIBS doline::dem LABELS unit)
 doline_add_test(test_rocktest_calibration SOURCES test_rocktest_calibration.c LIBS doline::dem
   LABELS verify TIMEOUT 900)
 # The command end to end on the shipped alluvium case, reduced to one assembly and two
