@@ -12,6 +12,11 @@
 #include "doline/coupling.h"
 #include "run_model.h"
 
+/* What a stop by the guard tells the user. */
+#define STOP_TEXT                                                                                   \
+  "the linear elastic far field is not valid next to a damaged band, so the run stops "           \
+  "([patch] stop_on_band_damage = true); a wider or deeper [patch] keeps the damage inside"
+
 typedef struct hybrid_ctx {
   cpl_farfield *ff;
   cpl_hybrid *hy;
@@ -75,7 +80,8 @@ static int write_info(const run_model *m, hybrid_ctx *c)
     rc = set_num(h, "time_dem", "%.4g", in.t_dem);
   if (!rc)
     rc = doline_h5_set_attr(h, "/hybrid", "units",
-                            "counts: 1; dt_dem, dt_coupled, farfield_build_time, time_*: s; wall_force_mismatch: N "
+                            "counts, switch_check_steps: 1; switch_surface_motion: m (largest |u| of the stitched profile after "
+                            "switch_check_steps coupled steps without a void, from the switch); dt_dem, dt_coupled, farfield_build_time, time_*: s; wall_force_mismatch: N "
                             "(per m); band_strain_*: 1; edge_jump_ux, edge_jump_uy: m (|DEM - BEM| at the patch "
                             "edge of the last profile); edge_jump_rel: edge_jump_uy / peak |uy| of that profile");
   if (!rc && (in.band_breaks > 0 || in.strain_events > 0)) {
@@ -134,7 +140,7 @@ static int hy_equilibrate(run_model *m, double target, int64_t max_steps, double
   snprintf(msg, sizeof msg, "%s", rc ? doline_errmsg() : "");
   int rc2 = write_info(m, c);
   if (rc == DOLINE_ERANGE)
-    return doline_error(DOLINE_ERANGE, "%s; the run stops ([patch] stop_on_band_damage = true)", msg);
+    return doline_error(DOLINE_ERANGE, "%s: " STOP_TEXT, msg);
   if (rc)
     return doline_error(rc, "%s", msg);
   return rc2;
@@ -238,8 +244,24 @@ int run_hybrid_attach(run_model *m, doline_h5 *h5)
   /* DEM surface smoothing over +-5 mean radii (~2.5 diameters; test_hybrid_assembly's 1.6 m for
    * Table B1 radii), never below half the profile spacing */
   c->window = fmax(0.5 * s->profile_spacing, 5.0 * 0.5 * (s->ap.rmin + s->ap.rmax));
+  /* The switch keeps the state it finds in equilibrium (F_w): bring the patch, still in its
+   * walls, to the settling ratio first (the assembly ends at [equilibrium] round_ratio), so
+   * that what moves after the switch is the coupling's doing, not unfinished settling. */
+  double rw = 0.0;
+  int rc = dem_cycle_to_equilibrium(m->sim, s->settle_ratio, s->settle_max_steps, &rw);
+  if (rc == DOLINE_ENOCONV) {
+    doline_log_warn("hybrid: the patch in its walls reached only the solve ratio %.3g (settle_ratio %.3g) within "
+                    "%lld steps before the switch", rw, s->settle_ratio, (long long)s->settle_max_steps);
+    doline_error_clear();
+    rc = DOLINE_OK;
+  }
+  if (rc) {
+    free(c);
+    return doline_error_prefix(rc, "hybrid: before the switch: ");
+  }
+  doline_log_info("hybrid: patch in its walls at solve ratio %.3g before the switch", rw);
   bem_ground gd;
-  int rc = farfield_ground(s, &gd);
+  rc = farfield_ground(s, &gd);
   if (!rc)
     rc = cpl_farfield_create(&gd, &c->ff);
   if (rc) {
@@ -275,6 +297,44 @@ int run_hybrid_attach(run_model *m, doline_h5 *h5)
                   in.n_band, s->band_width, in.n_surface, in.dt_dem, in.dt, in.wall_force_mismatch,
                   in.wall_force[0][0], in.wall_force[0][1], in.wall_force[2][0], in.wall_force[2][1],
                   in.wall_force[1][0], in.wall_force[1][1]);
+  /* Equilibrium at the switch (issue 7 item 2): the settled patch, now held by the far field
+   * instead of the walls, is cycled for a while with no void; its surface must stay put. */
+  enum { SWITCH_CHECK_STEPS = 4000 };
+  size_t ns = 201;
+  double *xs = malloc(ns * sizeof *xs), *us = malloc(2 * ns * sizeof *us);
+  if (!xs || !us)
+    rc = doline_error(DOLINE_ENOMEM, "hybrid: no memory");
+  for (size_t i = 0; i < ns && !rc; i++)
+    xs[i] = -s->width / 2 + s->width * (double)i / (double)(ns - 1);
+  double r0 = dem_solve_ratio(m->sim), r1 = r0, motion = 0.0;
+  if (!rc)
+    rc = cpl_hybrid_cycle(c->hy, SWITCH_CHECK_STEPS);
+  if (!rc)
+    rc = cpl_hybrid_profile(c->hy, xs, ns, c->window, us, NULL);
+  for (size_t i = 0; i < 2 * ns && !rc; i++)
+    motion = fmax(motion, fabs(us[i]));
+  if (!rc) {
+    r1 = dem_solve_ratio(m->sim);
+    doline_log_info("hybrid: %d coupled steps after the switch without a void: largest surface motion %.3g m, solve "
+                    "ratio %.3g -> %.3g", SWITCH_CHECK_STEPS, motion, r0, r1);
+  }
+  free(xs);
+  free(us);
+  if (!rc)
+    rc = cpl_hybrid_profile_reset(c->hy);
+  if (rc) {
+    /* the guard may fire already here: its counts go to the run file before the error */
+    char msg[1024];
+    snprintf(msg, sizeof msg, "%s", doline_errmsg());
+    write_info(m, c);
+    doline_error(rc, "%s", msg);
+    if (rc == DOLINE_ERANGE)
+      doline_error(rc, "%s: " STOP_TEXT, msg);
+    cpl_hybrid_destroy(c->hy);
+    cpl_farfield_destroy(c->ff);
+    free(c);
+    return doline_error_prefix(rc, "hybrid: after the switch: ");
+  }
   m->ctx = c;
   m->detach = hy_detach;
   m->equilibrate = hy_equilibrate;
@@ -284,6 +344,14 @@ int run_hybrid_attach(run_model *m, doline_h5 *h5)
   m->x_min = -s->width / 2;
   m->x_max = s->width / 2;
   rc = write_info(m, c);
+  if (!rc && h5)
+    rc = set_num(h5, "switch_surface_motion", "%.4g", motion);
+  if (!rc && h5)
+    rc = set_num(h5, "switch_ratio_before", "%.4g", r0);
+  if (!rc && h5)
+    rc = set_num(h5, "switch_ratio_after", "%.4g", r1);
+  if (!rc && h5)
+    rc = set_num(h5, "switch_check_steps", "%.0f", (double)SWITCH_CHECK_STEPS);
   if (rc) {
     hy_detach(m);
     m->detach = NULL;
