@@ -45,3 +45,7 @@ add_dependencies(test_run_growth_report doline)
 doline_add_test(test_run_growth_state SOURCES test_run_growth_state.c
   ${PROJECT_SOURCE_DIR}/apps/doline/run_growth_state.c LIBS doline::io doline::dem LABELS unit)
 target_include_directories(test_run_growth_state PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
+# Checkpoints of doline run (issue 9): newest / previous, fall-back with a warning.
+doline_add_test(test_run_checkpoint SOURCES test_run_checkpoint.c
+  ${PROJECT_SOURCE_DIR}/apps/doline/run_checkpoint.c LIBS doline::io doline::dem LABELS unit)
+target_include_directories(test_run_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
