@@ -209,6 +209,17 @@ int run_checkpoint_read(const char *dir, run_checkpoint *ck);
  * data stay valid until run_checkpoint_free. Its ctx form suits growth_state_restore. */
 int run_checkpoint_section(const run_checkpoint *ck, const char *name, const void **data, size_t *size);
 int run_checkpoint_get(void *ck, const char *name, const void **data, size_t *size);
+
+/* The run_model's own state as the "model" blob (malloc'ed): the case file's path and the
+ * effective case text (so that --resume needs nothing but the checkpoint), the assembly
+ * report, y_surface, x_min, x_max. The sim travels as the "sim" section. */
+int run_model_pack(const run_model *m, void **blob, size_t *size);
+/* The case path and text of a "model" blob (malloc'ed), to rebuild the setup on resume. */
+int run_model_blob_case(const void *blob, size_t size, char **case_path, char **case_text);
+/* Fills m (as run_model_build would, without generating) from a checkpoint read: the sim
+ * moves from ck to m (ck->sim becomes NULL), its thread count set from s; the rest from
+ * ck->model. DOLINE_ECORRUPT when the blob is not a model. */
+int run_model_restore(const run_setup *s, run_model *m, run_checkpoint *ck);
 void run_checkpoint_free(run_checkpoint *ck); /* frees the contents, leaves ck zeroed */
 
 #endif
