@@ -220,3 +220,121 @@ int run_checkpoint_read(const char *dir, run_checkpoint *ck)
   int rc = (rc1 == DOLINE_EIO && rc2 == DOLINE_EIO) ? DOLINE_EIO : DOLINE_ECORRUPT;
   return doline_error(rc, "no usable checkpoint in %s: %s; and %s", dir, why, why2);
 }
+
+/* ---- the run_model as the "model" blob ----
+ * magic "DOLMODL1" | u64 len + case path | u64 len + case text | u64 sizeof report + report |
+ * y_surface, x_min, x_max (doubles). Native byte order and struct layout: the checkpoint is for
+ * resuming on the same build (the meta section checks the version). */
+static const char MODEL_MAGIC[8] = {'D', 'O', 'L', 'M', 'O', 'D', 'L', '1'};
+
+typedef struct blob_reader {
+  const unsigned char *p;
+  size_t left;
+} blob_reader;
+
+static int take(blob_reader *r, void *dst, size_t n)
+{
+  if (n > r->left)
+    return 0;
+  if (dst)
+    memcpy(dst, r->p, n);
+  r->p += n;
+  r->left -= n;
+  return 1;
+}
+
+/* A length-prefixed string, the length checked against the bytes left before allocating. */
+static int take_string(blob_reader *r, char **out)
+{
+  uint64_t n = 0;
+  *out = NULL;
+  if (!take(r, &n, sizeof n) || n > r->left)
+    return 0;
+  if (!(*out = malloc((size_t)n + 1)))
+    return 0;
+  take(r, *out, (size_t)n);
+  (*out)[n] = '\0';
+  return memchr(*out, '\0', (size_t)n) == NULL;
+}
+
+int run_model_pack(const run_model *m, void **blob, size_t *size)
+{
+  *blob = NULL;
+  *size = 0;
+  const char *path = doline_case_path(m->s->c), *text = doline_case_text(m->s->c);
+  if (!path)
+    path = "";
+  if (!text)
+    return doline_error(DOLINE_EINVAL, "checkpoint: the model has no case text");
+  uint64_t np = strlen(path), nt = strlen(text), nr = sizeof m->assembly;
+  size_t n = 8 + 8 + np + 8 + nt + 8 + nr + 3 * sizeof(double);
+  unsigned char *b = malloc(n), *q = b;
+  if (!b)
+    return doline_error(DOLINE_ENOMEM, "checkpoint: out of memory for the model (%zu bytes)", n);
+  memcpy(q, MODEL_MAGIC, 8), q += 8;
+  memcpy(q, &np, 8), q += 8;
+  memcpy(q, path, np), q += np;
+  memcpy(q, &nt, 8), q += 8;
+  memcpy(q, text, nt), q += nt;
+  memcpy(q, &nr, 8), q += 8;
+  memcpy(q, &m->assembly, nr), q += nr;
+  const double v[3] = {m->y_surface, m->x_min, m->x_max};
+  memcpy(q, v, sizeof v);
+  *blob = b;
+  *size = n;
+  return DOLINE_OK;
+}
+
+/* Parses the blob; path/text/rep/v may be NULL (skipped). */
+static int model_parse(const void *blob, size_t size, char **path, char **text, dem_assembly_report *rep,
+                       double v[3])
+{
+  blob_reader r = {blob, size};
+  char magic[8], *p = NULL, *t = NULL;
+  uint64_t nr = 0;
+  int ok = take(&r, magic, 8) && !memcmp(magic, MODEL_MAGIC, 8) && take_string(&r, &p) && take_string(&r, &t) &&
+           take(&r, &nr, 8) && nr == sizeof *rep && take(&r, rep, sizeof *rep) && take(&r, v, 3 * sizeof(double)) &&
+           r.left == 0;
+  if (!ok) {
+    free(p);
+    free(t);
+    return doline_error(DOLINE_ECORRUPT, "checkpoint section 'model': not a doline run model (%zu bytes)", size);
+  }
+  if (path)
+    *path = p;
+  else
+    free(p);
+  if (text)
+    *text = t;
+  else
+    free(t);
+  return DOLINE_OK;
+}
+
+int run_model_blob_case(const void *blob, size_t size, char **case_path, char **case_text)
+{
+  dem_assembly_report rep;
+  double v[3];
+  *case_path = *case_text = NULL;
+  return model_parse(blob, size, case_path, case_text, &rep, v);
+}
+
+int run_model_restore(const run_setup *s, run_model *m, run_checkpoint *ck)
+{
+  memset(m, 0, sizeof *m);
+  double v[3];
+  int rc = model_parse(ck->model, ck->model_size, NULL, NULL, &m->assembly, v);
+  if (rc)
+    return doline_error_prefix(rc, "%s: ", ck->path);
+  if (!ck->sim)
+    return doline_error(DOLINE_EINVAL, "%s: no sim to restore", ck->path);
+  m->s = s;
+  m->sim = ck->sim;
+  ck->sim = NULL;
+  m->y_surface = v[0];
+  m->x_min = v[1];
+  m->x_max = v[2];
+  if (s->threads > 0 && (rc = dem_set_threads(m->sim, s->threads)))
+    return rc;
+  return DOLINE_OK;
+}

@@ -171,6 +171,54 @@ int main(void)
   CHECK(run_checkpoint_section(&ck, "growth.nope", &d, &n) == DOLINE_ECORRUPT);
   run_checkpoint_free(&ck);
 
+  /* the run_model with its case text as the "model" blob, and back */
+  const char *src = getenv("DOLINE_SOURCE_DIR");
+  char casep[1024];
+  snprintf(casep, sizeof casep, "%s/cases/benchmark-cavity-coarse.ini", src ? src : ".");
+  doline_case *c = NULL;
+  CHECK(doline_case_load(casep, &c) == DOLINE_OK);
+  if (c) {
+    run_setup st;
+    memset(&st, 0, sizeof st);
+    st.c = c;
+    st.threads = 1;
+    run_model rm;
+    memset(&rm, 0, sizeof rm);
+    rm.s = &st;
+    rm.sim = sim;
+    rm.assembly.particles = 12;
+    rm.assembly.porosity = 0.2125;
+    rm.assembly.settle.steps = 12345;
+    rm.y_surface = -0.375;
+    rm.x_min = -40.0;
+    rm.x_max = 40.0;
+    void *blob = NULL;
+    size_t bn = 0;
+    CHECK(run_model_pack(&rm, &blob, &bn) == DOLINE_OK && bn > strlen(doline_case_text(c)));
+    char *cp = NULL, *ct = NULL;
+    CHECK(run_model_blob_case(blob, bn, &cp, &ct) == DOLINE_OK);
+    CHECK(cp && ct && !strcmp(cp, doline_case_path(c)) && !strcmp(ct, doline_case_text(c)));
+    free(cp);
+    free(ct);
+    CHECK(run_model_blob_case(blob, bn - 1, &cp, &ct) == DOLINE_ECORRUPT && !cp && !ct);
+    CHECK(run_checkpoint_write(dir, "assembly", 0, sim, blob, bn, NULL, 0) == DOLINE_OK);
+    free(blob);
+    CHECK(read_logged(dir, &ck) == DOLINE_OK && !strcmp(ck.stage, "assembly"));
+    run_model back;
+    CHECK(run_model_restore(&st, &back, &ck) == DOLINE_OK && ck.sim == NULL);
+    CHECK(back.s == &st && back.sim && same_state(back.sim, sim));
+    CHECK(back.assembly.particles == 12 && back.assembly.porosity == 0.2125 && back.assembly.settle.steps == 12345);
+    CHECK(back.y_surface == -0.375 && back.x_min == -40.0 && back.x_max == 40.0);
+    dem_destroy(back.sim);
+    run_checkpoint_free(&ck);
+    /* a blob that is not a model */
+    CHECK(run_checkpoint_write(dir, "assembly", 0, sim, "x", 1, NULL, 0) == DOLINE_OK);
+    CHECK(read_logged(dir, &ck) == DOLINE_OK);
+    CHECK(run_model_restore(&st, &back, &ck) == DOLINE_ECORRUPT && strstr(doline_errmsg(), "not a doline run model"));
+    run_checkpoint_free(&ck);
+    doline_case_destroy(c);
+  }
+
   dem_destroy(sim);
   dem_destroy(at1);
   unlink(cur);
