@@ -185,6 +185,7 @@ typedef struct rt {
   double vw[4];            /* outward velocities of the stress-controlled walls, m/s */
   double cw;               /* wall dashpot coefficient 2 beta_n sqrt(m_mean k_w), N s/m */
   dem_material mat;        /* the test's material (annealing switched on at bonding) */
+  int brk_seen, brk_t, brk_s; /* break records counted so far, by mode (the list only grows) */
   size_t nrows, caprows;
   double *curve;
 } rt;
@@ -336,6 +337,43 @@ static void rt_servo(rt *t, unsigned mask, double p)
   }
 }
 
+/* A stress-controlled phase cycles in chunks, each one dem_cycle call with the per-step work
+ * in the step hook: only the chunk's last step then computes the solve ratio (one call per
+ * step paid it every step, ~15 % of a step of these 200-particle samples). The order of the
+ * work is that of one call per step: servo, step, wall stresses summed; rt_cycle_servo runs
+ * the servo of the chunk's first step, the hook those of the others, the caller may read the
+ * state after the last step before the next chunk's servo moves the walls. */
+typedef struct rt_chunk {
+  rt *t;
+  unsigned mask;      /* stress-controlled walls */
+  double p;           /* their target stress, Pa */
+  int64_t last;       /* s->step after the chunk's last step: no servo after it */
+  double acc_a, acc_l; /* sums of the wall stresses after each step, Pa */
+  int nacc;
+} rt_chunk;
+
+static void rt_chunk_step(dem_sim *s, void *ctx)
+{
+  rt_chunk *c = ctx;
+  double sa, sl;
+  rt_wall_stress(c->t, &sa, &sl);
+  c->acc_a += sa;
+  c->acc_l += sl;
+  c->nacc++;
+  if (s->step != c->last)
+    rt_servo(c->t, c->mask, c->p);
+}
+
+static int rt_cycle_servo(rt *t, rt_chunk *c, int64_t nsteps)
+{
+  rt_servo(t, c->mask, c->p);
+  c->last = t->s->step + nsteps;
+  dem_set_step_hook(t->s, rt_chunk_step, c);
+  int rc = dem_cycle(t->s, nsteps);
+  dem_set_step_hook(t->s, NULL, NULL);
+  return rc;
+}
+
 static void rt_stop_walls(rt *t)
 {
   for (int k = 0; k < 4; k++) {
@@ -352,13 +390,16 @@ static int rt_confine(rt *t, double p, int64_t *steps, int *ok)
   const double tol = pp->confine_tol * fabs(p) + 1e3;
   int64_t done = 0;
   *ok = 0;
+  rt_chunk ch = {t, 0xFu, p, 0, 0.0, 0.0, 0};
   while (done < pp->confine_steps) {
-    rt_servo(t, 0xFu, p);
-    int rc = dem_cycle(t->s, pp->servo_interval);
+    int64_t ns = 100 - done % 100;
+    if (ns > pp->confine_steps - done)
+      ns = pp->confine_steps - done;
+    int rc = rt_cycle_servo(t, &ch, ns);
     if (rc)
       return rc;
-    done += pp->servo_interval;
-    if (done % 100 < (int64_t)pp->servo_interval) {
+    done += ns;
+    if (done % 100 == 0) {
       double sa, sl;
       rt_wall_stress(t, &sa, &sl);
       if (fabs(sa - p) <= tol && fabs(sl - p) <= tol && dem_solve_ratio(t->s) <= pp->confine_ratio) {
@@ -425,13 +466,17 @@ static int rt_circle_strain(rt *t, double *exx, double *eyy)
   return DOLINE_OK;
 }
 
-static int count_breaks(const dem_sim *s, int mode)
+/* Tension and shear breaks so far: only the records added since the last call are read (the
+ * mud's annealing makes ~10^4 of them per test; recounting all at every row was O(rows x breaks)). */
+static void count_breaks(rt *t)
 {
-  const dem_break *b = dem_breaks(s);
-  int n = dem_breaks_count(s), c = 0;
-  for (int k = 0; k < n; k++)
-    c += b[k].mode == mode;
-  return c;
+  const dem_break *b = dem_breaks(t->s);
+  const int n = dem_breaks_count(t->s);
+  for (int k = t->brk_seen; k < n; k++) {
+    t->brk_t += b[k].mode == DEM_BREAK_TENSION;
+    t->brk_s += b[k].mode == DEM_BREAK_SHEAR;
+  }
+  t->brk_seen = n;
 }
 
 /* Appends a curve row. */
@@ -463,8 +508,9 @@ static int rt_record(rt *t, int64_t step, double ea, double el, double sa, doubl
   row[DEM_RT_CEXX] = exx;
   row[DEM_RT_CEYY] = eyy;
   row[DEM_RT_POROSITY] = mc.porosity;
-  row[DEM_RT_BREAKS_T] = count_breaks(t->s, DEM_BREAK_TENSION);
-  row[DEM_RT_BREAKS_S] = count_breaks(t->s, DEM_BREAK_SHEAR);
+  count_breaks(t);
+  row[DEM_RT_BREAKS_T] = t->brk_t;
+  row[DEM_RT_BREAKS_S] = t->brk_s;
   row[DEM_RT_BONDS] = dem_bond_count(t->s);
   return DOLINE_OK;
 }
@@ -637,29 +683,23 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
       goto out;
     /* the wall stresses of a row are averages over its sample interval: the stiff wall
      * contacts (k_w = 2 E_w) rattle at a period of some steps, the sample does not */
-    double acc_a = 0.0, acc_l = 0.0;
-    int nacc = 0;
+    rt_chunk ch = {&t, (1u << W_LEFT) | (1u << W_RIGHT), pressure, 0, 0.0, 0.0, 0};
+    dem_wall_set_velocity(s, W_BOT, 0.0, vp);
+    dem_wall_set_velocity(s, W_TOP, 0.0, -vp);
     while (step < p->max_steps) {
-      rt_servo(&t, (1u << W_LEFT) | (1u << W_RIGHT), pressure);
-      dem_wall_set_velocity(s, W_BOT, 0.0, vp);
-      dem_wall_set_velocity(s, W_TOP, 0.0, -vp);
-      if ((rc = dem_cycle(s, p->servo_interval)))
+      int64_t ns = p->sample_interval - step % p->sample_interval;
+      if (ns > p->max_steps - step)
+        ns = p->max_steps - step;
+      if ((rc = rt_cycle_servo(&t, &ch, ns)))
         goto out;
-      step += p->servo_interval;
-      {
-        double sa1, sl1;
-        rt_wall_stress(&t, &sa1, &sl1);
-        acc_a += sa1;
-        acc_l += sl1;
-        nacc++;
-      }
-      if (step % p->sample_interval >= p->servo_interval)
+      step += ns;
+      if (step % p->sample_interval)
         continue;
       double W, H;
       rt_box(&t, &W, &H);
-      const double sa = acc_a / nacc, sl = acc_l / nacc;
-      acc_a = acc_l = 0.0;
-      nacc = 0;
+      const double sa = ch.acc_a / ch.nacc, sl = ch.acc_l / ch.nacc;
+      ch.acc_a = ch.acc_l = 0.0;
+      ch.nacc = 0;
       const double ea = (H - H0) / H0, el = (W - W0) / W0;
       if ((rc = rt_record(&t, step, ea, el, sa, sl)))
         goto out;

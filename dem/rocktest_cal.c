@@ -28,10 +28,15 @@ void dem_calibration_free(dem_calibration *c)
   if (c->tests)
     for (int k = 0; k < c->nassemblies * nt; k++)
       dem_rocktest_result_free(&c->tests[k]);
+  if (c->rate_tests)
+    for (int k = 0; k < c->nrate; k++)
+      dem_rocktest_result_free(&c->rate_tests[k]);
   if (c->samples)
     for (int a = 0; a < c->nassemblies; a++)
       dem_rocktest_sample_free(&c->samples[a]);
   free(c->tests);
+  free(c->rate_tests);
+  free(c->rate_pressures);
   free(c->samples);
   free(c->pressures);
   free(c->mc);
@@ -73,6 +78,13 @@ int dem_calibrate(const dem_material *m, const dem_calibration_params *p, dem_ca
     if (!(p->pressures[k] <= 0.0))
       return doline_error(DOLINE_ERANGE, "calibrate: confining stress %g Pa must be <= 0 "
                           "(compression negative)", p->pressures[k]);
+  if (p->nrate < 0 || (p->nrate > 0 && (!p->rate_pressures || !(p->rate_factor > 0.0))))
+    return doline_error(DOLINE_EINVAL, "calibrate: rate check of %d tests needs their pressures "
+                        "and a rate factor > 0 (%g)", p->nrate, p->rate_factor);
+  for (int k = 0; k < p->nrate; k++)
+    if (!(p->rate_pressures[k] <= 0.0))
+      return doline_error(DOLINE_ERANGE, "calibrate: rate-check confining stress %g Pa must be "
+                          "<= 0 (compression negative)", p->rate_pressures[k]);
   const double t0 = now();
   const int na = p->nassemblies, np = p->npressures, nt = np + (p->tension ? 1 : 0);
   out->nassemblies = na;
@@ -85,15 +97,24 @@ int dem_calibrate(const dem_material *m, const dem_calibration_params *p, dem_ca
   out->hb = calloc((size_t)na, sizeof *out->hb);
   out->mc_ok = calloc((size_t)na, sizeof(int));
   out->hb_ok = calloc((size_t)na, sizeof(int));
+  const int nr = p->nrate;
+  out->nrate = nr;
+  out->rate_factor = p->rate_factor;
+  out->rate_pressures = malloc(sizeof(double) * (size_t)(nr > 0 ? nr : 1));
+  out->rate_tests = calloc((size_t)(nr > 0 ? nr : 1), sizeof *out->rate_tests);
   double *buf = malloc(sizeof(double) * 16 * (size_t)(na + nt + 1));
   if (!out->pressures || !out->samples || !out->tests || !out->mc || !out->hb || !out->mc_ok ||
-      !out->hb_ok || !buf) {
+      !out->hb_ok || !out->rate_pressures || !out->rate_tests || !buf) {
     free(buf);
     dem_calibration_free(out);
     return doline_error(DOLINE_ENOMEM, "calibrate: cannot allocate %d x %d tests", na, nt);
   }
   if (np)
     memcpy(out->pressures, p->pressures, sizeof(double) * (size_t)np);
+  if (nr)
+    memcpy(out->rate_pressures, p->rate_pressures, sizeof(double) * (size_t)nr);
+  dem_rocktest_params slow = p->test;
+  slow.strain_rate *= nr ? p->rate_factor : 1.0;
   const int nw = p->nworkers > 0 ? p->nworkers : 1;
   int rc = DOLINE_OK, done = 0;
   char msg[512] = "";
@@ -116,19 +137,26 @@ int dem_calibrate(const dem_material *m, const dem_calibration_params *p, dem_ca
       }
     }
   }
-  /* 2. tests */
+  /* 2. tests: the rate check's (slow, long) first, then assembly by assembly */
   if (!rc) {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nw)
-    for (int k = 0; k < na * nt; k++) {
+    for (int q = 0; q < nr + na * nt; q++) {
       int e;
 #pragma omp atomic read
       e = rc;
       if (e)
         continue;
-      const int a = k / nt, j = k % nt;
-      const int tens = j == np;
-      e = dem_rocktest_run(m, &out->samples[a], &p->test, tens ? DEM_TEST_TENSION : DEM_TEST_BIAXIAL,
-                           tens ? 0.0 : p->pressures[j], &out->tests[k]);
+      dem_rocktest_result *res;
+      if (q < nr) {
+        res = &out->rate_tests[q];
+        e = dem_rocktest_run(m, &out->samples[0], &slow, DEM_TEST_BIAXIAL, p->rate_pressures[q], res);
+      } else {
+        const int k = q - nr, a = k / nt, j = k % nt;
+        const int tens = j == np;
+        res = &out->tests[k];
+        e = dem_rocktest_run(m, &out->samples[a], &p->test, tens ? DEM_TEST_TENSION : DEM_TEST_BIAXIAL,
+                             tens ? 0.0 : p->pressures[j], res);
+      }
 #pragma omp critical(dem_cal)
       {
         if (e && !rc) {
@@ -137,7 +165,7 @@ int dem_calibrate(const dem_material *m, const dem_calibration_params *p, dem_ca
         }
         done++;
         if (!e && p->progress)
-          p->progress(p->ctx, done, na * nt, &out->tests[k]);
+          p->progress(p->ctx, done, nr + na * nt, res);
       }
     }
   }

@@ -578,38 +578,50 @@ static int write_figures(const char *dir, const char *matname, const dem_calibra
   return DOLINE_OK;
 }
 
-/* Quasi-static check: the first assembly's tests at -0.1 and -4 MPa (when in the list) again
- * at half the strain rate; the relative change of the peak. */
+/* Quasi-static check: the first assembly's tests at -0.1 and -4 MPa (those in the list) again
+ * at half the strain rate, run by dem_calibrate with the others (rate_setup); the relative
+ * change of the peak. */
+static const double rate_want[2] = {-0.1e6, -4e6};
+
+static void rate_setup(setup *u, double *buf)
+{
+  dem_calibration_params *cp = &u->cp;
+  cp->nrate = 0;
+  cp->rate_pressures = buf;
+  cp->rate_factor = 0.5;
+  if (!u->rate_check)
+    return;
+  for (int k = 0; k < 2; k++)
+    for (int j = 0; j < cp->npressures; j++)
+      if (fabs(cp->pressures[j] - rate_want[k]) < 1e3) {
+        buf[cp->nrate++] = rate_want[k];
+        break;
+      }
+}
+
 static int rate_check(const setup *u, const dem_calibration *cal, char *text, size_t size)
 {
-  const double want[2] = {-0.1e6, -4e6};
-  const int nt = cal->npressures + cal->tension;
   size_t len = 0;
   text[0] = 0;
-  dem_rocktest_params tp = u->cp.test;
-  tp.strain_rate *= 0.5;
+  const double slow = u->cp.test.strain_rate * cal->rate_factor;
   len += (size_t)snprintf(text + len, size - len,
                           "| p (MPa) | sigma1 at rate %g/s (MPa) | at %g/s (MPa) | change | E2D change |\n|---|---|---|---|---|\n",
-                          u->cp.test.strain_rate, tp.strain_rate);
-  for (int k = 0; k < 2; k++) {
-    int j = find_p(cal, want[k]);
+                          u->cp.test.strain_rate, slow);
+  for (int k = 0; k < cal->nrate; k++) {
+    const double want = cal->rate_pressures[k];
+    int j = find_p(cal, want);
     if (j < 0)
       continue;
-    dem_rocktest_result r;
-    int rc = dem_rocktest_run(&u->mat, &cal->samples[0], &tp, DEM_TEST_BIAXIAL, want[k], &r);
-    if (rc)
-      return rc;
+    const dem_rocktest_result *r = &cal->rate_tests[k];
     const dem_rocktest_result *f = &cal->tests[j];
-    double d = (r.sigma1 - f->sigma1) / f->sigma1;
-    double de = f->elastic_ok && r.elastic_ok ? (r.elastic.E2d - f->elastic.E2d) / f->elastic.E2d : NAN;
+    double d = (r->sigma1 - f->sigma1) / f->sigma1;
+    double de = f->elastic_ok && r->elastic_ok ? (r->elastic.E2d - f->elastic.E2d) / f->elastic.E2d : NAN;
     doline_log_info("rate check p = %g MPa: sigma1 %.4g MPa at %g/s, %.4g MPa at %g/s (%+.1f %%), E2D %+.1f %%",
-                    want[k] / 1e6, f->sigma1 / 1e6, u->cp.test.strain_rate, r.sigma1 / 1e6,
-                    tp.strain_rate, 100 * d, 100 * de);
+                    want / 1e6, f->sigma1 / 1e6, u->cp.test.strain_rate, r->sigma1 / 1e6, slow,
+                    100 * d, 100 * de);
     if (len < size)
       len += (size_t)snprintf(text + len, size - len, "| %g | %.4f | %.4f | %+.1f %% | %+.1f %% |\n",
-                              want[k] / 1e6, f->sigma1 / 1e6, r.sigma1 / 1e6, 100 * d, 100 * de);
-    dem_rocktest_result_free(&r);
-    (void)nt;
+                              want / 1e6, f->sigma1 / 1e6, r->sigma1 / 1e6, 100 * d, 100 * de);
   }
   return DOLINE_OK;
 }
@@ -723,7 +735,9 @@ int cmd_calibrate(int argc, char **argv)
                   "%d workers, output %s", case_path, u.matname, u.cp.nassemblies, u.cp.seed0,
                   u.cp.npressures, u.cp.tension ? " + tension" : "", u.cp.test.strain_rate,
                   u.cp.nworkers, dir);
-  const int total = u.cp.nassemblies * (u.cp.npressures + (u.cp.tension ? 1 : 0));
+  double rate_p[2];
+  rate_setup(&u, rate_p);
+  const int total = u.cp.nassemblies * (u.cp.npressures + (u.cp.tension ? 1 : 0)) + u.cp.nrate;
   prog pr = {NULL};
   if (doline_progress_create("calibrate", total, &pg) == DOLINE_OK) {
     if (quiet)
@@ -740,7 +754,6 @@ int cmd_calibrate(int argc, char **argv)
   }
   if (pg)
     doline_progress_finish(pg, total);
-  double t_tests = wall_now() - t0;
   char rate_text[2048] = "";
   if (u.rate_check && rate_check(&u, &cal, rate_text, sizeof rate_text)) {
     doline_log_error("rate check failed: %s", doline_errmsg());
@@ -749,7 +762,7 @@ int cmd_calibrate(int argc, char **argv)
   }
   const double t_all = wall_now() - t0;
   cal.seconds = t_all;
-  doline_log_info("tests %.1f s, with the rate check %.1f s", t_tests, t_all);
+  doline_log_info("tests %.1f s (%d, with %d of the rate check)", t_all, total, u.cp.nrate);
   doline_log_info("E2D %.4g GPa (+- %.2g), nu2D %.3f; MC UCS %.4g MPa, T %.4g MPa, c %.4g MPa, phi %.1f deg;"
                   " HB UCS %.4g MPa, T %.4g MPa, UCS/T %.2f; direct T %.4g MPa",
                   cal.E.mean / 1e9, cal.E.sd / 1e9, cal.nu.mean, cal.mc_ucs.mean / 1e6,

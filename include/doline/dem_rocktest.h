@@ -253,6 +253,12 @@ typedef struct dem_calibration_params {
   unsigned long seed0;
   double elastic_pressure;  /* E and nu of Table 4 from the test at this p, Pa */
   int nworkers;             /* tests run concurrently (threads, one sim each); 0: 1 */
+  /* quasi-static check (nrate may be 0): the first assembly's biaxial tests at these
+   * confining stresses again at rate_factor x the strain rate; scheduled first among the
+   * others (they are the longest), so the second worker does not idle while they run */
+  int nrate;
+  const double *rate_pressures; /* Pa */
+  double rate_factor;           /* e.g. 0.5 */
   /* progress callback after every test (may be NULL): done of total tests */
   void (*progress)(void *ctx, int done, int total, const dem_rocktest_result *last);
   void *ctx;
@@ -279,6 +285,10 @@ typedef struct dem_calibration {
   dem_stat hb_ucs, hb_t, hb_ratio;       /* Pa, Pa, - */
   dem_stat t_direct;                     /* direct tension strength, Pa */
   dem_stat E_tension, nu_tension;        /* 2-D pair of the tension test */
+  int nrate;                             /* the quasi-static check */
+  double *rate_pressures;                /* nrate, Pa */
+  double rate_factor;
+  dem_rocktest_result *rate_tests;       /* nrate: first assembly at rate_factor x the rate */
   double seconds;
 } dem_calibration;
 
