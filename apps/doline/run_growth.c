@@ -10,8 +10,9 @@
  * half plane above the zone's flat side holds less than the round's area.
  *
  * Definitions (README "Sinkhole growth"):
- *  - surface motion of a round: largest |du| of the surface samples within
- *    max(5 m, depth/2, a) of the zone's axis; subsurface motion: the second largest |du| of the
+ *  - surface motion of a round: largest |du - du_flank| of the surface samples within
+ *    near = max(5 m, depth/2, a) of the zone's axis, du_flank the median du of the samples
+ *    between near and 2 near (a uniform settlement is no collapse); subsurface motion: the second largest |du| of the
  *    marker particles (so that one loose particle falling off a cavity wall does not count) on
  *    three verticals above the zone (axis and +-2 m, every 2 m, from 1 m above
  *    the first zone's crown to 2 m below the surface); collapse onset (DESIGN 3, paper 3.4):
@@ -23,8 +24,8 @@
  *    crown) / cavity width; otherwise T/D_col = T / D_col with T the thickness of the cover
  *    above the zone's layer when that layer is buried under another material (the "strong
  *    material" of the layered models), else the overburden above the zone's crown, and D_col
- *    the width of the particles displaced more than collapse_threshold since the reference,
- *    in a 3 m band at depth T (dem_destabilised_width, 1 m bins);
+ *    the width of the particles displaced more than collapse_threshold plus the band's median
+ *    displacement (the background) since the reference, in a 3 m band at depth T (dem_destabilised_width, 1 m bins);
  *  - De, Di: cpl_depression_measure of the surface uy profile with [output]
  *    depression_threshold, every round; De/Di only where De >= collapse_threshold (a shallower
  *    depression is elastic settlement, not a sinkhole); the stages of Table 6 (100, 160, 220 m^3) by linear
@@ -51,18 +52,20 @@
 #define GROWTH_NSTAGES 3
 static const double stage_volume[GROWTH_NSTAGES] = {100.0, 160.0, 220.0}; /* m^3, Table 6 */
 
-static const char *const col_base[GR_CIRCLES] = {
+static const char *const col_base[] = {
   "round", "target_area", "removed_area", "removed_particles", "removed_volume", "zone_a", "zone_b",
   "zone_top_depth", "cavity_found", "cavity_open", "cavity_area", "cavity_height", "cavity_width",
-  "cavity_roof_depth", "cavity_roof", "cavity_sustained", "surface_motion", "subsurface_motion",
+  "cavity_roof_depth", "cavity_roof", "cavity_sustained", "surface_motion", "flank_motion", "subsurface_motion",
   "collapse", "breaks_tension", "breaks_shear", "breaks_tension_total", "breaks_shear_total",
   "bonds", "uy_axis", "peak_subsidence", "subsurface_uy_mid", "subsurface_subsidence_max",
   "De", "Di", "De_Di", "T", "D_col", "TD_cav", "TD_col", "steps", "ratio", "capped",
   "time", "wall"};
-static const char *const unit_base[GR_CIRCLES] = {
+static const char *const unit_base[] = {
   "1", "m^2", "m^2", "1", "m^3", "m", "m", "m", "1", "1", "m^2", "m", "m", "m", "m", "1", "m",
-  "m", "1", "1", "1", "1", "1", "1", "m", "m", "m", "m", "m", "m", "1", "m", "m", "1", "1", "1",
+  "m", "m", "1", "1", "1", "1", "1", "1", "m", "m", "m", "m", "m", "m", "1", "m", "m", "1", "1", "1",
   "1", "1", "s", "s"};
+_Static_assert(sizeof col_base / sizeof *col_base == GR_CIRCLES, "a name per column");
+_Static_assert(sizeof unit_base / sizeof *unit_base == GR_CIRCLES, "a unit per column");
 static const char *const circ_part[4] = {"sxx", "syy", "sxy", "tau_max"};
 
 typedef struct growth_ctx {
@@ -116,6 +119,19 @@ static int ctx_columns(growth_ctx *g)
     if (!g->names[k])
       return doline_error(DOLINE_ENOMEM, "growth: cannot allocate the column names");
   return DOLINE_OK;
+}
+
+static int cmp_dbl(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* Median of v[0..n-1] (n > 0; v is reordered). */
+static double median(double *v, int n)
+{
+  qsort(v, (size_t)n, sizeof *v, cmp_dbl);
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 /* Reference positions of every particle (ascending IDs, as dem_particle_ids gives them). */
@@ -241,7 +257,17 @@ static int destabilised(growth_ctx *g, double T, double *D)
       u[i] = growth_ref_find(&g->st, ids[i], &x0, &y0) ? hypot(x[i] - x0, y[i] - y0) : NAN;
     }
     double yb = g->m->y_surface - T, xl, xr;
-    *D = dem_destabilised_width(x, y, u, n, yb - 1.5, yb + 1.5, g->s->collapse_threshold, g->xc, 1.0,
+    /* above the background: the median |u| of the band (a layer settling as a whole is not
+     * destabilised) */
+    double *b = malloc(sizeof(double) * (size_t)(n + 1)), bg = 0.0;
+    int nb = 0;
+    for (int i = 0; b && i < n; i++)
+      if (isfinite(u[i]) && y[i] >= yb - 1.5 && y[i] <= yb + 1.5)
+        b[nb++] = u[i];
+    if (nb > 0)
+      bg = median(b, nb);
+    free(b);
+    *D = dem_destabilised_width(x, y, u, n, yb - 1.5, yb + 1.5, g->s->collapse_threshold + bg, g->xc, 1.0,
                                 &xl, &xr);
   }
   free(ids), free(x), free(y), free(u);
@@ -373,9 +399,31 @@ static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t
     return rc;
   }
   double near = fmax(5.0, fmax(0.5 * s->void_depth, sr->a)), smove = 0.0, sub = 0.0, sub1 = 0.0;
+  /* the flanks' motion (median of the samples near < |x - xc| <= 2 near) is taken off, so a
+   * uniform settlement of the whole model (a creeping weak layer) is not a collapse */
+  double fx = 0.0, fy = 0.0;
+  {
+    double *ex = malloc(sizeof(double) * (size_t)n), *ey = malloc(sizeof(double) * (size_t)n);
+    int ne = 0;
+    for (int k = 0; ex && ey && k < n; k++) {
+      double d = fabs(st->prof_x[k] - g->xc), dx = u[2 * k] - st->prof_u[2 * k],
+             dy = u[2 * k + 1] - st->prof_u[2 * k + 1];
+      if (d > near && d <= 2 * near && isfinite(dx) && isfinite(dy))
+        ex[ne] = dx, ey[ne++] = dy;
+    }
+    if (ne > 0) {
+      fx = median(ex, ne);
+      fy = median(ey, ne);
+    }
+    free(ex), free(ey);
+  }
+  row[GR_FLANK] = hypot(fx, fy);
   for (int k = 0; k < n; k++)
-    if (fabs(st->prof_x[k] - g->xc) <= near)
-      smove = fmax(smove, dem_motion_max(st->prof_u + 2 * k, st->prof_u + 2 * k + 1, u + 2 * k, u + 2 * k + 1, 1, 0));
+    if (fabs(st->prof_x[k] - g->xc) <= near) {
+      double dx = u[2 * k] - st->prof_u[2 * k] - fx, dy = u[2 * k + 1] - st->prof_u[2 * k + 1] - fy;
+      if (isfinite(dx) && isfinite(dy))
+        smove = fmax(smove, hypot(dx, dy));
+    }
   double uax[2];
   if ((rc = m->surface(m, &g->xc, 1, uax))) {
     free(u);
