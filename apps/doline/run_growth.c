@@ -12,10 +12,11 @@
  * Definitions (README "Sinkhole growth"):
  *  - surface motion of a round: largest |du - du_flank| of the surface samples within
  *    near = max(5 m, depth/2, a) of the zone's axis, du_flank the median du of the samples
- *    between near and 2 near (a uniform settlement is no collapse); subsurface motion: the second largest |du| of the
- *    marker particles (so that one loose particle falling off a cavity wall does not count) on
- *    three verticals above the zone (axis and +-2 m, every 2 m, from 1 m above
- *    the first zone's crown to 2 m below the surface); collapse onset (DESIGN 3, paper 3.4):
+ *    between near and 2 near (a uniform settlement is no collapse); subsurface motion: the
+ *    90th percentile of |du| of the particles whose reference position lies in the overburden
+ *    (|x - xc| <= near, from 0.5 m above the round's zone crown to 1 m below the surface), so
+ *    that one loose particle falling off a cavity wall does not count but a moving roof does;
+ *    the markers (three verticals above the zone, every 2 m) give the subsurface uy columns; collapse onset (DESIGN 3, paper 3.4):
  *    the first round in which both exceed [void] collapse_threshold;
  *  - cavity (dem_sinkhole.h): the connected empty region around the zone; sustained when it is
  *    closed (not open to the surface) and its empty area is at least half of the particle area
@@ -127,6 +128,12 @@ static int cmp_dbl(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
+static int cmp_id(const void *a, const void *b)
+{
+  int x = *(const int *)a, y = *(const int *)b;
+  return (x > y) - (x < y);
+}
+
 /* Median of v[0..n-1] (n > 0; v is reordered). */
 static double median(double *v, int n)
 {
@@ -143,13 +150,17 @@ static int take_reference(growth_ctx *g)
   st->ref_id = malloc(sizeof(int) * (size_t)(n + 1));
   st->ref_x = malloc(sizeof(double) * (size_t)(n + 1));
   st->ref_y = malloc(sizeof(double) * (size_t)(n + 1));
-  if (!st->ref_id || !st->ref_x || !st->ref_y)
+  st->prev_x = malloc(sizeof(double) * (size_t)(n + 1));
+  st->prev_y = malloc(sizeof(double) * (size_t)(n + 1));
+  if (!st->ref_id || !st->ref_x || !st->ref_y || !st->prev_x || !st->prev_y)
     return doline_error(DOLINE_ENOMEM, "growth: cannot allocate the reference of %d particles", n);
   int rc;
   if ((rc = dem_particle_ids(g->m->sim, st->ref_id)) ||
       (n && ((rc = dem_get_field(g->m->sim, DEM_X, n, NULL, st->ref_x)) ||
              (rc = dem_get_field(g->m->sim, DEM_Y, n, NULL, st->ref_y)))))
     return rc;
+  memcpy(st->prev_x, st->ref_x, sizeof(double) * (size_t)n);
+  memcpy(st->prev_y, st->ref_y, sizeof(double) * (size_t)n);
   return DOLINE_OK;
 }
 
@@ -192,6 +203,54 @@ static void particle_u(const growth_ctx *g, int id, double *ux, double *uy)
   }
   *ux = p.x - x0;
   *uy = p.y - y0;
+}
+
+/* Subsurface motion of the round: the 90th percentile of |du| over the particles whose
+ * reference position lies in the overburden above the zone (|x - xc| <= near, y in [y_lo,
+ * y_hi]); at least 5 particles, else the largest. One loose particle falling off a cavity wall
+ * does not make it, a moving roof does. Updates the previous positions. */
+static int subsurface_motion(growth_ctx *g, double near, double y_lo, double y_hi, double *out)
+{
+  growth_state *st = &g->st;
+  dem_sim *sim = g->m->sim;
+  int n = dem_particle_count(sim), rc;
+  int *ids = malloc(sizeof(int) * (size_t)(n + 1));
+  double *x = malloc(sizeof(double) * (size_t)(n + 1)), *y = malloc(sizeof(double) * (size_t)(n + 1)),
+         *d = malloc(sizeof(double) * (size_t)(n + 1));
+  unsigned char *seen = calloc((size_t)st->nref + 1, 1);
+  *out = 0.0;
+  if (!ids || !x || !y || !d || !seen) {
+    rc = doline_error(DOLINE_ENOMEM, "growth: cannot allocate %d particles", n);
+    goto out;
+  }
+  if ((rc = dem_particle_ids(sim, ids)) || (n && ((rc = dem_get_field(sim, DEM_X, n, NULL, x)) ||
+                                                  (rc = dem_get_field(sim, DEM_Y, n, NULL, y)))))
+    goto out;
+  int nd = 0;
+  for (int i = 0; i < n; i++) {
+    const int *p = st->nref ? bsearch(&ids[i], st->ref_id, (size_t)st->nref, sizeof(int), cmp_id) : NULL;
+    if (!p)
+      continue;
+    size_t k = (size_t)(p - st->ref_id);
+    seen[k] = 1;
+    if (fabs(st->ref_x[k] - g->xc) <= near && st->ref_y[k] >= y_lo && st->ref_y[k] <= y_hi &&
+        isfinite(st->prev_x[k]))
+      d[nd++] = hypot(x[i] - st->prev_x[k], y[i] - st->prev_y[k]);
+    st->prev_x[k] = x[i], st->prev_y[k] = y[i];
+  }
+  for (int k = 0; k < st->nref; k++)
+    if (!seen[k])
+      st->prev_x[k] = st->prev_y[k] = NAN;
+  if (nd >= 5) {
+    qsort(d, (size_t)nd, sizeof *d, cmp_dbl);
+    *out = d[(int)floor(0.9 * (nd - 1))];
+  } else {
+    for (int k = 0; k < nd; k++)
+      *out = fmax(*out, d[k]);
+  }
+out:
+  free(ids), free(x), free(y), free(d), free(seen);
+  return rc;
 }
 
 /* The surface samples of the profile: [x_min, x_max] or +-profile_half_width about the box
@@ -398,7 +457,7 @@ static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t
     free(u);
     return rc;
   }
-  double near = fmax(5.0, fmax(0.5 * s->void_depth, sr->a)), smove = 0.0, sub = 0.0, sub1 = 0.0;
+  double near = fmax(5.0, fmax(0.5 * s->void_depth, sr->a)), smove = 0.0, sub = 0.0;
   /* the flanks' motion (median of the samples near < |x - xc| <= 2 near) is taken off, so a
    * uniform settlement of the whole model (a creeping weak layer) is not a collapse */
   double fx = 0.0, fy = 0.0;
@@ -455,12 +514,6 @@ static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t
   for (int k = 0; k < st->nmark; k++) {
     double ux, uy;
     particle_u(g, st->mark_id[k], &ux, &uy);
-    double d = dem_motion_max(st->mark_u + 2 * k, st->mark_u + 2 * k + 1, &ux, &uy, 1, 0);
-    /* the second largest: one loose marker falling off a cavity wall is no subsurface motion */
-    if (d > sub1)
-      sub = sub1, sub1 = d;
-    else if (d > sub)
-      sub = d;
     st->mark_u[2 * k] = ux, st->mark_u[2 * k + 1] = uy;
     if (isfinite(uy)) {
       sub_max = fmax(sub_max, -uy);
@@ -469,6 +522,8 @@ static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t
         best = fabs(y0 - ymid) + fabs(x0 - g->xc), mid_uy = uy;
     }
   }
+  if ((rc = subsurface_motion(g, near, g->yf + sr->b + 0.5, m->y_surface - 1.0, &sub)))
+    return rc;
   row[GR_SUB_UY] = mid_uy;
   row[GR_SUB_UY_MAX] = sub_max;
   row[GR_SURF_MOVE] = smove;

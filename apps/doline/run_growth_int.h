@@ -44,6 +44,7 @@ typedef struct growth_state {
   int nref;
   int *ref_id;
   double *ref_x, *ref_y;
+  double *prev_x, *prev_y;  /* positions after the last round by reference index (NAN: gone) */
   /* the surface samples and their displacements after the last round */
   int nprof;
   double *prof_x, *prof_u;  /* m; u[2i] = (ux, uy) */
@@ -58,7 +59,7 @@ typedef struct growth_state {
  * scalars first ("growth.scalars": a growth_scalars), then the arrays. Restart = restore the
  * DEM sim from its snapshot, this state from the sections, and go on with round + 1 (the
  * /rounds rows and /profiles already written stay in the run file). */
-#define GROWTH_NSECTIONS 8
+#define GROWTH_NSECTIONS 10
 
 typedef struct growth_scalars {
   int32_t version;         /* 1 */

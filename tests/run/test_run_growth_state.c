@@ -41,8 +41,11 @@ int main(void)
     st.rows[k] = k * 0.5 - 3;
   st.nref = 5;
   st.ref_id = malloc(sizeof(int) * 5), st.ref_x = malloc(sizeof(double) * 5), st.ref_y = malloc(sizeof(double) * 5);
-  for (int k = 0; k < 5; k++)
+  st.prev_x = malloc(sizeof(double) * 5), st.prev_y = malloc(sizeof(double) * 5);
+  for (int k = 0; k < 5; k++) {
     st.ref_id[k] = 3 * k + 1, st.ref_x[k] = k * 1.25, st.ref_y[k] = -k * 2.5;
+    st.prev_x[k] = k == 2 ? NAN : k * 1.5, st.prev_y[k] = -k * 2.25;
+  }
   st.nprof = 4;
   st.prof_x = malloc(sizeof(double) * 4), st.prof_u = malloc(sizeof(double) * 8);
   for (int k = 0; k < 8; k++)
@@ -73,13 +76,14 @@ int main(void)
   CHECK(memcmp(r.ref_x, st.ref_x, sizeof(double) * 5) == 0 && memcmp(r.ref_y, st.ref_y, sizeof(double) * 5) == 0);
   CHECK(memcmp(r.prof_u, st.prof_u, sizeof(double) * 8) == 0); /* NAN bit pattern too */
   CHECK(memcmp(r.mark_id, st.mark_id, sizeof(int) * 2) == 0 && memcmp(r.mark_u, st.mark_u, sizeof(double) * 4) == 0);
+  CHECK(memcmp(r.prev_x, st.prev_x, sizeof(double) * 5) == 0 && memcmp(r.prev_y, st.prev_y, sizeof(double) * 5) == 0);
   CHECK(r.prof_x == NULL); /* not state: rebuilt from the setup */
   growth_state_free(&r);
 
   t.shrink = 3;
   CHECK(growth_state_restore(&r, get, &t) == DOLINE_ECORRUPT);
   CHECK(r.rows == NULL && r.ref_id == NULL);
-  t.shrink = -1, t.drop = 7;
+  t.shrink = -1, t.drop = 9;
   CHECK(growth_state_restore(&r, get, &t) == DOLINE_ECORRUPT);
   t.drop = -1;
   sc.ncol = GR_NCOL + 1;
