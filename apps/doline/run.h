@@ -38,6 +38,9 @@ typedef struct run_request {
   const char *output_root; /* NULL: [output] directory; the run writes into ROOT/NAME */
   const char *task_dir;    /* not NULL: write exactly into this directory (ensemble tasks) */
   int quiet;               /* no progress line (ensemble workers) */
+  const char *resume_dir;  /* not NULL: continue the run in this directory from its last good
+                            * checkpoint (doline run --resume; the case comes from the
+                            * checkpoint, case_path, case_text and overrides are not used) */
 } run_request;
 
 /* Key results of a run (mode bem: the BEM surface profile; dem, hybrid: the DEM's), SI units. */
