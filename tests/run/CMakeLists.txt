@@ -49,3 +49,9 @@ target_include_directories(test_run_growth_state PRIVATE ${PROJECT_SOURCE_DIR}/a
 doline_add_test(test_run_checkpoint SOURCES test_run_checkpoint.c
   ${PROJECT_SOURCE_DIR}/apps/doline/run_checkpoint.c LIBS doline::io doline::dem LABELS unit)
 target_include_directories(test_run_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
+# mode hybrid end to end (issue 7): the quick start, M1 against mode bem of the same constants,
+# the band guard; ~3-4 min on 2 loaded cores (9 min with a benchmark beside it)
+doline_add_test(test_run_hybrid SOURCES test_run_hybrid.c LIBS doline::io LABELS verify
+  ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/run-hybrid TIMEOUT 1200)
+add_dependencies(test_run_hybrid doline)
+set_property(TEST test_run_hybrid APPEND PROPERTY ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
