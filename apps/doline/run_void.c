@@ -386,8 +386,8 @@ static double peak_abs(const profile *p, const double *a, int comp, int down)
 }
 
 static int write_outputs(const run_model *m, const profile *p, const bulk *b, const dem_void_report *vr,
-                         const double near[2][2], const double peaks[2][2], doline_h5 *h5, const char *dir,
-                         const run_results *res)
+                         const double near[2][2], const double peaks[2][2], int moved, double umax, doline_h5 *h5,
+                         const char *dir, const run_results *res)
 {
   const run_setup *s = m->s;
   int rc;
@@ -474,7 +474,8 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
     {"E2d", b->E2d}, {"nu2d", b->nu2d}, {"E_ps", b->E_ps}, {"nu_ps", b->nu_ps}, {"k0", b->k0},
     {"bulk_density", b->rho_por}, {"porosity", b->porosity}, {"particles_removed", vr->removed},
     {"void_seconds", vr->seconds}, {"void_steps", (double)vr->steps}, {"void_equilibria", vr->rounds},
-    {"void_ratio", vr->ratio}, {"void_converged", vr->converged}};
+    {"void_ratio", vr->ratio}, {"void_converged", vr->converged}, {"particles_moved_1mm", moved},
+    {"max_particle_displacement", umax}};
   for (size_t k = 0; !rc && k < sizeof at / sizeof at[0]; k++) {
     snprintf(a, sizeof a, "%.10g", at[k].v);
     rc = doline_h5_set_attr(h5, "/results", at[k].k, a);
@@ -546,6 +547,8 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   profile p;
   memset(&p, 0, sizeof p);
   double *v = NULL, *ux = NULL, *uy = NULL;
+  int vr_moved = 0;
+  double vr_umax = 0;
   int rc = m->reset_reference(m);
   if (!rc)
     rc = measure_circles(m, yc, &b);
@@ -576,6 +579,21 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   doline_log_info("bulk at the cavity depth (%g m): porosity %.4f, K0 %.4f, bulk density %.1f kg/m^3 ((1 - n) rho), %.1f kg/m^3 (-syy / g h)",
                   s->void_depth, b.porosity, b.k0, b.rho_por, b.rho_stress);
 
+  /* Every particle's reference position: how far the particles around the void moved (a
+   * particle dropping into the cavity shows here, not in the elastic profile). */
+  int nref = dem_particle_count(m->sim);
+  int *rid = malloc(sizeof(int) * (size_t)(nref + 1));
+  double *rx = malloc(sizeof(double) * (size_t)(nref + 1)), *ry = malloc(sizeof(double) * (size_t)(nref + 1));
+  rc = rid && rx && ry ? dem_particle_ids(m->sim, rid) : doline_error(DOLINE_ENOMEM, "out of memory");
+  if (!rc)
+    rc = dem_get_field(m->sim, DEM_X, nref, rid, rx);
+  if (!rc)
+    rc = dem_get_field(m->sim, DEM_Y, nref, rid, ry);
+  if (rc) {
+    free(rid), free(rx), free(ry);
+    goto out;
+  }
+
   /* The void. */
   dem_void_params vp;
   dem_void_params_default(&vp);
@@ -598,6 +616,29 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     doline_error_clear();
     rc = DOLINE_OK;
   }
+  if (!rc) {
+    int moved = 0, imax = -1;
+    double umax = 0;
+    for (int i = 0; i < nref; i++) {
+      dem_particle pp;
+      if (dem_particle_get(m->sim, rid[i], &pp)) {
+        doline_error_clear(); /* deleted */
+        continue;
+      }
+      double u = hypot(pp.x - rx[i], pp.y - ry[i]);
+      moved += u > 1e-3;
+      if (u > umax) {
+        umax = u;
+        imax = i;
+      }
+    }
+    vr_moved = moved;
+    vr_umax = umax;
+    if (imax >= 0)
+      doline_log_info("after the void: %d particles moved more than 1 mm; the largest displacement %.4g mm, of the particle at (%.2f, %.2f) m (%.2f m from the cavity centre)",
+                      moved, 1e3 * umax, rx[imax], ry[imax], hypot(rx[imax] - z.cx, ry[imax] - z.cy));
+  }
+  free(rid), free(rx), free(ry);
   if (rc)
     goto out;
   res->removed_volume = vr.area * 1.0; /* unit thickness */
@@ -734,7 +775,7 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
                   b.rho_por * s->gravity * M_PI * s->void_radius * s->void_radius / 1e3, 1e3 * p.axis_uy[P_DEM],
                   1e3 * p.axis_uy[P_BEM2D], 1e3 * p.axis_uy[P_BEMPS]);
   doline_progress_field(pg, "stage", "writing");
-  rc = write_outputs(m, &p, &b, &vr, (const double(*)[2])near, (const double(*)[2])peaks, h5, dir, res);
+  rc = write_outputs(m, &p, &b, &vr, (const double(*)[2])near, (const double(*)[2])peaks, vr_moved, vr_umax, h5, dir, res);
 out:
   profile_free(&p);
   free(v);
