@@ -5,6 +5,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "check.h"
@@ -177,6 +178,7 @@ int main(void)
   snprintf(casep, sizeof casep, "%s/cases/benchmark-cavity-coarse.ini", src ? src : ".");
   doline_case *c = NULL;
   CHECK(doline_case_load(casep, &c) == DOLINE_OK);
+  char *ct0 = c ? strdup(doline_case_text(c)) : NULL;
   if (c) {
     run_setup st;
     memset(&st, 0, sizeof st);
@@ -216,8 +218,30 @@ int main(void)
     CHECK(read_logged(dir, &ck) == DOLINE_OK);
     CHECK(run_model_restore(&st, &back, &ck) == DOLINE_ECORRUPT && strstr(doline_errmsg(), "not a doline run model"));
     run_checkpoint_free(&ck);
+    /* when a driver checkpoints: every checkpoint_rounds rounds, or after checkpoint_interval */
+    st.checkpoint_rounds = 3;
+    double last = 0.0;
+    CHECK(!run_checkpoint_due(&st, 1, &last) && !run_checkpoint_due(&st, 2, &last) && last == 0.0);
+    CHECK(run_checkpoint_due(&st, 3, &last) && last > 0.0 && run_checkpoint_due(&st, 6, NULL));
+    st.checkpoint_rounds = 0;
+    CHECK(!run_checkpoint_due(&st, 3, &last));
     doline_case_destroy(c);
+    char *t2 = NULL;
+    c = NULL;
+    CHECK(doline_case_text_override(ct0, "output", "checkpoint_interval", "0.05 s", &t2) == DOLINE_OK);
+    CHECK(doline_case_parse_string_at(t2, "interval.ini", ".", &c) == DOLINE_OK);
+    free(t2);
+    if (c) {
+      st.c = c;
+      st.checkpoint_rounds = 1000;
+      double t0 = last;
+      CHECK(!run_checkpoint_due(&st, 1, &last) || last - t0 >= 0.05);
+      nanosleep(&(struct timespec){0, 60000000L}, NULL);
+      CHECK(run_checkpoint_due(&st, 2, &last) && !run_checkpoint_due(&st, 3, &last));
+      doline_case_destroy(c);
+    }
   }
+  free(ct0);
 
   dem_destroy(sim);
   dem_destroy(at1);
