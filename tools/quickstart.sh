@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The main job: set-up, a Release build, then `doline run` on the built-in default case
-# (cases/quickstart-bem.ini compiled into the program). Until the hybrid DEM-BEM mode lands it
-# is the elastic far field of a 5 m cavity (mode bem): out/quickstart-bem/ receives run.h5,
-# run.log, profile.csv and profile.png.
+# (cases/quickstart.ini compiled into the program): a small hybrid DEM-BEM run (a bonded
+# Table B1 DEM patch switched to the elastic BEM far field of a 400 m x 400 m box, then a
+# cavity). out/quickstart/ receives run.h5 (the case, /results, /hybrid), run.log, the
+# stitched surface profile (profile.csv, profile.png) and the particle picture(s).
+# A few minutes on 2 cores. The BEM-only quick start: ./build/apps/doline run cases/quickstart-bem.ini
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh

@@ -1,5 +1,5 @@
 /* doline run, mode hybrid, end to end through the program (issue 7, DESIGN.md section 5):
- *  0. cases/quickstart.ini as shipped (growth; 2 rounds here instead of 4): status ok, the
+ *  0. the built-in default case, cases/quickstart.ini (growth; 2 rounds here instead of 4): ok, the
  *     pictures and the stitched profiles of the rounds written, the guard quiet, the switch
  *     check and the edge jump as below;
  *  1. the same patch (40 m x 30 m of Table B1 disks in the 400 m x 400 m far field) with a 3 m
@@ -77,16 +77,22 @@ int main(int argc, char **argv)
   snprintf(qs, sizeof qs, "%s/cases/quickstart.ini", src);
   CHECK(sh("rm -rf '%s' && mkdir -p '%s'", work, work) == 0);
 
-  /* ---- 0. the quick start as shipped (growth), two rounds ---- */
-  CHECK(sh("'%s' run --quiet --set case.threads=1 --set void.max_rounds=2 --output '%s/growth' '%s'", bin, work, qs) ==
-        0);
+  /* ---- 0. the quick start (growth), two rounds: `doline run` without a case runs the built-in
+   * copy of cases/quickstart.ini ---- */
+  CHECK(sh("cd '%s' && '%s' run --quiet --set case.threads=1 --set void.max_rounds=2", work, bin) == 0);
   CHECK(strstr(out_buf, "quickstart: ok") != NULL);
-  snprintf(file, sizeof file, "%s/growth/quickstart/run.h5", work);
-  char *st = h5_attr(file, "status");
+  snprintf(file, sizeof file, "%s/out/quickstart/run.h5", work);
+  char *st = h5_attr(file, "status"), *ctext = h5_attr(file, "case"), *ftext = slurp(qs);
   CHECK(st && !strcmp(st, "ok"));
+  /* the stored text is the built-in one with the two overrides applied */
+  CHECK(ctext && ftext && strstr(ftext, "max_rounds = 4") && strstr(ctext, "max_rounds = 2") &&
+        strstr(ctext, "name = quickstart\n") && strstr(ctext, "mode = hybrid\n") &&
+        strstr(ctext, "width = 40 m\ndepth = 30 m\n"));
   free(st);
-  CHECK(path_exists("%s/growth/quickstart/pictures/round0002-displacement.png", work));
-  CHECK(path_exists("%s/growth/quickstart/run.log", work));
+  free(ctext);
+  free(ftext);
+  CHECK(path_exists("%s/out/quickstart/pictures/round0002-displacement.png", work));
+  CHECK(path_exists("%s/out/quickstart/run.log", work));
   {
     doline_h5 *h = NULL;
     CHECK(doline_h5_open(file, 0, &h) == DOLINE_OK);
@@ -102,12 +108,12 @@ int main(int argc, char **argv)
 
   /* ---- 1. M1 in the quick start's patch, and the same case in mode bem ---- */
   const char *m1 = "--set void.method=M1 --set void.shape=circle --set void.depth=12m --set void.radius=3m";
-  CHECK(sh("'%s' run --quiet --set case.threads=1 %s --output '%s/out' '%s'", bin, m1, work, qs) == 0);
+  CHECK(sh("'%s' run --quiet --set case.threads=1 %s --output '%s/m1' '%s'", bin, m1, work, qs) == 0);
   CHECK(strstr(out_buf, "quickstart: ok") != NULL);
-  CHECK(sh("'%s' run --quiet %s --set case.mode=bem --set case.name=quickstart-bem-same --output '%s/out' '%s'", bin,
+  CHECK(sh("'%s' run --quiet %s --set case.mode=bem --set case.name=quickstart-bem-same --output '%s/m1' '%s'", bin,
            m1, work, qs) == 0);
-  snprintf(file, sizeof file, "%s/out/quickstart/run.h5", work);
-  snprintf(bfile, sizeof bfile, "%s/out/quickstart-bem-same/run.h5", work);
+  snprintf(file, sizeof file, "%s/m1/quickstart/run.h5", work);
+  snprintf(bfile, sizeof bfile, "%s/m1/quickstart-bem-same/run.h5", work);
   st = h5_attr(file, "status");
   CHECK(st && !strcmp(st, "ok"));
   free(st);
