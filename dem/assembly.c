@@ -14,6 +14,11 @@
 #include "dem_internal.h"
 #include "doline/dem_assembly.h"
 #include "doline/dem_measure.h"
+#include "doline/dem_static.h"
+
+/* dem/assembly_deposit.c */
+int dem_assembly_deposit_(gsl_rng *rng, double x0, double y0, double width, int n, const double *r,
+                          double rmax, double *x, double *y, int *nstuck);
 
 static double now(void)
 {
@@ -50,6 +55,8 @@ void dem_assembly_params_default(dem_assembly_params *p)
   p->bonded_steps = 1000000;
   p->density_scaling = 0;
   p->nthreads = 0;
+  p->placement = DEM_PLACE_EXPAND;
+  p->settle_static = 0;
 }
 
 int dem_layers_assign(dem_sim *s, const dem_layer *layers, int nl, double y_ref, int *counts)
@@ -138,6 +145,12 @@ static int check_params(const dem_sim *s, const dem_assembly_params *p)
       p->bonded_steps < 0)
     return doline_error(DOLINE_ERANGE, "dem: relaxation stages, ratio targets and step caps must "
                                        "be positive");
+  if (p->settle_static < 0)
+    return doline_error(DOLINE_EINVAL, "dem: static settling steps %d must be >= 0",
+                        p->settle_static);
+  if (p->placement != DEM_PLACE_EXPAND && p->placement != DEM_PLACE_DEPOSIT)
+    return doline_error(DOLINE_EINVAL, "dem: placement %d unknown (allowed: %d expand, %d deposit)",
+                        p->placement, DEM_PLACE_EXPAND, DEM_PLACE_DEPOSIT);
   return DOLINE_OK;
 }
 
@@ -318,6 +331,24 @@ static double top_of(const dem_sim *s)
   return t;
 }
 
+/* Mean height of the surface profile away from the walls (one Rmax bin each side skipped). */
+static int surface_mean(const dem_sim *s, const dem_assembly_params *p, double *ys)
+{
+  int nb = (int)(p->width / (2.0 * p->rmax));
+  double *prof = malloc(sizeof(double) * (size_t)(nb > 0 ? nb : 1));
+  if (!prof)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the surface profile");
+  double sum = 0.0;
+  int cnt = 0;
+  dem_surface_profile(s, p->x0, p->x0 + p->width, nb, prof);
+  for (int k = 1; k < nb - 1; k++)
+    if (isfinite(prof[k]))
+      sum += prof[k], cnt++;
+  free(prof);
+  *ys = cnt ? sum / cnt : top_of(s);
+  return DOLINE_OK;
+}
+
 static int assign_all(dem_sim *s, const dem_assembly_params *p, double y_ref)
 {
   if (p->nlayers > 0)
@@ -374,8 +405,15 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
     r[n++] = rk;
     area += M_PI * rk * rk;
   }
-  const double sc = sqrt(0.4 / (1.0 - p->porosity)) < 1.0 ? sqrt(0.4 / (1.0 - p->porosity)) : 1.0;
-  if ((rc = rsa_place(rng, p, n, r, sc, x, y, &rep->rsa_overlapping)))
+  const int deposit = p->placement == DEM_PLACE_DEPOSIT;
+  double sc = sqrt(0.4 / (1.0 - p->porosity)) < 1.0 ? sqrt(0.4 / (1.0 - p->porosity)) : 1.0;
+  if (deposit) {
+    /* geometric deposition instead of steps 1-2 (stuck disks counted in rsa_overlapping) */
+    sc = 1.0;
+    if ((rc = dem_assembly_deposit_(rng, p->x0, p->y0, p->width, n, r, p->rmax, x, y,
+                                    &rep->rsa_overlapping)))
+      goto out;
+  } else if ((rc = rsa_place(rng, p, n, r, sc, x, y, &rep->rsa_overlapping)))
     goto out;
   rep->particles = n;
   rep->porosity_placed = 1.0 - area / (p->width * p->height);
@@ -410,12 +448,38 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
     if ((rc = dem_material_set(s, m, &lo)))
       goto out;
   }
+  if (deposit) {
+    /* placed porosity: below the mean surface of the deposit */
+    double ys;
+    if ((rc = surface_mean(s, p, &ys)))
+      goto out;
+    rep->porosity_placed = 1.0 - area / (p->width * (ys - p->y0));
+  }
   if (p->density_scaling) {
     dem_set_density_scaling(s, 1);
     rep->density_scaling = 1;
   }
+  if (p->settle_static) {
+    /* the elastic compression under gravity in a few sparse solves; what the linearisation
+     * cannot follow (contacts that open or start to slide) is left to the dynamics below */
+    double tp = now();
+    dem_static_opts so;
+    dem_static_opts_default(&so);
+    if (p->settle_static > 1) {
+      /* more steps, through the contacts that start to slide (no shear stiffness then) */
+      so.iterations = p->settle_static;
+      so.persist = 1;
+    }
+    dem_static_report sr;
+    if ((rc = dem_static_solve(s, &so, &sr)))
+      goto out;
+    rep->predict.steps = sr.iterations;
+    rep->predict.ratio = sr.ratio_after;
+    rep->predict.converged = sr.ratio_after <= p->settle_ratio;
+    rep->predict.seconds = now() - tp;
+  }
   rc = cycle_phase(s, p->settle_ratio, p->settle_steps, &rep->settle);
-  rep->settle.seconds = now() - t0;
+  rep->settle.seconds = now() - t0 - rep->predict.seconds;
   for (int m = 0; m < s->nmat; m++) {
     int e = dem_material_set(s, m, &saved[m]);
     if (e && !rc)
@@ -426,21 +490,8 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
 
   /* bulk figures of the settled assembly (also when settling hit its cap) */
   {
-    int nb = (int)(p->width / (2.0 * p->rmax));
-    double *prof = malloc(sizeof(double) * (size_t)(nb > 0 ? nb : 1));
-    if (!prof) {
-      rc = doline_error(DOLINE_ENOMEM, "dem: cannot allocate the surface profile");
+    if ((rc = surface_mean(s, p, &rep->y_surface)))
       goto out;
-    }
-    /* the profile away from the walls (one Rmax bin each side skipped) */
-    double sum = 0.0;
-    int cnt = 0;
-    dem_surface_profile(s, p->x0, p->x0 + p->width, nb, prof);
-    for (int k = 1; k < nb - 1; k++)
-      if (isfinite(prof[k]))
-        sum += prof[k], cnt++;
-    free(prof);
-    rep->y_surface = cnt ? sum / cnt : top_of(s);
     rep->y_top = top_of(s);
     double a2 = 0.0, mass = 0.0;
     for (int i = 0; i < s->p.n; i++) {

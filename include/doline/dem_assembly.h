@@ -11,6 +11,9 @@
  *     gravity off, friction 0, local damping, cycling until the mean overlap is small and
  *     zeroing velocities ("calm"). The relaxed positions are copied into the caller's sim,
  *     which only ever gets the three walls (left, right, bottom; the top stays open);
+ *  (placement = DEM_PLACE_DEPOSIT replaces steps 1-2 by a geometric deposition under gravity,
+ *  see dem_assembly_params.placement: settling is then 10-30 x shorter, bench/RESULTS.md
+ *  "DEM assembly: fast generation")
  *  3. materials by layers (depth below the box top), gravity on, the walls at the low
  *     settling friction (0.01; particles at settle_friction if >= 0), cycling to settle_ratio;
  *  4. layers re-assigned by depth below the settled top (so layer depths are those of the
@@ -79,7 +82,25 @@ typedef struct dem_assembly_params {
   int density_scaling;    /* 1: density scaling during settling and bonded cycling (default 0);
                            * the report says so; it is switched off again at the end */
   int nthreads;           /* threads for the private relaxation sim (0: OpenMP default) */
+  /* Fast generation (bench/RESULTS.md "DEM assembly: fast generation"); the defaults keep
+   * the procedure above. */
+  int placement;          /* DEM_PLACE_EXPAND (0, steps 1-2 above) or DEM_PLACE_DEPOSIT (1):
+                           * geometric deposition (dem/assembly_deposit.c), which replaces
+                           * steps 1-2: the same radii, dropped one by one in drawing order at
+                           * a random x, each rolling down over the disks already placed
+                           * (steepest descent) until it rests stably on two of them, a wall
+                           * and one, or the floor; a packing that is stable under gravity,
+                           * contact-connected, with no overlap but a contact overlap of
+                           * 1e-7 (Ra + Rb) (so the supports carry force from the first step) */
+  int settle_static;      /* 1: before the dynamic settling, static solves of the elastic
+                           * compression under gravity (dem_static_solve, contacts as springs,
+                           * sliding contacts without shear stiffness; useful after
+                           * DEM_PLACE_DEPOSIT, where every contact exists at the start);
+                           * report: predict. Default 0; > 1: that many static steps,
+                           * persisting through contacts that open or start to slide */
 } dem_assembly_params;
+
+enum { DEM_PLACE_EXPAND = 0, DEM_PLACE_DEPOSIT = 1 };
 
 /* Table B1 defaults: 100 m x 60 m box at (0, 0) (change it), R 0.24-0.40 m, n 0.2, seed 1,
  * material 0, E_w 5 GPa, wall friction 0.01, particles at their own friction, time step
@@ -96,8 +117,10 @@ typedef struct dem_phase_report {
 
 typedef struct dem_assembly_report {
   int particles;            /* particles generated */
-  int rsa_overlapping;      /* particles the reduced-radius placement could not place free */
-  double porosity_placed;   /* porosity of the placement in the box (-) */
+  int rsa_overlapping;      /* particles the reduced-radius placement could not place free
+                             * (DEM_PLACE_DEPOSIT: disks left after 1e4 roll events, no overlap) */
+  double porosity_placed;   /* porosity of the placement in the box (-) (DEM_PLACE_DEPOSIT:
+                             * below the mean surface of the deposit, as porosity) */
   double porosity;          /* bulk porosity after settling: 1 - sum(pi R^2) / (W (y_surface - y0)) */
   double bulk_density;      /* sum of masses / (W (y_surface - y0)), kg/m^3 */
   double y_top;             /* highest particle top max(y + R) after settling, m (layer depth 0) */
@@ -107,6 +130,8 @@ typedef struct dem_assembly_report {
   int density_scaling;      /* 1 if density scaling was used for settling/bonding */
   dem_phase_report place;   /* placement (steps 0) */
   dem_phase_report relax;   /* radius expansion (all stages) */
+  dem_phase_report predict; /* settle_static: the static solves (steps = static steps taken,
+                             * ratio = engine solve ratio after them) */
   dem_phase_report settle;  /* gravity settling */
   dem_phase_report bonded;  /* bonded equilibrium */
   double seconds;           /* total wall clock, s */
