@@ -19,8 +19,9 @@
  *    the markers (three verticals above the zone, every 2 m) give the subsurface uy columns; collapse onset (DESIGN 3, paper 3.4):
  *    the first round in which both exceed [void] collapse_threshold;
  *  - cavity (dem_sinkhole.h): the connected empty region around the zone; sustained when it is
- *    closed (not open to the surface) and its empty area is at least half of the particle area
- *    removed so far (the removed volume has not been filled by the surrounding material);
+ *    closed (not open to the surface), its empty area is at least half of the particle area
+ *    removed so far (the removed volume has not been filled by the surrounding material) and
+ *    the round reached its equilibrium (a cavity still closing at the step cap is not);
  *  - T/D (paper 2.3): sustained cavity: T/D_cav = roof (surface above the crown minus the
  *    crown) / cavity width; otherwise T/D_col = T / D_col with T the thickness of the cover
  *    above the zone's layer when that layer is buried under another material (the "strong
@@ -558,7 +559,8 @@ static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t
   row[GR_CAV_HEIGHT] = cav.height, row[GR_CAV_WIDTH] = cav.width;
   row[GR_CAV_ROOF_DEPTH] = cav.cells ? m->y_surface - cav.y_top : NAN;
   row[GR_CAV_ROOF] = cav.roof;
-  int sustained = cav.found && !cav.open && cav.area >= 0.5 * st->removed;
+  /* a cavity still closing when the round hit its step cap is not sustained */
+  int sustained = cav.found && !cav.open && cav.area >= 0.5 * st->removed && !capped;
   row[GR_SUSTAINED] = sustained;
   row[GR_TD_CAV] = sustained && cav.width > 0 ? cav.roof / cav.width : NAN;
   double T = g->T_cover > 0 ? g->T_cover : row[GR_ZONE_TOP], D = 0;
