@@ -115,8 +115,9 @@ int main(int argc, char **argv)
   char *st2 = h5_attr(file, "case"); /* the stored text is the overridden one */
   CHECK(st2 && strstr(st2, "load = uniform") && !strstr(st2, "load = gravity"));
 
-  /* No case: the built-in quick-start case, byte for byte cases/quickstart-bem.ini. */
-  CHECK(sh("cd '%s' && '%s' run --quiet", work, bin) == 0);
+  /* The BEM quick start by name, stored byte for byte (the built-in default is the hybrid
+   * cases/quickstart.ini since issue 7: test_run_hybrid). */
+  CHECK(sh("cd '%s' && '%s' run --quiet --output out '%s/cases/quickstart-bem.ini'", work, bin, src) == 0);
   snprintf(file, sizeof file, "%s/out/quickstart-bem/run.h5", work);
   char qs[2048];
   snprintf(qs, sizeof qs, "%s/cases/quickstart-bem.ini", src);
