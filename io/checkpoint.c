@@ -236,7 +236,7 @@ static int parse(doline_ckpt *ck, size_t len, unsigned flags)
   }
   if (!rc) {
     uint32_t stored = get32(b + at), got = doline_crc32(0, b, at);
-    if (stored != got)
+    if (stored != got && !(flags & DOLINE_CKPT_SKIP_CRC))
       rc = doline_error(DOLINE_ECORRUPT, "%s: header: checksum mismatch (stored %08x, computed %08x)", f,
                         (unsigned)stored, (unsigned)got);
     else if (get32(b + at + 4) != 0)

@@ -183,8 +183,8 @@ int doline_ckpt_write(const char *path, size_t n, const char *const *names,
 int doline_ckpt_read(const char *path, doline_ckpt **out);
 
 /* The same from memory (the bytes are copied); label names the data in messages (NULL:
- * "(memory)"). flags DOLINE_CKPT_SKIP_CRC skips the checksums (fuzzing the structure checks
- * behind them); every length is still checked. */
+ * "(memory)"). flags DOLINE_CKPT_SKIP_CRC skips the checksums, the header's and the sections'
+ * (fuzzing the structure checks behind them); every length is still checked. */
 enum { DOLINE_CKPT_SKIP_CRC = 1 };
 int doline_ckpt_parse(const void *buf, size_t size, const char *label, unsigned flags,
                       doline_ckpt **out);

@@ -158,6 +158,9 @@ int main(void)
   b[40] ^= 1; /* in the first entry's name */
   spit(bad, b, len);
   CHECK(corrupt(bad, "header: checksum mismatch"));
+  CHECK(doline_ckpt_parse(b, len, "mem", DOLINE_CKPT_SKIP_CRC, &ck) == DOLINE_OK &&
+        !strcmp(doline_ckpt_name(ck, 0), "leta.text"));
+  doline_ckpt_destroy(ck);
   b[40] ^= 1;
   /* stray bytes after a complete file */
   unsigned char *longer = calloc(len + 8, 1);
