@@ -55,3 +55,7 @@ doline_add_test(test_run_hybrid SOURCES test_run_hybrid.c LIBS doline::io LABELS
   ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/run-hybrid TIMEOUT 1200)
 add_dependencies(test_run_hybrid doline)
 set_property(TEST test_run_hybrid APPEND PROPERTY ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+# particle pictures of run_picture.c (any DEM-based driver): displacement by ID, broken bonds
+doline_add_test(test_run_picture SOURCES test_run_picture.c ${PROJECT_SOURCE_DIR}/apps/doline/run_picture.c
+  LIBS doline::io doline::dem doline::plot PkgConfig::CAIRO LABELS unit ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-picture)
+target_include_directories(test_run_picture PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
