@@ -59,3 +59,5 @@ set_property(TEST test_run_hybrid APPEND PROPERTY ENVIRONMENT "OMP_NUM_THREADS=1
 doline_add_test(test_run_picture SOURCES test_run_picture.c ${PROJECT_SOURCE_DIR}/apps/doline/run_picture.c
   LIBS doline::io doline::dem doline::plot PkgConfig::CAIRO LABELS unit ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-picture)
 target_include_directories(test_run_picture PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
+set_property(TEST test_run_picture APPEND PROPERTY ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
