@@ -145,9 +145,8 @@ static int check_params(const dem_sim *s, const dem_assembly_params *p)
       p->bonded_steps < 0)
     return doline_error(DOLINE_ERANGE, "dem: relaxation stages, ratio targets and step caps must "
                                        "be positive");
-  if (p->settle_static < 0)
-    return doline_error(DOLINE_EINVAL, "dem: static settling steps %d must be >= 0",
-                        p->settle_static);
+  if (p->settle_static != 0 && p->settle_static != 1)
+    return doline_error(DOLINE_EINVAL, "dem: settle_static %d must be 0 or 1", p->settle_static);
   if (p->placement != DEM_PLACE_EXPAND && p->placement != DEM_PLACE_DEPOSIT)
     return doline_error(DOLINE_EINVAL, "dem: placement %d unknown (allowed: %d expand, %d deposit)",
                         p->placement, DEM_PLACE_EXPAND, DEM_PLACE_DEPOSIT);
@@ -465,11 +464,6 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
     double tp = now();
     dem_static_opts so;
     dem_static_opts_default(&so);
-    if (p->settle_static > 1) {
-      /* more steps, through the contacts that start to slide (no shear stiffness then) */
-      so.iterations = p->settle_static;
-      so.persist = 1;
-    }
     dem_static_report sr;
     if ((rc = dem_static_solve(s, &so, &sr)))
       goto out;

@@ -96,8 +96,9 @@ typedef struct dem_assembly_params {
                            * compression under gravity (dem_static_solve, contacts as springs,
                            * sliding contacts without shear stiffness; useful after
                            * DEM_PLACE_DEPOSIT, where every contact exists at the start);
-                           * report: predict. Default 0; > 1: that many static steps,
-                           * persisting through contacts that open or start to slide */
+                           * report: predict. Default 0. Measured: no fewer settling
+                           * steps (the Coulomb caps after the step leave ratio 0.1-0.3;
+                           * persisting through them ends in DOLINE_ESINGULAR) */
 } dem_assembly_params;
 
 enum { DEM_PLACE_EXPAND = 0, DEM_PLACE_DEPOSIT = 1 };

@@ -7,7 +7,8 @@
  *  - equilibrium under gravity: the mean vertical stress of a band of measurement circles at
  *    6, 10 and 14 m depth equals rho_bulk g d (measured bulk density, mean surface height),
  *    less the side-wall friction above, within 3 %; the walls carry the whole weight (1e-3);
- *  - the same seed gives bitwise the same assembly, another seed a different deposit. */
+ *  - the same seed gives bitwise the same assembly, another seed a different deposit;
+ *  - the optional static predictor (settle_static = 1) reaches the same targets. */
 #include <math.h>
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -24,7 +25,8 @@
 #define W 40.0
 #define H 24.0
 
-static dem_sim *make(unsigned long seed, int64_t settle_cap, dem_assembly_report *rep, int *rc)
+static dem_sim *make(unsigned long seed, int64_t settle_cap, int st, dem_assembly_report *rep,
+                     int *rc)
 {
   dem_sim *s;
   dem_material m;
@@ -38,6 +40,7 @@ static dem_sim *make(unsigned long seed, int64_t settle_cap, dem_assembly_report
   p.seed = seed;
   p.placement = DEM_PLACE_DEPOSIT;
   p.settle_steps = settle_cap;
+  p.settle_static = st;
   p.nthreads = 2;
   dem_set_threads(s, 2);
   *rc = dem_assembly_generate(s, &p, rep);
@@ -57,7 +60,7 @@ int main(void)
   /* 1. the deposit */
   dem_assembly_report r0;
   int rc;
-  dem_sim *s = make(3, 0, &r0, &rc);
+  dem_sim *s = make(3, 0, 0, &r0, &rc);
   CHECK(s && rc == DOLINE_ENOCONV && r0.settle.steps == 0);
   int n = dem_particle_count(s);
   double *x = field(s, DEM_X), *y = field(s, DEM_Y), *r = field(s, DEM_RADIUS);
@@ -97,8 +100,8 @@ int main(void)
   /* 2. full generation, twice with one seed, once with another */
   dem_assembly_report ra, rb, rc_;
   int rca, rcb, rcc;
-  dem_sim *a = make(3, 2000000, &ra, &rca), *b = make(3, 2000000, &rb, &rcb),
-          *c = make(4, 0, &rc_, &rcc); /* another seed: its deposit differs */
+  dem_sim *a = make(3, 2000000, 0, &ra, &rca), *b = make(3, 2000000, 0, &rb, &rcb),
+          *c = make(4, 0, 0, &rc_, &rcc); /* another seed: its deposit differs */
   CHECK(a && b && c && rca == DOLINE_OK && rcb == DOLINE_OK && rcc == DOLINE_ENOCONV);
   printf("generated: porosity %.4f, bulk density %.1f kg/m^3, surface %.3f m, %d bonds; settle "
          "%lld steps ratio %.3g, bonded %lld steps ratio %.3g, %.2f s\n",
@@ -165,5 +168,19 @@ int main(void)
   CHECK_REL(-(fb[1] + fl[1] + fr[1]), wt, 1e-3);
   free(ci), free(mass), free(ya);
   dem_destroy(a), dem_destroy(b), dem_destroy(c);
+
+  /* 4. the static predictor before settling reaches the same targets; bad options */
+  dem_assembly_report rs;
+  int rcs;
+  dem_sim *d = make(3, 2000000, 1, &rs, &rcs);
+  printf("static predictor: %lld static steps, ratio after %.3g, %.2f s; settle %lld steps, "
+         "bonded %lld steps\n", (long long)rs.predict.steps, rs.predict.ratio, rs.predict.seconds,
+         (long long)rs.settle.steps, (long long)rs.bonded.steps);
+  CHECK(d && rcs == DOLINE_OK && rs.predict.steps >= 1);
+  CHECK(rs.settle.converged && rs.bonded.converged);
+  dem_destroy(d);
+  d = make(3, 0, 2, &rs, &rcs);
+  CHECK(rcs == DOLINE_EINVAL);
+  dem_destroy(d);
   return check_report("test_tools_assembly_deposit");
 }
