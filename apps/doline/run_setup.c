@@ -324,6 +324,9 @@ int run_setup_read(const doline_case *c, run_setup *s)
   ap->bonded_steps = s->round_max_steps;
   ap->density_scaling = s->density_scaling;
   ap->nthreads = s->threads;
+  const char *place = "expand";
+  doline_case_get_string(c, "domain", "placement", &place);
+  ap->placement = !strcmp(place, "deposit") ? DEM_PLACE_DEPOSIT : DEM_PLACE_EXPAND;
   return DOLINE_OK;
 }
 
@@ -345,8 +348,9 @@ int run_model_build(const run_setup *s, run_model *m, doline_progress *pg)
     return rc;
   }
   doline_progress_field(pg, "stage", "assembly");
-  doline_log_info("generating the DEM box %g m x %g m at (%g, %g) m: radii %g-%g m, porosity %g, seed %lu",
-                  s->ap.width, s->ap.height, s->ap.x0, s->ap.y0, s->ap.rmin, s->ap.rmax, s->ap.porosity, s->ap.seed);
+  doline_log_info("generating the DEM box %g m x %g m at (%g, %g) m: radii %g-%g m, porosity %g, seed %lu, placement %s",
+                  s->ap.width, s->ap.height, s->ap.x0, s->ap.y0, s->ap.rmin, s->ap.rmax, s->ap.porosity, s->ap.seed,
+                  s->ap.placement == DEM_PLACE_DEPOSIT ? "deposit" : "expand");
   rc = dem_assembly_generate(m->sim, &s->ap, &m->assembly);
   const dem_assembly_report *r = &m->assembly;
   doline_log_info("assembly: %d particles, %d bonds; relax %lld steps %.1f s, settle %lld steps %.1f s (ratio %.3g), bonded %lld steps %.1f s (ratio %.3g); porosity %.4f, bulk density %.1f kg/m^3, surface at y = %.4f m; %.1f s",
