@@ -323,6 +323,13 @@ static int write_table4(const char *dir, const char *matname, const dem_calibrat
               s3 / 1e6, ep, ne ? E / ne / 1e9 : NAN, ne ? nu / ne : NAN, ns[DEM_BRITTLE],
               ns[DEM_BRITTLE_DUCTILE], ns[DEM_DUCTILE], bt, bs);
   }
+  /* the paper (2.4.2) sorts its curves into brittle and brittle-ductile only
+   * (cases/calibration-results.md: the mud's classification) */
+  fprintf(f, "\nPost-peak: brittle when the stress drops by >= %g %% within %g %% strain after the peak, "
+             "ductile when by < %g %% (or still hardening at the end of the test), brittle-ductile "
+             "between. The paper's two classes (2.4.2): its brittle-ductile is brittle-ductile + "
+             "ductile here.\n", 100 * cp->test.brittle_drop, 100 * cp->test.style_window,
+          100 * cp->test.ductile_drop);
   if (rate_text && *rate_text)
     fprintf(f, "\n## Quasi-static check (first assembly, half the strain rate)\n\n%s", rate_text);
   fprintf(f, "\nWall time %.1f s (%d workers).\n", cal->seconds, cp->nworkers);
