@@ -34,6 +34,7 @@
 #define RUN_STIFFNESS_STRAIN (-1e-5)
 /* Near field of the paper's comparison (B3, issue 5): |x - x_void| <= 40 m. */
 #define RUN_NEAR_FIELD 40.0
+#define RUN_PICTURE "picture.png" /* the particles after the void */
 
 enum { P_DEM = 0, P_BEM2D, P_BEMPS, P_KIRSCH, P_MINDLIN, NP };
 static const char *const pname[NP] = {"dem", "bem2d", "bemps", "kirsch", "mindlin"};
@@ -456,7 +457,7 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
     }
     if (!rc)
       rc = doline_h5_set_attr(h5, "/comparison", "description",
-                              "near field |x - x_void| <= 40 m: max |DEM - BEM| of Uy and Ux, the BEM's peak subsidence and peak |Ux| over the whole profile, and their ratios; model 0: BEM with the 2-D pair (E2D, nu2D), 1: with the plane-strain equivalents");
+                              "near field |x - x_void| <= 40 m: max |DEM - BEM| of Uy and Ux, the BEM's peak subsidence (its peak |Uy| when it has no subsidence) and peak |Ux| over the whole profile, and their ratios; model 0: BEM with the 2-D pair (E2D, nu2D), 1: with the plane-strain equivalents");
   }
   double rrow[RUN_NRESULTS];
   run_results_to_row(res, rrow);
@@ -549,26 +550,30 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   double *v = NULL, *ux = NULL, *uy = NULL;
   int vr_moved = 0;
   double vr_umax = 0;
+  run_picture_ref *pref = NULL;
   int rc = m->reset_reference(m);
+  if (!rc && s->pictures)
+    rc = run_picture_ref_create(m, &pref);
   if (!rc)
     rc = measure_circles(m, yc, &b);
-  if (!rc) {
+  const run_material *cm = &s->mat[s->ap.material];
+  /* Mode hybrid with the far field's constants given: the patch lost its walls at the switch,
+   * so it is no oedometer (the step can only end at its cap: 461 of 690 s of the hybrid
+   * benchmark), and the BEM it is compared with is the far field itself. */
+  int use_bem_constants = s->hybrid && cm->has_bem;
+  if (!rc && !use_bem_constants) {
     doline_progress_field(pg, "stage", "oedometric step");
     rc = measure_oedometer(m, dir, &b);
-    const run_material *cm = &s->mat[s->ap.material];
-    if (rc && rc != DOLINE_ENOMEM && s->hybrid && cm->has_bem) {
-      /* A patch whose walls were taken away at the switch is no oedometer: the far field's
-       * constants of the case stand in (said so in the log and in /bulk: M is NAN). */
-      doline_log_warn("%s; the BEM comparison uses [material.%s] bem_modulus and bem_poisson instead", doline_errmsg(),
-                      cm->name);
-      doline_error_clear();
-      rc = DOLINE_OK;
-      b.M = NAN;
-      b.oed_E_ps = cm->bem_E;
-      b.oed_nu_ps = cm->bem_nu;
-      b.oed_nu2d = cm->bem_nu / (1 - cm->bem_nu);
-      b.oed_E2d = cm->bem_E / (1 - cm->bem_nu * cm->bem_nu);
-    }
+  }
+  if (!rc && use_bem_constants) {
+    doline_log_info("the BEM comparison uses [material.%s] bem_modulus and bem_poisson (the far field's constants)",
+                    cm->name);
+    b.M = b.q = b.eps_yy = b.eps_xx = b.dsxx = b.dsyy = b.t_oed = NAN;
+    b.pressure = b.strain = b.t_stiffness = NAN;
+    b.oed_E_ps = cm->bem_E;
+    b.oed_nu_ps = cm->bem_nu;
+    b.oed_nu2d = cm->bem_nu / (1 - cm->bem_nu);
+    b.oed_E2d = cm->bem_E / (1 - cm->bem_nu * cm->bem_nu);
   }
   if (rc)
     goto out;
@@ -674,9 +679,13 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   p.axis_uy[P_DEM] = v[2 * (np - 1) + 1];
 
   /* E, nu of the material, then the continuum solutions with the measured constants. */
-  doline_progress_field(pg, "stage", "stiffness test");
-  if ((rc = measure_stiffness(m, yc, &b)))
-    goto out;
+  if (use_bem_constants) {
+    b.s_E2d = b.s_nu2d = b.s_E_ps = b.s_nu_ps = NAN; /* no cross-check: the constants are given */
+  } else {
+    doline_progress_field(pg, "stage", "stiffness test");
+    if ((rc = measure_stiffness(m, yc, &b)))
+      goto out;
+  }
   doline_progress_field(pg, "stage", "BEM");
   bem_benchmark_params bp;
   bem_benchmark_defaults(&bp);
@@ -764,9 +773,15 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     near[k][1] = near_diff(&p, p.u[P_DEM], bu, 1, s->void_x);
     peaks[k][0] = peak_abs(&p, bu, 0, 0);
     peaks[k][1] = peak_abs(&p, bu, 1, 1);
-    doline_log_info("near field |x| <= %g m, DEM vs BEM %s: max |dUy| %.4g mm = %.1f %% of the BEM peak subsidence %.4g mm; max |dUx| %.4g mm = %.1f %% of the BEM peak |Ux| %.4g mm",
+    /* A BEM profile that only rises (the removed weight lifts a soft box more than the cavity
+     * closes) has no subsidence to compare with: its peak |Uy| is the scale then. */
+    int no_sub = !(peaks[k][1] > 0);
+    if (no_sub)
+      peaks[k][1] = peak_abs(&p, bu, 1, 0);
+    doline_log_info("near field |x| <= %g m, DEM vs BEM %s: max |dUy| %.4g mm = %.1f %% of the BEM peak %s %.4g mm; max |dUx| %.4g mm = %.1f %% of the BEM peak |Ux| %.4g mm",
                     RUN_NEAR_FIELD, k ? "(plane-strain equivalents)" : "(2-D pair)", 1e3 * near[k][1],
-                    100 * near[k][1] / peaks[k][1], 1e3 * peaks[k][1], 1e3 * near[k][0], 100 * near[k][0] / peaks[k][0],
+                    100 * near[k][1] / peaks[k][1], no_sub ? "|Uy| (it has no subsidence)" : "subsidence",
+                    1e3 * peaks[k][1], 1e3 * near[k][0], 100 * near[k][0] / peaks[k][0],
                     1e3 * peaks[k][0]);
   }
   double rho_p = s->mat[s->ap.material].mat.density;
@@ -776,7 +791,16 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
                   1e3 * p.axis_uy[P_BEM2D], 1e3 * p.axis_uy[P_BEMPS]);
   doline_progress_field(pg, "stage", "writing");
   rc = write_outputs(m, &p, &b, &vr, (const double(*)[2])near, (const double(*)[2])peaks, vr_moved, vr_umax, h5, dir, res);
+  if (!rc && pref) {
+    /* The particles after the void (paper Fig. 4a setup), by [output] picture_colour. */
+    char path[4200], title[256];
+    snprintf(path, sizeof path, "%s/%s", dir, RUN_PICTURE);
+    snprintf(title, sizeof title, "%s: %s cavity r = %g m at %g m depth", doline_case_path(s->c), s->method,
+             s->void_radius, s->void_depth);
+    rc = run_picture_write(m, pref, path, title);
+  }
 out:
+  run_picture_ref_destroy(pref);
   profile_free(&p);
   free(v);
   free(ux);
