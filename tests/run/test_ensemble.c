@@ -10,7 +10,9 @@
  * 2. A suite with a depth that puts the cavity above the surface: that task is marked failed
  *    with its message, the others succeed; a rerun runs only the failed task; after fixing
  *    the suite the rerun runs only the fixed task; a run file left "running" (a killed run)
- *    is rerun alone. */
+ *    is rerun alone.
+ * 3. 6 mode-dem tasks (a small bonded box, 2 depths x 3 seeds): bitwise the single runs, and
+ *    the seeds give different results (spread > 0). */
 #include "run_test.h"
 
 static const char *bin, *work, *src;
@@ -270,6 +272,83 @@ static void part2(void)
   CHECK(strstr(out_buf, "fail.ini:2: [suite] case: unknown key; allowed: name, cases, depths, seeds, directory") != NULL);
 }
 
+/* 3. DEM tasks, where the seed matters: a small bonded box (mode dem, ~150 disks, R 0.6-1.0 m,
+ *    a 2 m cavity) at 2 depths x 3 seeds. Every task's results are bitwise those of the same
+ *    task run alone (the engine is deterministic for any thread count), and the seeds give
+ *    different assemblies, so the spread over seeds is not zero. */
+static const char tiny_dem[] =
+    "[case]\nname = tiny-dem\nmode = dem\nsolver = dynamic\nseed = 1\n"
+    "[domain]\nwidth = 24 m\nheight = 16 m\n"
+    "[material.b1]\ndensity = 2500 kg/m^3\nradius_min = 0.6 m\nradius_max = 1.0 m\ncontact_modulus = 5 GPa\n"
+    "bond_modulus = 5 GPa\ntensile_strength = 1000 MPa\ncohesion = 1000 MPa\nfriction_angle = 30 deg\n"
+    "[layer.all]\nmaterial = b1\ntop = 0 m\nbottom = 16 m\n"
+    "[void]\nmethod = M1\nshape = circle\ndepth = 7 m\nradius = 2 m\n"
+    "[equilibrium]\nsettle_ratio = 1e-5\nround_ratio = 1e-6\n[output]\npictures = false\n";
+
+static void part3(void)
+{
+  char suite[4200], dir[4000], cas[3900], text[8192];
+  snprintf(cas, sizeof cas, "%s/tiny-dem.ini", work);
+  write_file(cas, tiny_dem);
+  snprintf(suite, sizeof suite, "%s/dem6.ini", work);
+  snprintf(text, sizeof text, "[suite]\nname = dem6\ncases = %s\ndepths = 6 m, 7 m\nseeds = 1..3\ndirectory = ensdem\n", cas);
+  write_file(suite, text);
+  snprintf(dir, sizeof dir, "%s/ensdem", work);
+  CHECK(ensemble(suite, "2") == 0);
+  CHECK(strstr(out_buf, "ensemble dem6: 6 tasks: 6 ok, 0 failed; 6 run now, 0 done before") != NULL);
+  size_t n = 0;
+  double *sum[5], *dep = col(dir, "depth", &n), *seed = col(dir, "seed", &n);
+  for (int k = 0; k < 5; k++)
+    sum[k] = col(dir, res_cols[k], &n);
+  CHECK(n == 6 && dep && seed);
+  int mismatches = 0;
+  for (size_t t = 0; t < n && dep && seed; t++) {
+    CHECK(sh("'%s' run --quiet --set case.seed=%d --set void.depth=%gm --output '%s/demone/%zu' '%s'", bin,
+             (int)seed[t], dep[t], work, t, cas) == 0);
+    char f[4400];
+    snprintf(f, sizeof f, "%s/demone/%zu/tiny-dem/run.h5", work, t);
+    for (int k = 0; k < 5; k++) {
+      size_t one = 0;
+      double *v = h5_column(f, "/results", res_cols[k], &one);
+      CHECK(v && one == 1 && sum[k]);
+      if (v && one == 1 && sum[k] && !same_bits(v[0], sum[k][t])) {
+        mismatches++;
+        fprintf(stderr, "dem task %zu %s: summary %.17g, doline run %.17g\n", t, res_cols[k], sum[k][t], v[0]);
+      }
+      free(v);
+    }
+  }
+  CHECK(mismatches == 0);
+  /* The seeds differ: at each depth the three Uy above the cavity are not all the same. */
+  for (int d = 0; d < 2 && sum[0] && n == 6; d++) {
+    double a = NAN, b = NAN, c = NAN;
+    int k = 0;
+    for (size_t t = 0; t < n; t++)
+      if (dep[t] == (d ? 7.0 : 6.0)) {
+        if (k == 0) a = sum[0][t];
+        else if (k == 1) b = sum[0][t];
+        else c = sum[0][t];
+        k++;
+      }
+    CHECK(k == 3 && isfinite(a) && isfinite(b) && isfinite(c) && !(a == b && b == c));
+    printf("dem tasks at %g m: Uy above the cavity %.4g, %.4g, %.4g mm (seeds 1-3)\n", d ? 7.0 : 6.0, 1e3 * a,
+           1e3 * b, 1e3 * c);
+  }
+  char f[4400];
+  snprintf(f, sizeof f, "%s/summary.h5", dir);
+  size_t g = 0;
+  double *sd = h5_column(f, "/stats", "uy_axis_sd", &g);
+  CHECK(sd && g == 2);
+  for (size_t i = 0; sd && i < g; i++)
+    CHECK(sd[i] > 0);
+  printf("6 dem tasks: summary numbers bitwise equal to single runs (%d mismatches)\n", mismatches);
+  for (int k = 0; k < 5; k++)
+    free(sum[k]);
+  free(dep);
+  free(seed);
+  free(sd);
+}
+
 int main(int argc, char **argv)
 {
   if (argc < 3)
@@ -296,5 +375,6 @@ int main(int argc, char **argv)
     return 2;
   part1();
   part2();
+  part3();
   return check_report(mpi ? "test_ensemble_mpi" : "test_ensemble");
 }
