@@ -68,6 +68,23 @@ void dem_tracker_destroy(dem_tracker *t)
   free(t);
 }
 
+int dem_tracker_restore(int n, const int *ids, const double *x0, const double *y0, dem_tracker **out)
+{
+  if (n < 0 || (n > 0 && (!ids || !x0 || !y0)))
+    return doline_error(DOLINE_EINVAL, "dem: tracker restore of %d particles without their data", n);
+  dem_tracker *t;
+  int rc = tracker_alloc(n, &t);
+  if (rc)
+    return rc;
+  if (n > 0) {
+    memcpy(t->ids, ids, sizeof(int) * (size_t)n);
+    memcpy(t->x0, x0, sizeof(double) * (size_t)n);
+    memcpy(t->y0, y0, sizeof(double) * (size_t)n);
+  }
+  *out = t;
+  return DOLINE_OK;
+}
+
 int dem_tracker_size(const dem_tracker *t) { return t->n; }
 const int *dem_tracker_ids(const dem_tracker *t) { return t->ids; }
 

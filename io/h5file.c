@@ -210,6 +210,81 @@ static hid_t lcpl_parents(void)
   return lcpl;
 }
 
+int doline_h5_copy(doline_h5 *src, const char *path, doline_h5 *dst)
+{
+  if (!src || !dst || !path || !*path)
+    return doline_error(DOLINE_EINVAL, "HDF5 copy: NULL handle or empty path");
+  if (!exists(src, path))
+    return doline_error(DOLINE_EIO, "%s: %s: no such object to copy", src->path, path);
+  if (exists(dst, path))
+    return doline_error(DOLINE_EINVAL, "%s: %s: exists already, not overwritten by a copy", dst->path, path);
+  hid_t lcpl = lcpl_parents();
+  herr_t e = lcpl < 0 ? -1 : H5Ocopy(src->file, path, dst->file, path, H5P_DEFAULT, lcpl);
+  if (lcpl >= 0)
+    H5Pclose(lcpl);
+  return e < 0 ? H5FAIL(DOLINE_EIO, dst, path, "cannot copy the object") : DOLINE_OK;
+}
+
+typedef struct list_acc {
+  char **names;
+  size_t n, cap;
+  int oom;
+} list_acc;
+
+#if H5_VERSION_GE(1, 12, 0)
+typedef H5L_info2_t list_info;
+#define LIST_ITERATE H5Literate2
+#else /* Debian 12's HDF5 1.10 */
+typedef H5L_info_t list_info;
+#define LIST_ITERATE H5Literate
+#endif
+
+static herr_t list_cb(hid_t g, const char *name, const list_info *info, void *data)
+{
+  (void)g, (void)info;
+  list_acc *a = data;
+  if (a->n == a->cap) {
+    size_t cap = a->cap ? 2 * a->cap : 16;
+    char **nn = realloc(a->names, cap * sizeof *nn);
+    if (!nn) {
+      a->oom = 1;
+      return 1;
+    }
+    a->names = nn, a->cap = cap;
+  }
+  if (!(a->names[a->n] = dup_str(name))) {
+    a->oom = 1;
+    return 1;
+  }
+  a->n++;
+  return 0;
+}
+
+int doline_h5_list(doline_h5 *h, const char *path, char ***names, size_t *n)
+{
+  *names = NULL;
+  *n = 0;
+  if (!h || !path)
+    return doline_error(DOLINE_EINVAL, "HDF5 list: NULL handle or path");
+  hid_t g = H5Gopen2(h->file, path, H5P_DEFAULT);
+  if (g < 0)
+    return H5FAIL(DOLINE_EIO, h, path, "cannot open the group");
+  list_acc a = {0};
+  hsize_t idx = 0;
+  herr_t e = LIST_ITERATE(g, H5_INDEX_NAME, H5_ITER_INC, &idx, list_cb, &a);
+  H5Gclose(g);
+  if (a.oom || e < 0) {
+    for (size_t k = 0; k < a.n; k++)
+      free(a.names[k]);
+    free(a.names);
+    return a.oom ? doline_error(DOLINE_ENOMEM, "%s: %s: out of memory listing the group", h->path, path)
+                 : H5FAIL(DOLINE_EIO, h, path, "cannot list the group");
+  }
+  *names = a.names;
+  *n = a.n;
+  return DOLINE_OK;
+}
+
 int doline_h5_create_group(doline_h5 *h, const char *path)
 {
   if (!h || !path || !*path)

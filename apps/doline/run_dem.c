@@ -3,6 +3,7 @@
  * the surface by the surface particle line (dem_tracker_create_surface) averaged locally
  * onto the profile abscissae. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -70,6 +71,67 @@ static int dem_cb_surface(run_model *m, const double *x, size_t n, double *u)
   return DOLINE_OK;
 }
 
+/* blob: int32 n | n int32 IDs | n x0 | n y0 | double window (native layout, same build). */
+static int dem_cb_pack_ref(run_model *m, void **blob, size_t *size)
+{
+  dem_ctx *c = m->ctx;
+  size_t n = (size_t)c->n, bytes = sizeof(int32_t) + n * (sizeof(int32_t) + 2 * sizeof(double)) + sizeof(double);
+  unsigned char *b = malloc(bytes), *q = b;
+  if (!b)
+    return doline_error(DOLINE_ENOMEM, "out of memory for the surface reference");
+  int32_t n32 = c->n;
+  const int *ids = dem_tracker_ids(c->surf);
+  memcpy(q, &n32, sizeof n32), q += sizeof n32;
+  for (size_t k = 0; k < n; k++) {
+    int32_t id = ids[k];
+    memcpy(q, &id, sizeof id), q += sizeof id;
+  }
+  memcpy(q, c->x0, n * sizeof(double)), q += n * sizeof(double);
+  memcpy(q, c->y0, n * sizeof(double)), q += n * sizeof(double);
+  memcpy(q, &c->window, sizeof(double));
+  *blob = b;
+  *size = bytes;
+  return DOLINE_OK;
+}
+
+static int dem_cb_restore_ref(run_model *m, const void *blob, size_t size)
+{
+  dem_ctx *c = m->ctx;
+  const unsigned char *q = blob;
+  int32_t n32 = -1;
+  if (size >= sizeof n32)
+    memcpy(&n32, q, sizeof n32);
+  size_t n = n32 >= 0 ? (size_t)n32 : 0;
+  if (n32 < 0 || size != sizeof(int32_t) + n * (sizeof(int32_t) + 2 * sizeof(double)) + sizeof(double))
+    return doline_error(DOLINE_ECORRUPT, "surface reference: %zu bytes do not hold a surface line", size);
+  q += sizeof n32;
+  int *ids = malloc(sizeof(int) * (n + 1));
+  double *x0 = malloc(sizeof(double) * (n + 1)), *y0 = malloc(sizeof(double) * (n + 1));
+  double *ux = malloc(sizeof(double) * (n + 1)), *uy = malloc(sizeof(double) * (n + 1));
+  dem_tracker *t = NULL;
+  int rc = ids && x0 && y0 && ux && uy ? DOLINE_OK : doline_error(DOLINE_ENOMEM, "out of memory");
+  if (!rc) {
+    for (size_t k = 0; k < n; k++) {
+      int32_t id;
+      memcpy(&id, q, sizeof id), q += sizeof id;
+      ids[k] = id;
+    }
+    memcpy(x0, q, n * sizeof(double)), q += n * sizeof(double);
+    memcpy(y0, q, n * sizeof(double)), q += n * sizeof(double);
+    memcpy(&c->window, q, sizeof(double));
+    rc = dem_tracker_restore((int)n, ids, x0, y0, &t);
+  }
+  free(ids);
+  if (rc) {
+    free(x0), free(y0), free(ux), free(uy);
+    return rc;
+  }
+  dem_tracker_destroy(c->surf);
+  free(c->x0), free(c->y0), free(c->ux), free(c->uy);
+  c->surf = t, c->n = (int)n, c->x0 = x0, c->y0 = y0, c->ux = ux, c->uy = uy;
+  return DOLINE_OK;
+}
+
 static void dem_cb_detach(run_model *m)
 {
   dem_ctx *c = m->ctx;
@@ -96,6 +158,8 @@ int run_dem_attach(run_model *m, doline_h5 *h5)
   m->changed = NULL;
   m->surface = dem_cb_surface;
   m->reset_reference = dem_cb_reset;
+  m->pack_reference = dem_cb_pack_ref;
+  m->restore_reference = dem_cb_restore_ref;
   dem_static_opts_default(&c->opts);
   double rmean = 0.5 * (s->ap.rmin + s->ap.rmax);
   double x0 = s->ap.x0, x1 = s->ap.x0 + s->ap.width;
@@ -134,6 +198,15 @@ void run_dem_describe(const run_setup *s, char *buf, size_t size)
            s->nlayers > 1 ? "s" : "", s->nmat, s->nmat > 1 ? "s" : "", s->ap.rmin, s->ap.rmax, s->seed,
            dem_solver_name(s->solver), s->method, s->circle ? "circle" : "half-ellipse", s->circle ? s->void_radius : NAN,
            s->void_x, s->void_depth, s->profile_spacing);
+  if (!s->circle) { /* growth: a half-ellipse of linear eccentricity e, no radius */
+    char *r = strstr(buf, " r = ");
+    if (r) {
+      char rest[512];
+      const char *at = strstr(r, " at x = ");
+      snprintf(rest, sizeof rest, " e = %g m, A0 = %g m^2%s", s->eccentricity, s->area0, at ? at : "");
+      snprintf(r, size - (size_t)(r - buf), "%s", rest);
+    }
+  }
 }
 
 static int write_assembly(doline_h5 *h5, const run_model *m)
@@ -154,7 +227,26 @@ static int write_assembly(doline_h5 *h5, const run_model *m)
   return rc;
 }
 
-int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quiet, run_results *res)
+/* The assembly checkpoint (stage "assembly"): the generated, settled and bonded box, the
+ * expensive part of a short run; a resume from it does the attach and the void again. */
+static int checkpoint_assembly(const run_model *m, const char *dir)
+{
+  if (m->s->checkpoint_rounds <= 0)
+    return DOLINE_OK;
+  void *blob = NULL;
+  size_t n = 0;
+  double t0 = run_now();
+  int rc = run_model_pack(m, &blob, &n);
+  if (!rc)
+    rc = run_checkpoint_write(dir, "assembly", 0, m->sim, blob, n, NULL, 0);
+  free(blob);
+  if (!rc)
+    doline_log_info("checkpoint %s/%s (stage assembly) in %.2f s", dir, RUN_CHECKPOINT, run_now() - t0);
+  return rc;
+}
+
+int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quiet, run_checkpoint *ck,
+                    run_results *res)
 {
   run_results_init(res);
   res->seed = s->seed;
@@ -164,18 +256,36 @@ int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quie
   if (doline_progress_create(s->hybrid ? "hybrid" : "dem", 0, &pg) == DOLINE_OK && quiet)
     doline_progress_set_mode(pg, DOLINE_PROGRESS_QUIET);
   run_model m;
-  int rc = run_model_build(s, &m, pg);
+  int rc;
+  if (ck) {
+    rc = run_model_restore(s, &m, ck);
+    if (!rc)
+      doline_log_info("restored the DEM box of %s: %d particles, %d bonds, stage %s, round %lld", ck->path,
+                      dem_particle_count(m.sim), dem_bond_count(m.sim), ck->stage, ck->round);
+  } else {
+    rc = run_model_build(s, &m, pg);
+  }
   if (!rc)
     rc = write_assembly(h5, &m);
   if (!rc)
     rc = doline_h5_flush(h5);
+  if (!rc && !ck)
+    rc = checkpoint_assembly(&m, dir);
   if (!rc) {
     doline_progress_field(pg, "stage", "attach");
     rc = s->hybrid ? run_hybrid_attach(&m, h5) : run_dem_attach(&m, h5);
   }
   if (!rc) {
-    if (!strcmp(s->method, "growth"))
-      rc = run_growth_execute(&m, h5, dir, pg, res);
+    /* a growth checkpoint continues its rounds; the assembly one starts the void afresh */
+    run_checkpoint *gck = ck && !strcmp(ck->stage, "growth") ? ck : NULL;
+    if (ck && !gck && strcmp(ck->stage, "assembly"))
+      rc = doline_error(DOLINE_EUNSUP, "%s: stage '%s' is not one this build resumes (allowed: assembly, growth)",
+                        ck->path, ck->stage);
+    else if (!strcmp(s->method, "growth"))
+      rc = run_growth_execute(&m, h5, dir, pg, gck, res);
+    else if (gck)
+      rc = doline_error(DOLINE_ECORRUPT, "%s: a growth checkpoint, but the case's [void] method is %s", ck->path,
+                        s->method);
     else
       rc = run_void_execute(&m, h5, dir, pg, res);
   }

@@ -9,55 +9,10 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "run.h"
 #include "run_model.h"
-
-const char *const run_result_names[RUN_NRESULTS] = {
-  "uy_axis", "peak_subsidence", "x_peak_subsidence", "peak_uplift", "peak_ux", "depth", "radius",
-  "removed_volume", "de", "di", "collapse", "collapse_volume", "td_crit"};
-const char *const run_result_units[RUN_NRESULTS] = {"m", "m", "m", "m", "m", "m", "m",
-                                                     "m^3", "m", "m", "1", "m^3", "1"};
-
-void run_results_init(run_results *r)
-{
-  memset(r, 0, sizeof *r);
-  r->removed_volume = r->de = r->di = r->collapse = r->collapse_volume = r->td_crit = NAN;
-}
-
-void run_results_to_row(const run_results *r, double row[RUN_NRESULTS])
-{
-  row[0] = r->uy_axis;
-  row[1] = r->peak_subsidence;
-  row[2] = r->x_peak_subsidence;
-  row[3] = r->peak_uplift;
-  row[4] = r->peak_ux;
-  row[5] = r->depth;
-  row[6] = r->radius;
-  row[7] = r->removed_volume;
-  row[8] = r->de;
-  row[9] = r->di;
-  row[10] = r->collapse;
-  row[11] = r->collapse_volume;
-  row[12] = r->td_crit;
-}
-
-void run_results_from_row(const double row[RUN_NRESULTS], run_results *r)
-{
-  r->uy_axis = row[0];
-  r->peak_subsidence = row[1];
-  r->x_peak_subsidence = row[2];
-  r->peak_uplift = row[3];
-  r->peak_ux = row[4];
-  r->depth = row[5];
-  r->radius = row[6];
-  r->removed_volume = row[7];
-  r->de = row[8];
-  r->di = row[9];
-  r->collapse = row[10];
-  r->collapse_volume = row[11];
-  r->td_crit = row[12];
-}
 
 double run_now(void)
 {
@@ -338,15 +293,19 @@ typedef struct run_session {
   FILE *logf;
   doline_h5 *h5;
   double t0;
+  int resumed;
 } run_session;
 
 static int session_open(const doline_case *c, const char *dir, const char *mode, const char *describe,
-                        run_session *ss, run_report *rep)
+                        const char *resumed_from, run_session *ss, run_report *rep)
 {
   memset(ss, 0, sizeof *ss);
   char path[4200], t_start[32];
   snprintf(path, sizeof path, "%s/%s", dir, RUN_LOG);
-  ss->logf = fopen(path, "w");
+  /* A resumed run continues the log of the run it resumes: the lines before the checkpoint
+   * stay (they are how the state it restores was made). */
+  ss->logf = fopen(path, resumed_from ? "a" : "w");
+  ss->resumed = resumed_from != NULL;
   if (!ss->logf) {
     doline_error(DOLINE_EIO, "cannot write the log %s: %s", path, strerror(errno));
     set_msg(rep, RUN_FAILED, doline_errmsg());
@@ -357,12 +316,22 @@ static int session_open(const doline_case *c, const char *dir, const char *mode,
   run_utc_now(t_start);
   const char *name = "";
   doline_case_get_string(c, "case", "name", &name);
+  if (resumed_from)
+    doline_log_info("resuming from %s", resumed_from);
   doline_log_info("run %s (%s): doline %s [%s], output %s", name, doline_case_path(c), doline_version(),
                   doline_build_features(), dir);
   if (describe && *describe)
     doline_log_info("%s", describe);
 
   snprintf(path, sizeof path, "%s/%s", dir, RUN_FILE);
+  if (resumed_from) {
+    /* the interrupted run's file is kept aside: the new one is written from the checkpoint,
+     * and what only the old one has (growth snapshots) is copied from it */
+    char old[4400];
+    snprintf(old, sizeof old, "%s/%s", dir, RUN_FILE_INTERRUPTED);
+    if (rename(path, old) != 0 && errno != ENOENT)
+      doline_log_warn("cannot keep %s as %s: %s", path, old, strerror(errno));
+  }
   long long seed = 0;
   doline_case_get_int(c, "case", "seed", &seed);
   char seedtxt[32];
@@ -384,6 +353,8 @@ static int session_open(const doline_case *c, const char *dir, const char *mode,
     rc = doline_h5_set_attr(ss->h5, "/", "build_features", doline_build_features());
   if (!rc)
     rc = doline_h5_set_attr(ss->h5, "/", "start_time", t_start);
+  if (!rc && resumed_from)
+    rc = doline_h5_set_attr(ss->h5, "/", "resumed_from", resumed_from);
   if (!rc)
     rc = doline_h5_set_attr(ss->h5, "/", "status", "running");
   if (!rc)
@@ -399,6 +370,26 @@ static int session_open(const doline_case *c, const char *dir, const char *mode,
     return rep->status;
   }
   return RUN_OK;
+}
+
+/* The outputs a run may write, as they are found in dir (the modes write different sets). */
+static void list_outputs(const char *dir, char *buf, size_t size)
+{
+  static const char *const names[] = {RUN_FILE, RUN_LOG, RUN_CSV, RUN_PNG, "picture.png", "rounds.csv",
+                                      "profiles.png", "pictures/", RUN_CHECKPOINT};
+  size_t used = 0;
+  buf[0] = '\0';
+  for (size_t k = 0; k < sizeof names / sizeof names[0] && used < size; k++) {
+    char path[4400];
+    snprintf(path, sizeof path, "%s/%s", dir, names[k]);
+    struct stat st;
+    if (stat(path, &st) != 0)
+      continue;
+    int w = snprintf(buf + used, size - used, "%s%s", used ? ", " : "", names[k]);
+    if (w < 0)
+      break;
+    used += (size_t)w;
+  }
 }
 
 /* rc: the outcome of the mode's work (its message is doline_errmsg() when rc != 0). */
@@ -427,12 +418,19 @@ static void session_close(run_session *ss, int rc, const char *dir, run_report *
     set_msg(rep, RUN_FAILED, doline_errmsg());
     rep->have_results = 0;
   }
+  if (ss->resumed && rep->status == RUN_OK) {
+    /* everything of the interrupted run's file is in the new one now */
+    char old[4400];
+    snprintf(old, sizeof old, "%s/%s", dir, RUN_FILE_INTERRUPTED);
+    unlink(old);
+  }
+  list_outputs(dir, rep->outputs, sizeof rep->outputs);
   if (rep->status == RUN_OK) {
     run_results *r = &rep->res;
     doline_log_info("done in %.2f s: Uy above the cavity %.4f mm, peak subsidence %.4f mm at x = %g m, peak uplift %.4f mm, peak |Ux| %.4f mm",
                     rep->wall, 1e3 * r->uy_axis, 1e3 * r->peak_subsidence, r->x_peak_subsidence,
                     1e3 * r->peak_uplift, 1e3 * r->peak_ux);
-    doline_log_info("wrote %s/%s, %s, %s", dir, RUN_FILE, RUN_CSV, RUN_PNG);
+    doline_log_info("wrote %s: %s", dir, rep->outputs);
   } else {
     doline_log_error("run failed: %s", rep->message);
   }
@@ -447,7 +445,7 @@ static int run_bem_mode(const doline_case *c, run_bem *b, const char *dir, int q
   char buf[512];
   run_bem_describe(b, buf, sizeof buf);
   run_session ss;
-  if (session_open(c, dir, "bem", buf, &ss, rep))
+  if (session_open(c, dir, "bem", buf, NULL, &ss, rep))
     return rep->status;
   doline_progress *pg = NULL;
   if (doline_progress_create("bem", 3, &pg) == DOLINE_OK && quiet)
@@ -466,17 +464,54 @@ static int run_bem_mode(const doline_case *c, run_bem *b, const char *dir, int q
   return rep->status;
 }
 
-/* modes dem and hybrid once the output directory exists (run_dem.c does the work). */
-static int run_dem_mode(const doline_case *c, const run_setup *s, const char *dir, int quiet, run_report *rep)
+/* modes dem and hybrid once the output directory exists (run_dem.c does the work); ck: the
+ * checkpoint a resumed run continues from (NULL: a new run). */
+static int run_dem_mode(const doline_case *c, const run_setup *s, const char *dir, int quiet,
+                        run_checkpoint *ck, run_report *rep)
 {
-  char buf[512];
+  char buf[512], from[4400];
   run_dem_describe(s, buf, sizeof buf);
+  if (ck)
+    snprintf(from, sizeof from, "%s (stage %s, round %lld%s)", ck->path, ck->stage, ck->round,
+             ck->fallback ? "; the newer checkpoint was unusable" : "");
   run_session ss;
-  if (session_open(c, dir, s->hybrid ? "hybrid" : "dem", buf, &ss, rep))
+  if (session_open(c, dir, s->hybrid ? "hybrid" : "dem", buf, ck ? from : NULL, &ss, rep))
     return rep->status;
-  int rc = run_dem_execute(s, ss.h5, dir, quiet, &rep->res);
+  int rc = run_dem_execute(s, ss.h5, dir, quiet, ck, &rep->res);
   session_close(&ss, rc, dir, rep);
   return rep->status;
+}
+
+/* doline run --resume DIR: the last good checkpoint of DIR and the case it carries (the
+ * effective text of the run that wrote it, so the resumed run is that run whatever happened
+ * to the case file since). Relative paths in it refer to the original case file's directory. */
+static int load_checkpoint_case(const char *rdir, run_checkpoint *ck, doline_case **c)
+{
+  *c = NULL;
+  int rc = run_checkpoint_read(rdir, ck);
+  if (rc)
+    return rc;
+  char *path = NULL, *text = NULL;
+  if ((rc = run_model_blob_case(ck->model, ck->model_size, &path, &text)))
+    return doline_error_prefix(rc, "%s: ", ck->path);
+  const char *slash = strrchr(path, '/');
+  char *cdir = NULL;
+  if (slash) {
+    size_t n = slash == path ? 1 : (size_t)(slash - path);
+    if ((cdir = malloc(n + 1))) {
+      memcpy(cdir, path, n);
+      cdir[n] = '\0';
+    }
+  } else {
+    cdir = dup_s(".");
+  }
+  rc = cdir ? doline_case_parse_string_at(text, path, cdir, c) : doline_error(DOLINE_ENOMEM, "out of memory");
+  if (rc)
+    doline_error_prefix(rc, "%s: the case it holds: ", ck->path);
+  free(cdir);
+  free(path);
+  free(text);
+  return rc;
 }
 
 int run_execute(const run_request *rq, run_report *rep)
@@ -488,7 +523,15 @@ int run_execute(const run_request *rq, run_report *rep)
   run_bem *b = NULL;
   run_setup *setup = NULL;
   char *dir = NULL;
-  int rc = load_case(rq, &c);
+  run_checkpoint ck, *resume = NULL;
+  memset(&ck, 0, sizeof ck);
+  int rc;
+  if (rq->resume_dir) {
+    resume = &ck;
+    rc = load_checkpoint_case(rq->resume_dir, &ck, &c);
+  } else {
+    rc = load_case(rq, &c);
+  }
   if (rc) {
     set_msg(rep, rc == DOLINE_ENOMEM ? RUN_FAILED : RUN_BAD_INPUT, doline_errmsg());
     goto out;
@@ -526,8 +569,15 @@ int run_execute(const run_request *rq, run_report *rep)
   long long threads = 0;
   doline_case_get_int(c, "case", "threads", &threads);
   run_set_blas_threads((int)threads);
-  /* Everything is checked: only now does output appear. */
-  rc = run_output_dir(rq, c, &dir);
+  if (resume && !setup) {
+    set_msg(rep, RUN_BAD_INPUT, "--resume: the checkpoint's case is not of mode dem or hybrid");
+    goto out;
+  }
+  /* Everything is checked: only now does output appear (a resumed run writes where it was). */
+  if (resume)
+    rc = (dir = dup_s(rq->resume_dir)) ? DOLINE_OK : doline_error(DOLINE_ENOMEM, "out of memory");
+  else
+    rc = run_output_dir(rq, c, &dir);
   if (!rc)
     rc = run_mkdirs(dir);
   if (rc) {
@@ -536,7 +586,7 @@ int run_execute(const run_request *rq, run_report *rep)
   }
   snprintf(rep->dir, sizeof rep->dir, "%s", dir);
   if (setup)
-    run_dem_mode(c, setup, dir, rq->quiet, rep);
+    run_dem_mode(c, setup, dir, rq->quiet, resume, rep);
   else
     run_bem_mode(c, b, dir, rq->quiet, rep);
 out:
@@ -546,6 +596,7 @@ out:
   free(dir);
   run_bem_destroy(b);
   free(setup);
+  run_checkpoint_free(&ck);
   doline_case_destroy(c);
   return rep->status;
 }

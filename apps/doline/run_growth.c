@@ -348,18 +348,30 @@ static int write_csv_header(growth_ctx *g)
   return DOLINE_OK;
 }
 
+static int write_row(growth_ctx *g, const double *row);
+
 static int append_row(growth_ctx *g, const double *row)
 {
   growth_state *st = &g->st;
   if (st->nrows == st->caprows) {
     int cap = st->caprows ? 2 * st->caprows : 64;
     double *r = realloc(st->rows, sizeof(double) * GR_NCOL * (size_t)cap);
-    if (!r)
+    if (r)
+      st->rows = r;
+    double *pr = r ? realloc(st->profs, sizeof(double) * 2 * (size_t)st->nprof * (size_t)cap) : NULL;
+    if (!r || !pr)
       return doline_error(DOLINE_ENOMEM, "growth: cannot grow the round table");
-    st->rows = r, st->caprows = cap;
+    st->profs = pr, st->caprows = cap;
   }
   memcpy(st->rows + (size_t)st->nrows * GR_NCOL, row, sizeof(double) * GR_NCOL);
+  memcpy(st->profs + (size_t)st->nrows * 2 * (size_t)st->nprof, st->prof_u, sizeof(double) * 2 * (size_t)st->nprof);
   st->nrows++;
+  return write_row(g, row);
+}
+
+/* The row into /rounds and rounds.csv (also the rows a resumed run writes again). */
+static int write_row(growth_ctx *g, const double *row)
+{
   int rc = doline_h5_table_append(g->h5, "/rounds", row);
   if (rc)
     return rc;
@@ -368,6 +380,38 @@ static int append_row(growth_ctx *g, const double *row)
   fputc('\n', g->csv);
   fflush(g->csv);
   return doline_h5_flush(g->h5);
+}
+
+/* A checkpoint after round st->round (stage "growth"): the model (case text, assembly
+ * report, surface height), the sim, the surface reference and the round loop's state. Only
+ * for models with pack_reference: mode hybrid's coupling state (interface reference, wall
+ * forces) is not in a checkpoint yet, so a resumed hybrid run starts from the assembly. */
+static int checkpoint_round(growth_ctx *g)
+{
+  double t0 = run_now();
+  void *blob = NULL, *ref = NULL;
+  size_t nb = 0, nr = 0;
+  int rc = run_model_pack(g->m, &blob, &nb);
+  if (!rc)
+    rc = g->m->pack_reference(g->m, &ref, &nr);
+  if (rc) {
+    free(blob);
+    return rc;
+  }
+  growth_scalars sc;
+  const char *names[GROWTH_NSECTIONS + 2];
+  const void *data[GROWTH_NSECTIONS + 2];
+  size_t sizes[GROWTH_NSECTIONS + 2];
+  growth_state_sections(&g->st, &sc, names, data, sizes);
+  names[GROWTH_NSECTIONS] = "model", data[GROWTH_NSECTIONS] = blob, sizes[GROWTH_NSECTIONS] = nb;
+  names[GROWTH_NSECTIONS + 1] = "surface", data[GROWTH_NSECTIONS + 1] = ref, sizes[GROWTH_NSECTIONS + 1] = nr;
+  rc = run_checkpoint_write_sections(g->dir, "growth", g->st.round, g->m->sim, GROWTH_NSECTIONS + 2, names, data,
+                                     sizes);
+  free(blob);
+  free(ref);
+  if (!rc)
+    doline_log_info("growth: checkpoint after round %d in %.2f s", g->st.round, run_now() - t0);
+  return rc;
 }
 
 /* Pictures of the DEM box now, in dir/pictures. */
@@ -402,7 +446,9 @@ static int snapshot(growth_ctx *g, int round)
   char grp[64];
   snprintf(grp, sizeof grp, "/snapshots/%06d", round);
   dem_snapshot_ref ref = {g->st.nref, g->st.ref_id, g->st.ref_x, g->st.ref_y};
-  return dem_h5_write_snapshot(g->m->sim, g->h5, grp, &ref);
+  int rc = dem_h5_write_snapshot(g->m->sim, g->h5, grp, &ref);
+  /* on disk before the round's checkpoint: a run killed after it resumes with the snapshot */
+  return rc ? rc : doline_h5_flush(g->h5);
 }
 
 /* De/Di of the profile u (finite points only). */
@@ -732,11 +778,90 @@ static int finish(growth_ctx *g, run_results *res)
   res->collapse = st->onset > 0;
   res->collapse_volume = st->onset > 0 ? st->onset_volume : NAN;
   res->td_crit = st->onset > 0 ? st->td_crit : NAN;
+  /* the key results every run file has (doline ensemble's summary and run_file_read use them) */
+  double rrow[RUN_NRESULTS];
+  run_results_to_row(res, rrow);
+  if ((rc = doline_h5_table_create(g->h5, "/results", RUN_NRESULTS, run_result_names, run_result_units)) ||
+      (rc = doline_h5_table_append(g->h5, "/results", rrow)))
+    return rc;
+  return doline_h5_set_attr(g->h5, "/results", "description",
+                            "the last round's surface: Uy on the zone axis, peak subsidence and where, peak uplift, peak |Ux|; "
+                            "zone depth, last half-width a (as radius); removed volume, De, Di, collapse flag, onset volume, T/D_crit");
+}
+
+/* What a resumed run takes from its growth checkpoint: the surface reference, the round
+ * loop's state; the profile abscissae are rebuilt from the setup, break0 from the last row. */
+static int resume_state(growth_ctx *g, run_checkpoint *ck)
+{
+  run_model *m = g->m;
+  const void *d = NULL;
+  size_t n = 0;
+  int rc;
+  if (!m->restore_reference)
+    return doline_error(DOLINE_EUNSUP, "%s: mode %s cannot resume the rounds", ck->path, m->s->hybrid ? "hybrid" : "dem");
+  if ((rc = run_checkpoint_section(ck, "surface", &d, &n)) || (rc = m->restore_reference(m, d, n)) ||
+      (rc = growth_state_restore(&g->st, run_checkpoint_get, ck)))
+    return doline_error_prefix(rc, "%s: ", ck->path);
+  growth_state *st = &g->st;
+  if (st->round != ck->round || st->nrows != st->round)
+    return doline_error(DOLINE_ECORRUPT, "%s: the growth state holds %d rounds and %d rows, the checkpoint says round %lld",
+                        ck->path, st->round, st->nrows, ck->round);
+  int nprof = st->nprof;
+  double *u = st->prof_u;
+  st->prof_u = NULL;
+  rc = profile_init(g);
+  if (!rc && st->nprof != nprof)
+    rc = doline_error(DOLINE_ECORRUPT, "%s: %d profile samples, the case gives %d", ck->path, nprof, st->nprof);
+  free(st->prof_u);
+  st->prof_u = u;
+  if (rc)
+    return rc;
+  const double *last = st->nrows ? st->rows + (size_t)(st->nrows - 1) * GR_NCOL : NULL;
+  g->break0 = st->breaks_seen - (last ? (int64_t)(last[GR_BREAK_T_ALL] + last[GR_BREAK_S_ALL]) : 0);
   return DOLINE_OK;
 }
 
+/* A resumed run's new run file gets the rounds done before the checkpoint again: the rows,
+ * the profiles, and the snapshots copied from the interrupted run file (kept by run_exec.c
+ * as run.interrupted.h5; without it they are missing, which the log says). */
+static int resume_outputs(growth_ctx *g)
+{
+  growth_state *st = &g->st;
+  int rc = DOLINE_OK;
+  for (int k = 0; k < st->nrows && !rc; k++) {
+    char path[64];
+    snprintf(path, sizeof path, "/profiles/r%04d", k + 1);
+    size_t dims[2] = {(size_t)st->nprof, 2};
+    rc = write_row(g, st->rows + (size_t)k * GR_NCOL);
+    if (!rc)
+      rc = doline_h5_write_double(g->h5, path, 2, dims, st->profs + (size_t)k * 2 * (size_t)st->nprof, "m");
+  }
+  if (rc)
+    return rc;
+  char old[4200];
+  snprintf(old, sizeof old, "%s/%s", g->dir, RUN_FILE_INTERRUPTED);
+  doline_h5 *h = NULL;
+  char **names = NULL;
+  size_t n = 0, copied = 0;
+  if (doline_h5_open(old, 0, &h) || (doline_h5_exists(h, "/snapshots") && doline_h5_list(h, "/snapshots", &names, &n))) {
+    doline_log_warn("growth: the snapshots before round %d are not in the new run file: %s", st->round + 1, doline_errmsg());
+    doline_error_clear();
+  }
+  for (size_t k = 0; k < n && !rc; k++) {
+    char path[300];
+    snprintf(path, sizeof path, "/snapshots/%s", names[k]);
+    if (atoi(names[k]) <= st->round && !(rc = doline_h5_copy(h, path, g->h5)))
+      copied++;
+  }
+  doline_h5_free_strings(names, n);
+  doline_h5_close(h);
+  if (!rc && copied)
+    doline_log_info("growth: %zu snapshots of the rounds before the checkpoint copied from %s", copied, old);
+  return rc ? rc : doline_h5_flush(g->h5);
+}
+
 int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progress *pg,
-                       run_results *res)
+                       run_checkpoint *resume, run_results *res)
 {
   const run_setup *s = m->s;
   if (!m->equilibrate || !m->surface)
@@ -756,13 +881,20 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
   int rc;
   if ((rc = ctx_columns(&g)))
     goto out;
-  if (m->reset_reference && (rc = m->reset_reference(m)))
-    goto out;
-  if ((rc = take_reference(&g)) || (rc = profile_init(&g)))
-    goto out;
-  g.break0 = g.st.breaks_seen = dem_breaks_count(m->sim);
+  if (resume) {
+    if ((rc = resume_state(&g, resume)))
+      goto out;
+    doline_log_info("growth: resuming after round %d (%.1f m^3 removed, %lld steps so far)", g.st.round, g.st.removed,
+                    (long long)g.st.steps);
+  } else {
+    if (m->reset_reference && (rc = m->reset_reference(m)))
+      goto out;
+    if ((rc = take_reference(&g)) || (rc = profile_init(&g)))
+      goto out;
+    g.break0 = g.st.breaks_seen = dem_breaks_count(m->sim);
+  }
   /* the first zone's crown: the half-ellipse of A0 at packing fraction ~0.8 */
-  {
+  if (!resume) {
     double e = s->eccentricity, A = s->area0 / 0.8;
     /* pi a b / 2 = A with b^2 = a^2 + e^2: solve for a by a few Newton steps */
     double a = sqrt(2 * A / M_PI);
@@ -802,13 +934,23 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
                      "one row per subrosion round (paper B5.1): zone, cavity, motions, collapse flag, breaks, De/Di, T/D, equilibrium, measurement circles c0-c2 on the axis at 1/4, 1/2, 3/4 of the overburden and c3/c4 8 m left/right of the axis 2 m above the flat side (stresses compression negative)");
   if ((rc = write_csv_header(&g)))
     goto out;
-  if (s->pictures && (rc = pictures(&g, 0, 1)))
-    goto out;
-  if (s->snapshot_rounds >= 0 && (rc = snapshot(&g, 0)))
-    goto out;
-  doline_log_info("growth: zone at depth %g m (flat side y = %.3f m, x = %g m), e = %g m, A0 = %g m^2, law %d; "
+  if (resume) {
+    if ((rc = resume_outputs(&g)))
+      goto out;
+  } else {
+    if (s->pictures && (rc = pictures(&g, 0, 1)))
+      goto out;
+    if (s->snapshot_rounds >= 0 && (rc = snapshot(&g, 0)))
+      goto out;
+  }
+  double last_ck = run_now();
+  if (!m->pack_reference && s->checkpoint_rounds > 0)
+    doline_log_info("growth: mode %s writes no checkpoints in the rounds (the coupling's state is not in a checkpoint yet); a resumed run starts again from the assembly",
+                    s->hybrid ? "hybrid" : "dem");
+  doline_log_info("growth: zone at depth %g m (flat side y = %.3f m, x = %g m), e = %g m, A0 = %g m^2, f(i) = %s; "
                   "stop at %g m^3 / %d rounds / %d rounds after the onset; T cover %g m; %d markers",
-                  s->void_depth, g.yf, g.xc, s->eccentricity, s->area0, (int)s->law, s->max_removed_volume,
+                  s->void_depth, g.yf, g.xc, s->eccentricity, s->area0,
+                  s->law == DEM_GROWTH_DOUBLE ? "2^(i-1)" : s->law == DEM_GROWTH_EXP ? "e^(i-1)" : "1", s->max_removed_volume,
                   s->max_rounds, s->rounds_after_collapse, g.T_cover, g.st.nmark);
   if (pg)
     doline_progress_set_total(pg, s->max_rounds);
@@ -888,6 +1030,8 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
     if (snap && (rc = snapshot(&g, i)))
       break;
     if ((snap || i == st->onset) && (rc = pictures(&g, i, i == st->onset)))
+      break;
+    if (m->pack_reference && run_checkpoint_due(s, i, &last_ck) && (rc = checkpoint_round(&g)))
       break;
     if (pg) {
       doline_progress_field(pg, "dV", "%.1f m^3", st->removed);

@@ -40,6 +40,8 @@ typedef struct growth_state {
   int64_t steps;           /* cycles of all rounds */
   int nrows, caprows;
   double *rows;            /* nrows x GR_NCOL */
+  double *profs;           /* nrows x nprof x 2: every round's surface profile (ux, uy), as in
+                            * /profiles/rNNNN (a resumed run writes them again; caprows rows) */
   /* reference state (positions by ID, ascending), before the first round */
   int nref;
   int *ref_id;
@@ -58,8 +60,8 @@ typedef struct growth_state {
  * The round loop's whole state is growth_state: GROWTH_NSECTIONS named byte blobs, the
  * scalars first ("growth.scalars": a growth_scalars), then the arrays. Restart = restore the
  * DEM sim from its snapshot, this state from the sections, and go on with round + 1 (the
- * /rounds rows and /profiles already written stay in the run file). */
-#define GROWTH_NSECTIONS 10
+ * resumed run writes a new run file: its /rounds and /profiles come from rows and profs). */
+#define GROWTH_NSECTIONS 11
 
 typedef struct growth_scalars {
   int32_t version;         /* 1 */

@@ -6,7 +6,7 @@
 
 static const char *const sec_name[GROWTH_NSECTIONS] = {
   "growth.scalars", "growth.rows", "growth.ref_id", "growth.ref_x", "growth.ref_y",
-  "growth.prof", "growth.mark_id", "growth.mark_u", "growth.prev_x", "growth.prev_y"};
+  "growth.prof", "growth.mark_id", "growth.mark_u", "growth.prev_x", "growth.prev_y", "growth.profiles"};
 
 void growth_state_sections(const growth_state *st, growth_scalars *sc, const char *names[GROWTH_NSECTIONS],
                            const void *data[GROWTH_NSECTIONS], size_t sizes[GROWTH_NSECTIONS])
@@ -29,13 +29,14 @@ void growth_state_sections(const growth_state *st, growth_scalars *sc, const cha
   data[7] = st->mark_u, sizes[7] = sizeof(double) * 2 * (size_t)st->nmark;
   data[8] = st->prev_x, sizes[8] = sizeof(double) * (size_t)st->nref;
   data[9] = st->prev_y, sizes[9] = sizeof(double) * (size_t)st->nref;
+  data[10] = st->profs, sizes[10] = sizeof(double) * 2 * (size_t)st->nprof * (size_t)st->nrows;
 }
 
 void growth_state_free(growth_state *st)
 {
   free(st->rows), free(st->ref_id), free(st->ref_x), free(st->ref_y);
   free(st->prof_x), free(st->prof_u), free(st->mark_id), free(st->mark_u);
-  free(st->prev_x), free(st->prev_y);
+  free(st->prev_x), free(st->prev_y), free(st->profs);
   memset(st, 0, sizeof *st);
 }
 
@@ -94,11 +95,13 @@ int growth_state_restore(growth_state *st,
                                    sizeof(int) * (size_t)sc.nmark,
                                    sizeof(double) * 2 * (size_t)sc.nmark,
                                    sizeof(double) * (size_t)sc.nref,
-                                   sizeof(double) * (size_t)sc.nref};
+                                   sizeof(double) * (size_t)sc.nref,
+                                   sizeof(double) * 2 * (size_t)sc.nprof * (size_t)sc.nrows};
   for (int k = 1; k < GROWTH_NSECTIONS && !rc; k++)
     rc = take(get, ctx, k, want[k], &p[k]);
   st->rows = p[1], st->ref_id = p[2], st->ref_x = p[3], st->ref_y = p[4];
   st->prof_u = p[5], st->mark_id = p[6], st->mark_u = p[7], st->prev_x = p[8], st->prev_y = p[9];
+  st->profs = p[10];
   if (rc) {
     growth_state_free(st);
     return rc;

@@ -98,6 +98,7 @@ typedef struct run_setup {
 int run_setup_read(const doline_case *c, run_setup *s);
 
 typedef struct run_model run_model;
+typedef struct run_checkpoint run_checkpoint;
 
 /* The model a void driver works on; the attach functions fill the callbacks. */
 struct run_model {
@@ -117,6 +118,11 @@ struct run_model {
   int (*surface)(run_model *m, const double *x, size_t n, double *u);
   /* Resets the reference state of the surface displacements to now (before the void). */
   int (*reset_reference)(run_model *m);
+  /* The reference state of the surface displacements as a blob (malloc'ed) and back, for
+   * checkpoints in the rounds: after restore_reference, surface() measures from the reference
+   * the blob was packed at. NULL when the mode cannot (its rounds write no checkpoints). */
+  int (*pack_reference)(run_model *m, void **blob, size_t *size);
+  int (*restore_reference)(run_model *m, const void *blob, size_t size);
   void *ctx;                     /* the attach function's own state */
   void (*detach)(run_model *m);  /* frees ctx (may be NULL) */
 };
@@ -137,9 +143,11 @@ int run_hybrid_attach(run_model *m, doline_h5 *h5);
 int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progress *pg,
                      run_results *res);
 /* [void] method growth (run_growth.c): subrosion rounds (paper B5.1) to the stopping criterion,
- * per-round records in h5 and CSV, collapse onset, T/D and De/Di; fills res. */
+ * per-round records in h5 and CSV, collapse onset, T/D and De/Di, a checkpoint when
+ * run_checkpoint_due says so; fills res. resume (not NULL: a checkpoint of stage "growth"
+ * whose sim m already holds) continues after its round. */
 int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progress *pg,
-                       run_results *res);
+                       struct run_checkpoint *resume, run_results *res);
 
 /* ---- particle pictures (run_picture.c; any driver) ------------------------------------- */
 
@@ -160,7 +168,8 @@ int run_picture_write(const run_model *m, const run_picture_ref *ref, const char
 
 /* The whole DEM-based run into an open run file (run_exec.c calls it once the output
  * directory, log and run file exist): build, attach (dem or hybrid), the void; res filled. */
-int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quiet, run_results *res);
+int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quiet,
+                    struct run_checkpoint *resume, run_results *res);
 /* A one-line description of the setup for the log. */
 void run_dem_describe(const run_setup *s, char *buf, size_t size);
 
@@ -193,7 +202,7 @@ int run_checkpoint_write_sections(const char *dir, const char *stage, long long 
 int run_checkpoint_due(const run_setup *s, long long round, double *last);
 
 /* A checkpoint read back; the caller owns sim, model and driver (run_checkpoint_free). */
-typedef struct run_checkpoint {
+struct run_checkpoint {
   char stage[32];
   long long round;
   dem_sim *sim;
@@ -204,7 +213,7 @@ typedef struct run_checkpoint {
   char path[4200];       /* the file it came from */
   int fallback;          /* 1: checkpoint.ck was missing or damaged, checkpoint.prev.ck used */
   doline_ckpt *file;     /* the verified file, for run_checkpoint_section */
-} run_checkpoint;
+};
 
 /* Reads DIR/checkpoint.ck; when it is missing or damaged (any section, the snapshot included)
  * logs a warning with the reason and falls back to DIR/checkpoint.prev.ck. Both unusable:

@@ -67,6 +67,10 @@ int dem_tracker_create_near(const dem_sim *sim, int n, const double *xy, dem_tra
  * top y + R among those whose centre lies in the bin (bins without particles get ID -1). */
 int dem_tracker_create_surface(const dem_sim *sim, double x0, double x1, int nbins,
                                dem_tracker **t);
+/* A tracker as it was saved (IDs, -1 for an empty bin, and reference positions, e.g. from
+ * dem_tracker_ids and dem_tracker_reference before a checkpoint); the sim is not consulted:
+ * particles gone since give NAN in dem_tracker_get as always. */
+int dem_tracker_restore(int n, const int *ids, const double *x0, const double *y0, dem_tracker **t);
 void dem_tracker_destroy(dem_tracker *t);
 int dem_tracker_size(const dem_tracker *t);
 const int *dem_tracker_ids(const dem_tracker *t);

@@ -230,6 +230,14 @@ int doline_h5_create_group(doline_h5 *h, const char *path);
 /* 1 when an object (group or dataset) exists at path, 0 when not. */
 int doline_h5_exists(doline_h5 *h, const char *path);
 
+/* Copies the object at path (a dataset, or a group with everything in it) of src to the same
+ * path of dst, creating missing parent groups; an existing object at path in dst is an error. */
+int doline_h5_copy(doline_h5 *src, const char *path, doline_h5 *dst);
+
+/* The names of the members of the group at path (sorted by name), malloc'ed; free them with
+ * doline_h5_free_strings. */
+int doline_h5_list(doline_h5 *h, const char *path, char ***names, size_t *n);
+
 /* String attribute on the object at obj ("/" for the file). Replaces an existing one.
  * get: *value is malloc'ed, the caller frees it. */
 int doline_h5_set_attr(doline_h5 *h, const char *obj, const char *name, const char *value);

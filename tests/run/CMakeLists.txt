@@ -32,7 +32,8 @@ endforeach()
 # callbacks, on a small bonded packing (strong: cavity sustained; weak: collapse detected).
 doline_add_test(test_run_growth SOURCES test_run_growth.c ${PROJECT_SOURCE_DIR}/apps/doline/run_growth.c
   ${PROJECT_SOURCE_DIR}/apps/doline/run_growth_state.c
-  ${PROJECT_SOURCE_DIR}/apps/doline/run_growth_picture.c
+  ${PROJECT_SOURCE_DIR}/apps/doline/run_growth_picture.c ${PROJECT_SOURCE_DIR}/apps/doline/run_checkpoint.c
+  ${PROJECT_SOURCE_DIR}/apps/doline/run_results.c
   LIBS doline::dem doline::io doline::plot doline::coupling LABELS verify
   ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-growth TIMEOUT 600)
 target_include_directories(test_run_growth PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
@@ -49,6 +50,13 @@ target_include_directories(test_run_growth_state PRIVATE ${PROJECT_SOURCE_DIR}/a
 doline_add_test(test_run_checkpoint SOURCES test_run_checkpoint.c
   ${PROJECT_SOURCE_DIR}/apps/doline/run_checkpoint.c LIBS doline::io doline::dem LABELS unit)
 target_include_directories(test_run_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
+# doline run --resume (issue 9): killed with SIGKILL during the void and resumed = the
+# uninterrupted run bit for bit; a blow-up in a resumed run; nothing to resume.
+doline_add_test(test_run_resume SOURCES test_run_resume.c LIBS doline::io doline::dem LABELS verify
+  ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/run-resume TIMEOUT 900)
+add_dependencies(test_run_resume doline)
+set_property(TEST test_run_resume APPEND PROPERTY ENVIRONMENT "OMP_WAIT_POLICY=passive"
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 # mode hybrid end to end (issue 7): the quick start, M1 against mode bem of the same constants,
 # the band guard; ~3-4 min on 2 loaded cores (9 min with a benchmark beside it)
 doline_add_test(test_run_hybrid SOURCES test_run_hybrid.c LIBS doline::io LABELS verify

@@ -242,7 +242,7 @@ static void run_case(const char *root, const char *name, double strength, double
   run_results res;
   memset(&res, 0, sizeof res);
   double t0 = run_now();
-  int rc = run_growth_execute(&m, h5, dir, NULL, &res);
+  int rc = run_growth_execute(&m, h5, dir, NULL, NULL, &res);
   if (rc)
     fprintf(stderr, "run_growth_execute: %s\n", doline_errmsg());
   CHECK(rc == DOLINE_OK);

@@ -52,6 +52,9 @@ int main(void)
     st.prof_u[k] = k == 3 ? NAN : -0.01 * k;
   for (int k = 0; k < 4; k++)
     st.prof_x[k] = k;
+  st.profs = malloc(sizeof(double) * 2 * 4 * 7); /* every round's profile */
+  for (int k = 0; k < 2 * 4 * 7; k++)
+    st.profs[k] = k == 9 ? NAN : 0.001 * k - 0.02;
   st.nmark = 2;
   st.mark_id = malloc(sizeof(int) * 2), st.mark_u = malloc(sizeof(double) * 4);
   st.mark_id[0] = 10, st.mark_id[1] = 11;
@@ -77,6 +80,7 @@ int main(void)
   CHECK(memcmp(r.prof_u, st.prof_u, sizeof(double) * 8) == 0); /* NAN bit pattern too */
   CHECK(memcmp(r.mark_id, st.mark_id, sizeof(int) * 2) == 0 && memcmp(r.mark_u, st.mark_u, sizeof(double) * 4) == 0);
   CHECK(memcmp(r.prev_x, st.prev_x, sizeof(double) * 5) == 0 && memcmp(r.prev_y, st.prev_y, sizeof(double) * 5) == 0);
+  CHECK(memcmp(r.profs, st.profs, sizeof(double) * 2 * 4 * 7) == 0);
   CHECK(r.prof_x == NULL); /* not state: rebuilt from the setup */
   growth_state_free(&r);
 

@@ -1,0 +1,402 @@
+/* doline run --resume (issue 9 item 1): a mode-dem run killed with SIGKILL in the middle (after
+ * its assembly checkpoint exists, while the void is being equilibrated) and resumed gives the same final
+ * results and surface profile as an uninterrupted run of the same case, bit for bit (the DEM
+ * state is restored exactly and every later step is deterministic: the engine's sums are in a
+ * fixed order whatever the thread count, and the static solver runs with one BLAS thread).
+ * The kill comes once the checkpoint exists and the run's log shows the void stage has begun.
+ * Then a blow-up during a resumed run (the checkpoint doctored to 40 x the stable time step):
+ * the run fails with the diagnostic in the log and the run file (status failed), and the last
+ * good checkpoint stays. Finally --resume of a directory without a usable checkpoint is a clean
+ * bad-input error.
+ * usage: test_run_resume DOLINE WORKDIR */
+#define _POSIX_C_SOURCE 200809L
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "doline/dem.h"
+#include "doline/io.h"
+
+#define NAME "benchmark-cavity-coarse"
+
+static const char *doline;
+static char casefile[1024];
+
+/* The case made smaller for the test (about half the particles of the coarse benchmark). */
+static const char *const sets[] = {"domain.width=56m", "domain.height=40m", "layer.all.bottom=40m", "void.depth=14m",
+                                   "void.radius=3.5m"};
+#define NSETS (sizeof sets / sizeof sets[0])
+
+static pid_t spawn(const char *const *args, const char *log)
+{
+  fflush(stdout);
+  fflush(stderr);
+  pid_t pid = fork();
+  if (pid == 0) {
+    FILE *f = freopen(log, "w", stdout);
+    if (f)
+      dup2(fileno(stdout), 2);
+    execv(doline, (char *const *)args);
+    _exit(127);
+  }
+  return pid;
+}
+
+static int wait_status(pid_t pid)
+{
+  int st = 0;
+  if (waitpid(pid, &st, 0) < 0)
+    return -1;
+  return WIFEXITED(st) ? WEXITSTATUS(st) : (WIFSIGNALED(st) ? 128 + WTERMSIG(st) : -1);
+}
+
+/* doline run --quiet --output ROOT [--set ...] CASE */
+static pid_t start_run(const char *root, const char *log)
+{
+  const char *args[32];
+  int n = 0;
+  args[n++] = doline;
+  args[n++] = "run";
+  args[n++] = "--quiet";
+  args[n++] = "--output";
+  args[n++] = root;
+  for (size_t k = 0; k < NSETS; k++) {
+    args[n++] = "--set";
+    args[n++] = sets[k];
+  }
+  args[n++] = casefile;
+  args[n] = NULL;
+  return spawn(args, log);
+}
+
+static int resume(const char *dir, const char *log)
+{
+  const char *args[] = {doline, "run", "--quiet", "--resume", dir, NULL};
+  return wait_status(spawn(args, log));
+}
+
+static char *slurp(const char *path, size_t *n)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f)
+    return NULL;
+  fseek(f, 0, SEEK_END);
+  long len = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *b = malloc((size_t)len + 1);
+  *n = b ? fread(b, 1, (size_t)len, f) : 0;
+  if (b)
+    b[*n] = '\0';
+  fclose(f);
+  return b;
+}
+
+/* Every column of a table of two run files, bitwise, but skip (wall-clock timings, which
+ * differ between any two runs). */
+static int same_table(const char *fa, const char *fb, const char *table, const char *skip, size_t *rows)
+{
+  doline_h5 *a = NULL, *b = NULL;
+  int ok = doline_h5_open(fa, 0, &a) == DOLINE_OK && doline_h5_open(fb, 0, &b) == DOLINE_OK;
+  size_t nc = 0, nr = 0, nc2 = 0, nr2 = 0;
+  ok = ok && doline_h5_table_size(a, table, &nc, &nr) == DOLINE_OK &&
+       doline_h5_table_size(b, table, &nc2, &nr2) == DOLINE_OK && nc == nc2 && nr == nr2 && nr > 0;
+  char *cols = NULL;
+  if (ok)
+    ok = doline_h5_get_attr(a, table, "columns", &cols) == DOLINE_OK;
+  for (char *c = cols ? strtok(cols, ",") : NULL; ok && c; c = strtok(NULL, ",")) {
+    if (skip && !strcmp(c, skip))
+      continue;
+    double *x = NULL, *y = NULL;
+    size_t n1 = 0, n2 = 0;
+    ok = doline_h5_table_column(a, table, c, &x, &n1) == DOLINE_OK &&
+         doline_h5_table_column(b, table, c, &y, &n2) == DOLINE_OK && n1 == n2 &&
+         memcmp(x, y, sizeof(double) * n1) == 0;
+    if (!ok)
+      fprintf(stderr, "  %s column %s differs\n", table, c);
+    free(x);
+    free(y);
+  }
+  free(cols);
+  doline_h5_close(a);
+  doline_h5_close(b);
+  if (rows)
+    *rows = nr;
+  return ok;
+}
+
+static char *attr(const char *file, const char *name)
+{
+  doline_h5 *h = NULL;
+  char *v = NULL;
+  if (doline_h5_open(file, 0, &h) == DOLINE_OK)
+    doline_h5_get_attr(h, "/", name, &v);
+  doline_h5_close(h);
+  return v;
+}
+
+static double now(void)
+{
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+int main(int argc, char **argv)
+{
+  if (argc < 3) {
+    fprintf(stderr, "usage: %s DOLINE WORKDIR\n", argv[0]);
+    return 2;
+  }
+  doline = argv[1];
+  const char *work = argv[2];
+  const char *src = getenv("DOLINE_SOURCE_DIR");
+  snprintf(casefile, sizeof casefile, "%s/cases/benchmark-cavity-coarse.ini", src ? src : ".");
+  char cmd[4200];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", work, work);
+  if (system(cmd) != 0)
+    return 1;
+  char ra[2048], rb[2048], da[2100], db[2100], log[2200], ck[2200], prev[2200];
+  snprintf(ra, sizeof ra, "%s/whole", work);
+  snprintf(rb, sizeof rb, "%s/killed", work);
+  snprintf(da, sizeof da, "%s/" NAME, ra);
+  snprintf(db, sizeof db, "%s/" NAME, rb);
+  snprintf(ck, sizeof ck, "%s/checkpoint.ck", db);
+  snprintf(prev, sizeof prev, "%s/checkpoint.prev.ck", db);
+
+  /* 1. the uninterrupted run */
+  double t0 = now();
+  snprintf(log, sizeof log, "%s/whole.out", work);
+  int st = wait_status(start_run(ra, log));
+  CHECK(st == 0);
+  double t_whole = now() - t0;
+  printf("uninterrupted run: exit %d in %.1f s\n", st, t_whole);
+
+  /* 2. the same run, killed once its checkpoint exists and the void stage has begun */
+  snprintf(log, sizeof log, "%s/killed.out", work);
+  t0 = now();
+  pid_t pid = start_run(rb, log);
+  double t_ck = -1.0;
+  int alive = 1;
+  char runlog[2200];
+  snprintf(runlog, sizeof runlog, "%s/run.log", db);
+  while (alive && now() - t0 < 3 * t_whole + 60) {
+    struct stat sb;
+    if (t_ck < 0 && stat(ck, &sb) == 0)
+      t_ck = now();
+    /* once the checkpoint exists and the log says the bulk properties are measured (log
+     * lines are flushed one by one): the void is being installed and equilibrated now */
+    if (t_ck >= 0) {
+      size_t n = 0;
+      char *l = slurp(runlog, &n);
+      int go = l && strstr(l, "bulk at the cavity depth");
+      free(l);
+      if (go)
+        break;
+    }
+    if (waitpid(pid, &st, WNOHANG) == pid)
+      alive = 0;
+    nanosleep(&(struct timespec){0, 5000000L}, NULL);
+  }
+  CHECK(alive); /* killed in the middle, not after the end */
+  if (alive) {
+    kill(pid, SIGKILL);
+    st = wait_status(pid);
+    CHECK(st == 128 + SIGKILL);
+  }
+  printf("killed at %.1f s (checkpoint after %.1f s)\n", now() - t0, t_ck - t0);
+  char rbf[2200], raf[2200];
+  snprintf(raf, sizeof raf, "%s/run.h5", da);
+  snprintf(rbf, sizeof rbf, "%s/run.h5", db);
+  char *s0 = attr(rbf, "status");
+  CHECK(!s0 || strcmp(s0, "ok")); /* the killed run had not finished */
+  free(s0);
+
+  /* 3. resumed: the same results and profile, bit for bit */
+  snprintf(log, sizeof log, "%s/resumed.out", work);
+  t0 = now();
+  st = resume(db, log);
+  CHECK(st == 0);
+  printf("resumed run: exit %d in %.1f s\n", st, now() - t0);
+  size_t nprof = 0, nres = 0;
+  CHECK(same_table(raf, rbf, "/results", NULL, &nres) && nres == 1);
+  CHECK(same_table(raf, rbf, "/profile", NULL, &nprof) && nprof > 20);
+  CHECK(same_table(raf, rbf, "/assembly", "seconds", NULL));
+  printf("resumed = uninterrupted: /results, /profile (%zu points), /assembly (but its wall time) bitwise\n", nprof);
+  char *sb = attr(rbf, "status"), *rf = attr(rbf, "resumed_from");
+  CHECK(sb && !strcmp(sb, "ok"));
+  CHECK(rf && strstr(rf, "checkpoint.ck") && strstr(rf, "stage assembly"));
+  free(sb);
+  free(rf);
+  size_t na = 0, nb = 0;
+  char pa[2200], pb[2200];
+  snprintf(pa, sizeof pa, "%s/profile.csv", da);
+  snprintf(pb, sizeof pb, "%s/profile.csv", db);
+  char *ca = slurp(pa, &na), *cb = slurp(pb, &nb);
+  CHECK(ca && cb && na == nb && !memcmp(ca, cb, na));
+  free(ca);
+  free(cb);
+  snprintf(pa, sizeof pa, "%s/run.log", db);
+  char *lg = slurp(pa, &na);
+  CHECK(lg && strstr(lg, "resuming from ") && strstr(lg, "generating the DEM box")); /* both runs' lines */
+  free(lg);
+
+  /* 4. a blow-up in a resumed run: 40 x the stable step in the checkpoint's sim */
+  doline_ckpt *f = NULL;
+  CHECK(doline_ckpt_read(ck, &f) == DOLINE_OK);
+  if (f) {
+    const char *names[8];
+    const void *data[8];
+    size_t sizes[8], n = doline_ckpt_count(f);
+    void *snap = NULL;
+    for (size_t k = 0; k < n && k < 8; k++) {
+      names[k] = doline_ckpt_name(f, k);
+      CHECK(doline_ckpt_section(f, names[k], &data[k], &sizes[k]) == DOLINE_OK);
+      if (!strcmp(names[k], "sim")) {
+        dem_sim *sim = NULL;
+        double dt = 0.0;
+        CHECK(dem_snapshot_read_mem(&sim, data[k], sizes[k], "sim") == DOLINE_OK);
+        CHECK(sim && dem_timestep(sim, &dt) == DOLINE_OK && dem_set_timestep(sim, 40.0 * dt) == DOLINE_OK);
+        CHECK(dem_snapshot_write_mem(sim, &snap, &sizes[k]) == DOLINE_OK);
+        data[k] = snap;
+        dem_destroy(sim);
+      }
+    }
+    CHECK(doline_ckpt_write(ck, n, names, data, sizes) == DOLINE_OK);
+    free(snap);
+    doline_ckpt_destroy(f);
+  }
+  size_t nck = 0;
+  char *before = slurp(ck, &nck);
+  snprintf(log, sizeof log, "%s/blowup.out", work);
+  st = resume(db, log);
+  CHECK(st == 1);
+  char *out = slurp(log, &na);
+  CHECK(out && strstr(out, "blow-up at step") && strstr(out, "particle ID"));
+  printf("blow-up: %s", out ? out : "(none)\n");
+  free(out);
+  snprintf(pa, sizeof pa, "%s/run.log", db);
+  lg = slurp(pa, &na);
+  CHECK(lg && strstr(lg, "run failed: ") && strstr(lg, "blow-up at step"));
+  free(lg);
+  char *sf = attr(rbf, "status"), *msg = attr(rbf, "message");
+  CHECK(sf && !strcmp(sf, "failed") && msg && strstr(msg, "blow-up at step") && strstr(msg, "position ("));
+  free(sf);
+  free(msg);
+  size_t nck2 = 0;
+  char *after = slurp(ck, &nck2);
+  CHECK(before && after && nck == nck2 && !memcmp(before, after, nck)); /* the checkpoint stays */
+  free(before);
+  free(after);
+  CHECK(doline_ckpt_read(ck, &f) == DOLINE_OK);
+  doline_ckpt_destroy(f);
+
+  /* 6. subrosion growth in mode dem, killed after its checkpoint of round 2 and resumed: the
+   * rounds, every round's profile, the stages and the results are the uninterrupted run's */
+  {
+    char gcase[1100], ga[2048], gb[2048], gda[2100], gdb[2100];
+    snprintf(gcase, sizeof gcase, "%s/cases/quickstart.ini", src ? src : ".");
+    snprintf(ga, sizeof ga, "%s/growth-whole", work);
+    snprintf(gb, sizeof gb, "%s/growth-killed", work);
+    snprintf(gda, sizeof gda, "%s/growth-resume", ga);
+    snprintf(gdb, sizeof gdb, "%s/growth-resume", gb);
+    static const char *const gsets[] = {
+      "case.mode=dem", "case.name=growth-resume", "domain.width=30m", "domain.height=22m", "layer.all.bottom=22m",
+      "material.b1.radius_min=0.5m", "material.b1.radius_max=0.8m", "void.depth=12m", "void.area0=4m^2",
+      "void.max_rounds=6", "output.checkpoint_rounds=1", "output.pictures=false", "output.snapshot_rounds=2"};
+    const size_t ng = sizeof gsets / sizeof gsets[0];
+    const char *args[64];
+    for (int pass = 0; pass < 2; pass++) {
+      int n = 0;
+      args[n++] = doline, args[n++] = "run", args[n++] = "--quiet", args[n++] = "--output";
+      args[n++] = pass ? gb : ga;
+      for (size_t k = 0; k < ng; k++)
+        args[n++] = "--set", args[n++] = gsets[k];
+      args[n++] = gcase;
+      args[n] = NULL;
+      snprintf(log, sizeof log, "%s/growth-%d.out", work, pass);
+      pid = spawn(args, log);
+      if (pass == 0) {
+        CHECK(wait_status(pid) == 0);
+        continue;
+      }
+      snprintf(runlog, sizeof runlog, "%s/run.log", gdb);
+      alive = 1;
+      t0 = now();
+      while (alive && now() - t0 < 600) {
+        size_t nl = 0;
+        char *l = slurp(runlog, &nl);
+        int go = l && strstr(l, "checkpoint after round 2 ");
+        free(l);
+        if (go)
+          break;
+        if (waitpid(pid, &st, WNOHANG) == pid)
+          alive = 0;
+        nanosleep(&(struct timespec){0, 5000000L}, NULL);
+      }
+      CHECK(alive);
+      if (alive) {
+        kill(pid, SIGKILL);
+        CHECK(wait_status(pid) == 128 + SIGKILL);
+      }
+    }
+    snprintf(raf, sizeof raf, "%s/run.h5", gda);
+    snprintf(rbf, sizeof rbf, "%s/run.h5", gdb);
+    doline_h5 *h = NULL;
+    size_t nc = 0, nr_killed = 0;
+    if (doline_h5_open(rbf, 0, &h) == DOLINE_OK && doline_h5_table_size(h, "/rounds", &nc, &nr_killed) == DOLINE_OK)
+      printf("growth run killed after %zu of 6 rounds\n", nr_killed);
+    doline_h5_close(h);
+    CHECK(nr_killed >= 2 && nr_killed < 6);
+    snprintf(log, sizeof log, "%s/growth-resumed.out", work);
+    CHECK(resume(gdb, log) == 0);
+    size_t nrows = 0;
+    CHECK(same_table(raf, rbf, "/rounds", "wall", &nrows) && nrows == 6);
+    CHECK(same_table(raf, rbf, "/results", NULL, NULL));
+    CHECK(same_table(raf, rbf, "/stages", NULL, NULL));
+    CHECK(same_table(raf, rbf, "/growth", NULL, NULL));
+    doline_h5 *a = NULL, *b = NULL;
+    CHECK(doline_h5_open(raf, 0, &a) == DOLINE_OK && doline_h5_open(rbf, 0, &b) == DOLINE_OK);
+    int nsame = 0;
+    for (int r = 1; r <= 6 && a && b; r++) {
+      char pth[64];
+      snprintf(pth, sizeof pth, "/profiles/r%04d", r);
+      double *ua = NULL, *ub = NULL;
+      size_t dma[2], dbb[2];
+      int rka = 0, rkb = 0;
+      if (doline_h5_read_double(a, pth, &rka, dma, &ua) == DOLINE_OK &&
+          doline_h5_read_double(b, pth, &rkb, dbb, &ub) == DOLINE_OK && rka == 2 && rkb == 2 && dma[0] == dbb[0] &&
+          dma[1] == dbb[1] && !memcmp(ua, ub, sizeof(double) * dma[0] * dma[1]))
+        nsame++;
+      free(ua);
+      free(ub);
+    }
+    CHECK(nsame == 6);
+    /* the snapshots of rounds 0 and 2 (before the checkpoint) came over from the old file */
+    CHECK(b && doline_h5_exists(b, "/snapshots/000000") == 1 && doline_h5_exists(b, "/snapshots/000002") == 1 &&
+          doline_h5_exists(b, "/snapshots/000004") == 1 && doline_h5_exists(b, "/snapshots/000006") == 1);
+    doline_h5_close(a);
+    doline_h5_close(b);
+    char *gf = attr(rbf, "resumed_from");
+    CHECK(gf && strstr(gf, "stage growth, round "));
+    printf("growth resumed from %s: /rounds (6 rows but the wall time), /profiles, /stages, /growth, /results bitwise\n",
+           gf ? gf : "?");
+    free(gf);
+  }
+
+  /* 5. nothing to resume */
+  snprintf(pa, sizeof pa, "%s/empty", work);
+  mkdir(pa, 0777);
+  snprintf(log, sizeof log, "%s/nothing.out", work);
+  st = resume(pa, log);
+  CHECK(st == 2);
+  out = slurp(log, &na);
+  CHECK(out && strstr(out, "no usable checkpoint in ") && strstr(out, "checkpoint.prev.ck"));
+  printf("nothing to resume: %s", out ? out : "(none)\n");
+  free(out);
+  return check_report("test_run_resume");
+}
