@@ -11,7 +11,15 @@
  * sample of the material (dem_rocktest_stiffness: 10 m x 8 m or 30 x 24 mean radii if larger,
  * confined isotropically at the measured mean stress, strain 1e-5; logged and in /bulk, not
  * used) -> BEM with the 2-D pair and with its plane-strain equivalents,
- * Kirsch, Mindlin -> /bulk, /profile, /comparison, /results, the CSV and the PNG. */
+ * Kirsch, Mindlin -> /bulk, /profile, /comparison, /results, the CSV and the PNG.
+ * Diagnostics (issue 5 item 1; run_void_int.h, run_void_load.c, run_void_elastic.c): before
+ * the void, the frame test of the whole plane tensor (/frame) and the forces the zone's
+ * particles exert on the rest (/released); after it, two more BEM rows with the plane-strain
+ * pair, bemwall (the DEM box's roller bottom) and bemload (the DEM's own released forces), and
+ * the hole test (/hole: the DEM's response to the deleted weight, a smooth pull, the smooth
+ * part of the released load, the released load itself, against the same loads in the BEM).
+ * They split DEM / BEM into boundary (bemwall / bemps), load (bemload / bemwall) and medium
+ * (DEM / bemload) factors. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,6 +31,7 @@
 #include "doline/dem_rocktest.h"
 #include "doline/dem_voids.h"
 #include "run_model.h"
+#include "run_void_int.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -36,8 +45,17 @@
 #define RUN_NEAR_FIELD 40.0
 #define RUN_PICTURE "picture.png" /* the particles after the void */
 
-enum { P_DEM = 0, P_BEM2D, P_BEMPS, P_KIRSCH, P_MINDLIN, NP };
-static const char *const pname[NP] = {"dem", "bem2d", "bemps", "kirsch", "mindlin"};
+/* Profiles. The first five are the issue's comparison; the last two are the diagnostic rows
+ * (run_void_int.h) that split the DEM-BEM difference, both with the plane-strain pair:
+ *   bemwall  the BEM box with the DEM box's bottom (a low-friction wall: a roller) instead of
+ *            a fixed one, geostatic load (boundary conditions);
+ *   bemload  the same box loaded by the forces the deleted particles exerted on the others,
+ *            removed, on a cavity of their contact points' mean radius (the DEM's own load:
+ *            what is left between it and the DEM is the medium). */
+enum { P_DEM = 0, P_BEM2D, P_BEMPS, P_KIRSCH, P_MINDLIN, P_BEMWALL, P_BEMLOAD, NP };
+#define NCMP 4 /* compared BEM rows: bem2d, bemps, bemwall, bemload */
+static const char *const pname[NP] = {"dem", "bem2d", "bemps", "kirsch", "mindlin", "bemwall", "bemload"};
+static const int cmp_row[NCMP] = {P_BEM2D, P_BEMPS, P_BEMWALL, P_BEMLOAD};
 
 typedef struct bulk {
   int ncircles;
@@ -387,8 +405,9 @@ static double peak_abs(const profile *p, const double *a, int comp, int down)
 }
 
 static int write_outputs(const run_model *m, const profile *p, const bulk *b, const dem_void_report *vr,
-                         const double near[2][2], const double peaks[2][2], int moved, double umax, doline_h5 *h5,
-                         const char *dir, const run_results *res)
+                         const run_released *rl, const run_frame_test *ft, const run_hole_test *ht,
+                         const double near[NCMP][2], const double peaks[NCMP][2], int moved,
+                         double umax, doline_h5 *h5, const char *dir, const run_results *res)
 {
   const run_setup *s = m->s;
   int rc;
@@ -434,7 +453,8 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
   if (!rc)
     rc = doline_h5_set_attr(h5, "/profile", "description",
                             "excavation-induced ground-surface displacement from the reference state (bonded equilibrium before the void): u at x, du = U(x + dx/2) - U(x - dx/2); x to the right from the box centre, y up; "
-                            "dem: the surface particle line averaged over +-2 mean diameters; bem2d: BEM box with the measured 2-D pair E2D, nu2D; bemps: with the plane-strain equivalents; kirsch, mindlin: with the plane-strain pair; all with the measured K0 and bulk density");
+                            "dem: the surface particle line averaged over +-2 mean diameters; bem2d: BEM box with the measured 2-D pair E2D, nu2D; bemps: with the plane-strain equivalents; kirsch, mindlin: with the plane-strain pair; all with the measured K0 and bulk density; "
+                            "diagnostic rows with the plane-strain pair: bemwall: the BEM box with a roller bottom (the DEM box's low-friction bottom wall), geostatic load; bemload: that box loaded by the forces the deleted particles exerted on the remaining ones, removed (Fourier series to 16 harmonics), on a cavity of the contact points' mean radius (/released)");
   double row[1 + 4 * NP];
   for (size_t i = 0; i < p->n && !rc; i++) {
     row[0] = p->x[i];
@@ -451,13 +471,57 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
     const char *cn[] = {"model", "max_duy", "max_dux", "peak_subsidence", "peak_ux", "rel_uy", "rel_ux"};
     const char *cu[] = {"1", "m", "m", "m", "m", "1", "1"};
     rc = doline_h5_table_create(h5, "/comparison", 7, cn, cu);
-    for (int k = 0; k < 2 && !rc; k++) {
+    for (int k = 0; k < NCMP && !rc; k++) {
       double r2[7] = {k, near[k][1], near[k][0], peaks[k][1], peaks[k][0], near[k][1] / peaks[k][1], near[k][0] / peaks[k][0]};
       rc = doline_h5_table_append(h5, "/comparison", r2);
     }
     if (!rc)
       rc = doline_h5_set_attr(h5, "/comparison", "description",
-                              "near field |x - x_void| <= 40 m: max |DEM - BEM| of Uy and Ux, the BEM's peak subsidence (its peak |Uy| when it has no subsidence) and peak |Ux| over the whole profile, and their ratios; model 0: BEM with the 2-D pair (E2D, nu2D), 1: with the plane-strain equivalents");
+                              "near field |x - x_void| <= 40 m: max |DEM - BEM| of Uy and Ux, the BEM's peak subsidence (its peak |Uy| when it has no subsidence) and peak |Ux| over the whole profile, and their ratios; model 0: BEM with the 2-D pair (E2D, nu2D), 1: with the plane-strain equivalents; diagnostic rows (plane-strain pair): 2: bemwall (roller bottom as the DEM box), 3: bemload (that box with the DEM's released forces)");
+  }
+  /* /released: the load the void released in the DEM (run_void_int.h) */
+  if (!rc) {
+    const char *rn[] = {"deleted", "mass", "area", "interactions", "wall_particles", "Fx", "Fy", "weight", "moment",
+                        "couple", "r_load", "r_load_sd", "r_centre", "sxx", "syy", "sxy"};
+    const char *ru[] = {"1", "kg/m", "m^2", "1", "1", "N/m", "N/m", "N/m", "N", "N", "m", "m", "m", "Pa", "Pa", "Pa"};
+    double rr[] = {rl->ndeleted, rl->mass, rl->area, rl->ninter, rl->nwall, rl->Fx, rl->Fy, rl->mass * s->gravity,
+                   rl->moment, rl->couple, rl->r_load, rl->r_load_sd, rl->r_centre, rl->sxx, rl->syy, rl->sxy};
+    rc = doline_h5_table_create(h5, "/released", sizeof rr / sizeof rr[0], rn, ru);
+    if (!rc)
+      rc = doline_h5_table_append(h5, "/released", rr);
+    if (!rc)
+      rc = doline_h5_set_attr(h5, "/released", "description",
+                              "the forces the particles of the void zone exerted on the remaining ones before the void (contacts and bonds, at their contact points): count, resultant (Fx, Fy) against the deleted weight (0, -weight), moment about the zone centre, sum of the bond couples (not given to the BEM), "
+                              "|F|-weighted mean and s.d. of the contact points' radius, mean radius of the touched particles' centres, and the zone's stress from the first harmonic of the force per radian, f = -r sigma e_r (compression negative)");
+  }
+  /* /frame: the assembly's plane tensor by the frame test (not in mode hybrid with given constants) */
+  if (!rc && ft->nloc > 0) {
+    const char *fn[] = {"circles", "radius", "strain", "C11", "C12", "C21", "C22", "C66", "sd_C22", "sd_C66", "K", "G",
+                        "E_ps", "nu_ps", "G_isotropy", "seconds"};
+    const char *fu[] = {"1", "m", "1", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa", "1", "Pa", "s"};
+    double fr[] = {ft->nloc, ft->rf, ft->strain, ft->C11, ft->C12, ft->C21, ft->C22, ft->C66, ft->sd_C22, ft->sd_C66,
+                   ft->K, ft->G, ft->E_ps, ft->nu_ps, ft->G_oed, ft->seconds};
+    rc = doline_h5_table_create(h5, "/frame", sizeof fr / sizeof fr[0], fn, fu);
+    if (!rc)
+      rc = doline_h5_table_append(h5, "/frame", fr);
+    if (!rc)
+      rc = doline_h5_set_attr(h5, "/frame", "description",
+                              "frame test of the assembly before the void (run_void_int.h): affine strain 'strain' on every particle, those outside circles of radius 'radius' at the cavity and the two measurement circles held, the inside relaxed; "
+                              "C_ij from the stress change of the inner circles (means over the circles), G_isotropy = (C22 - C12)/2 (what the oedometric step implies), K, G the isotropic projection, E_ps, nu_ps its plane-strain pair (not given to the BEM: a cross-check of the oedometric constants)");
+  }
+  /* /hole: the hole's compliance by load mode (mode dem) */
+  if (!rc && ht->nsurf > 0) {
+    const char *hn[] = {"mode", "dem_uy", "bem_uy", "ratio"};
+    const char *hu[] = {"1", "m", "m", "1"};
+    rc = doline_h5_table_create(h5, "/hole", 4, hn, hu);
+    for (int k = 0; k < 5 && !rc; k++) {
+      double hr[4] = {k, ht->dem_uy[k], ht->bem_uy[k], ht->dem_uy[k] / ht->bem_uy[k]};
+      rc = doline_h5_table_append(h5, "/hole", hr);
+    }
+    if (!rc)
+      rc = doline_h5_set_attr(h5, "/hole", "description",
+                              "the hole's compliance after the void (run_void_int.h): Uy of the surface particles within +-2 mean diameters of the void, DEM (a load on the particles that touched the deleted ones, static solve on a copy) against the BEM box with a roller bottom and the same load on a cavity of the contact points' mean radius; "
+                              "mode 0: the deleted weight upwards; 1: a uniform pull of the zone's mean stress; 2: the released forces put back (bem_uy = -the void's own Uy: ratio 1 = an elastic void); 3: the released load's Fourier series to k = 2 removed; 4: the released forces removed at the particles' centres without moments (BEM: bemload)");
   }
   double rrow[RUN_NRESULTS];
   run_results_to_row(res, rrow);
@@ -472,6 +536,8 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
   struct { const char *k; double v; } at[] = {
     {"nearfield_uy_bem2d", near[0][1] / peaks[0][1]}, {"nearfield_ux_bem2d", near[0][0] / peaks[0][0]},
     {"nearfield_uy_bemps", near[1][1] / peaks[1][1]}, {"nearfield_ux_bemps", near[1][0] / peaks[1][0]},
+    {"nearfield_uy_bemwall", near[2][1] / peaks[2][1]}, {"nearfield_ux_bemwall", near[2][0] / peaks[2][0]},
+    {"nearfield_uy_bemload", near[3][1] / peaks[3][1]}, {"nearfield_ux_bemload", near[3][0] / peaks[3][0]},
     {"E2d", b->E2d}, {"nu2d", b->nu2d}, {"E_ps", b->E_ps}, {"nu_ps", b->nu_ps}, {"k0", b->k0},
     {"bulk_density", b->rho_por}, {"porosity", b->porosity}, {"particles_removed", vr->removed},
     {"void_seconds", vr->seconds}, {"void_steps", (double)vr->steps}, {"void_equilibria", vr->rounds},
@@ -521,7 +587,8 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
   snprintf(l0, sizeof l0, "DEM (%s)", s->method);
   snprintf(l1, sizeof l1, "BEM E2D %.3g GPa, nu2D %.3f", b->E2d / 1e9, b->nu2d);
   snprintf(l2, sizeof l2, "BEM plane strain %.3g GPa, %.3f", b->E_ps / 1e9, b->nu_ps);
-  const char *labels[NP] = {l0, l1, l2, "Kirsch (plane strain)", "Mindlin (plane strain)"};
+  const char *labels[NP] = {l0, l1, l2, "Kirsch (plane strain)", "Mindlin (plane strain)",
+                            "BEM plane strain, roller bottom", "BEM with the DEM's released forces"};
   const double *u[NP], *du[NP];
   for (int k = 0; k < NP; k++) {
     u[k] = p->u[k];
@@ -545,6 +612,12 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   dem_zone z = {.kind = DEM_ZONE_CIRCLE, .cx = s->void_x, .cy = yc, .a = s->void_radius};
   bulk b;
   memset(&b, 0, sizeof b);
+  run_released rl;
+  memset(&rl, 0, sizeof rl);
+  run_frame_test ft;
+  memset(&ft, 0, sizeof ft);
+  run_hole_test ht;
+  memset(&ht, 0, sizeof ht);
   profile p;
   memset(&p, 0, sizeof p);
   double *v = NULL, *ux = NULL, *uy = NULL;
@@ -575,6 +648,17 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     b.oed_nu2d = cm->bem_nu / (1 - cm->bem_nu);
     b.oed_E2d = cm->bem_E / (1 - cm->bem_nu * cm->bem_nu);
   }
+  if (!rc && !use_bem_constants) {
+    /* the whole plane tensor where the cavity will be and at the two circles (run_void_int.h) */
+    doline_progress_field(pg, "stage", "frame test");
+    double fx[3] = {s->void_x, b.cx[0], b.cx[1]}, fy[3] = {yc, yc, yc}, t0 = run_now();
+    rc = run_void_frame_test(m->sim, s->solver, 3, fx, fy, b.rc, s->ap.rmax, 1e-5, &ft);
+    ft.seconds = run_now() - t0;
+    if (!rc)
+      doline_log_info("frame test (3 circles r = %.2f m at the cavity depth, strain 1e-5): C11 %.4g, C22 %.4g (s.d. %.2g), C12 %.4g, C21 %.4g, C66 %.4g (s.d. %.2g) GPa; isotropy from C22, C12 would give G %.4g GPa; isotropic projection K %.4g, G %.4g GPa: plane strain E %.4g GPa, nu %.4f (%.1f s)",
+                      ft.rf, ft.C11 / 1e9, ft.C22 / 1e9, ft.sd_C22 / 1e9, ft.C12 / 1e9, ft.C21 / 1e9, ft.C66 / 1e9,
+                      ft.sd_C66 / 1e9, ft.G_oed / 1e9, ft.K / 1e9, ft.G / 1e9, ft.E_ps / 1e9, ft.nu_ps, ft.seconds);
+  }
   if (rc)
     goto out;
   b.E2d = b.oed_E2d;
@@ -598,6 +682,15 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     free(rid), free(rx), free(ry);
     goto out;
   }
+
+  /* The load the void will release: the zone's particles' forces on the others, now. */
+  if ((rc = run_void_released(m->sim, &z, &rl))) {
+    free(rid), free(rx), free(ry);
+    goto out;
+  }
+  doline_log_info("released by the void: %d particles (%.4g kN/m), %d contacts and bonds with %d remaining particles; resultant (%.4g, %.4g) kN/m, moment %.4g kN m/m, bond couples %.4g kN m/m; contact points at r = %.3f +- %.3f m, the touched centres at %.3f m; stress of the zone (first harmonic) sxx %.4g, syy %.4g, sxy %.4g kPa",
+                  rl.ndeleted, rl.mass * s->gravity / 1e3, rl.ninter, rl.nwall, rl.Fx / 1e3, rl.Fy / 1e3, rl.moment / 1e3,
+                  rl.couple / 1e3, rl.r_load, rl.r_load_sd, rl.r_centre, rl.sxx / 1e3, rl.syy / 1e3, rl.sxy / 1e3);
 
   /* The void. */
   dem_void_params vp;
@@ -717,6 +810,43 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
                       bp.E / 1e9, bp.nu, bp.K0, bp.rho, info.nunknowns, info.t_assemble + info.t_solve);
     }
   }
+  /* The diagnostic rows (plane-strain pair): the DEM box's roller bottom, then its own load. */
+  for (int k = P_BEMWALL; k <= P_BEMLOAD && !rc; k++) {
+    bp.E = b.E_ps;
+    bp.nu = b.nu_ps;
+    double *xs = malloc(np * sizeof *xs);
+    rc = xs ? DOLINE_OK : doline_error(DOLINE_ENOMEM, "out of memory");
+    for (size_t i = 0; !rc && i < np; i++)
+      xs[i] = p.pts[i] - s->void_x;
+    if (!rc)
+      rc = run_void_bem_box(&bp, 1, k == P_BEMLOAD ? &rl : NULL, rl.r_load, xs, np, ux, uy, &info);
+    free(xs);
+    for (size_t i = 0; !rc && i < np; i++) {
+      v[2 * i] = ux[i];
+      v[2 * i + 1] = uy[i];
+    }
+    if (!rc) {
+      split(&p, v, dx, k);
+      p.axis_uy[k] = v[2 * (np - 1) + 1];
+      doline_log_info("BEM box %s (plane strain E %.4g GPa, nu %.4f; roller bottom; %s): Uy above the cavity %.4f mm",
+                      pname[k], bp.E / 1e9, bp.nu, k == P_BEMLOAD ? "the DEM's released forces" : "geostatic load",
+                      1e3 * p.axis_uy[k]);
+    }
+  }
+  if (!rc && !s->hybrid) {
+    /* the hole's compliance by load mode (run_void_int.h), plane-strain pair */
+    double rmean = 0.5 * (s->ap.rmin + s->ap.rmax);
+    int nbins = (int)floor((m->x_max - m->x_min) / (2 * rmean));
+    doline_progress_field(pg, "stage", "hole test");
+    rc = run_void_hole_test(m->sim, s->solver, &z, &rl, s->gravity, m->x_min, m->x_max, nbins, 4 * rmean, &bp,
+                            p.axis_uy[P_DEM], &ht);
+    if (!rc)
+      doline_log_info("hole test (%d surface particles within %.3g m): the deleted weight upwards: DEM Uy %.4f mm, BEM %.4f mm (x %.3f); a uniform pull p = %.4g kPa on the wall: DEM Uy %.4f mm, BEM %.4f mm (x %.3f); the released forces put back: Uy %.4f mm against %.4f mm for an elastic void (x %.3f); their smooth part (k <= 2) removed: DEM Uy %.4f mm, BEM %.4f mm (x %.3f); the forces removed at the centres without moments: DEM Uy %.4f mm, BEM %.4f mm (x %.3f)",
+                      ht.nsurf, 4 * rmean, 1e3 * ht.dem_uy[0], 1e3 * ht.bem_uy[0], ht.dem_uy[0] / ht.bem_uy[0], ht.p / 1e3,
+                      1e3 * ht.dem_uy[1], 1e3 * ht.bem_uy[1], ht.dem_uy[1] / ht.bem_uy[1], 1e3 * ht.dem_uy[2],
+                      1e3 * ht.bem_uy[2], ht.dem_uy[2] / ht.bem_uy[2], 1e3 * ht.dem_uy[3], 1e3 * ht.bem_uy[3],
+                      ht.dem_uy[3] / ht.bem_uy[3], 1e3 * ht.dem_uy[4], 1e3 * ht.bem_uy[4], ht.dem_uy[4] / ht.bem_uy[4]);
+  }
   if (!rc) {
     /* Kirsch and Mindlin with the plane-strain pair (both are plane-strain solutions). */
     bem_analytic_params ap;
@@ -766,9 +896,11 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     if (fabs(uxi) > res->peak_ux)
       res->peak_ux = fabs(uxi);
   }
-  double near[2][2], peaks[2][2];
-  for (int k = 0; k < 2; k++) {
-    const double *bu = p.u[P_BEM2D + k];
+  double near[NCMP][2], peaks[NCMP][2];
+  static const char *const cmp_name[NCMP] = {"(2-D pair)", "(plane-strain equivalents)", "bemwall (roller bottom)",
+                                             "bemload (the DEM's released forces)"};
+  for (int k = 0; k < NCMP; k++) {
+    const double *bu = p.u[cmp_row[k]];
     near[k][0] = near_diff(&p, p.u[P_DEM], bu, 0, s->void_x);
     near[k][1] = near_diff(&p, p.u[P_DEM], bu, 1, s->void_x);
     peaks[k][0] = peak_abs(&p, bu, 0, 0);
@@ -779,7 +911,7 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     if (no_sub)
       peaks[k][1] = peak_abs(&p, bu, 1, 0);
     doline_log_info("near field |x| <= %g m, DEM vs BEM %s: max |dUy| %.4g mm = %.1f %% of the BEM peak %s %.4g mm; max |dUx| %.4g mm = %.1f %% of the BEM peak |Ux| %.4g mm",
-                    RUN_NEAR_FIELD, k ? "(plane-strain equivalents)" : "(2-D pair)", 1e3 * near[k][1],
+                    RUN_NEAR_FIELD, cmp_name[k], 1e3 * near[k][1],
                     100 * near[k][1] / peaks[k][1], no_sub ? "|Uy| (it has no subsidence)" : "subsidence",
                     1e3 * peaks[k][1], 1e3 * near[k][0], 100 * near[k][0] / peaks[k][0],
                     1e3 * peaks[k][0]);
@@ -790,7 +922,7 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
                   b.rho_por * s->gravity * M_PI * s->void_radius * s->void_radius / 1e3, 1e3 * p.axis_uy[P_DEM],
                   1e3 * p.axis_uy[P_BEM2D], 1e3 * p.axis_uy[P_BEMPS]);
   doline_progress_field(pg, "stage", "writing");
-  rc = write_outputs(m, &p, &b, &vr, (const double(*)[2])near, (const double(*)[2])peaks, vr_moved, vr_umax, h5, dir, res);
+  rc = write_outputs(m, &p, &b, &vr, &rl, &ft, &ht, (const double(*)[2])near, (const double(*)[2])peaks, vr_moved, vr_umax, h5, dir, res);
   if (!rc && pref) {
     /* The particles after the void (paper Fig. 4a setup), by [output] picture_colour. */
     char path[4200], title[256];
@@ -800,6 +932,7 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     rc = run_picture_write(m, pref, path, title);
   }
 out:
+  run_released_free(&rl);
   run_picture_ref_destroy(pref);
   profile_free(&p);
   free(v);

@@ -7,7 +7,11 @@
  *     reports and what a bonded granular column under gravity can give;
  *   - the DEM surface profile against the BEM with the measured constants: Uy above the
  *     cavity, the near-field max |DEM - BEM| of Uy, the sign pattern of Ux (the surface moves
- *     towards the cavity), the far field at rest.
+ *     towards the cavity), the far field at rest;
+ *   - the diagnostics that split the DEM-BEM difference (issue 5 item 1, run_void_int.h): the
+ *     released forces' resultant is the deleted weight (equilibrium of the deleted set), the
+ *     frame test's C22 and C66 against the oedometric M and E/(2(1 + nu)), the hole test's
+ *     restored void (an elastic response) and its weight mode against the BEM.
  * Tolerances are from 5 seeds of this case (bench/RESULTS.md, "Full-DEM benchmark (doline run
  * mode dem)"), not from one run: see the comments at each check.
  *   test_run_dem DOLINE_BIN WORKDIR */
@@ -119,7 +123,9 @@ int main(int argc, char **argv)
   char path[4400];
   snprintf(path, sizeof path, "%s/profile.csv", dir);
   char *csv = slurp(path);
-  CHECK(csv && !strncmp(csv, "x,ux_dem,uy_dem,ux_bem2d,uy_bem2d,ux_bemps,uy_bemps,ux_kirsch,uy_kirsch,ux_mindlin,uy_mindlin,dux_dem,duy_dem", 103));
+  static const char head[] = "x,ux_dem,uy_dem,ux_bem2d,uy_bem2d,ux_bemps,uy_bemps,ux_kirsch,uy_kirsch,ux_mindlin,uy_mindlin,"
+                             "ux_bemwall,uy_bemwall,ux_bemload,uy_bemload,dux_dem,duy_dem";
+  CHECK(csv && !strncmp(csv, head, sizeof head - 1));
   free(csv);
   if (x && uyd && uxd && uyb && uxb && n == 81) {
     double peak = 0, dmax = 0, lx = 0, rx = 0, far = 0;
@@ -154,11 +160,44 @@ int main(int argc, char **argv)
   }
   free(x), free(uyd), free(uxd), free(uyb), free(uxb);
 
-  /* /comparison (two rows: the 2-D pair, the plane-strain pair) and the attributes. */
+  /* /comparison (four rows: the 2-D pair, the plane-strain pair, the roller bottom, the DEM's
+   * own load) and the attributes. */
   size_t nc = 0;
   double *rel = h5_column(file, "/comparison", "rel_uy", &nc);
-  CHECK(rel && nc == 2);
+  CHECK(rel && nc == 4);
   free(rel);
+
+  /* The released load: the deleted particles were in equilibrium, so their forces on the
+   * others add up to their weight, downwards (the pre-void solve ratio is 1e-6: 1e-3). The
+   * contact points lie around the zone's radius (5 seeds 4.75-5.33 m). */
+  double rfx = col1(file, "/released", "Fx"), rfy = col1(file, "/released", "Fy");
+  double rw = col1(file, "/released", "weight"), rload = col1(file, "/released", "r_load");
+  printf("released: resultant (%.4g, %.4g) N/m, deleted weight %.4g N/m, contact points at %.3f m\n", rfx, rfy, rw, rload);
+  CHECK(rw > 0 && fabs(rfy + rw) < 1e-3 * rw && fabs(rfx) < 1e-3 * rw);
+  CHECK(rload > 4.0 && rload < 6.0);
+
+  /* The frame test: the same assembly's vertical constrained modulus as the oedometric step
+   * (5 seeds C22/M 0.99-1.07: 10 %) and its shear modulus C66 against the E/(2(1 + nu)) that
+   * isotropy gives the oedometric pair (5 seeds 0.94-1.09: 15 %). */
+  double c22 = col1(file, "/frame", "C22"), c66 = col1(file, "/frame", "C66");
+  printf("frame test: C22 %.4g GPa (M %.4g), C66 %.4g GPa (E/(2(1+nu)) %.4g)\n", c22 / 1e9, M / 1e9, c66 / 1e9,
+         Eps / (2 * (1 + nups)) / 1e9);
+  CHECK_REL(c22, M, 0.10);
+  CHECK_REL(c66, Eps / (2 * (1 + nups)), 0.15);
+
+  /* The hole test: the released forces put back undo the void (5 seeds 0.93-0.99 of its Uy:
+   * the void's response is elastic), and the DEM lifts by the deleted weight as the BEM does
+   * (5 seeds 0.94-1.13). */
+  size_t nh = 0;
+  double *hr = h5_column(file, "/hole", "ratio", &nh);
+  CHECK(hr && nh == 5);
+  if (hr && nh == 5) {
+    printf("hole test DEM/BEM: weight %.3f, pressure %.3f, restored %.3f, smooth %.3f, at the centres %.3f\n", hr[0],
+           hr[1], hr[2], hr[3], hr[4]);
+    CHECK(hr[2] > 0.85 && hr[2] < 1.05);
+    CHECK(hr[0] > 0.8 && hr[0] < 1.3);
+  }
+  free(hr);
   char *better = attr_of(file, "/results", "better_moduli");
   CHECK(better && (strstr(better, "2-D") || strstr(better, "plane-strain")));
   free(better);
