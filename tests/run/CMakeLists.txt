@@ -15,6 +15,11 @@ doline_add_test(test_run_dem_errors SOURCES test_run_dem_errors.c LIBS doline::i
   ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/run-dem-errors TIMEOUT 120)
 add_dependencies(test_run_dem doline)
 add_dependencies(test_run_dem_errors doline)
+# The diagnostic BEM box of run_void (issue 5 item 1): the benchmark's box, and the released
+# geostatic forces as a load = the excavation.
+doline_add_test(test_run_void_load SOURCES test_run_void_load.c ${PROJECT_SOURCE_DIR}/apps/doline/run_void_load.c
+  LIBS doline::io doline::bem doline::dem LABELS unit)
+target_include_directories(test_run_void_load PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
 doline_add_test(test_run_io SOURCES test_run_io.c LIBS doline::io LABELS unit
   ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-io)
 doline_add_test(test_ensemble SOURCES test_ensemble.c LIBS doline::io LABELS verify
