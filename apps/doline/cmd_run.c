@@ -122,9 +122,9 @@ int cmd_run(int argc, char **argv)
            rep.name, rep.wall, 1e3 * r->uy_axis, 1e3 * r->peak_subsidence, r->x_peak_subsidence,
            1e3 * r->peak_uplift, 1e3 * r->peak_ux);
   else
-    printf("%s: ok in %.2f s: %.1f m^3 removed, %s, De %.3f m, Di %.2f m, peak subsidence %.4f m at x = %g m\n",
+    printf("%s: ok in %.2f s: %.1f m^3 removed, %s, De %.3f m, Di %.2f m, peak subsidence %.4f mm at x = %g m\n",
            rep.name, rep.wall, r->removed_volume,
-           r->collapse > 0 ? "collapsed" : "no collapse", r->de, r->di, r->peak_subsidence, r->x_peak_subsidence);
+           r->collapse > 0 ? "collapsed" : "no collapse", r->de, r->di, 1e3 * r->peak_subsidence, r->x_peak_subsidence);
   printf("wrote %s: %s\n", rep.dir, rep.outputs);
   return 0;
 }

@@ -21,3 +21,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_dem_assembly.c)
                   TIMEOUT 7200)
   set_property(TEST bench_dem_assembly APPEND PROPERTY ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endif()
+# The excavation increment by dynamic relaxation, the static step and both, side by side, from a
+# run checkpoint (issue 10; bench/RESULTS.md): a program, not a test.
+add_executable(bench_void_solvers bench_void_solvers.c)
+target_link_libraries(bench_void_solvers PRIVATE doline::dem doline::io m)
