@@ -1,5 +1,6 @@
 /* plot/color.c: the default palette and the colour maps. */
 #include <math.h>
+#include <stdlib.h>
 
 #include "internal.h"
 
@@ -103,4 +104,32 @@ int plot_colormap_rgb(plot_colormap cmap, double t, double rgb[3])
   for (int i = 0; i < 3; i++)
     rgb[i] = c0[i] + s * (c1[i] - c0[i]);
   return DOLINE_OK;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+double plot_quantile(const double *v, size_t n, double q)
+{
+  if (!v || !(q >= 0 && q <= 1))
+    return NAN;
+  double *w = malloc(sizeof(double) * (n ? n : 1));
+  if (!w)
+    return NAN;
+  size_t m = 0;
+  for (size_t i = 0; i < n; i++)
+    if (isfinite(v[i]))
+      w[m++] = v[i];
+  double out = NAN;
+  if (m > 0) {
+    qsort(w, m, sizeof *w, cmp_double);
+    double t = q * (double)(m - 1);
+    size_t k = (size_t)t;
+    out = k + 1 < m ? w[k] + (t - (double)k) * (w[k + 1] - w[k]) : w[m - 1];
+  }
+  free(w);
+  return out;
 }

@@ -112,6 +112,24 @@ static int particle_shear(dem_sim *sim, const int *ids, int n, const double *x, 
   return DOLINE_OK;
 }
 
+/* The top of the colour range: the 99th percentile of the values of the particles in the
+ * window, so that a few particles fallen into the cavity (metres against millimetres) do not
+ * leave the rest of the picture in one colour; those above it show in the top colour. */
+static double visible_quantile(const double *v, const double *x, const double *y, int n, double x0,
+                               double x1, double y0, double y1)
+{
+  double *w = malloc(sizeof(double) * (size_t)(n + 1));
+  if (!w)
+    return NAN; /* automatic range */
+  size_t m = 0;
+  for (int i = 0; i < n; i++)
+    if (x[i] >= x0 && x[i] <= x1 && y[i] >= y0 && y[i] <= y1)
+      w[m++] = v[i];
+  double q = plot_quantile(w, m, 0.99);
+  free(w);
+  return q > 0 ? q : NAN;
+}
+
 int growth_picture_write(const run_model *m, const growth_state *st, const char *colour,
                          double marker, double x0, double x1, double y0, double y1,
                          int64_t from_break, const char *path, const char *title)
@@ -168,14 +186,16 @@ int growth_picture_write(const run_model *m, const growth_state *st, const char 
       goto out;
     for (int i = 0; i < n; i++)
       v[i] *= 1e-6;
-    rc = plot_picture_add_disks_scalar(pic, x, y, r, (size_t)n, v, PLOT_CMAP_VIRIDIS, 0, 0,
+    rc = plot_picture_add_disks_scalar(pic, x, y, r, (size_t)n, v, PLOT_CMAP_VIRIDIS, 0,
+                                       visible_quantile(v, x, y, n, x0, x1, y0, y1),
                                        "max shear stress (MPa)");
   } else {
     for (int i = 0; i < n; i++) {
       double rx, ry;
       v[i] = growth_ref_find(st, ids[i], &rx, &ry) ? hypot(x[i] - rx, y[i] - ry) : NAN;
     }
-    rc = plot_picture_add_disks_scalar(pic, x, y, r, (size_t)n, v, PLOT_CMAP_VIRIDIS, 0, 0,
+    rc = plot_picture_add_disks_scalar(pic, x, y, r, (size_t)n, v, PLOT_CMAP_VIRIDIS, 0,
+                                       visible_quantile(v, x, y, n, x0, x1, y0, y1),
                                        "displacement |u| (m)");
   }
   if (rc)

@@ -138,7 +138,9 @@ int run_picture_write(const run_model *m, const run_picture_ref *ref, const char
   if (title && (rc = plot_picture_set_title(pic, title)))
     goto done;
   if (by_disp || by_shear) {
-    rc = plot_picture_add_disks_scalar(pic, x, y, r, (size_t)np, v, PLOT_CMAP_VIRIDIS, NAN, NAN,
+    /* the 99th percentile as the top: a few loose particles do not flatten the colours */
+    double top = plot_quantile(v, (size_t)np, 0.99);
+    rc = plot_picture_add_disks_scalar(pic, x, y, r, (size_t)np, v, PLOT_CMAP_VIRIDIS, 0, top > 0 ? top : NAN,
                                        by_disp ? "displacement since the reference (mm)"
                                                : "largest bond shear stress (MPa)");
   } else {

@@ -183,6 +183,11 @@ int plot_picture_set_axes(plot_picture *pic, int on, const char *xlabel, const c
  * 0.7 px radius become area-weighted pixels, disks below 6 px are rasterised with additive
  * coverage (no background seams between neighbours), larger ones are antialiased arcs;
  * 400 000 disks on a 1400 px image take about half a second. */
+/* The q-quantile (0 <= q <= 1, linear between order statistics) of the finite values among
+ * v[0..n-1]; NAN when there are none (or out of memory). For a colour range that one runaway
+ * value does not flatten: vmax = plot_quantile(v, n, 0.99). */
+double plot_quantile(const double *v, size_t n, double q);
+
 int plot_picture_add_disks_scalar(plot_picture *pic, const double *x, const double *y,
                                   const double *r, size_t n, const double *value,
                                   plot_colormap cmap, double vmin, double vmax,

@@ -136,10 +136,26 @@ static void test_palette(void)
   CHECK(PLOT_BLACK != 0);
 }
 
+/* plot_quantile: order statistics of the finite values, linear between them. */
+static void test_quantile(void)
+{
+  const double v[] = {5, NAN, 1, 4, INFINITY, 2, 3};
+  CHECK(plot_quantile(v, 7, 0.0) == 1 && plot_quantile(v, 7, 1.0) == 5 && plot_quantile(v, 7, 0.5) == 3);
+  CHECK(fabs(plot_quantile(v, 7, 0.9) - 4.6) < 1e-12); /* t = 0.9 x 4 = 3.6: 4 + 0.6 x (5 - 4) */
+  CHECK(isnan(plot_quantile(v + 1, 1, 0.5)) && isnan(plot_quantile(v, 7, 1.5)) && isnan(plot_quantile(v, 0, 0.5)));
+  /* one runaway value does not move the 99th percentile of 1000 values by much */
+  double w[1000];
+  for (int i = 0; i < 1000; i++)
+    w[i] = 1e-3 * (i % 100);
+  w[17] = 5.0;
+  CHECK(plot_quantile(w, 1000, 0.99) < 0.1);
+}
+
 int main(void)
 {
   test_ticks();
   test_colormaps();
   test_palette();
+  test_quantile();
   return check_report("test_plot_ticks");
 }
