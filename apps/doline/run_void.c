@@ -654,7 +654,13 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     double fx[3] = {s->void_x, b.cx[0], b.cx[1]}, fy[3] = {yc, yc, yc}, t0 = run_now();
     rc = run_void_frame_test(m->sim, s->solver, 3, fx, fy, b.rc, s->ap.rmax, 1e-5, &ft);
     ft.seconds = run_now() - t0;
-    if (!rc)
+    if (rc == DOLINE_ERANGE) {
+      /* a diagnostic only: a box too small for its circles runs without it (no /frame) */
+      doline_log_warn("%s; the frame test is left out", doline_errmsg());
+      doline_error_clear();
+      ft.nloc = 0;
+      rc = DOLINE_OK;
+    } else if (!rc)
       doline_log_info("frame test (3 circles r = %.2f m at the cavity depth, strain 1e-5): C11 %.4g, C22 %.4g (s.d. %.2g), C12 %.4g, C21 %.4g, C66 %.4g (s.d. %.2g) GPa; isotropy from C22, C12 would give G %.4g GPa; isotropic projection K %.4g, G %.4g GPa: plane strain E %.4g GPa, nu %.4f (%.1f s)",
                       ft.rf, ft.C11 / 1e9, ft.C22 / 1e9, ft.sd_C22 / 1e9, ft.C12 / 1e9, ft.C21 / 1e9, ft.C66 / 1e9,
                       ft.sd_C66 / 1e9, ft.G_oed / 1e9, ft.K / 1e9, ft.G / 1e9, ft.E_ps / 1e9, ft.nu_ps, ft.seconds);
