@@ -23,6 +23,7 @@ struct doline_progress {
   double t0;              /* creation time, s */
   double last;            /* time of the last line written, s (-1: none yet) */
   int line_open;          /* a terminal line without newline is showing */
+  long long step;         /* the last step reported (update or finish) */
   int nfield;
   char fname[NFIELD][24];
   char fvalue[NFIELD][48];
@@ -229,6 +230,7 @@ int doline_progress_update(doline_progress *p, long long step)
 {
   if (!p || p->mode == DOLINE_PROGRESS_QUIET)
     return 0;
+  p->step = step;
   double t = p->now(p->now_ctx);
   double interval = is_tty(p) ? p->tty_interval : p->plain_interval;
   /* The first plain line waits one interval too: short loops stay silent. */
@@ -243,5 +245,7 @@ void doline_progress_finish(doline_progress *p, long long step)
 {
   if (!p || p->mode == DOLINE_PROGRESS_QUIET)
     return;
+  if (step < 0)
+    step = p->step;
   emit(p, step, p->now(p->now_ctx), 1);
 }

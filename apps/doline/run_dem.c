@@ -289,7 +289,8 @@ int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quie
     else
       rc = run_void_execute(&m, h5, dir, pg, res);
   }
-  doline_progress_finish(pg, 0);
+  doline_progress_field(pg, "stage", rc ? "failed" : "done");
+  doline_progress_finish(pg, -1); /* the rounds done (growth), else 0 */
   doline_progress_destroy(pg);
   run_model_free(&m);
   return rc;

@@ -111,7 +111,7 @@ void doline_progress_field(doline_progress *p, const char *name, const char *fmt
 int doline_progress_update(doline_progress *p, long long step);
 
 /* Writes the final state unconditionally (with elapsed time instead of ETA), ending a
- * terminal line with a newline. */
+ * terminal line with a newline. step < 0: the last step given to doline_progress_update. */
 void doline_progress_finish(doline_progress *p, long long step);
 
 /* Formats the line into buf (no '\r', no newline) as it would be shown `elapsed_seconds`
