@@ -952,8 +952,10 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
                   s->void_depth, g.yf, g.xc, s->eccentricity, s->area0,
                   s->law == DEM_GROWTH_DOUBLE ? "2^(i-1)" : s->law == DEM_GROWTH_EXP ? "e^(i-1)" : "1", s->max_removed_volume,
                   s->max_rounds, s->rounds_after_collapse, g.T_cover, g.st.nmark);
-  if (pg)
+  if (pg) {
     doline_progress_set_total(pg, s->max_rounds);
+    doline_progress_field(pg, "stage", "rounds");
+  }
   growth_state *st = &g.st;
   const char *why = "max_rounds";
   double *row = malloc(sizeof(double) * GR_NCOL);
