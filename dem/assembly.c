@@ -379,6 +379,7 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
   if (rc)
     return rc;
   double t_start = now(), t0 = t_start;
+  int restore = 0; /* 1 while the sim's materials are the settling copies */
 
   /* 1. radii to the target solid area, reduced-radius placement */
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
@@ -439,14 +440,23 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
       goto out;
   if ((rc = assign_all(s, p, p->y0 + p->height)))
     goto out;
+  /* Settling is unbonded (paper A2 steps 3-4: settle, then bond): annealing, which re-forms
+   * FAILED bonds (B5.1 step 2), is off until the bonds are installed. Left on, it bonded every
+   * touching pair of the mud during settling, the bonds broke and re-formed ~2e4 times
+   * (30 m x 20 m mud box, seed 1: 30 567 breaks while settling), the settled packing carried
+   * bonds under load instead of bonds at zero force, and dem_bonds_install found only the
+   * 179 pairs in the gap still unbonded (the "179 bonds of 1467 particles" of
+   * bench/RESULTS.md; 2366 bonds were intact). */
   for (int m = 0; m < s->nmat; m++) {
     saved[m] = s->mat[m];
     dem_material lo = saved[m];
     if (p->settle_friction >= 0.0)
       lo.friction = p->settle_friction;
+    lo.anneal = 0;
     if ((rc = dem_material_set(s, m, &lo)))
       goto out;
   }
+  restore = 1;
   if (deposit) {
     /* placed porosity: below the mean surface of the deposit */
     double ys;
@@ -474,8 +484,11 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
   }
   rc = cycle_phase(s, p->settle_ratio, p->settle_steps, &rep->settle);
   rep->settle.seconds = now() - t0 - rep->predict.seconds;
+  /* friction restored; annealing only after the bonds are installed (step 4) */
   for (int m = 0; m < s->nmat; m++) {
-    int e = dem_material_set(s, m, &saved[m]);
+    dem_material mm = saved[m];
+    mm.anneal = 0;
+    int e = dem_material_set(s, m, &mm);
     if (e && !rc)
       rc = e;
   }
@@ -508,14 +521,27 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
   if (p->bond) {
     if ((rc = dem_bonds_install(s, p->gap, &rep->bonds)))
       goto out;
+    /* annealing from now on: failed bonds may re-form (B5.1 step 2) */
+    restore = 0;
+    for (int m = 0; m < s->nmat; m++)
+      if ((rc = dem_material_set(s, m, &saved[m])))
+        goto out;
     rc = cycle_phase(s, p->bonded_ratio, p->bonded_steps, &rep->bonded);
   } else {
     rc = cycle_phase(s, p->bonded_ratio, p->bonded_steps, &rep->bonded);
   }
   rep->bonded.seconds = now() - t0;
+  rep->bonds_intact = dem_bond_count(s);
   if (p->density_scaling)
     dem_set_density_scaling(s, 0);
 out:
+  /* the caller's materials as given (annealing too), also after an early exit */
+  if (restore)
+    for (int m = 0; m < s->nmat; m++) {
+      int e = dem_material_set(s, m, &saved[m]);
+      if (e && !rc)
+        rc = e;
+    }
   rep->seconds = now() - t_start;
   gsl_rng_free(rng);
   free(r), free(x), free(y), free(saved);

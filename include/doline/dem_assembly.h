@@ -19,6 +19,9 @@
  *  4. layers re-assigned by depth below the settled top (so layer depths are those of the
  *     final assembly), friction restored, parallel bonds installed within the surface gap
  *     (dem_bonds_install), cycling to bonded_ratio (1e-5).
+ * Annealing (dem_material.anneal, paper B5.1 step 2: FAILED bonds re-form) is switched off
+ * through steps 1-3 and on again once the bonds are installed (bond = 0: on return), so the
+ * settling is unbonded for every material and all bonds start at zero force (paper A2).
  * The same seed gives bitwise the same assembly on the same build and thread count.
  * Every phase has a step cap; a cap reached returns DOLINE_ENOCONV with the report filled up to
  * that phase (never hangs). Units SI, unit thickness t = 1 m. */
@@ -126,7 +129,9 @@ typedef struct dem_assembly_report {
   double bulk_density;      /* sum of masses / (W (y_surface - y0)), kg/m^3 */
   double y_top;             /* highest particle top max(y + R) after settling, m (layer depth 0) */
   double y_surface;         /* mean height of the surface profile after settling, m */
-  int bonds;                /* parallel bonds installed */
+  int bonds;                /* parallel bonds installed (pairs within the gap after settling) */
+  int bonds_intact;         /* intact bonds after the bonded cycling (annealing materials:
+                             * broken and re-formed ones counted as they stand) */
   int walls[3];             /* wall indices: left, right, bottom */
   int density_scaling;      /* 1 if density scaling was used for settling/bonding */
   dem_phase_report place;   /* placement (steps 0) */
