@@ -672,6 +672,7 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
     out->porosity0 = mc.porosity;
   }
   const double cutoff = p->peak_cutoff > 0 ? p->peak_cutoff : p->strain_limit;
+  const double stop_from = p->peak_cutoff > 0 ? p->peak_cutoff : 0.0;
   double qpk = 0.0, epk = 0.0;
   int64_t step = 0;
 
@@ -710,7 +711,13 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
       }
       if (fabs(ea) >= p->strain_limit)
         break;
-      if (fabs(ea) - epk >= p->post_peak_strain && q <= (1.0 - p->post_peak_drop) * qpk)
+      /* the post-peak stop only past the peak cut-off: the peak is sought up to it (paper
+       * Fig. 6a, mud 2 %), and the annealing mud, after a first drop, hardens again to a higher
+       * peak before the cut-off (seed 1, p = 0: stopped at 0.96 % with -0.027 MPa, the peak
+       * is -0.033 MPa at 2.0 %); stopping at the first drop took that as the peak and called
+       * the curve brittle */
+      if (fabs(ea) >= stop_from && fabs(ea) - epk >= p->post_peak_strain &&
+          q <= (1.0 - p->post_peak_drop) * qpk)
         break;
     }
   } else {

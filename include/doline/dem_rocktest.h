@@ -130,7 +130,8 @@ typedef struct dem_rocktest_params {
   double peak_cutoff;       /* peak sought only up to this strain magnitude (-); the paper's
                              * mud cut-off is 0.02 (Fig. 6a); <= 0: strain_limit */
   double post_peak_strain;  /* stop once the strain passed the peak by this much ... (-) */
-  double post_peak_drop;    /* ... and the stress fell by this fraction of the peak (-) */
+  double post_peak_drop;    /* ... and the stress fell by this fraction of the peak (-);
+                             * with a peak_cutoff, not before the strain reached it */
   double tension_stop;      /* tension: stop when the stress fell below this fraction of the peak */
   double grip_frac;         /* tension: grip bands are this fraction of the height each (-) */
   double circle_frac;       /* measurement circle radius / min(W, H) (-), centred */
