@@ -44,6 +44,11 @@
 /* Near field of the paper's comparison (B3, issue 5): |x - x_void| <= 40 m. */
 #define RUN_NEAR_FIELD 40.0
 #define RUN_PICTURE "picture.png" /* the particles after the void */
+/* The frame and hole tests are 9 + 5 static solves of copies of the whole box: a few seconds
+ * for the coarse benchmark (1900 particles), too much for the 390 000 of the full one (each
+ * solve there costs about what the void's own equilibrium does); above this they are skipped
+ * (the released load and the bemwall / bemload rows are always there). */
+#define RUN_DIAG_MAX_PARTICLES 20000
 
 /* Profiles. The first five are the issue's comparison; the last two are the diagnostic rows
  * (run_void_int.h) that split the DEM-BEM difference, both with the plane-strain pair:
@@ -648,7 +653,11 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     b.oed_nu2d = cm->bem_nu / (1 - cm->bem_nu);
     b.oed_E2d = cm->bem_E / (1 - cm->bem_nu * cm->bem_nu);
   }
-  if (!rc && !use_bem_constants) {
+  int diag = dem_particle_count(m->sim) <= RUN_DIAG_MAX_PARTICLES;
+  if (!diag)
+    doline_log_info("%d particles: the frame and hole tests are skipped (at most %d: 14 static solves of the whole box)",
+                    dem_particle_count(m->sim), RUN_DIAG_MAX_PARTICLES);
+  if (!rc && !use_bem_constants && diag) {
     /* the whole plane tensor where the cavity will be and at the two circles (run_void_int.h) */
     doline_progress_field(pg, "stage", "frame test");
     double fx[3] = {s->void_x, b.cx[0], b.cx[1]}, fy[3] = {yc, yc, yc}, t0 = run_now();
@@ -839,7 +848,7 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
                       1e3 * p.axis_uy[k]);
     }
   }
-  if (!rc && !s->hybrid) {
+  if (!rc && !s->hybrid && diag) {
     /* the hole's compliance by load mode (run_void_int.h), plane-strain pair */
     double rmean = 0.5 * (s->ap.rmin + s->ap.rmax);
     int nbins = (int)floor((m->x_max - m->x_min) / (2 * rmean));
