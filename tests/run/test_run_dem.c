@@ -147,7 +147,12 @@ int main(int argc, char **argv)
      * Uy(0) DEM / BEM peak 1.49-3.18 (mean 2.4), near-field max |DEM - BEM| 0.75-2.86 of the
      * BEM peak (bench/RESULTS.md; the issue's 15 % is for the paper's fine box, not this
      * coarse one: 9 particle diameters of cover). These bounds guard that state (a sign or
-     * factor error in either side breaks them); they are not the issue's acceptance. */
+     * factor error in either side breaks them); they are not the issue's acceptance. Where
+     * the factor comes from (the /comparison rows bemwall, bemload and /hole, 5 seeds): the
+     * box's bottom condition 0.99, the DEM's own released load 0.54-1.75 (mean 1.08), the
+     * medium DEM / bemload 1.7-4.0: the DEM lifts by the deleted weight as the BEM does
+     * (0.94-1.13) but its hole closes 1.3-1.5 x as much under a smooth pull (linear, elastic),
+     * and Uy is the small difference of the two. */
     CHECK(peak > 0.1e-3 && peak < 0.3e-3);
     CHECK(uy_axis < 0);
     CHECK(-uy_axis >= 1.0 * peak && -uy_axis <= 3.5 * peak);
