@@ -12,6 +12,9 @@
 #include "doline/coupling.h"
 #include "run_model.h"
 
+/* Solve ratio the patch reaches in its walls before the switch (see run_hybrid_attach). */
+#define SWITCH_RATIO 1e-8
+
 /* What a stop by the guard tells the user. */
 #define STOP_TEXT                                                                                   \
   "the linear elastic far field is not valid next to a damaged band, so the run stops "           \
@@ -80,8 +83,11 @@ static int write_info(const run_model *m, hybrid_ctx *c)
     rc = set_num(h, "time_dem", "%.4g", in.t_dem);
   if (!rc)
     rc = doline_h5_set_attr(h, "/hybrid", "units",
-                            "counts, switch_check_steps: 1; switch_surface_motion: m (largest |u| of the stitched profile after "
-                            "switch_check_steps coupled steps without a void, from the switch); dt_dem, dt_coupled, farfield_build_time, time_*: s; wall_force_mismatch: N "
+                            "counts, switch_check_steps, switch_settle_steps: 1; switch_surface_motion: m (largest |u| of the stitched profile after "
+                            "switch_check_steps coupled steps without a void, from the switch); switch_ratio_*: 1 (solve ratio "
+                            "target in the walls before the switch, reached in switch_settle_steps steps; before and after "
+                            "the check); switch_force_imbalance_x, _y, patch_weight: N (per m; total force of the walls on "
+                            "the patch at the switch plus its weight, zero in equilibrium); dt_dem, dt_coupled, farfield_build_time, time_*: s; wall_force_mismatch: N "
                             "(per m); band_strain_*: 1; edge_jump_ux, edge_jump_uy: m (|DEM - BEM| at the patch "
                             "edge of the last profile); edge_jump_rel: edge_jump_uy / peak |uy| of that profile");
   if (!rc && (in.band_breaks > 0 || in.strain_events > 0)) {
@@ -244,14 +250,26 @@ int run_hybrid_attach(run_model *m, doline_h5 *h5)
   /* DEM surface smoothing over +-5 mean radii (~2.5 diameters; test_hybrid_assembly's 1.6 m for
    * Table B1 radii), never below half the profile spacing */
   c->window = fmax(0.5 * s->profile_spacing, 5.0 * 0.5 * (s->ap.rmin + s->ap.rmax));
-  /* The switch keeps the state it finds in equilibrium (F_w): bring the patch, still in its
-   * walls, to the settling ratio first (the assembly ends at [equilibrium] round_ratio), so
-   * that what moves after the switch is the coupling's doing, not unfinished settling. */
+  /* The switch freezes the wall forces of the moment as F_w (coupling.h), so the patch must be
+   * in equilibrium in its walls to the accuracy the far field needs, which is far tighter than
+   * the settling's [equilibrium] settle_ratio: a patch still settling pushes on its walls with
+   * more or less than its weight (at ratio 1e-6 the 100 m x 60 m benchmark patch's walls held
+   * 5.2 kN/m more than its 117.7 MN/m weight, and 3.8 kN/m net sideways). The walls would take up
+   * that excess as the settling ends; frozen into F_w, it is a load on the patch that the far
+   * field, much softer than rigid walls, answers by moving the patch: 2.2e-6 m of surface motion
+   * (2.9 % of the benchmark's 0.074 mm, issue 7 item 2) against 2.9e-7 m with the walls kept.
+   * The motion scales with the ratio (ratio 1e-8: 0.6 N/m net, 2.4e-8 m; 1e-9: 2.6e-9 m; bench/
+   * RESULTS.md "Hybrid"), so the patch is cycled in its walls to SWITCH_RATIO first (3 700-5 700
+   * steps from 1e-6 for the benchmark patch, about 4 % of its settling). The net force the walls exert
+   * besides the weight at the switch is written to /hybrid (switch_force_imbalance_*). */
+  const double switch_target = fmin(s->settle_ratio, SWITCH_RATIO);
   double rw = 0.0;
-  int rc = dem_cycle_to_equilibrium(m->sim, s->settle_ratio, s->settle_max_steps, &rw);
+  int64_t step0 = dem_step(m->sim);
+  int rc = dem_cycle_to_equilibrium(m->sim, switch_target, s->settle_max_steps, &rw);
   if (rc == DOLINE_ENOCONV) {
-    doline_log_warn("hybrid: the patch in its walls reached only the solve ratio %.3g (settle_ratio %.3g) within "
-                    "%lld steps before the switch", rw, s->settle_ratio, (long long)s->settle_max_steps);
+    doline_log_warn("hybrid: the patch in its walls reached only the solve ratio %.3g (the switch needs %.3g) within "
+                    "%lld steps ([equilibrium] settle_max_steps): the surface will move after the switch",
+                    rw, switch_target, (long long)s->settle_max_steps);
     doline_error_clear();
     rc = DOLINE_OK;
   }
@@ -259,7 +277,22 @@ int run_hybrid_attach(run_model *m, doline_h5 *h5)
     free(c);
     return doline_error_prefix(rc, "hybrid: before the switch: ");
   }
-  doline_log_info("hybrid: patch in its walls at solve ratio %.3g before the switch", rw);
+  int64_t switch_settle_steps = dem_step(m->sim) - step0;
+  double weight = 0.0;
+  {
+    int np = dem_particle_count(m->sim);
+    double *ms = malloc((size_t)(np > 0 ? np : 1) * sizeof *ms);
+    if (!ms || dem_get_field(m->sim, DEM_MASS, np, NULL, ms)) {
+      free(ms);
+      free(c);
+      return doline_error(DOLINE_ENOMEM, "hybrid: no memory for the particle masses");
+    }
+    for (int i = 0; i < np; i++)
+      weight += ms[i] * s->gravity;
+    free(ms);
+  }
+  doline_log_info("hybrid: patch in its walls at solve ratio %.3g before the switch (%lld steps to the switch's %.3g)",
+                  rw, (long long)switch_settle_steps, switch_target);
   bem_ground gd;
   rc = farfield_ground(s, &gd);
   if (!rc)
@@ -291,15 +324,24 @@ int run_hybrid_attach(run_model *m, doline_h5 *h5)
   }
   cpl_hybrid_info in;
   cpl_hybrid_get_info(c->hy, &in);
+  /* net force of the walls on the patch besides carrying its weight: zero in equilibrium */
+  double imb[2] = {0.0, -weight};
+  for (int k = 0; k < 3; k++) {
+    imb[0] += in.wall_force[k][0];
+    imb[1] += in.wall_force[k][1];
+  }
   doline_log_info("hybrid: switch to the far field: %zu band particles (band %g m), %zu surface particles, dt_dem "
                   "%.4g s, coupled dt %.4g s, wall-force mismatch %.3g N; side walls pushed (%.4g, %.4g) N and (%.4g, "
-                  "%.4g) N, bottom (%.4g, %.4g) N",
+                  "%.4g) N, bottom (%.4g, %.4g) N; walls minus weight (%.3g, %.3g) N (weight %.6g N)",
                   in.n_band, s->band_width, in.n_surface, in.dt_dem, in.dt, in.wall_force_mismatch,
                   in.wall_force[0][0], in.wall_force[0][1], in.wall_force[2][0], in.wall_force[2][1],
-                  in.wall_force[1][0], in.wall_force[1][1]);
+                  in.wall_force[1][0], in.wall_force[1][1], imb[0], imb[1], weight);
   /* Equilibrium at the switch (issue 7 item 2): the settled patch, now held by the far field
-   * instead of the walls, is cycled for a while with no void; its surface must stay put. */
-  enum { SWITCH_CHECK_STEPS = 4000 };
+   * instead of the walls, is cycled for a while with no void; its surface must stay put. The
+   * check lasts about two periods of the benchmark patch's slowest vertical mode (4 H / c with
+   * c = sqrt(E / rho) of the far field: 60 m, ~4300 steps): a patch switched at ratio 1e-6 had
+   * moved 2.2e-6 m after 4000 steps and 2.6e-6 m after 8000 (its largest; 2.4e-6 m at 16 000). */
+  enum { SWITCH_CHECK_STEPS = 8000 };
   size_t ns = 201;
   double *xs = malloc(ns * sizeof *xs), *us = malloc(2 * ns * sizeof *us);
   if (!xs || !us)
@@ -352,6 +394,16 @@ int run_hybrid_attach(run_model *m, doline_h5 *h5)
     rc = set_num(h5, "switch_ratio_after", "%.4g", r1);
   if (!rc && h5)
     rc = set_num(h5, "switch_check_steps", "%.0f", (double)SWITCH_CHECK_STEPS);
+  if (!rc && h5)
+    rc = set_num(h5, "switch_ratio_target", "%.4g", switch_target);
+  if (!rc && h5)
+    rc = set_num(h5, "switch_settle_steps", "%.0f", (double)switch_settle_steps);
+  if (!rc && h5)
+    rc = set_num(h5, "switch_force_imbalance_x", "%.4g", imb[0]);
+  if (!rc && h5)
+    rc = set_num(h5, "switch_force_imbalance_y", "%.4g", imb[1]);
+  if (!rc && h5)
+    rc = set_num(h5, "patch_weight", "%.6g", weight);
   if (rc) {
     hy_detach(m);
     m->detach = NULL;

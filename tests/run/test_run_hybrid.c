@@ -4,11 +4,13 @@
  *     check and the edge jump as below;
  *  1. the same patch (40 m x 30 m of Table B1 disks in the 400 m x 400 m far field) with a 3 m
  *     cavity 12 m deep by method M1, one thread so the run is reproducible:
- *     - equilibrium at the switch: after 4000 coupled steps without a void the stitched surface
+ *     - equilibrium at the switch: after 8000 coupled steps without a void the stitched surface
  *       has moved less than 1 % of the benchmark's peak subsidence (0.074 mm, Table 1; measured
- *       3.9e-7 m) and less than 1 % of this run's own peak |Uy| (0.24 mm);
+ *       2.8e-9 m, 3.9e-7 m when the patch was switched at the settling's ratio 1e-6) and less
+ *       than 1 % of this run's own peak |Uy| (0.24 mm); the patch reached the switch's solve
+ *       ratio 1e-8 in its walls first and its walls then carried its weight to 1.7e-7 of it;
  *     - the stitched profile is continuous across the patch edge: the library's edge jump
- *       (DEM and BEM evaluated at the edge) below 5 % of the peak (measured 0.6 %), and no step
+ *       (DEM and BEM evaluated at the edge) below 5 % of the peak (measured 0.03 %), and no step
  *       between neighbouring 1 m samples next to the edge larger than 5 % of the peak;
  *     - against the single-domain BEM of the same far-field constants (the same case run as
  *       mode = bem; the removed weight lifts the box, DESIGN.md section 8): outside the patch,
@@ -166,6 +168,17 @@ int main(int argc, char **argv)
     CHECK(dt > 0 && dt <= dtd); /* the far-field stiffness shortens the step */
     CHECK(hy_num(file, "farfield_build_time") > 0);
     CHECK(hy_num(file, "wall_force_mismatch") < 1e-3);
+    /* the patch is brought to the switch's solve ratio in its walls (run_hybrid.c SWITCH_RATIO):
+     * the wall forces frozen as F_w then carry its weight, with no net excess for the soft far
+     * field to answer (the benchmark patch at the settling's 1e-6: 4.4e-5 of its weight, 2.9 %
+     * surface motion; at 1e-8: 6e-7 sideways, 5e-9 vertically, 0.03 %) */
+    CHECK(hy_num(file, "switch_ratio_target") <= 1e-8);
+    CHECK(hy_num(file, "switch_ratio_before") < 1.5e-8); /* measured after the wall-slide step */
+    CHECK(hy_num(file, "switch_settle_steps") > 0);
+    double wgt = hy_num(file, "patch_weight"), imx = hy_num(file, "switch_force_imbalance_x"),
+           imy = hy_num(file, "switch_force_imbalance_y");
+    CHECK(wgt > 0.9 * 2030 * 9.81 * 40 * 30 && wgt < 1.1 * 2030 * 9.81 * 40 * 30);
+    CHECK(fabs(imx) < 5e-6 * wgt && fabs(imy) < 5e-6 * wgt);
     char *g = hy_attr(file, "guard");
     CHECK(g && !strncmp(g, "ok", 2));
     free(g);
