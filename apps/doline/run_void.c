@@ -661,7 +661,7 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     /* the whole plane tensor where the cavity will be and at the two circles (run_void_int.h) */
     doline_progress_field(pg, "stage", "frame test");
     double fx[3] = {s->void_x, b.cx[0], b.cx[1]}, fy[3] = {yc, yc, yc}, t0 = run_now();
-    rc = run_void_frame_test(m->sim, s->solver, 3, fx, fy, b.rc, s->ap.rmax, 1e-5, &ft);
+    rc = run_void_frame_test(m->sim, s->solver, s->round_ratio, s->round_max_steps, 3, fx, fy, b.rc, s->ap.rmax, 1e-5, &ft);
     ft.seconds = run_now() - t0;
     if (rc == DOLINE_ERANGE) {
       /* a diagnostic only: a box too small for its circles runs without it (no /frame) */
@@ -853,7 +853,7 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     double rmean = 0.5 * (s->ap.rmin + s->ap.rmax);
     int nbins = (int)floor((m->x_max - m->x_min) / (2 * rmean));
     doline_progress_field(pg, "stage", "hole test");
-    rc = run_void_hole_test(m->sim, s->solver, &z, &rl, s->gravity, m->x_min, m->x_max, nbins, 4 * rmean, &bp,
+    rc = run_void_hole_test(m->sim, s->solver, s->round_ratio, s->round_max_steps, &z, &rl, s->gravity, m->x_min, m->x_max, nbins, 4 * rmean, &bp,
                             p.axis_uy[P_DEM], &ht);
     if (!rc)
       doline_log_info("hole test (%d surface particles within %.3g m): the deleted weight upwards: DEM Uy %.4f mm, BEM %.4f mm (x %.3f); a uniform pull p = %.4g kPa on the wall: DEM Uy %.4f mm, BEM %.4f mm (x %.3f); the released forces put back: Uy %.4f mm against %.4f mm for an elastic void (x %.3f); their smooth part (k <= 2) removed: DEM Uy %.4f mm, BEM %.4f mm (x %.3f); the forces removed at the centres without moments: DEM Uy %.4f mm, BEM %.4f mm (x %.3f)",

@@ -7,6 +7,7 @@
 
 #include "doline/dem_measure.h"
 #include "doline/error.h"
+#include "doline/io.h"
 #include "run_void_int.h"
 
 #ifndef M_PI
@@ -15,8 +16,23 @@
 
 /* One strain (exx, eyy, gxy) about (xc, yc) on a fresh copy: the stress change of the inner
  * circle, ds = {dsxx, dsyy, dsxy}. */
-static int frame_case(const void *buf, size_t size, dem_solver solver, double xc, double yc, double rf, double rin,
-                      const double e[3], double ds[3])
+/* The equilibrium of a test copy; a cap reached is logged, the state reached kept. */
+static int settle(dem_sim *c, dem_solver solver, double ratio, int64_t max_steps, const char *what)
+{
+  dem_static_opts o;
+  dem_static_opts_default(&o);
+  int rc = dem_equilibrate(c, solver == DEM_SOLVER_DYNAMIC ? DEM_SOLVER_STATIC_DYNAMIC : solver, &o, ratio, max_steps,
+                           NULL);
+  if (rc == DOLINE_ENOCONV) {
+    doline_log_warn("%s: %s (the state reached is used)", what, doline_errmsg());
+    doline_error_clear();
+    rc = DOLINE_OK;
+  }
+  return rc;
+}
+
+static int frame_case(const void *buf, size_t size, dem_solver solver, double ratio, int64_t max_steps, double xc,
+                      double yc, double rf, double rin, const double e[3], double ds[3])
 {
   dem_sim *c = NULL;
   dem_static *st = NULL;
@@ -60,14 +76,8 @@ static int frame_case(const void *buf, size_t size, dem_solver solver, double xc
   for (int k = 0; !rc && k < np; k++)
     if (hypot(px[k] - xc, py[k] - yc) > rf)
       rc = dem_particle_fix(c, ids[k], DEM_FIX_ALL);
-  if (!rc) {
-    dem_static_opts_default(&o);
-    rc = dem_equilibrate(c, solver == DEM_SOLVER_DYNAMIC ? DEM_SOLVER_STATIC_DYNAMIC : solver, &o, 1e-7, 200000, NULL);
-    if (rc == DOLINE_ENOCONV) {
-      doline_error_clear();
-      rc = DOLINE_OK;
-    }
-  }
+  if (!rc)
+    rc = settle(c, solver, ratio, max_steps, "frame test");
   if (!rc)
     rc = dem_measure_circle(c, xc, yc, rin, &after);
   if (!rc) {
@@ -81,7 +91,8 @@ static int frame_case(const void *buf, size_t size, dem_solver solver, double xc
   return rc;
 }
 
-int run_void_frame_test(const dem_sim *sim, dem_solver solver, int nloc, const double *xc, const double *yc, double rf,
+int run_void_frame_test(const dem_sim *sim, dem_solver solver, double ratio, int64_t max_steps, int nloc,
+                        const double *xc, const double *yc, double rf,
                         double rmax, double strain, run_frame_test *out)
 {
   memset(out, 0, sizeof *out);
@@ -96,11 +107,11 @@ int run_void_frame_test(const dem_sim *sim, dem_solver solver, int nloc, const d
   (void)t0;
   for (int l = 0; !rc && l < nloc; l++) {
     double ex[3] = {s, 0, 0}, ey[3] = {0, s, 0}, eg[3] = {0, 0, s}, d1[3], d2[3], d3[3];
-    rc = frame_case(buf, size, solver, xc[l], yc[l], rf, rin, ex, d1);
+    rc = frame_case(buf, size, solver, ratio, max_steps, xc[l], yc[l], rf, rin, ex, d1);
     if (!rc)
-      rc = frame_case(buf, size, solver, xc[l], yc[l], rf, rin, ey, d2);
+      rc = frame_case(buf, size, solver, ratio, max_steps, xc[l], yc[l], rf, rin, ey, d2);
     if (!rc)
-      rc = frame_case(buf, size, solver, xc[l], yc[l], rf, rin, eg, d3);
+      rc = frame_case(buf, size, solver, ratio, max_steps, xc[l], yc[l], rf, rin, eg, d3);
     if (rc)
       break;
     c11 += d1[0] / s / nloc;
@@ -139,7 +150,8 @@ static int cmp_angle(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
-int run_void_hole_test(const dem_sim *sim, dem_solver solver, const dem_zone *z, const run_released *rl, double g,
+int run_void_hole_test(const dem_sim *sim, dem_solver solver, double ratio, int64_t max_steps, const dem_zone *z,
+                       const run_released *rl, double g,
                        double x0, double x1, int nbins, double hw, const bem_benchmark_params *bp,
                        double void_uy, run_hole_test *out)
 {
@@ -214,16 +226,8 @@ int run_void_hole_test(const dem_sim *sim, dem_solver solver, const dem_zone *z,
       if (fx != 0 || fy != 0 || mz != 0)
         rc = dem_particle_apply(c, rl->rid[i], fx, fy, mz);
     }
-    if (!rc) {
-      dem_static_opts o;
-      dem_static_opts_default(&o);
-      rc = dem_equilibrate(c, solver == DEM_SOLVER_DYNAMIC ? DEM_SOLVER_STATIC_DYNAMIC : solver, &o, 1e-7, 200000,
-                           NULL);
-      if (rc == DOLINE_ENOCONV) {
-        doline_error_clear();
-        rc = DOLINE_OK;
-      }
-    }
+    if (!rc)
+      rc = settle(c, solver, ratio, max_steps, "hole test");
     int nt = rc ? 0 : dem_tracker_size(tr);
     double *tx = malloc(sizeof *tx * (size_t)(nt + 1)), *ty = malloc(sizeof *ty * (size_t)(nt + 1));
     double *tux = malloc(sizeof *tux * (size_t)(nt + 1)), *tuy = malloc(sizeof *tuy * (size_t)(nt + 1));

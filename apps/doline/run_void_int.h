@@ -13,6 +13,7 @@
 #define DOLINE_APP_RUN_VOID_INT_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "doline/bem.h"
 #include "doline/dem.h"
@@ -73,7 +74,11 @@ typedef struct run_hole_test {
   double p;                    /* Pa */
   int nsurf;                   /* surface particles averaged */
 } run_hole_test;
-int run_void_hole_test(const dem_sim *sim, dem_solver solver, const dem_zone *z, const run_released *rl, double g,
+/* Equilibria of both tests: solver (dynamic -> static+dynamic: the load is elastic) to the
+ * solve ratio `ratio` within max_steps (the case's round_ratio, round_max_steps); a cap
+ * reached is logged and the state reached used. */
+int run_void_hole_test(const dem_sim *sim, dem_solver solver, double ratio, int64_t max_steps, const dem_zone *z,
+                       const run_released *rl, double g,
                        double x0, double x1, int nbins, double hw, const bem_benchmark_params *bp,
                        double void_uy, run_hole_test *out);
 
@@ -111,7 +116,8 @@ typedef struct run_frame_test {
   double seconds;
 } run_frame_test;
 
-int run_void_frame_test(const dem_sim *sim, dem_solver solver, int nloc, const double *xc, const double *yc, double rf,
+int run_void_frame_test(const dem_sim *sim, dem_solver solver, double ratio, int64_t max_steps, int nloc,
+                        const double *xc, const double *yc, double rf,
                         double rmax, double strain, run_frame_test *out);
 
 #endif
