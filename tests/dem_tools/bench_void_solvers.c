@@ -152,9 +152,11 @@ int main(int argc, char **argv)
     const char *name;
   } sol[3] = {{'d', DEM_SOLVER_DYNAMIC, "dynamic"}, {'s', DEM_SOLVER_STATIC, "static"},
               {'c', DEM_SOLVER_STATIC_DYNAMIC, "static+dynamic"}};
+  static const int run_order[3] = {1, 2, 0}; /* the quick ones first: their lines come early */
   result res[3];
   int have[3] = {0};
-  for (int k = 0; k < 3; k++) {
+  for (int q = 0; q < 3; q++) {
+    int k = run_order[q];
     if (!strchr(which, sol[k].key))
       continue;
     if (run_one(snap, n, sol[k].s, sol[k].name, xc, yc, radius, ratio, max_steps, &res[k])) {
@@ -162,6 +164,8 @@ int main(int argc, char **argv)
       continue;
     }
     have[k] = 1;
+    printf("%s: %.1f s wall, %.1f s CPU, %lld dynamic steps, final ratio %.3g\n", sol[k].name, res[k].wall,
+           res[k].cpu, (long long)res[k].steps, res[k].ratio);
     fflush(stdout);
   }
   /* the reference: the dynamic relaxation when it ran, else the first that did */
