@@ -855,7 +855,14 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     doline_progress_field(pg, "stage", "hole test");
     rc = run_void_hole_test(m->sim, s->solver, s->round_ratio, s->round_max_steps, &z, &rl, s->gravity, m->x_min, m->x_max, nbins, 4 * rmean, &bp,
                             p.axis_uy[P_DEM], &ht);
-    if (!rc)
+    if (rc == DOLINE_ERANGE) {
+      /* a diagnostic only, as the frame test: a void touching too few particles, or no
+       * surface particle above it, runs without it (no /hole) */
+      doline_log_warn("%s; the hole test is left out", doline_errmsg());
+      doline_error_clear();
+      memset(&ht, 0, sizeof ht);
+      rc = DOLINE_OK;
+    } else if (!rc)
       doline_log_info("hole test (%d surface particles within %.3g m): the deleted weight upwards: DEM Uy %.4f mm, BEM %.4f mm (x %.3f); a uniform pull p = %.4g kPa on the wall: DEM Uy %.4f mm, BEM %.4f mm (x %.3f); the released forces put back: Uy %.4f mm against %.4f mm for an elastic void (x %.3f); their smooth part (k <= 2) removed: DEM Uy %.4f mm, BEM %.4f mm (x %.3f); the forces removed at the centres without moments: DEM Uy %.4f mm, BEM %.4f mm (x %.3f)",
                       ht.nsurf, 4 * rmean, 1e3 * ht.dem_uy[0], 1e3 * ht.bem_uy[0], ht.dem_uy[0] / ht.bem_uy[0], ht.p / 1e3,
                       1e3 * ht.dem_uy[1], 1e3 * ht.bem_uy[1], ht.dem_uy[1] / ht.bem_uy[1], 1e3 * ht.dem_uy[2],
