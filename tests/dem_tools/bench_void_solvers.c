@@ -8,9 +8,11 @@
  * surface Uy profile's largest difference from the dynamic one in percent of the dynamic
  * peak subsidence (the surface particle line, one bin per mean diameter, averaged over +-2
  * mean diameters as doline run does). For bench/RESULTS.md; not a test.
- * usage: bench_void_solvers CHECKPOINT XC YC RADIUS [RATIO [MAX_STEPS [SOLVERS]]]
+ * usage: bench_void_solvers CHECKPOINT XC YC RADIUS [RATIO [MAX_STEPS [SOLVERS [WALL_MU]]]]
  *        XC, YC: the circle's centre (m, the sim's coordinates); RATIO (1e-6), MAX_STEPS
- *        (2000000); SOLVERS: a subset of "dsc" (dynamic, static, static+dynamic; default all). */
+ *        (2000000); SOLVERS: a subset of "dsc" (dynamic, static, static+dynamic; default all);
+ *        WALL_MU: set every wall's friction to this and re-equilibrate (the same solver) before
+ *        the reference is taken (the box walls' friction against the column's rebound). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -61,7 +63,7 @@ static double smooth(const result *r, double x, double w)
 }
 
 static int run_one(const void *snap, size_t n, dem_solver solver, const char *name, double xc, double yc,
-                   double radius, double ratio, int64_t max_steps, result *r)
+                   double radius, double ratio, int64_t max_steps, double wall_mu, result *r)
 {
   memset(r, 0, sizeof *r);
   r->name = name;
@@ -69,6 +71,25 @@ static int run_one(const void *snap, size_t n, dem_solver solver, const char *na
   int rc = dem_snapshot_read_mem(&sim, snap, n, "sim");
   if (rc)
     return rc;
+  if (wall_mu >= 0) {
+    dem_wall w;
+    for (int k = 0; !rc && dem_wall_get(sim, k, &w) == DOLINE_OK; k++)
+      rc = dem_wall_set_friction(sim, k, wall_mu);
+    doline_error_clear();
+    dem_static_opts o;
+    dem_static_opts_default(&o);
+    if (!rc)
+      rc = dem_equilibrate(sim, solver, &o, ratio, max_steps, NULL);
+    if (rc == DOLINE_ENOCONV || (solver == DEM_SOLVER_STATIC && rc == DOLINE_OK)) {
+      doline_error_clear();
+      rc = DOLINE_OK;
+    }
+    printf("%s: wall friction %g, re-equilibrated: ratio %.3g\n", name, wall_mu, dem_solve_ratio(sim));
+    if (rc) {
+      dem_destroy(sim);
+      return rc;
+    }
+  }
   double xmin = INFINITY, xmax = -INFINITY, rmean = 0;
   int np = dem_particle_count(sim);
   int *ids = malloc(sizeof(int) * (size_t)np);
@@ -139,6 +160,7 @@ int main(int argc, char **argv)
   double ratio = argc > 5 ? atof(argv[5]) : 1e-6;
   int64_t max_steps = argc > 6 ? atoll(argv[6]) : 2000000;
   const char *which = argc > 7 ? argv[7] : "dsc";
+  double wall_mu = argc > 8 ? atof(argv[8]) : -1.0;
   doline_ckpt *f = NULL;
   const void *snap = NULL;
   size_t n = 0;
@@ -159,7 +181,7 @@ int main(int argc, char **argv)
     int k = run_order[q];
     if (!strchr(which, sol[k].key))
       continue;
-    if (run_one(snap, n, sol[k].s, sol[k].name, xc, yc, radius, ratio, max_steps, &res[k])) {
+    if (run_one(snap, n, sol[k].s, sol[k].name, xc, yc, radius, ratio, max_steps, wall_mu, &res[k])) {
       fprintf(stderr, "%s: %s\n", sol[k].name, doline_errmsg());
       continue;
     }
