@@ -12,6 +12,7 @@
 #include "run_model.h"
 
 /* ---- mode dem: the callbacks ---- */
+/* The box keeps its three walls, made frictionless after the settling (run_dem_attach). */
 
 typedef struct dem_ctx {
   dem_tracker *surf;   /* surface particle line, one bin per mean particle diameter */
@@ -161,6 +162,42 @@ int run_dem_attach(run_model *m, doline_h5 *h5)
   m->pack_reference = dem_cb_pack_ref;
   m->restore_reference = dem_cb_restore_ref;
   dem_static_opts_default(&c->opts);
+  /* The box's sides as the BEM box's rollers: the walls lose their friction once the box is
+   * settled and bonded (Table 1: wall friction 0.01 during settling), and the box comes back
+   * to equilibrium before the reference is taken. With the friction the 400 m box's side walls
+   * (about 0.01 sigma_h over 2 x 400 m, 19 MN/m) held the column's rebound from the void's
+   * removed weight (1.56 MN/m): Uy(0) -0.178 mm, +0.012 mm without (BEM +0.028 / +0.044 mm;
+   * bench/RESULTS.md, "Full-DEM benchmark"). */
+  {
+    dem_wall w;
+    int nw = 0, nrough = 0, rc0 = DOLINE_OK;
+    for (int k = 0; dem_wall_get(m->sim, k, &w) == DOLINE_OK; k++, nw++)
+      nrough += w.friction != 0.0;
+    doline_error_clear();
+    /* already frictionless (a sim resumed after its rounds began): nothing to do, so that the
+     * resumed state is the checkpoint's */
+    for (int k = 0; nrough && rc0 == DOLINE_OK && k < nw; k++)
+      rc0 = dem_wall_set_friction(m->sim, k, 0.0);
+    if (rc0)
+      return rc0;
+    if (nrough == 0)
+      nw = 0;
+    double r = NAN;
+    int64_t steps = 0;
+    if (nw > 0)
+      rc0 = dem_cb_equilibrate(m, s->round_ratio, s->round_max_steps, &r, &steps);
+    if (rc0 == DOLINE_ENOCONV) {
+      doline_log_warn("mode dem: after the walls lost their friction the box reached only ratio %.3g in %lld steps",
+                      r, (long long)steps);
+      doline_error_clear();
+      rc0 = DOLINE_OK;
+    }
+    if (rc0)
+      return doline_error_prefix(rc0, "mode dem: frictionless walls: ");
+    if (nw > 0)
+      doline_log_info("mode dem: %d walls made frictionless (rollers, as the BEM box's sides), equilibrium again in %lld steps (ratio %.3g)",
+                      nw, (long long)steps, r);
+  }
   double rmean = 0.5 * (s->ap.rmin + s->ap.rmax);
   double x0 = s->ap.x0, x1 = s->ap.x0 + s->ap.width;
   int nbins = (int)floor((x1 - x0) / (2 * rmean));
