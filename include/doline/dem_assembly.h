@@ -94,7 +94,11 @@ typedef struct dem_assembly_params {
                            * (steepest descent) until it rests stably on two of them, a wall
                            * and one, or the floor; a packing that is stable under gravity,
                            * contact-connected, with no overlap but a contact overlap of
-                           * 1e-7 (Ra + Rb) (so the supports carry force from the first step) */
+                           * 1e-7 (Ra + Rb) (so the supports carry force from the first step).
+                           * Measured: same porosity and bulk density after settling, 3-4 x
+                           * fewer settling steps (about 4e4 from 40 m x 24 m to 220 m x 112 m
+                           * and for a 20 m x 400 m column; 7.9e4 for the 400 m x 400 m
+                           * box); a different fabric: K0 0.6 at mid-depth instead of 0.9 */
   int settle_static;      /* 1: before the dynamic settling, static solves of the elastic
                            * compression under gravity (dem_static_solve, contacts as springs,
                            * sliding contacts without shear stiffness; useful after
