@@ -209,6 +209,9 @@ int main(int argc, char **argv)
   snprintf(path, sizeof path, "%s/run.log", dir);
   char *log = slurp(path);
   CHECK(log && strstr(log, "near field |x| <= 40 m") && strstr(log, "stiffness test") && strstr(log, "done in"));
+  /* the box's three walls become rollers after the settling (run_dem_attach), before the
+   * reference: the BEM box's sides are frictionless */
+  CHECK(log && strstr(log, "mode dem: 3 walls made frictionless"));
   free(log);
   return check_report("test_run_dem");
 }
