@@ -110,6 +110,22 @@ static char *dup_s(const char *s)
   return d;
 }
 
+/* The directory part of a case file's path ("." without one; NULL path: "."), malloc'ed:
+ * where the case's relative paths refer to. */
+static char *dir_of(const char *path)
+{
+  const char *slash = path ? strrchr(path, '/') : NULL;
+  if (!slash)
+    return dup_s(".");
+  size_t n = slash == path ? 1 : (size_t)(slash - path);
+  char *d = malloc(n + 1);
+  if (d) {
+    memcpy(d, path, n);
+    d[n] = '\0';
+  }
+  return d;
+}
+
 int run_case_text(const run_request *rq, char **text, char **dir)
 {
   *text = NULL;
@@ -137,17 +153,7 @@ int run_case_text(const run_request *rq, char **text, char **dir)
     return rc;
   }
   if (dir) {
-    const char *p = rq->case_path, *slash = p ? strrchr(p, '/') : NULL;
-    char *d = NULL;
-    if (slash) {
-      size_t n = slash == p ? 1 : (size_t)(slash - p);
-      if ((d = malloc(n + 1))) {
-        memcpy(d, p, n);
-        d[n] = '\0';
-      }
-    } else {
-      d = dup_s(".");
-    }
+    char *d = dir_of(rq->case_path);
     if (!d) {
       free(t);
       return doline_error(DOLINE_ENOMEM, "out of memory");
@@ -494,17 +500,7 @@ static int load_checkpoint_case(const char *rdir, run_checkpoint *ck, doline_cas
   char *path = NULL, *text = NULL;
   if ((rc = run_model_blob_case(ck->model, ck->model_size, &path, &text)))
     return doline_error_prefix(rc, "%s: ", ck->path);
-  const char *slash = strrchr(path, '/');
-  char *cdir = NULL;
-  if (slash) {
-    size_t n = slash == path ? 1 : (size_t)(slash - path);
-    if ((cdir = malloc(n + 1))) {
-      memcpy(cdir, path, n);
-      cdir[n] = '\0';
-    }
-  } else {
-    cdir = dup_s(".");
-  }
+  char *cdir = dir_of(path);
   rc = cdir ? doline_case_parse_string_at(text, path, cdir, c) : doline_error(DOLINE_ENOMEM, "out of memory");
   if (rc)
     doline_error_prefix(rc, "%s: the case it holds: ", ck->path);

@@ -65,24 +65,33 @@ static inline int path_exists(const char *fmt, ...)
   return stat(p, &st) == 0;
 }
 
-static inline char *slurp(const char *path)
+/* A whole file, NUL-terminated (malloc'ed; NULL when it cannot be read); *size (may be NULL)
+ * gets its length, for binary files. */
+static inline char *slurp_n(const char *path, size_t *size)
 {
+  if (size)
+    *size = 0;
   FILE *f = fopen(path, "rb");
   if (!f)
     return NULL;
   fseek(f, 0, SEEK_END);
   long n = ftell(f);
   fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
+  char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
   if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
     free(s);
     s = NULL;
   }
-  if (s)
+  if (s) {
     s[n] = '\0';
+    if (size)
+      *size = (size_t)n;
+  }
   fclose(f);
   return s;
 }
+
+static inline char *slurp(const char *path) { return slurp_n(path, NULL); }
 
 /* One column of a table of an HDF5 file (NULL on error, message printed). */
 static inline double *h5_column(const char *file, const char *table, const char *col, size_t *n)

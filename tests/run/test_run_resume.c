@@ -18,9 +18,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "check.h"
 #include "doline/dem.h"
-#include "doline/io.h"
+#include "run_test.h"
 
 #define NAME "benchmark-cavity-coarse"
 
@@ -55,6 +54,41 @@ static int wait_status(pid_t pid)
   return WIFEXITED(st) ? WEXITSTATUS(st) : (WIFSIGNALED(st) ? 128 + WTERMSIG(st) : -1);
 }
 
+/* Waits (polling every 5 ms, at most timeout s) until `must_exist` (NULL: no condition)
+ * exists and the run's log holds `needle`, then kills the run with SIGKILL; a run that ended
+ * first fails the test (it was to be killed in the middle, not after the end). */
+static void kill_when_logged(pid_t pid, const char *runlog, const char *needle, const char *must_exist,
+                             double timeout)
+{
+  struct timespec t0;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  int alive = 1, st = 0;
+  for (;;) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    if ((double)(t.tv_sec - t0.tv_sec) + 1e-9 * (double)(t.tv_nsec - t0.tv_nsec) > timeout)
+      break;
+    struct stat sb;
+    if (!must_exist || stat(must_exist, &sb) == 0) {
+      char *l = slurp(runlog);
+      int go = l && strstr(l, needle);
+      free(l);
+      if (go)
+        break;
+    }
+    if (waitpid(pid, &st, WNOHANG) == pid) {
+      alive = 0;
+      break;
+    }
+    nanosleep(&(struct timespec){0, 5000000L}, NULL);
+  }
+  CHECK(alive);
+  if (alive) {
+    kill(pid, SIGKILL);
+    CHECK(wait_status(pid) == 128 + SIGKILL);
+  }
+}
+
 /* doline run --quiet --output ROOT [--set ...] CASE */
 static pid_t start_run(const char *root, const char *log)
 {
@@ -78,22 +112,6 @@ static int resume(const char *dir, const char *log)
 {
   const char *args[] = {doline, "run", "--quiet", "--resume", dir, NULL};
   return wait_status(spawn(args, log));
-}
-
-static char *slurp(const char *path, size_t *n)
-{
-  FILE *f = fopen(path, "rb");
-  if (!f)
-    return NULL;
-  fseek(f, 0, SEEK_END);
-  long len = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *b = malloc((size_t)len + 1);
-  *n = b ? fread(b, 1, (size_t)len, f) : 0;
-  if (b)
-    b[*n] = '\0';
-  fclose(f);
-  return b;
 }
 
 /* Every column of a table of two run files, bitwise, but skip (wall-clock timings, which
@@ -127,16 +145,6 @@ static int same_table(const char *fa, const char *fb, const char *table, const c
   if (rows)
     *rows = nr;
   return ok;
-}
-
-static char *attr(const char *file, const char *name)
-{
-  doline_h5 *h = NULL;
-  char *v = NULL;
-  if (doline_h5_open(file, 0, &h) == DOLINE_OK)
-    doline_h5_get_attr(h, "/", name, &v);
-  doline_h5_close(h);
-  return v;
 }
 
 static double now(void)
@@ -180,39 +188,16 @@ int main(int argc, char **argv)
   snprintf(log, sizeof log, "%s/killed.out", work);
   t0 = now();
   pid_t pid = start_run(rb, log);
-  double t_ck = -1.0;
-  int alive = 1;
   char runlog[2200];
   snprintf(runlog, sizeof runlog, "%s/run.log", db);
-  while (alive && now() - t0 < 3 * t_whole + 60) {
-    struct stat sb;
-    if (t_ck < 0 && stat(ck, &sb) == 0)
-      t_ck = now();
-    /* once the checkpoint exists and the log says the bulk properties are measured (log
-     * lines are flushed one by one): the void is being installed and equilibrated now */
-    if (t_ck >= 0) {
-      size_t n = 0;
-      char *l = slurp(runlog, &n);
-      int go = l && strstr(l, "bulk at the cavity depth");
-      free(l);
-      if (go)
-        break;
-    }
-    if (waitpid(pid, &st, WNOHANG) == pid)
-      alive = 0;
-    nanosleep(&(struct timespec){0, 5000000L}, NULL);
-  }
-  CHECK(alive); /* killed in the middle, not after the end */
-  if (alive) {
-    kill(pid, SIGKILL);
-    st = wait_status(pid);
-    CHECK(st == 128 + SIGKILL);
-  }
-  printf("killed at %.1f s (checkpoint after %.1f s)\n", now() - t0, t_ck - t0);
+  /* once the checkpoint exists and the log says the bulk properties are measured (log lines
+   * are flushed one by one): the void is being installed and equilibrated now */
+  kill_when_logged(pid, runlog, "bulk at the cavity depth", ck, 3 * t_whole + 60);
+  printf("killed at %.1f s\n", now() - t0);
   char rbf[2200], raf[2200];
   snprintf(raf, sizeof raf, "%s/run.h5", da);
   snprintf(rbf, sizeof rbf, "%s/run.h5", db);
-  char *s0 = attr(rbf, "status");
+  char *s0 = h5_attr(rbf, "status");
   CHECK(!s0 || strcmp(s0, "ok")); /* the killed run had not finished */
   free(s0);
 
@@ -227,7 +212,7 @@ int main(int argc, char **argv)
   CHECK(same_table(raf, rbf, "/profile", NULL, &nprof) && nprof > 20);
   CHECK(same_table(raf, rbf, "/assembly", "seconds", NULL));
   printf("resumed = uninterrupted: /results, /profile (%zu points), /assembly (but its wall time) bitwise\n", nprof);
-  char *sb = attr(rbf, "status"), *rf = attr(rbf, "resumed_from");
+  char *sb = h5_attr(rbf, "status"), *rf = h5_attr(rbf, "resumed_from");
   CHECK(sb && !strcmp(sb, "ok"));
   CHECK(rf && strstr(rf, "checkpoint.ck") && strstr(rf, "stage assembly"));
   free(sb);
@@ -236,12 +221,12 @@ int main(int argc, char **argv)
   char pa[2200], pb[2200];
   snprintf(pa, sizeof pa, "%s/profile.csv", da);
   snprintf(pb, sizeof pb, "%s/profile.csv", db);
-  char *ca = slurp(pa, &na), *cb = slurp(pb, &nb);
+  char *ca = slurp_n(pa, &na), *cb = slurp_n(pb, &nb);
   CHECK(ca && cb && na == nb && !memcmp(ca, cb, na));
   free(ca);
   free(cb);
   snprintf(pa, sizeof pa, "%s/run.log", db);
-  char *lg = slurp(pa, &na);
+  char *lg = slurp_n(pa, &na);
   CHECK(lg && strstr(lg, "resuming from ") && strstr(lg, "generating the DEM box")); /* both runs' lines */
   free(lg);
 
@@ -271,24 +256,24 @@ int main(int argc, char **argv)
     doline_ckpt_destroy(f);
   }
   size_t nck = 0;
-  char *before = slurp(ck, &nck);
+  char *before = slurp_n(ck, &nck);
   snprintf(log, sizeof log, "%s/blowup.out", work);
   st = resume(db, log);
   CHECK(st == 1);
-  char *out = slurp(log, &na);
+  char *out = slurp_n(log, &na);
   CHECK(out && strstr(out, "blow-up at step") && strstr(out, "particle ID"));
   printf("blow-up: %s", out ? out : "(none)\n");
   free(out);
   snprintf(pa, sizeof pa, "%s/run.log", db);
-  lg = slurp(pa, &na);
+  lg = slurp_n(pa, &na);
   CHECK(lg && strstr(lg, "run failed: ") && strstr(lg, "blow-up at step"));
   free(lg);
-  char *sf = attr(rbf, "status"), *msg = attr(rbf, "message");
+  char *sf = h5_attr(rbf, "status"), *msg = h5_attr(rbf, "message");
   CHECK(sf && !strcmp(sf, "failed") && msg && strstr(msg, "blow-up at step") && strstr(msg, "position ("));
   free(sf);
   free(msg);
   size_t nck2 = 0;
-  char *after = slurp(ck, &nck2);
+  char *after = slurp_n(ck, &nck2);
   CHECK(before && after && nck == nck2 && !memcmp(before, after, nck)); /* the checkpoint stays */
   free(before);
   free(after);
@@ -325,24 +310,7 @@ int main(int argc, char **argv)
         continue;
       }
       snprintf(runlog, sizeof runlog, "%s/run.log", gdb);
-      alive = 1;
-      t0 = now();
-      while (alive && now() - t0 < 600) {
-        size_t nl = 0;
-        char *l = slurp(runlog, &nl);
-        int go = l && strstr(l, "checkpoint after round 2 ");
-        free(l);
-        if (go)
-          break;
-        if (waitpid(pid, &st, WNOHANG) == pid)
-          alive = 0;
-        nanosleep(&(struct timespec){0, 5000000L}, NULL);
-      }
-      CHECK(alive);
-      if (alive) {
-        kill(pid, SIGKILL);
-        CHECK(wait_status(pid) == 128 + SIGKILL);
-      }
+      kill_when_logged(pid, runlog, "checkpoint after round 2 ", NULL, 600);
     }
     snprintf(raf, sizeof raf, "%s/run.h5", gda);
     snprintf(rbf, sizeof rbf, "%s/run.h5", gdb);
@@ -381,7 +349,7 @@ int main(int argc, char **argv)
           doline_h5_exists(b, "/snapshots/000004") == 1 && doline_h5_exists(b, "/snapshots/000006") == 1);
     doline_h5_close(a);
     doline_h5_close(b);
-    char *gf = attr(rbf, "resumed_from");
+    char *gf = h5_attr(rbf, "resumed_from");
     CHECK(gf && strstr(gf, "stage growth, round "));
     printf("growth resumed from %s: /rounds (6 rows but the wall time), /profiles, /stages, /growth, /results bitwise\n",
            gf ? gf : "?");
@@ -394,7 +362,7 @@ int main(int argc, char **argv)
   snprintf(log, sizeof log, "%s/nothing.out", work);
   st = resume(pa, log);
   CHECK(st == 2);
-  out = slurp(log, &na);
+  out = slurp_n(log, &na);
   CHECK(out && strstr(out, "no usable checkpoint in ") && strstr(out, "checkpoint.prev.ck"));
   printf("nothing to resume: %s", out ? out : "(none)\n");
   free(out);
