@@ -170,33 +170,31 @@ int run_dem_attach(run_model *m, doline_h5 *h5)
    * bench/RESULTS.md, "Full-DEM benchmark"). */
   {
     dem_wall w;
-    int nw = 0, nrough = 0, rc0 = DOLINE_OK;
-    for (int k = 0; dem_wall_get(m->sim, k, &w) == DOLINE_OK; k++, nw++)
+    int nw = 0, nrough = 0;
+    for (; dem_wall_get(m->sim, nw, &w) == DOLINE_OK; nw++)
       nrough += w.friction != 0.0;
     doline_error_clear();
     /* already frictionless (a sim resumed after its rounds began): nothing to do, so that the
      * resumed state is the checkpoint's */
-    for (int k = 0; nrough && rc0 == DOLINE_OK && k < nw; k++)
-      rc0 = dem_wall_set_friction(m->sim, k, 0.0);
-    if (rc0)
-      return rc0;
-    if (nrough == 0)
-      nw = 0;
-    double r = NAN;
-    int64_t steps = 0;
-    if (nw > 0)
-      rc0 = dem_cb_equilibrate(m, s->round_ratio, s->round_max_steps, &r, &steps);
-    if (rc0 == DOLINE_ENOCONV) {
-      doline_log_warn("mode dem: after the walls lost their friction the box reached only ratio %.3g in %lld steps",
-                      r, (long long)steps);
-      doline_error_clear();
-      rc0 = DOLINE_OK;
-    }
-    if (rc0)
-      return doline_error_prefix(rc0, "mode dem: frictionless walls: ");
-    if (nw > 0)
+    if (nrough > 0) {
+      int rc0 = DOLINE_OK;
+      for (int k = 0; rc0 == DOLINE_OK && k < nw; k++)
+        rc0 = dem_wall_set_friction(m->sim, k, 0.0);
+      double r = NAN;
+      int64_t steps = 0;
+      if (!rc0)
+        rc0 = dem_cb_equilibrate(m, s->round_ratio, s->round_max_steps, &r, &steps);
+      if (rc0 == DOLINE_ENOCONV) {
+        doline_log_warn("mode dem: after the walls lost their friction the box reached only ratio %.3g in %lld steps",
+                        r, (long long)steps);
+        doline_error_clear();
+        rc0 = DOLINE_OK;
+      }
+      if (rc0)
+        return doline_error_prefix(rc0, "mode dem: frictionless walls: ");
       doline_log_info("mode dem: %d walls made frictionless (rollers, as the BEM box's sides), equilibrium again in %lld steps (ratio %.3g)",
                       nw, (long long)steps, r);
+    }
   }
   double rmean = 0.5 * (s->ap.rmin + s->ap.rmax);
   double x0 = s->ap.x0, x1 = s->ap.x0 + s->ap.width;
@@ -229,21 +227,16 @@ int run_dem_attach(run_model *m, doline_h5 *h5)
 
 void run_dem_describe(const run_setup *s, char *buf, size_t size)
 {
+  char shape[96];
+  if (s->circle)
+    snprintf(shape, sizeof shape, "circle r = %g m", s->void_radius);
+  else /* growth: a half-ellipse of linear eccentricity e, no radius */
+    snprintf(shape, sizeof shape, "half-ellipse e = %g m, A0 = %g m^2", s->eccentricity, s->area0);
   snprintf(buf, size,
-           "%s: DEM box %g m x %g m%s, %d layer%s, %d material%s, radii %g-%g m, seed %lld, solver %s; void %s %s r = %g m at x = %g m, %g m deep; profile every %g m",
+           "%s: DEM box %g m x %g m%s, %d layer%s, %d material%s, radii %g-%g m, seed %lld, solver %s; void %s %s at x = %g m, %g m deep; profile every %g m",
            s->hybrid ? "hybrid" : "dem", s->ap.width, s->ap.height, s->hybrid ? " (the patch)" : "", s->nlayers,
            s->nlayers > 1 ? "s" : "", s->nmat, s->nmat > 1 ? "s" : "", s->ap.rmin, s->ap.rmax, s->seed,
-           dem_solver_name(s->solver), s->method, s->circle ? "circle" : "half-ellipse", s->circle ? s->void_radius : NAN,
-           s->void_x, s->void_depth, s->profile_spacing);
-  if (!s->circle) { /* growth: a half-ellipse of linear eccentricity e, no radius */
-    char *r = strstr(buf, " r = ");
-    if (r) {
-      char rest[512];
-      const char *at = strstr(r, " at x = ");
-      snprintf(rest, sizeof rest, " e = %g m, A0 = %g m^2%s", s->eccentricity, s->area0, at ? at : "");
-      snprintf(r, size - (size_t)(r - buf), "%s", rest);
-    }
-  }
+           dem_solver_name(s->solver), s->method, shape, s->void_x, s->void_depth, s->profile_spacing);
 }
 
 static int write_assembly(doline_h5 *h5, const run_model *m)
