@@ -9,44 +9,7 @@
 
 #include "doline/coupling.h"
 #include "doline/io.h"
-
-/* BLAS (OpenBLAS, Fortran interface). */
-void dgemv_(const char *trans, const int *m, const int *n, const double *alpha, const double *a,
-            const int *lda, const double *x, const int *incx, const double *beta, double *y,
-            const int *incy);
-
-struct cpl_hybrid {
-  dem_sim *sim;
-  cpl_farfield *ff;
-  cpl_hybrid_params par;
-  const double *K;   /* n x n, symmetric */
-  int n;             /* interface dofs */
-  size_t m;          /* interface nodes */
-  const double *poly;
-  const int *order;
-  size_t n_all;      /* particles at the switch (the transfer's candidate array) */
-  cpl_transfer *tr;
-  size_t n_band;
-  const size_t *band;  /* band -> candidate index */
-  int *band_ids;
-  double *band_x0;     /* 2 per band particle: position at the switch */
-  double *band_mass;
-  double *fw;          /* 3 per band particle: wall force and moment at the switch, N, N m */
-  double *fw_tan;      /* 3 per band particle: its tangential part and the moment */
-  double *ubuf, *fbuf; /* 2 n_all */
-  double *upoly, *fpoly, *uop, *fop; /* 2 m each */
-  double *tx, *ty;     /* n_band scratch */
-  size_t n_surf;
-  int *surf_ids;
-  double *surf_x0;     /* 2 per surface particle: position at the profile reference */
-  double *uI_ref;      /* n: interface displacement at the profile reference (NULL: the switch) */
-  double dt_dem, dt, kff_max, kdiag_max;
-  double wall_force[3][2], f0_res[3][2], wall_mismatch;
-  int64_t steps;
-  int nbreak_seen, band_breaks, strain_events, strain_over;
-  double strain_max, t_force, t_dem;
-  int max_interval;
-};
+#include "hybrid_int.h"
 
 static double now(void)
 {
@@ -75,6 +38,8 @@ void cpl_hybrid_destroy(cpl_hybrid *h)
   if (!h)
     return;
   cpl_transfer_destroy(h->tr);
+  free(h->cand_ids);
+  free(h->cand_xy);
   free(h->band_ids);
   free(h->band_x0);
   free(h->band_mass);
@@ -482,22 +447,13 @@ static int remove_walls(cpl_hybrid *h)
   return rc;
 }
 
-int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p, cpl_hybrid **out)
+cpl_hybrid *cpl_hybrid_alloc(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p)
 {
-  if (!sim || !ff || !p || !out)
-    return doline_error(DOLINE_EINVAL, "cpl_hybrid_create: NULL argument");
-  *out = NULL;
-  if (!(p->band_width > 0) || p->update_interval < 1 || !(p->dt_safety > 0 && p->dt_safety <= 1) ||
-      !(p->band_strain_limit > 0))
-    return doline_error(DOLINE_ERANGE, "cpl_hybrid_create: band_width %g m > 0, update_interval %d >= 1, dt_safety "
-                        "%g in (0, 1] and band_strain_limit %g > 0 required",
-                        p->band_width, p->update_interval, p->dt_safety, p->band_strain_limit);
-  if (dem_density_scaling(sim))
-    return doline_error(DOLINE_EUNSUP, "cpl_hybrid_create: density scaling is not supported (the far-field "
-                        "stiffness is not in the scaled masses)");
   cpl_hybrid *h = calloc(1, sizeof *h);
-  if (!h)
-    return doline_error(DOLINE_ENOMEM, "cpl_hybrid_create: no memory");
+  if (!h) {
+    doline_error(DOLINE_ENOMEM, "hybrid: no memory");
+    return NULL;
+  }
   h->sim = sim;
   h->ff = ff;
   h->par = *p;
@@ -507,27 +463,15 @@ int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p
   h->m = cpl_farfield_node_count(ff);
   h->poly = cpl_farfield_polyline(ff);
   h->order = cpl_farfield_polyline_order(ff);
-  int np = dem_particle_count(sim), rc = DOLINE_OK;
-  h->n_all = (size_t)np;
-  int *ids = malloc((size_t)(np ? np : 1) * sizeof *ids);
-  double *xy = malloc(2 * (size_t)(np ? np : 1) * sizeof *xy), *tmp = malloc((size_t)(np ? np : 1) * sizeof *tmp);
-  double *rad = malloc((size_t)(np ? np : 1) * sizeof *rad);
-  int *idx_of_id = NULL;
-  if (!ids || !xy || !tmp || !rad) {
-    rc = doline_error(DOLINE_ENOMEM, "cpl_hybrid_create: no memory");
-    goto done;
-  }
-  if ((rc = dem_particle_ids(sim, ids)) || (rc = dem_get_field(sim, DEM_X, np, NULL, tmp)))
-    goto done;
-  for (int i = 0; i < np; i++)
-    xy[2 * i] = tmp[i];
-  if ((rc = dem_get_field(sim, DEM_Y, np, NULL, tmp)) || (rc = dem_get_field(sim, DEM_RADIUS, np, NULL, rad)))
-    goto done;
-  for (int i = 0; i < np; i++)
-    xy[2 * i + 1] = tmp[i];
-  cpl_transfer_params tp = {p->band_width, p->support_radius};
-  if ((rc = cpl_transfer_create(h->poly, h->m, xy, h->n_all, &tp, &h->tr)))
-    goto done;
+  return h;
+}
+
+int cpl_hybrid_setup_band(cpl_hybrid *h)
+{
+  cpl_transfer_params tp = {h->par.band_width, h->par.support_radius};
+  int rc = cpl_transfer_create(h->poly, h->m, h->cand_xy, h->n_all, &tp, &h->tr);
+  if (rc)
+    return rc;
   h->n_band = cpl_transfer_band_count(h->tr);
   h->band = cpl_transfer_band_indices(h->tr);
   size_t nb = h->n_band ? h->n_band : 1, m2 = 2 * h->m;
@@ -544,30 +488,72 @@ int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p
   h->fop = calloc(m2, sizeof(double));
   h->tx = malloc(nb * sizeof(double));
   h->ty = malloc(nb * sizeof(double));
+  if (!h->band_ids || !h->band_x0 || !h->band_mass || !h->fw || !h->fw_tan || !h->ubuf || !h->fbuf || !h->upoly ||
+      !h->fpoly || !h->uop || !h->fop || !h->tx || !h->ty)
+    return doline_error(DOLINE_ENOMEM, "hybrid: no memory for %zu band particles", h->n_band);
+  for (size_t b = 0; b < h->n_band; b++) {
+    size_t i = h->band[b];
+    h->band_ids[b] = h->cand_ids[i];
+    h->band_x0[2 * b] = h->cand_xy[2 * i];
+    h->band_x0[2 * b + 1] = h->cand_xy[2 * i + 1];
+  }
+  rc = dem_get_field(h->sim, DEM_MASS, (int)h->n_band, h->band_ids, h->band_mass);
+  return rc ? doline_error_prefix(rc, "hybrid: band particles: ") : DOLINE_OK;
+}
+
+int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p, cpl_hybrid **out)
+{
+  if (!sim || !ff || !p || !out)
+    return doline_error(DOLINE_EINVAL, "cpl_hybrid_create: NULL argument");
+  *out = NULL;
+  if (!(p->band_width > 0) || p->update_interval < 1 || !(p->dt_safety > 0 && p->dt_safety <= 1) ||
+      !(p->band_strain_limit > 0))
+    return doline_error(DOLINE_ERANGE, "cpl_hybrid_create: band_width %g m > 0, update_interval %d >= 1, dt_safety "
+                        "%g in (0, 1] and band_strain_limit %g > 0 required",
+                        p->band_width, p->update_interval, p->dt_safety, p->band_strain_limit);
+  if (dem_density_scaling(sim))
+    return doline_error(DOLINE_EUNSUP, "cpl_hybrid_create: density scaling is not supported (the far-field "
+                        "stiffness is not in the scaled masses)");
+  cpl_hybrid *h = cpl_hybrid_alloc(sim, ff, p);
+  if (!h)
+    return doline_error_prefix(DOLINE_ENOMEM, "cpl_hybrid_create: ");
+  int np = dem_particle_count(sim), rc = DOLINE_OK;
+  size_t n1 = (size_t)(np ? np : 1);
+  h->n_all = (size_t)np;
+  h->cand_ids = malloc(n1 * sizeof *h->cand_ids);
+  h->cand_xy = malloc(2 * n1 * sizeof *h->cand_xy);
+  double *tmp = malloc(n1 * sizeof *tmp), *rad = malloc(n1 * sizeof *rad);
+  int *idx_of_id = NULL;
+  if (!h->cand_ids || !h->cand_xy || !tmp || !rad) {
+    rc = doline_error(DOLINE_ENOMEM, "cpl_hybrid_create: no memory");
+    goto done;
+  }
+  if ((rc = dem_particle_ids(sim, h->cand_ids)) || (rc = dem_get_field(sim, DEM_X, np, NULL, tmp)))
+    goto done;
+  for (int i = 0; i < np; i++)
+    h->cand_xy[2 * i] = tmp[i];
+  if ((rc = dem_get_field(sim, DEM_Y, np, NULL, tmp)) || (rc = dem_get_field(sim, DEM_RADIUS, np, NULL, rad)))
+    goto done;
+  for (int i = 0; i < np; i++)
+    h->cand_xy[2 * i + 1] = tmp[i];
+  if ((rc = cpl_hybrid_setup_band(h)))
+    goto done;
   int max_id = 0;
   for (int i = 0; i < np; i++)
-    max_id = ids[i] + 1 > max_id ? ids[i] + 1 : max_id;
+    max_id = h->cand_ids[i] + 1 > max_id ? h->cand_ids[i] + 1 : max_id;
   idx_of_id = malloc((size_t)(max_id ? max_id : 1) * sizeof *idx_of_id);
-  if (!h->band_ids || !h->band_x0 || !h->band_mass || !h->fw || !h->fw_tan || !h->ubuf || !h->fbuf || !h->upoly ||
-      !h->fpoly || !h->uop || !h->fop || !h->tx || !h->ty || !idx_of_id) {
-    rc = doline_error(DOLINE_ENOMEM, "cpl_hybrid_create: no memory for %zu band particles", h->n_band);
+  if (!idx_of_id) {
+    rc = doline_error(DOLINE_ENOMEM, "cpl_hybrid_create: no memory for %d particle IDs", max_id);
     goto done;
   }
   for (int i = 0; i < max_id; i++)
     idx_of_id[i] = -1;
-  for (size_t b = 0; b < h->n_band; b++) {
-    size_t i = h->band[b];
-    h->band_ids[b] = ids[i];
-    idx_of_id[ids[i]] = (int)b;
-    h->band_x0[2 * b] = xy[2 * i];
-    h->band_x0[2 * b + 1] = xy[2 * i + 1];
-  }
-  if ((rc = dem_get_field(sim, DEM_MASS, (int)h->n_band, h->band_ids, h->band_mass)))
-    goto done;
+  for (size_t b = 0; b < h->n_band; b++)
+    idx_of_id[h->band_ids[b]] = (int)b;
   if ((rc = record_wall_forces(h, idx_of_id, max_id)))
     goto done;
   f0_resultants(h);
-  if ((rc = pick_surface(h, ids, xy, rad)))
+  if ((rc = pick_surface(h, h->cand_ids, h->cand_xy, rad)))
     goto done;
   if ((rc = compute_kff(h)) || (rc = cpl_hybrid_update_timestep(h)))
     goto done;
@@ -581,8 +567,6 @@ int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p
     rc = check_interval(h, 0);
   h->nbreak_seen = dem_breaks_count(sim);
 done:
-  free(ids);
-  free(xy);
   free(tmp);
   free(rad);
   free(idx_of_id);

@@ -302,6 +302,7 @@ int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quie
   if (!rc && !ck)
     rc = checkpoint_assembly(&m, dir);
   if (!rc) {
+    m.resume_rounds = ck && !strcmp(ck->stage, "growth");
     doline_progress_field(pg, "stage", "attach");
     rc = s->hybrid ? run_hybrid_attach(&m, h5) : run_dem_attach(&m, h5);
   }

@@ -383,9 +383,8 @@ static int write_row(growth_ctx *g, const double *row)
 }
 
 /* A checkpoint after round st->round (stage "growth"): the model (case text, assembly
- * report, surface height), the sim, the surface reference and the round loop's state. Only
- * for models with pack_reference: mode hybrid's coupling state (interface reference, wall
- * forces) is not in a checkpoint yet, so a resumed hybrid run starts from the assembly. */
+ * report, surface height), the sim, the surface reference (mode hybrid: with the whole
+ * coupling state) and the round loop's state. Only for models with pack_reference. */
 static int checkpoint_round(growth_ctx *g)
 {
   double t0 = run_now();
@@ -945,7 +944,7 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
   }
   double last_ck = run_now();
   if (!m->pack_reference && s->checkpoint_rounds > 0)
-    doline_log_info("growth: mode %s writes no checkpoints in the rounds (the coupling's state is not in a checkpoint yet); a resumed run starts again from the assembly",
+    doline_log_info("growth: mode %s writes no checkpoints in the rounds; a resumed run starts again from the assembly",
                     s->hybrid ? "hybrid" : "dem");
   doline_log_info("growth: zone at depth %g m (flat side y = %.3f m, x = %g m), e = %g m, A0 = %g m^2, f(i) = %s; "
                   "stop at %g m^3 / %d rounds / %d rounds after the onset; T cover %g m; %d markers",

@@ -14,6 +14,8 @@
 
 /* Solve ratio the patch reaches in its walls before the switch (see run_hybrid_attach). */
 #define SWITCH_RATIO 1e-8
+/* Coupled steps of the equilibrium check after the switch (see run_hybrid_attach). */
+#define SWITCH_CHECK_STEPS 8000
 
 /* What a stop by the guard tells the user. */
 #define STOP_TEXT                                                                                   \
@@ -28,6 +30,12 @@ typedef struct hybrid_ctx {
   double edge_jump[2];    /* m: |DEM - BEM| at the patch edge of the last profile (ux, uy) */
   double edge_rel;        /* edge jump of uy / peak |uy| of the last profile (-) */
   int warned;             /* the guard's warning has been written to /hybrid */
+  char warning[512];      /* the text of the run file's root "warning" attribute, once written */
+  /* what the switch did (/hybrid switch_* attributes; kept for a resumed run's new run file) */
+  struct {
+    double motion, ratio_before, ratio_after, target, imbalance[2], weight;
+    int64_t settle_steps;
+  } sw;
 } hybrid_ctx;
 
 static int set_num(doline_h5 *h5, const char *name, const char *fmt, double v)
@@ -97,8 +105,10 @@ static int write_info(const run_model *m, hybrid_ctx *c)
              "%.3g, limit %.3g): the far field is linear elastic, the DEM patch may be too small",
              in.band_breaks, in.strain_events, in.band_strain_max, m->s->band_strain_limit);
     rc = doline_h5_set_attr(h, "/hybrid", "guard", buf);
-    if (!rc && !c->warned)
+    if (!rc && !c->warned) {
       rc = doline_h5_set_attr(h, "/", "warning", buf);
+      snprintf(c->warning, sizeof c->warning, "%s", buf);
+    }
     c->warned = 1;
   } else if (!rc && !c->warned) {
     rc = doline_h5_set_attr(h, "/hybrid", "guard", "ok: no bond break in the interface band, band strain below the limit");
@@ -108,9 +118,19 @@ static int write_info(const run_model *m, hybrid_ctx *c)
   return rc ? doline_error_prefix(rc, "hybrid: run file: ") : DOLINE_OK;
 }
 
+/* A resumed run's callbacks before restore_reference brought the coupling back. */
+static int no_coupling(const hybrid_ctx *c)
+{
+  return c->hy ? DOLINE_OK
+               : doline_error(DOLINE_EINVAL, "hybrid: the coupling of the resumed rounds is not restored yet "
+                              "(restore_reference first)");
+}
+
 /* Every band particle must still exist: a void reaching the band cuts the coupling. */
 static int band_intact(hybrid_ctx *c)
 {
+  if (no_coupling(c))
+    return DOLINE_EINVAL;
   size_t n = cpl_farfield_size(c->ff);
   double *u = malloc((n ? n : 1) * sizeof *u);
   if (!u)
@@ -128,6 +148,8 @@ static int band_intact(hybrid_ctx *c)
 static int hy_equilibrate(run_model *m, double target, int64_t max_steps, double *ratio, int64_t *steps)
 {
   hybrid_ctx *c = m->ctx;
+  if (no_coupling(c))
+    return DOLINE_EINVAL;
   cpl_hybrid_info a, b;
   cpl_hybrid_get_info(c->hy, &a);
   double r = 0.0;
@@ -163,7 +185,9 @@ static int hy_surface(run_model *m, const double *x, size_t n, double *u)
 {
   hybrid_ctx *c = m->ctx;
   double jump[2] = {0, 0};
-  int rc = cpl_hybrid_profile(c->hy, x, n, c->window, u, jump);
+  int rc = no_coupling(c);
+  if (!rc)
+    rc = cpl_hybrid_profile(c->hy, x, n, c->window, u, jump);
   if (rc)
     return rc;
   double peak = 0.0;
@@ -178,7 +202,7 @@ static int hy_surface(run_model *m, const double *x, size_t n, double *u)
 static int hy_reset_reference(run_model *m)
 {
   hybrid_ctx *c = m->ctx;
-  return cpl_hybrid_profile_reset(c->hy);
+  return no_coupling(c) ? DOLINE_EINVAL : cpl_hybrid_profile_reset(c->hy);
 }
 
 static void hy_detach(run_model *m)
@@ -190,6 +214,140 @@ static void hy_detach(run_model *m)
   cpl_farfield_destroy(c->ff);
   free(c);
   m->ctx = NULL;
+}
+
+/* /hybrid switch_* attributes: what the switch did (c->sw). */
+static int write_switch(hybrid_ctx *c)
+{
+  doline_h5 *h5 = c->h5;
+  if (!h5)
+    return DOLINE_OK;
+  int rc = set_num(h5, "switch_surface_motion", "%.4g", c->sw.motion);
+  if (!rc)
+    rc = set_num(h5, "switch_ratio_before", "%.4g", c->sw.ratio_before);
+  if (!rc)
+    rc = set_num(h5, "switch_ratio_after", "%.4g", c->sw.ratio_after);
+  if (!rc)
+    rc = set_num(h5, "switch_check_steps", "%.0f", (double)SWITCH_CHECK_STEPS);
+  if (!rc)
+    rc = set_num(h5, "switch_ratio_target", "%.4g", c->sw.target);
+  if (!rc)
+    rc = set_num(h5, "switch_settle_steps", "%.0f", (double)c->sw.settle_steps);
+  if (!rc)
+    rc = set_num(h5, "switch_force_imbalance_x", "%.4g", c->sw.imbalance[0]);
+  if (!rc)
+    rc = set_num(h5, "switch_force_imbalance_y", "%.4g", c->sw.imbalance[1]);
+  if (!rc)
+    rc = set_num(h5, "patch_weight", "%.6g", c->sw.weight);
+  return rc ? doline_error_prefix(rc, "hybrid: run file: ") : DOLINE_OK;
+}
+
+/* The checkpoint blob of the rounds (run_model.h pack_reference): this file's own state (the
+ * last profile's edge jump, the guard's warning, the switch record), then the coupling's
+ * (cpl_hybrid_pack: the profile reference and everything the coupled forces depend on). */
+static const char CTX_TAG[8] = {'D', 'L', 'H', 'Y', 'C', 'T', 'X', '1'};
+enum { CTX_NUM = 10, CTX_SIZE = 8 + CTX_NUM * 8 + 2 * 4 + 8 + 512 };
+
+/* The ctx's numbers in the blob's order. */
+static void ctx_numbers(hybrid_ctx *c, double **d)
+{
+  double *v[CTX_NUM] = {&c->edge_jump[0],     &c->edge_jump[1], &c->edge_rel,   &c->sw.motion,
+                        &c->sw.ratio_before,  &c->sw.ratio_after, &c->sw.target, &c->sw.weight,
+                        &c->sw.imbalance[0], &c->sw.imbalance[1]};
+  memcpy(d, v, sizeof v);
+}
+
+static int hy_pack_ref(run_model *m, void **blob, size_t *size)
+{
+  hybrid_ctx *c = m->ctx;
+  void *hb = NULL;
+  size_t nh = 0;
+  int rc = no_coupling(c);
+  if (!rc)
+    rc = cpl_hybrid_pack(c->hy, &hb, &nh);
+  if (rc)
+    return rc;
+  unsigned char *p = malloc(CTX_SIZE + nh), *q = p;
+  if (!p) {
+    free(hb);
+    return doline_error(DOLINE_ENOMEM, "hybrid: no memory for the checkpoint");
+  }
+  double *d[CTX_NUM];
+  ctx_numbers(c, d);
+  int32_t iv[2] = {c->warned, 0};
+  int64_t steps = c->sw.settle_steps;
+  memcpy(q, CTX_TAG, 8), q += 8;
+  for (int k = 0; k < CTX_NUM; k++)
+    memcpy(q, d[k], 8), q += 8;
+  memcpy(q, iv, sizeof iv), q += sizeof iv;
+  memcpy(q, &steps, 8), q += 8;
+  memcpy(q, c->warning, 512), q += 512;
+  memcpy(q, hb, nh);
+  free(hb);
+  *blob = p;
+  *size = CTX_SIZE + nh;
+  return DOLINE_OK;
+}
+
+/* Back from hy_pack_ref's blob, on the sim of the same checkpoint: the coupling restored (no
+ * switch), the run file's /hybrid attributes and root warning written again as they were. */
+static int hy_restore_ref(run_model *m, const void *blob, size_t size)
+{
+  hybrid_ctx *c = m->ctx;
+  const unsigned char *q = blob;
+  if (size < CTX_SIZE || memcmp(q, CTX_TAG, 8))
+    return doline_error(DOLINE_ECORRUPT, "hybrid reference: %zu bytes that are not a hybrid run's state", size);
+  cpl_hybrid *hy = NULL;
+  int rc = cpl_hybrid_restore(m->sim, c->ff, q + CTX_SIZE, size - CTX_SIZE, &hy);
+  if (rc)
+    return rc;
+  cpl_hybrid_destroy(c->hy);
+  c->hy = hy;
+  double *d[CTX_NUM];
+  ctx_numbers(c, d);
+  q += 8;
+  for (int k = 0; k < CTX_NUM; k++)
+    memcpy(d[k], q, 8), q += 8;
+  int32_t iv[2];
+  int64_t steps;
+  memcpy(iv, q, sizeof iv), q += sizeof iv;
+  memcpy(&steps, q, 8), q += 8;
+  memcpy(c->warning, q, 512);
+  c->warning[511] = '\0';
+  c->warned = iv[0] != 0;
+  c->sw.settle_steps = steps;
+  rc = write_info(m, c); /* creates /hybrid */
+  if (!rc)
+    rc = write_switch(c);
+  if (!rc && c->warned && c->warning[0] && c->h5)
+    rc = doline_h5_set_attr(c->h5, "/", "warning", c->warning);
+  return rc;
+}
+
+static void set_callbacks(run_model *m, hybrid_ctx *c)
+{
+  m->ctx = c;
+  m->detach = hy_detach;
+  m->equilibrate = hy_equilibrate;
+  m->changed = hy_changed;
+  m->surface = hy_surface;
+  m->reset_reference = hy_reset_reference;
+  m->pack_reference = hy_pack_ref;
+  m->restore_reference = hy_restore_ref;
+  m->x_min = -m->s->width / 2;
+  m->x_max = m->s->width / 2;
+}
+
+static void unset_callbacks(run_model *m)
+{
+  hy_detach(m);
+  m->detach = NULL;
+  m->equilibrate = NULL;
+  m->changed = NULL;
+  m->surface = NULL;
+  m->reset_reference = NULL;
+  m->pack_reference = NULL;
+  m->restore_reference = NULL;
 }
 
 /* The far field's ground: the [domain] box, the patch cut out, the case's layers. */
@@ -262,6 +420,22 @@ int run_hybrid_attach(run_model *m, doline_h5 *h5)
    * RESULTS.md "Hybrid"), so the patch is cycled in its walls to SWITCH_RATIO first (3 700-5 700
    * steps from 1e-6 for the benchmark patch, about 4 % of its settling). The net force the walls exert
    * besides the weight at the switch is written to /hybrid (switch_force_imbalance_*). */
+  if (m->resume_rounds) {
+    /* the sim is a checkpoint's from the rounds: switched long ago; the far field is built
+     * again (deterministic) and restore_reference brings the coupling back */
+    bem_ground gd;
+    int rc = farfield_ground(s, &gd);
+    if (!rc)
+      rc = cpl_farfield_create(&gd, &c->ff);
+    if (rc) {
+      free(c);
+      return doline_error_prefix(rc, "hybrid: far field: ");
+    }
+    doline_log_info("hybrid: far field built again for the resumed rounds (%zu interface nodes, %.3f s)",
+                    cpl_farfield_node_count(c->ff), cpl_farfield_build_time(c->ff));
+    set_callbacks(m, c);
+    return DOLINE_OK;
+  }
   const double switch_target = fmin(s->settle_ratio, SWITCH_RATIO);
   double rw = 0.0;
   int64_t step0 = dem_step(m->sim);
@@ -341,7 +515,6 @@ int run_hybrid_attach(run_model *m, doline_h5 *h5)
    * check lasts about two periods of the benchmark patch's slowest vertical mode (4 H / c with
    * c = sqrt(E / rho) of the far field: 60 m, ~4300 steps): a patch switched at ratio 1e-6 had
    * moved 2.2e-6 m after 4000 steps and 2.6e-6 m after 8000 (its largest; 2.4e-6 m at 16 000). */
-  enum { SWITCH_CHECK_STEPS = 8000 };
   size_t ns = 201;
   double *xs = malloc(ns * sizeof *xs), *us = malloc(2 * ns * sizeof *us);
   if (!xs || !us)
@@ -377,40 +550,19 @@ int run_hybrid_attach(run_model *m, doline_h5 *h5)
     free(c);
     return doline_error_prefix(rc, "hybrid: after the switch: ");
   }
-  m->ctx = c;
-  m->detach = hy_detach;
-  m->equilibrate = hy_equilibrate;
-  m->changed = hy_changed;
-  m->surface = hy_surface;
-  m->reset_reference = hy_reset_reference;
-  m->x_min = -s->width / 2;
-  m->x_max = s->width / 2;
+  c->sw.motion = motion;
+  c->sw.ratio_before = r0;
+  c->sw.ratio_after = r1;
+  c->sw.target = switch_target;
+  c->sw.settle_steps = switch_settle_steps;
+  c->sw.imbalance[0] = imb[0];
+  c->sw.imbalance[1] = imb[1];
+  c->sw.weight = weight;
+  set_callbacks(m, c);
   rc = write_info(m, c);
-  if (!rc && h5)
-    rc = set_num(h5, "switch_surface_motion", "%.4g", motion);
-  if (!rc && h5)
-    rc = set_num(h5, "switch_ratio_before", "%.4g", r0);
-  if (!rc && h5)
-    rc = set_num(h5, "switch_ratio_after", "%.4g", r1);
-  if (!rc && h5)
-    rc = set_num(h5, "switch_check_steps", "%.0f", (double)SWITCH_CHECK_STEPS);
-  if (!rc && h5)
-    rc = set_num(h5, "switch_ratio_target", "%.4g", switch_target);
-  if (!rc && h5)
-    rc = set_num(h5, "switch_settle_steps", "%.0f", (double)switch_settle_steps);
-  if (!rc && h5)
-    rc = set_num(h5, "switch_force_imbalance_x", "%.4g", imb[0]);
-  if (!rc && h5)
-    rc = set_num(h5, "switch_force_imbalance_y", "%.4g", imb[1]);
-  if (!rc && h5)
-    rc = set_num(h5, "patch_weight", "%.6g", weight);
-  if (rc) {
-    hy_detach(m);
-    m->detach = NULL;
-    m->equilibrate = NULL;
-    m->changed = NULL;
-    m->surface = NULL;
-    m->reset_reference = NULL;
-  }
+  if (!rc)
+    rc = write_switch(c);
+  if (rc)
+    unset_callbacks(m);
   return rc;
 }

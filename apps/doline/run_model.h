@@ -108,6 +108,9 @@ struct run_model {
   double y_surface;              /* m: mean settled surface height (depth reference) */
   double x_min, x_max;           /* m: the surface profile's extent (whole box for dem; the
                                   * [domain] width for hybrid: the stitched profile) */
+  int resume_rounds;             /* set before attach: the sim is a growth checkpoint's, taken
+                                  * in the rounds (hybrid: switched already, so attach only
+                                  * rebuilds the far field and restore_reference the coupling) */
   /* Equilibrium to the solve ratio target within max_steps (mode dem: dem_equilibrate with
    * s->solver; hybrid: coupled cycling); *ratio and *steps (may be NULL) get the last ratio
    * and the steps taken. DOLINE_ENOCONV when the cap was reached (state kept). */

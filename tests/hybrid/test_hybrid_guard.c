@@ -5,7 +5,9 @@
  * (~1e-6, bond stresses of a few kPa) break band bonds. Checked: with stop_on_band_damage the
  * cycling stops with DOLINE_ERANGE at the first band break, the break lies in the band, the
  * warning is logged; without it the run goes on and counts; a band-strain limit below the
- * strains of the run stops it too; interior bonds (strong) never count. */
+ * strains of the run stops it too; interior bonds (strong) never count. On the way, the
+ * damaged driver's state is packed and restored (cpl_hybrid_pack / cpl_hybrid_restore, issue
+ * 9): the restored one steps on bit for bit; truncated or altered states are refused. */
 #define _POSIX_C_SOURCE 200809L
 #include "check.h"
 #include "doline/io.h"
@@ -86,6 +88,59 @@ int main(void)
   printf("  going on: %d band breaks after %lld coupled steps, band strain up to %.3g\n", in.band_breaks,
          (long long)in.steps, in.band_strain_max);
   CHECK(in.band_breaks >= nb1 - nb0);
+
+  /* the driver's state (issue 9: checkpoints of hybrid rounds): packed with a snapshot of the
+   * sim, restored on a sim read back from it, the next 1000 coupled steps are the original's
+   * bit for bit, guard counts included; damaged blobs are refused cleanly */
+  {
+    void *hb = NULL, *sb = NULL;
+    size_t nh = 0, ns = 0;
+    CHECK(cpl_hybrid_pack(hy, &hb, &nh) == DOLINE_OK && dem_snapshot_write_mem(L.sim, &sb, &ns) == DOLINE_OK);
+    dem_sim *sim2 = NULL;
+    cpl_hybrid *hy2 = NULL;
+    CHECK(sb && dem_snapshot_read_mem(&sim2, sb, ns, "test") == DOLINE_OK);
+    CHECK(sim2 && cpl_hybrid_restore(sim2, ff, hb, nh, &hy2) == DOLINE_OK);
+    CHECK(cpl_hybrid_cycle(hy, 1000) == DOLINE_OK);
+    CHECK(hy2 && cpl_hybrid_cycle(hy2, 1000) == DOLINE_OK);
+    int np = dem_particle_count(L.sim), same = np == (sim2 ? dem_particle_count(sim2) : -1);
+    double *a = malloc(sizeof(double) * (size_t)np), *b = malloc(sizeof(double) * (size_t)np);
+    for (int f = 0; same && a && b && f < 2; f++) {
+      dem_field fld = f ? DEM_Y : DEM_X;
+      same = dem_get_field(L.sim, fld, np, NULL, a) == DOLINE_OK && dem_get_field(sim2, fld, np, NULL, b) == DOLINE_OK &&
+             !memcmp(a, b, sizeof(double) * (size_t)np);
+    }
+    free(a);
+    free(b);
+    cpl_hybrid_info i1, i2;
+    cpl_hybrid_get_info(hy, &i1);
+    if (hy2)
+      cpl_hybrid_get_info(hy2, &i2);
+    CHECK(same && hy2 && i1.steps == i2.steps && i1.band_breaks == i2.band_breaks && i1.dt == i2.dt &&
+          i1.band_strain_max == i2.band_strain_max && i1.n_band == i2.n_band && i1.n_surface == i2.n_surface);
+    printf("  restored driver: %d particles bitwise equal after 1000 more coupled steps (%d band breaks, %lld steps "
+           "in both); the state is %zu bytes\n", np, i1.band_breaks, (long long)i1.steps, nh);
+    /* truncated at 12 offsets, and the tag or a count changed: each a clean DOLINE_ECORRUPT */
+    int refused = 0, tries = 0;
+    cpl_hybrid *bad = NULL;
+    for (int k = 0; k < 12; k++, tries++) {
+      size_t cut = (size_t)((double)nh * k / 12.0);
+      refused += cpl_hybrid_restore(sim2, ff, hb, cut, &bad) == DOLINE_ECORRUPT && !bad;
+    }
+    unsigned char *c = malloc(nh);
+    static const size_t at[] = {0, 8, 12, 20, 28, 36};
+    for (size_t k = 0; c && k < sizeof at / sizeof at[0]; k++, tries++) {
+      memcpy(c, hb, nh);
+      c[at[k] + 1] ^= 0x5a;
+      refused += cpl_hybrid_restore(sim2, ff, c, nh, &bad) == DOLINE_ECORRUPT && !bad;
+    }
+    printf("  damaged states refused: %d of %d (%s)\n", refused, tries, doline_errmsg());
+    CHECK(refused == tries);
+    free(c);
+    cpl_hybrid_destroy(hy2);
+    dem_destroy(sim2);
+    free(hb);
+    free(sb);
+  }
 
   /* the strain limit: below the strains of the run, it stops at the next update */
   CHECK(cpl_hybrid_set_guard(hy, 0.1 * in.band_strain_max, 1) == DOLINE_OK);

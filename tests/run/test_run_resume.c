@@ -6,8 +6,10 @@
  * The kill comes once the checkpoint exists and the run's log shows the void stage has begun.
  * Then a blow-up during a resumed run (the checkpoint doctored to 40 x the stable time step):
  * the run fails with the diagnostic in the log and the run file (status failed), and the last
- * good checkpoint stays. Finally --resume of a directory without a usable checkpoint is a clean
- * bad-input error.
+ * good checkpoint stays. Subrosion growth in mode dem and in mode hybrid, killed after the
+ * checkpoint of round 2 and resumed, gives the uninterrupted run's rounds and profiles (hybrid:
+ * the checkpoint carries the coupling's state; its /hybrid record is the same too). Finally
+ * --resume of a directory without a usable checkpoint is a clean bad-input error.
  * usage: test_run_resume DOLINE WORKDIR */
 #define _POSIX_C_SOURCE 200809L
 #include <signal.h>
@@ -154,6 +156,126 @@ static double now(void)
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* An attribute of /hybrid equal in two run files (text compare: set_num's formatting). */
+static int same_hybrid_attr(const char *fa, const char *fb, const char *name)
+{
+  doline_h5 *a = NULL, *b = NULL;
+  char *va = NULL, *vb = NULL;
+  int ok = doline_h5_open(fa, 0, &a) == DOLINE_OK && doline_h5_open(fb, 0, &b) == DOLINE_OK &&
+           doline_h5_get_attr(a, "/hybrid", name, &va) == DOLINE_OK &&
+           doline_h5_get_attr(b, "/hybrid", name, &vb) == DOLINE_OK && !strcmp(va, vb);
+  if (!ok)
+    fprintf(stderr, "  /hybrid %s: %s vs %s\n", name, va ? va : "-", vb ? vb : "-");
+  free(va);
+  free(vb);
+  doline_h5_close(a);
+  doline_h5_close(b);
+  return ok;
+}
+
+/* Subrosion growth (the quick start made small, 6 rounds, a checkpoint every round) killed
+ * after its checkpoint of round 2 and resumed: the rounds, every round's profile, the stages,
+ * the results (mode hybrid: and the coupling's record in /hybrid) are the uninterrupted run's. */
+static void growth_resume(const char *work, const char *src, int hybrid)
+{
+  const char *mode = hybrid ? "hybrid" : "dem";
+  char gcase[1100], ga[2048], gb[2048], gda[2100], gdb[2100], log[2200], runlog[2200], raf[2200], rbf[2200];
+  snprintf(gcase, sizeof gcase, "%s/cases/quickstart.ini", src ? src : ".");
+  snprintf(ga, sizeof ga, "%s/growth-%s-whole", work, mode);
+  snprintf(gb, sizeof gb, "%s/growth-%s-killed", work, mode);
+  snprintf(gda, sizeof gda, "%s/growth-resume", ga);
+  snprintf(gdb, sizeof gdb, "%s/growth-resume", gb);
+  /* mode dem: a 30 m x 22 m box; mode hybrid: a 30 m x 22 m patch in the quick start's far field */
+  static const char *const gsets[] = {
+    "case.name=growth-resume", "domain.width=30m", "domain.height=22m", "layer.all.bottom=22m",
+    "patch.width=30m", "patch.depth=22m", "patch.band_width=2.5m",
+    "material.b1.radius_min=0.5m", "material.b1.radius_max=0.8m", "void.depth=12m", "void.area0=4m^2",
+    "void.max_rounds=6", "output.checkpoint_rounds=1", "output.pictures=false", "output.snapshot_rounds=2"};
+  const size_t ng = sizeof gsets / sizeof gsets[0];
+  const char *args[64];
+  pid_t pid;
+  for (int pass = 0; pass < 2; pass++) {
+    int n = 0;
+    args[n++] = doline, args[n++] = "run", args[n++] = "--quiet", args[n++] = "--output";
+    args[n++] = pass ? gb : ga;
+    args[n++] = "--set", args[n++] = hybrid ? "case.mode=hybrid" : "case.mode=dem";
+    for (size_t k = 0; k < ng; k++) {
+      if (!hybrid && (!strncmp(gsets[k], "patch.", 6)))
+        continue; /* no [patch] in mode dem */
+      if (hybrid && (!strncmp(gsets[k], "domain.", 7) || !strncmp(gsets[k], "layer.", 6)))
+        continue; /* the far field keeps the quick start's 400 m domain */
+      args[n++] = "--set", args[n++] = gsets[k];
+    }
+    args[n++] = gcase;
+    args[n] = NULL;
+    snprintf(log, sizeof log, "%s/growth-%s-%d.out", work, mode, pass);
+    pid = spawn(args, log);
+    if (pass == 0) {
+      CHECK(wait_status(pid) == 0);
+      continue;
+    }
+    snprintf(runlog, sizeof runlog, "%s/run.log", gdb);
+    kill_when_logged(pid, runlog, "checkpoint after round 2 ", NULL, 600);
+  }
+  snprintf(raf, sizeof raf, "%s/run.h5", gda);
+  snprintf(rbf, sizeof rbf, "%s/run.h5", gdb);
+  doline_h5 *h = NULL;
+  size_t nc = 0, nr_killed = 0;
+  if (doline_h5_open(rbf, 0, &h) == DOLINE_OK && doline_h5_table_size(h, "/rounds", &nc, &nr_killed) == DOLINE_OK)
+    printf("%s growth run killed after %zu of 6 rounds\n", mode, nr_killed);
+  doline_h5_close(h);
+  CHECK(nr_killed >= 2 && nr_killed < 6);
+  snprintf(log, sizeof log, "%s/growth-%s-resumed.out", work, mode);
+  CHECK(resume(gdb, log) == 0);
+  size_t nrows = 0;
+  CHECK(same_table(raf, rbf, "/rounds", "wall", &nrows) && nrows == 6);
+  CHECK(same_table(raf, rbf, "/results", NULL, NULL));
+  CHECK(same_table(raf, rbf, "/stages", NULL, NULL));
+  CHECK(same_table(raf, rbf, "/growth", NULL, NULL));
+  if (hybrid) {
+    /* the coupling went on from its checkpointed state: same steps, guard, edge and switch record */
+    static const char *const names[] = {"coupled_steps", "band_breaks", "strain_events", "band_strain_max",
+                                        "edge_jump_ux", "edge_jump_uy", "dt_coupled", "band_particles",
+                                        "switch_surface_motion", "switch_settle_steps", "patch_weight", "guard"};
+    int nsame = 0;
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++)
+      nsame += same_hybrid_attr(raf, rbf, names[k]);
+    CHECK(nsame == (int)(sizeof names / sizeof names[0]));
+    char *log2 = NULL;
+    snprintf(runlog, sizeof runlog, "%s/run.log", gdb);
+    log2 = slurp(runlog);
+    CHECK(log2 && strstr(log2, "far field built again for the resumed rounds"));
+    free(log2);
+  }
+  doline_h5 *a = NULL, *b = NULL;
+  CHECK(doline_h5_open(raf, 0, &a) == DOLINE_OK && doline_h5_open(rbf, 0, &b) == DOLINE_OK);
+  int nsame = 0;
+  for (int r = 1; r <= 6 && a && b; r++) {
+    char pth[64];
+    snprintf(pth, sizeof pth, "/profiles/r%04d", r);
+    double *ua = NULL, *ub = NULL;
+    size_t dma[2], dbb[2];
+    int rka = 0, rkb = 0;
+    if (doline_h5_read_double(a, pth, &rka, dma, &ua) == DOLINE_OK &&
+        doline_h5_read_double(b, pth, &rkb, dbb, &ub) == DOLINE_OK && rka == 2 && rkb == 2 && dma[0] == dbb[0] &&
+        dma[1] == dbb[1] && !memcmp(ua, ub, sizeof(double) * dma[0] * dma[1]))
+      nsame++;
+    free(ua);
+    free(ub);
+  }
+  CHECK(nsame == 6);
+  /* the snapshots of rounds 0 and 2 (before the checkpoint) came over from the old file */
+  CHECK(b && doline_h5_exists(b, "/snapshots/000000") == 1 && doline_h5_exists(b, "/snapshots/000002") == 1 &&
+        doline_h5_exists(b, "/snapshots/000004") == 1 && doline_h5_exists(b, "/snapshots/000006") == 1);
+  doline_h5_close(a);
+  doline_h5_close(b);
+  char *gf = h5_attr(rbf, "resumed_from");
+  CHECK(gf && strstr(gf, "stage growth, round "));
+  printf("%s growth resumed from %s: /rounds (6 rows but the wall time), /profiles, /stages, /growth, /results%s bitwise\n",
+         mode, gf ? gf : "?", hybrid ? ", /hybrid" : "");
+  free(gf);
+}
+
 int main(int argc, char **argv)
 {
   if (argc < 3) {
@@ -280,81 +402,10 @@ int main(int argc, char **argv)
   CHECK(doline_ckpt_read(ck, &f) == DOLINE_OK);
   doline_ckpt_destroy(f);
 
-  /* 6. subrosion growth in mode dem, killed after its checkpoint of round 2 and resumed: the
-   * rounds, every round's profile, the stages and the results are the uninterrupted run's */
-  {
-    char gcase[1100], ga[2048], gb[2048], gda[2100], gdb[2100];
-    snprintf(gcase, sizeof gcase, "%s/cases/quickstart.ini", src ? src : ".");
-    snprintf(ga, sizeof ga, "%s/growth-whole", work);
-    snprintf(gb, sizeof gb, "%s/growth-killed", work);
-    snprintf(gda, sizeof gda, "%s/growth-resume", ga);
-    snprintf(gdb, sizeof gdb, "%s/growth-resume", gb);
-    static const char *const gsets[] = {
-      "case.mode=dem", "case.name=growth-resume", "domain.width=30m", "domain.height=22m", "layer.all.bottom=22m",
-      "material.b1.radius_min=0.5m", "material.b1.radius_max=0.8m", "void.depth=12m", "void.area0=4m^2",
-      "void.max_rounds=6", "output.checkpoint_rounds=1", "output.pictures=false", "output.snapshot_rounds=2"};
-    const size_t ng = sizeof gsets / sizeof gsets[0];
-    const char *args[64];
-    for (int pass = 0; pass < 2; pass++) {
-      int n = 0;
-      args[n++] = doline, args[n++] = "run", args[n++] = "--quiet", args[n++] = "--output";
-      args[n++] = pass ? gb : ga;
-      for (size_t k = 0; k < ng; k++)
-        args[n++] = "--set", args[n++] = gsets[k];
-      args[n++] = gcase;
-      args[n] = NULL;
-      snprintf(log, sizeof log, "%s/growth-%d.out", work, pass);
-      pid = spawn(args, log);
-      if (pass == 0) {
-        CHECK(wait_status(pid) == 0);
-        continue;
-      }
-      snprintf(runlog, sizeof runlog, "%s/run.log", gdb);
-      kill_when_logged(pid, runlog, "checkpoint after round 2 ", NULL, 600);
-    }
-    snprintf(raf, sizeof raf, "%s/run.h5", gda);
-    snprintf(rbf, sizeof rbf, "%s/run.h5", gdb);
-    doline_h5 *h = NULL;
-    size_t nc = 0, nr_killed = 0;
-    if (doline_h5_open(rbf, 0, &h) == DOLINE_OK && doline_h5_table_size(h, "/rounds", &nc, &nr_killed) == DOLINE_OK)
-      printf("growth run killed after %zu of 6 rounds\n", nr_killed);
-    doline_h5_close(h);
-    CHECK(nr_killed >= 2 && nr_killed < 6);
-    snprintf(log, sizeof log, "%s/growth-resumed.out", work);
-    CHECK(resume(gdb, log) == 0);
-    size_t nrows = 0;
-    CHECK(same_table(raf, rbf, "/rounds", "wall", &nrows) && nrows == 6);
-    CHECK(same_table(raf, rbf, "/results", NULL, NULL));
-    CHECK(same_table(raf, rbf, "/stages", NULL, NULL));
-    CHECK(same_table(raf, rbf, "/growth", NULL, NULL));
-    doline_h5 *a = NULL, *b = NULL;
-    CHECK(doline_h5_open(raf, 0, &a) == DOLINE_OK && doline_h5_open(rbf, 0, &b) == DOLINE_OK);
-    int nsame = 0;
-    for (int r = 1; r <= 6 && a && b; r++) {
-      char pth[64];
-      snprintf(pth, sizeof pth, "/profiles/r%04d", r);
-      double *ua = NULL, *ub = NULL;
-      size_t dma[2], dbb[2];
-      int rka = 0, rkb = 0;
-      if (doline_h5_read_double(a, pth, &rka, dma, &ua) == DOLINE_OK &&
-          doline_h5_read_double(b, pth, &rkb, dbb, &ub) == DOLINE_OK && rka == 2 && rkb == 2 && dma[0] == dbb[0] &&
-          dma[1] == dbb[1] && !memcmp(ua, ub, sizeof(double) * dma[0] * dma[1]))
-        nsame++;
-      free(ua);
-      free(ub);
-    }
-    CHECK(nsame == 6);
-    /* the snapshots of rounds 0 and 2 (before the checkpoint) came over from the old file */
-    CHECK(b && doline_h5_exists(b, "/snapshots/000000") == 1 && doline_h5_exists(b, "/snapshots/000002") == 1 &&
-          doline_h5_exists(b, "/snapshots/000004") == 1 && doline_h5_exists(b, "/snapshots/000006") == 1);
-    doline_h5_close(a);
-    doline_h5_close(b);
-    char *gf = h5_attr(rbf, "resumed_from");
-    CHECK(gf && strstr(gf, "stage growth, round "));
-    printf("growth resumed from %s: /rounds (6 rows but the wall time), /profiles, /stages, /growth, /results bitwise\n",
-           gf ? gf : "?");
-    free(gf);
-  }
+  /* 6. subrosion growth, killed after its checkpoint of round 2 and resumed: mode dem, then
+   * mode hybrid (whose checkpoint carries the coupling's state) */
+  growth_resume(work, src, 0);
+  growth_resume(work, src, 1);
 
   /* 5. nothing to resume */
   snprintf(pa, sizeof pa, "%s/empty", work);

@@ -1,0 +1,58 @@
+/* The hybrid driver's state, shared by hybrid.c (the switch, cycling, the profile) and
+ * hybrid_state.c (its checkpoint blob); private to libdoline-coupling. */
+#ifndef DOLINE_COUPLING_HYBRID_INT_H
+#define DOLINE_COUPLING_HYBRID_INT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "doline/coupling.h"
+
+/* BLAS (OpenBLAS, Fortran interface). */
+void dgemv_(const char *trans, const int *m, const int *n, const double *alpha, const double *a,
+            const int *lda, const double *x, const int *incx, const double *beta, double *y,
+            const int *incy);
+
+struct cpl_hybrid {
+  dem_sim *sim;
+  cpl_farfield *ff;
+  cpl_hybrid_params par;
+  const double *K;   /* n x n, symmetric */
+  int n;             /* interface dofs */
+  size_t m;          /* interface nodes */
+  const double *poly;
+  const int *order;
+  size_t n_all;      /* particles at the switch (the transfer's candidate array) */
+  int *cand_ids;     /* n_all: their IDs */
+  double *cand_xy;   /* 2 n_all: their positions at the switch (P is built from them) */
+  cpl_transfer *tr;
+  size_t n_band;
+  const size_t *band;  /* band -> candidate index */
+  int *band_ids;
+  double *band_x0;     /* 2 per band particle: position at the switch */
+  double *band_mass;
+  double *fw;          /* 3 per band particle: wall force and moment at the switch, N, N m */
+  double *fw_tan;      /* 3 per band particle: its tangential part and the moment */
+  double *ubuf, *fbuf; /* 2 n_all */
+  double *upoly, *fpoly, *uop, *fop; /* 2 m each */
+  double *tx, *ty;     /* n_band scratch */
+  size_t n_surf;
+  int *surf_ids;
+  double *surf_x0;     /* 2 per surface particle: position at the profile reference */
+  double *uI_ref;      /* n: interface displacement at the profile reference (NULL: the switch) */
+  double dt_dem, dt, kff_max, kdiag_max;
+  double wall_force[3][2], f0_res[3][2], wall_mismatch;
+  int64_t steps;
+  int nbreak_seen, band_breaks, strain_events, strain_over;
+  double strain_max, t_force, t_dem;
+  int max_interval;
+};
+
+/* A driver on sim and ff with parameters p and nothing else set (calloc'ed; the operator's
+ * K, sizes and polyline taken from ff). NULL when out of memory (the error is set). */
+cpl_hybrid *cpl_hybrid_alloc(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p);
+/* From h->cand_ids / cand_xy (n_all of them): the transfer P, the band, its IDs, switch
+ * positions and masses, and every buffer sized by them; fw and fw_tan zeroed. */
+int cpl_hybrid_setup_band(cpl_hybrid *h);
+
+#endif
