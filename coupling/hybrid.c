@@ -56,6 +56,9 @@ void cpl_hybrid_destroy(cpl_hybrid *h)
   free(h->surf_ids);
   free(h->surf_x0);
   free(h->uI_ref);
+  free(h->extra_i);
+  free(h->extra_j);
+  free(h->extra_v);
   free(h);
 }
 
@@ -89,7 +92,7 @@ static int interface_disp(cpl_hybrid *h)
 }
 
 /* fbuf (band entries) = P^T (-K P u), u given in polyline order in upoly. */
-static void farfield_forces(cpl_hybrid *h)
+void cpl_hybrid_farfield_forces(cpl_hybrid *h)
 {
   const double alpha = -1.0, beta = 0.0;
   const int one = 1;
@@ -122,13 +125,13 @@ static double band_strain(const cpl_hybrid *h)
 }
 
 /* Applies F_w - P^T K P du to every band particle; checks the band strain. */
-static int update_forces(cpl_hybrid *h)
+int cpl_hybrid_apply_forces(cpl_hybrid *h)
 {
   double t0 = now();
   int rc = interface_disp(h);
   if (rc)
     return rc;
-  farfield_forces(h);
+  cpl_hybrid_farfield_forces(h);
   for (size_t b = 0; b < h->n_band && !rc; b++) {
     const double *f = h->fbuf + 2 * h->band[b], *w = h->fw + 3 * b;
     rc = dem_particle_apply(h->sim, h->band_ids[b], w[0] + f[0], w[1] + f[1], w[2]);
@@ -203,7 +206,7 @@ static int compute_kff(cpl_hybrid *h)
       h->ubuf[2 * h->band[b] + a] = 1.0;
       cpl_transfer_gather(h->tr, h->ubuf, h->upoly);
       h->ubuf[2 * h->band[b] + a] = 0.0;
-      farfield_forces(h); /* fbuf = -(P^T K P) e */
+      cpl_hybrid_farfield_forces(h); /* fbuf = -(P^T K P) e */
       double s = 0.0;
       for (size_t q = 0; q < h->n_band; q++)
         s += fabs(h->fbuf[2 * h->band[q]]) + fabs(h->fbuf[2 * h->band[q] + 1]);
@@ -585,7 +588,7 @@ int cpl_hybrid_cycle(cpl_hybrid *h, int64_t nsteps)
   int64_t done = 0;
   while (done < nsteps) {
     int64_t chunk = nsteps - done < h->par.update_interval ? nsteps - done : h->par.update_interval;
-    int rc = update_forces(h);
+    int rc = cpl_hybrid_apply_forces(h);
     if (rc)
       return rc;
     double t0 = now();

@@ -46,6 +46,11 @@ struct cpl_hybrid {
   int nbreak_seen, band_breaks, strain_events, strain_over;
   double strain_max, t_force, t_dem;
   int max_interval;
+  /* the far field on the band as the static solve's extra block (hybrid_static.c; built on
+   * first use): E = P^T K P, triplets over the band particles' ux, uy dofs */
+  int n_extra;
+  int64_t *extra_i, *extra_j;
+  double *extra_v;
 };
 
 /* A driver on sim and ff with parameters p and nothing else set (calloc'ed; the operator's
@@ -54,5 +59,12 @@ cpl_hybrid *cpl_hybrid_alloc(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_pa
 /* From h->cand_ids / cand_xy (n_all of them): the transfer P, the band, its IDs, switch
  * positions and masses, and every buffer sized by them; fw and fw_tan zeroed. */
 int cpl_hybrid_setup_band(cpl_hybrid *h);
+
+/* fbuf's band entries = -P^T K (upoly in operator order): the far-field force of the
+ * interface displacement in h->upoly (polyline order). */
+void cpl_hybrid_farfield_forces(cpl_hybrid *h);
+/* Applies F_w - P^T K P du_I to every band particle at its current position; checks the band
+ * strain (the guard). */
+int cpl_hybrid_apply_forces(cpl_hybrid *h);
 
 #endif

@@ -14,6 +14,8 @@
 
 /* Solve ratio the patch reaches in its walls before the switch (see run_hybrid_attach). */
 #define SWITCH_RATIO 1e-8
+/* Static steps at most per equilibrium ([case] solver static, static+dynamic). */
+#define HYBRID_STATIC_STEPS 8
 /* Coupled steps of the equilibrium check after the switch (see run_hybrid_attach). */
 #define SWITCH_CHECK_STEPS 8000
 
@@ -31,6 +33,8 @@ typedef struct hybrid_ctx {
   double edge_rel;        /* edge jump of uy / peak |uy| of the last profile (-) */
   int warned;             /* the guard's warning has been written to /hybrid */
   char warning[512];      /* the text of the run file's root "warning" attribute, once written */
+  double static_steps;    /* [case] solver static, static+dynamic: static steps taken so far */
+  double static_time;     /* s, wall clock of those steps */
   /* what the switch did (/hybrid switch_* attributes; kept for a resumed run's new run file) */
   struct {
     double motion, ratio_before, ratio_after, target, imbalance[2], weight;
@@ -89,6 +93,10 @@ static int write_info(const run_model *m, hybrid_ctx *c)
     rc = set_num(h, "time_coupled_forces", "%.4g", in.t_force);
   if (!rc)
     rc = set_num(h, "time_dem", "%.4g", in.t_dem);
+  if (!rc && m->s->solver != DEM_SOLVER_DYNAMIC)
+    rc = set_num(h, "static_steps", "%.0f", c->static_steps);
+  if (!rc && m->s->solver != DEM_SOLVER_DYNAMIC)
+    rc = set_num(h, "time_static", "%.4g", c->static_time);
   if (!rc)
     rc = doline_h5_set_attr(h, "/hybrid", "units",
                             "counts, switch_check_steps, switch_settle_steps: 1; switch_surface_motion: m (largest |u| of the stitched profile after "
@@ -96,7 +104,7 @@ static int write_info(const run_model *m, hybrid_ctx *c)
                             "target in the walls before the switch, reached in switch_settle_steps steps; before and after "
                             "the check); switch_force_imbalance_x, _y, patch_weight: N (per m; total force of the walls on "
                             "the patch at the switch plus its weight, zero in equilibrium); dt_dem, dt_coupled, farfield_build_time, time_*: s; wall_force_mismatch: N "
-                            "(per m); band_strain_*: 1; edge_jump_ux, edge_jump_uy: m (|DEM - BEM| at the patch "
+                            "(per m); static_steps ([case] solver static or static+dynamic: CHOLMOD steps with the far field on the band): 1; band_strain_*: 1; edge_jump_ux, edge_jump_uy: m (|DEM - BEM| at the patch "
                             "edge of the last profile); edge_jump_rel: edge_jump_uy / peak |uy| of that profile");
   if (!rc && (in.band_breaks > 0 || in.strain_events > 0)) {
     char buf[512];
@@ -153,10 +161,25 @@ static int hy_equilibrate(run_model *m, double target, int64_t max_steps, double
   cpl_hybrid_info a, b;
   cpl_hybrid_get_info(c->hy, &a);
   double r = 0.0;
+  const dem_solver solver = m->s->solver;
   int rc = band_intact(c);
-  if (!rc)
+  if (!rc && solver != DEM_SOLVER_DYNAMIC) {
+    /* the static predictor with the far field on the band (coupling.h cpl_hybrid_static_solve) */
+    dem_static_report sr;
+    double t0 = run_now();
+    rc = cpl_hybrid_static_solve(c->hy, NULL, HYBRID_STATIC_STEPS, target, &sr);
+    c->static_time += run_now() - t0;
+    if (!rc) {
+      c->static_steps += sr.iterations;
+      r = sr.ratio_after;
+    }
+    if (!rc && solver == DEM_SOLVER_STATIC && !(r <= target))
+      rc = doline_error(DOLINE_ENOCONV, "hybrid: solve ratio %.3g above %.3g after %d static steps (solver static)",
+                        r, target, sr.iterations);
+  }
+  if (!rc && solver != DEM_SOLVER_STATIC)
     rc = cpl_hybrid_cycle_to_equilibrium(c->hy, target, max_steps, &r);
-  if (rc == DOLINE_OK || rc == DOLINE_ENOCONV)
+  if ((rc == DOLINE_OK || rc == DOLINE_ENOCONV) && solver != DEM_SOLVER_STATIC)
     r = dem_solve_ratio(m->sim);
   cpl_hybrid_get_info(c->hy, &b);
   if (ratio)
@@ -245,15 +268,15 @@ static int write_switch(hybrid_ctx *c)
 /* The checkpoint blob of the rounds (run_model.h pack_reference): this file's own state (the
  * last profile's edge jump, the guard's warning, the switch record), then the coupling's
  * (cpl_hybrid_pack: the profile reference and everything the coupled forces depend on). */
-static const char CTX_TAG[8] = {'D', 'L', 'H', 'Y', 'C', 'T', 'X', '1'};
-enum { CTX_NUM = 10, CTX_SIZE = 8 + CTX_NUM * 8 + 2 * 4 + 8 + 512 };
+static const char CTX_TAG[8] = {'D', 'L', 'H', 'Y', 'C', 'T', 'X', '2'};
+enum { CTX_NUM = 11, CTX_SIZE = 8 + CTX_NUM * 8 + 2 * 4 + 8 + 512 };
 
 /* The ctx's numbers in the blob's order. */
 static void ctx_numbers(hybrid_ctx *c, double **d)
 {
   double *v[CTX_NUM] = {&c->edge_jump[0],     &c->edge_jump[1], &c->edge_rel,   &c->sw.motion,
                         &c->sw.ratio_before,  &c->sw.ratio_after, &c->sw.target, &c->sw.weight,
-                        &c->sw.imbalance[0], &c->sw.imbalance[1]};
+                        &c->sw.imbalance[0], &c->sw.imbalance[1], &c->static_steps};
   memcpy(d, v, sizeof v);
 }
 

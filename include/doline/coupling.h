@@ -140,6 +140,7 @@ int cpl_depression_measure(const double *x, const double *uy, size_t n, double t
  * Units: m, N (per metre of thickness), s. Displacements are measured from the switch. */
 #include "doline/bem.h"
 #include "doline/dem.h"
+#include "doline/dem_static.h"
 
 typedef struct cpl_farfield cpl_farfield;
 typedef struct cpl_hybrid cpl_hybrid;
@@ -219,6 +220,24 @@ int cpl_hybrid_profile(cpl_hybrid *h, const double *x_out, size_t n_out, double 
  * switch state (u0, F_w): only the profile's reference moves. Surface particles deleted since
  * the switch are dropped. */
 int cpl_hybrid_profile_reset(cpl_hybrid *h);
+
+/* ---- the static solve of a hybrid (issue 10) ---- */
+
+/* The far field's stiffness on the band, E = P^T K P (N/m), as triplets for the extra block
+ * of dem_static_opts: the full symmetric matrix over the ux, uy dofs (DEM_STATIC_DOF) of the
+ * band particles, entries below 1e-12 of the largest diagonal one dropped. Built on the first
+ * call (2 n_band far-field products) and kept by h; the arrays live as long as h. */
+int cpl_hybrid_static_block(cpl_hybrid *h, int *n, const int64_t **i, const int64_t **j, const double **v);
+/* Static steps of the patch with the far field (dem_static_solve with E as its extra block,
+ * one linearised step per call, the coupled forces applied again at the new positions before
+ * each): at most max_steps, stopping once the solve ratio of a state is <= ratio or a step
+ * gains less than a factor 2 (contacts opening or sliding: left to the dynamics). opts may be
+ * NULL (defaults; its extra block and iterations are replaced). rep (may be NULL): times summed,
+ * iterations = static steps, ratio_before = the first state's ratio, ratio_after = the ratio of
+ * the last state measured with current coupled forces (the state before the last step). The
+ * velocities of the patch are zero afterwards, the coupled forces current. */
+int cpl_hybrid_static_solve(cpl_hybrid *h, const dem_static_opts *opts, int max_steps, double ratio,
+                            dem_static_report *rep);
 
 /* The driver's whole state as a blob (malloc'ed, *size bytes; free() it), for a checkpoint
  * taken together with a snapshot of sim: the switch-time particle positions P is built from,

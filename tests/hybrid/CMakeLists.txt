@@ -2,6 +2,8 @@
 # generated assembly) coupled to the BEM far field.
 doline_add_test(test_hybrid_switch SOURCES test_hybrid_switch.c LIBS doline::coupling LABELS verify TIMEOUT 600)
 doline_add_test(test_hybrid_farfield SOURCES test_hybrid_farfield.c LIBS doline::coupling LABELS unit)
+# the static solve with the far field on the band against coupled dynamic relaxation (issue 10)
+doline_add_test(test_hybrid_static SOURCES test_hybrid_static.c LIBS doline::coupling LABELS verify TIMEOUT 900)
 doline_add_test(test_hybrid_guard SOURCES test_hybrid_guard.c LIBS doline::coupling LABELS verify TIMEOUT 600)
 # R = 0.5 m lattice, 80 m x 52 m patch (4770 disks): ~30 s
 doline_add_test(test_hybrid_cavity SOURCES test_hybrid_cavity.c LIBS doline::coupling LABELS verify

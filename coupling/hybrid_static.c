@@ -1,0 +1,148 @@
+/* The static solve of a hybrid (issue 10; doline/coupling.h cpl_hybrid_static_solve): the
+ * patch's tangent stiffness (doline/dem_static.h) plus the far field on the band,
+ * E = P^T K P, as the solve's extra block.
+ *
+ * The coupled force on a band particle is F_w - P^T K P (u - u0) (coupling.h), linear in the
+ * band displacements, so its stiffness is exactly E, on the ux, uy dofs of the band particles
+ * (no rotations: P takes centre displacements). E is dense over the band and does not change
+ * while P and K do not, so it is built once per driver. Each static step applies the coupled
+ * forces at the current positions first (dem_static_assemble then sees them as applied loads
+ * in the out-of-balance force), and takes one linearised step with K_dem + E. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "doline/coupling.h"
+#include "doline/dem_static.h"
+#include "doline/io.h"
+#include "hybrid_int.h"
+
+/* E column by column: a unit displacement of one band dof through P, K and P^T (as
+ * compute_kff in hybrid.c does for the time step). Entries below 1e-12 of the largest
+ * diagonal entry are round-off of the far-field operator and are left out. */
+static int build_block(cpl_hybrid *h)
+{
+  size_t nd = 2 * h->n_band;
+  double *col = malloc((nd ? nd : 1) * sizeof *col);
+  int64_t cap = (int64_t)nd * (int64_t)nd;
+  h->extra_i = malloc((size_t)(cap ? cap : 1) * sizeof *h->extra_i);
+  h->extra_j = malloc((size_t)(cap ? cap : 1) * sizeof *h->extra_j);
+  h->extra_v = malloc((size_t)(cap ? cap : 1) * sizeof *h->extra_v);
+  if (!col || !h->extra_i || !h->extra_j || !h->extra_v) {
+    free(col);
+    return doline_error(DOLINE_ENOMEM, "hybrid static: no memory for the far-field block of %zu band dofs "
+                        "(%lld entries)", nd, (long long)cap);
+  }
+  /* the diagonal first, for the drop tolerance */
+  double dmax = 0.0;
+  memset(h->ubuf, 0, 2 * h->n_all * sizeof *h->ubuf);
+  for (int pass = 0; pass < 2; pass++) {
+    int64_t ne = 0;
+    for (size_t b = 0; b < h->n_band; b++)
+      for (int a = 0; a < 2; a++) {
+        h->ubuf[2 * h->band[b] + a] = 1.0;
+        cpl_transfer_gather(h->tr, h->ubuf, h->upoly);
+        h->ubuf[2 * h->band[b] + a] = 0.0;
+        cpl_hybrid_farfield_forces(h); /* fbuf = -E e */
+        for (size_t q = 0; q < h->n_band; q++) {
+          col[2 * q] = -h->fbuf[2 * h->band[q]];
+          col[2 * q + 1] = -h->fbuf[2 * h->band[q] + 1];
+        }
+        size_t j = 2 * b + (size_t)a;
+        if (pass == 0) {
+          dmax = fmax(dmax, fabs(col[j]));
+          continue;
+        }
+        for (size_t i = 0; i < nd; i++) {
+          if (fabs(col[i]) <= 1e-12 * dmax)
+            continue;
+          h->extra_i[ne] = DEM_STATIC_DOF(h->band_ids[i / 2], (int)(i % 2));
+          h->extra_j[ne] = DEM_STATIC_DOF(h->band_ids[j / 2], (int)(j % 2));
+          h->extra_v[ne] = col[i];
+          ne++;
+        }
+      }
+    if (pass == 1)
+      h->n_extra = (int)ne;
+  }
+  free(col);
+  if (!(dmax > 0))
+    return doline_error(DOLINE_ERANGE, "hybrid static: the far field has no stiffness on the band (%zu band "
+                        "particles)", h->n_band);
+  return DOLINE_OK;
+}
+
+int cpl_hybrid_static_block(cpl_hybrid *h, int *n, const int64_t **i, const int64_t **j, const double **v)
+{
+  if (!h || !n || !i || !j || !v)
+    return doline_error(DOLINE_EINVAL, "cpl_hybrid_static_block: NULL argument");
+  if (!h->extra_v) {
+    int rc = build_block(h);
+    if (rc)
+      return rc;
+  }
+  *n = h->n_extra;
+  *i = h->extra_i;
+  *j = h->extra_j;
+  *v = h->extra_v;
+  return DOLINE_OK;
+}
+
+int cpl_hybrid_static_solve(cpl_hybrid *h, const dem_static_opts *opts, int max_steps, double ratio,
+                            dem_static_report *rep)
+{
+  if (!h || max_steps < 1 || !(ratio > 0))
+    return doline_error(DOLINE_EINVAL, "cpl_hybrid_static_solve: need a hybrid, max_steps %d >= 1 and ratio %g > 0",
+                        max_steps, ratio);
+  dem_static_opts o;
+  if (opts)
+    o = *opts;
+  else
+    dem_static_opts_default(&o);
+  int rc = cpl_hybrid_static_block(h, &o.nextra, &o.extra_i, &o.extra_j, &o.extra_v);
+  if (rc)
+    return rc;
+  /* one linearised step per solve: after it the coupled forces move with the band and are
+   * applied again before the next (the engine's own static iterations would see stale ones) */
+  o.iterations = 1;
+  dem_static_report r, sum;
+  memset(&sum, 0, sizeof sum);
+  double first = NAN, last = NAN;
+  int k;
+  for (k = 0; k < max_steps; k++) {
+    if ((rc = cpl_hybrid_apply_forces(h)))
+      return rc;
+    rc = dem_static_solve(h->sim, &o, &r);
+    if (rc)
+      return doline_error_prefix(rc, "hybrid static step %d: ", k + 1);
+    if (k == 0)
+      first = r.ratio_before;
+    last = r.ratio_before;
+    sum.t_assemble += r.t_assemble;
+    sum.t_analyze += r.t_analyze;
+    sum.t_factorize += r.t_factorize;
+    sum.t_solve += r.t_solve;
+    sum.t_apply += r.t_apply;
+    sum.du_max = fmax(sum.du_max, r.du_max);
+    sum.nfactor += r.nfactor;
+    /* the step's own ratio_before is the true one (coupled forces current): stop once a
+     * state was in equilibrium, or the step did not gain (contacts opening: the dynamics'
+     * business) */
+    if (k > 0 && (r.ratio_before <= ratio || r.ratio_before > 0.5 * sum.ratio_after))
+      break;
+    sum.ratio_after = r.ratio_before;
+  }
+  if ((rc = cpl_hybrid_apply_forces(h)))
+    return rc;
+  if (rep) {
+    double ta = sum.t_assemble, tn = sum.t_analyze, tf = sum.t_factorize, ts = sum.t_solve, tp = sum.t_apply;
+    *rep = r; /* the last factorisation's counts */
+    rep->t_assemble = ta, rep->t_analyze = tn, rep->t_factorize = tf, rep->t_solve = ts, rep->t_apply = tp;
+    rep->iterations = k < max_steps ? k + 1 : max_steps;
+    rep->nfactor = sum.nfactor;
+    rep->ratio_before = first;
+    rep->ratio_after = last; /* the last state whose coupled forces were current */
+    rep->du_max = sum.du_max;
+  }
+  return DOLINE_OK;
+}
