@@ -109,12 +109,19 @@ int cpl_hybrid_static_solve(cpl_hybrid *h, const dem_static_opts *opts, int max_
   memset(&sum, 0, sizeof sum);
   double first = NAN, last = NAN;
   int k;
+  /* the singularity rules' warning line (dem_static.h) of the first step stands for the
+   * following ones, which see the same particles: they are not repeated */
+  const doline_log_level level = doline_log_get_level();
   for (k = 0; k < max_steps; k++) {
     if ((rc = cpl_hybrid_apply_forces(h)))
-      return rc;
+      break;
+    if (k == 1 && level > DOLINE_LOG_ERROR)
+      doline_log_set_level(DOLINE_LOG_ERROR);
     rc = dem_static_solve(h->sim, &o, &r);
-    if (rc)
-      return doline_error_prefix(rc, "hybrid static step %d: ", k + 1);
+    if (rc) {
+      rc = doline_error_prefix(rc, "hybrid static step %d: ", k + 1);
+      break;
+    }
     if (k == 0)
       first = r.ratio_before;
     last = r.ratio_before;
@@ -132,7 +139,8 @@ int cpl_hybrid_static_solve(cpl_hybrid *h, const dem_static_opts *opts, int max_
       break;
     sum.ratio_after = r.ratio_before;
   }
-  if ((rc = cpl_hybrid_apply_forces(h)))
+  doline_log_set_level(level);
+  if (rc || (rc = cpl_hybrid_apply_forces(h)))
     return rc;
   if (rep) {
     double ta = sum.t_assemble, tn = sum.t_analyze, tf = sum.t_factorize, ts = sum.t_solve, tp = sum.t_apply;
