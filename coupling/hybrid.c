@@ -664,6 +664,8 @@ int cpl_hybrid_get_info(const cpl_hybrid *h, cpl_hybrid_info *info)
   info->t_force = h->t_force;
   info->t_dem = h->t_dem;
   info->max_interval = h->max_interval;
+  info->n_static_block = h->n_extra;
+  info->t_static_block = h->t_extra;
   return DOLINE_OK;
 }
 

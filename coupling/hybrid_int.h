@@ -49,6 +49,7 @@ struct cpl_hybrid {
   /* the far field on the band as the static solve's extra block (hybrid_static.c; built on
    * first use): E = P^T K P, triplets over the band particles' ux, uy dofs */
   int n_extra;
+  double t_extra;      /* s, wall clock of building it */
   int64_t *extra_i, *extra_j;
   double *extra_v;
 };

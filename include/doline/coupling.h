@@ -192,6 +192,8 @@ typedef struct cpl_hybrid_info {
   double t_force;                  /* s, wall clock spent computing coupled forces */
   double t_dem;                    /* s, wall clock spent in dem_cycle */
   int max_interval;                /* largest stable update_interval, steps */
+  int n_static_block;              /* entries of the static solve's far-field block (0: not built) */
+  double t_static_block;           /* s, wall clock spent building it */
 } cpl_hybrid_info;
 
 /* The switch (see above). sim must outlive h; ff must outlive h. */
