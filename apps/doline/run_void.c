@@ -44,10 +44,11 @@
 /* Near field of the paper's comparison (B3, issue 5): |x - x_void| <= 40 m. */
 #define RUN_NEAR_FIELD 40.0
 #define RUN_PICTURE "picture.png" /* the particles after the void */
-/* The frame and hole tests are 9 + 5 static solves of copies of the whole box: a few seconds
- * for the coarse benchmark (1900 particles), too much for the 390 000 of the full one (each
- * solve there costs about what the void's own equilibrium does); above this they are skipped
- * (the released load and the bemwall / bemload rows are always there). */
+/* The hole test is 5 static solves of copies of the whole box: a few seconds for the coarse
+ * benchmark (1900 particles), too much for the 390 000 of the full one (each solve there costs
+ * about what the void's own equilibrium does); above this it is skipped (the released load and
+ * the bemwall / bemload rows are always there). The frame test always runs: its copies are cut
+ * to the frame (run_void_elastic.c), 9 solves of ~1 500 particles at r = 10 m whatever the box. */
 #define RUN_DIAG_MAX_PARTICLES 20000
 
 /* Profiles. The first five are the issue's comparison; the last two are the diagnostic rows
@@ -655,9 +656,9 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   }
   int diag = dem_particle_count(m->sim) <= RUN_DIAG_MAX_PARTICLES;
   if (!diag)
-    doline_log_info("%d particles: the frame and hole tests are skipped (at most %d: 14 static solves of the whole box)",
+    doline_log_info("%d particles: the hole test is skipped (at most %d: 5 static solves of the whole box)",
                     dem_particle_count(m->sim), RUN_DIAG_MAX_PARTICLES);
-  if (!rc && !use_bem_constants && diag) {
+  if (!rc && !use_bem_constants) {
     /* the whole plane tensor where the cavity will be and at the two circles (run_void_int.h) */
     doline_progress_field(pg, "stage", "frame test");
     double fx[3] = {s->void_x, b.cx[0], b.cx[1]}, fy[3] = {yc, yc, yc}, t0 = run_now();
@@ -937,6 +938,32 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
                     100 * near[k][1] / peaks[k][1], no_sub ? "|Uy| (it has no subsidence)" : "subsidence",
                     1e3 * peaks[k][1], 1e3 * near[k][0], 100 * near[k][0] / peaks[k][0],
                     1e3 * peaks[k][0]);
+  }
+  /* The DEM's Ux split about the void's axis (issue 5 item 1): the excavation's Ux is odd in
+   * x - x_void (the BEM's exactly), so the odd part (Ux(x) - Ux(-x)) / 2 is what a mean over
+   * seeds converges to and the even part is the packing's asymmetry (seed noise, a rigid
+   * shift): the even part's size says how many seeds a mean needs, the odd part's distance
+   * from the BEM what no number of seeds removes. Needs samples symmetric about the void
+   * (it is at the box centre, as in the benchmarks). */
+  if (fabs(s->void_x - xcen) <= 1e-9 * (1 + edge)) {
+    double omax = 0, emax = 0, e2 = 0, dodd[2] = {0, 0};
+    int nev = 0;
+    for (size_t i = 0; i < p.n; i++) {
+      double ua = p.u[P_DEM][2 * i], ub = p.u[P_DEM][2 * (p.n - 1 - i)];
+      if (fabs(p.x[i] - s->void_x) > RUN_NEAR_FIELD || !isfinite(ua) || !isfinite(ub))
+        continue;
+      double odd = 0.5 * (ua - ub), even = 0.5 * (ua + ub);
+      omax = fmax(omax, fabs(odd));
+      emax = fmax(emax, fabs(even));
+      e2 += even * even;
+      nev++;
+      for (int k = 0; k < 2; k++)
+        dodd[k] = fmax(dodd[k], fabs(odd - p.u[cmp_row[k]][2 * i]));
+    }
+    if (nev > 0)
+      doline_log_info("near field |x| <= %g m, the DEM's Ux about the void's axis: odd part (the excavation's) peak %.4g mm, max |odd - BEM| %.4g mm = %.1f %% (2-D pair) / %.4g mm = %.1f %% (plane strain) of the BEM peak |Ux|; even part (the assembly's asymmetry) max %.4g mm, rms %.4g mm",
+                      RUN_NEAR_FIELD, 1e3 * omax, 1e3 * dodd[0], 100 * dodd[0] / peaks[0][0], 1e3 * dodd[1],
+                      100 * dodd[1] / peaks[1][0], 1e3 * emax, 1e3 * sqrt(e2 / nev));
   }
   double rho_p = s->mat[s->ap.material].mat.density;
   doline_log_info("removed weight %.4g kN/m (particles, %.1f kg/m^3) vs %.4g kN/m of the BEM's bulk circle; DEM Uy above the cavity %.4f mm, BEM %.4f mm (2-D pair), %.4f mm (plane strain)",

@@ -91,6 +91,43 @@ static int frame_case(const void *buf, size_t size, dem_solver solver, double ra
   return rc;
 }
 
+/* The test's copy of the sim cut down to the particles within rcut of (xc, yc): the inside of
+ * the frame (r < rf) is relaxed, everything beyond rf is held, and a particle inside touches
+ * only particles within rf + 2 rmax, so with rcut = rf + 4 rmax the particles farther out
+ * change nothing but the cost (the 390 000-particle box would otherwise be copied, assembled
+ * and relaxed 9 times; cut, a location of rf = 10 m is ~1 500 particles). */
+static int cropped_copy(const void *buf, size_t size, double xc, double yc, double rcut, void **out, size_t *osize)
+{
+  dem_sim *c = NULL;
+  int *ids = NULL;
+  double *px = NULL, *py = NULL;
+  int rc = dem_snapshot_read_mem(&c, buf, size, "frame test copy");
+  int n = rc ? 0 : dem_particle_count(c), nd = 0;
+  if (!rc) {
+    ids = malloc(sizeof *ids * ((size_t)n + 1));
+    px = malloc(sizeof *px * ((size_t)n + 1));
+    py = malloc(sizeof *py * ((size_t)n + 1));
+    if (!ids || !px || !py)
+      rc = doline_error(DOLINE_ENOMEM, "out of memory");
+  }
+  if (!rc)
+    rc = dem_particle_ids(c, ids);
+  if (!rc)
+    rc = dem_get_field(c, DEM_X, n, ids, px);
+  if (!rc)
+    rc = dem_get_field(c, DEM_Y, n, ids, py);
+  for (int k = 0; !rc && k < n; k++)
+    if (hypot(px[k] - xc, py[k] - yc) > rcut)
+      ids[nd++] = ids[k];
+  if (!rc && nd > 0)
+    rc = dem_particles_delete(c, nd, ids);
+  if (!rc)
+    rc = dem_snapshot_write_mem(c, out, osize);
+  free(ids), free(px), free(py);
+  dem_destroy(c);
+  return rc;
+}
+
 int run_void_frame_test(const dem_sim *sim, dem_solver solver, double ratio, int64_t max_steps, int nloc,
                         const double *xc, const double *yc, double rf,
                         double rmax, double strain, run_frame_test *out)
@@ -107,11 +144,16 @@ int run_void_frame_test(const dem_sim *sim, dem_solver solver, double ratio, int
   (void)t0;
   for (int l = 0; !rc && l < nloc; l++) {
     double ex[3] = {s, 0, 0}, ey[3] = {0, s, 0}, eg[3] = {0, 0, s}, d1[3], d2[3], d3[3];
-    rc = frame_case(buf, size, solver, ratio, max_steps, xc[l], yc[l], rf, rin, ex, d1);
+    void *cb = NULL;
+    size_t cs = 0;
+    rc = cropped_copy(buf, size, xc[l], yc[l], rf + 4 * rmax, &cb, &cs);
     if (!rc)
-      rc = frame_case(buf, size, solver, ratio, max_steps, xc[l], yc[l], rf, rin, ey, d2);
+      rc = frame_case(cb, cs, solver, ratio, max_steps, xc[l], yc[l], rf, rin, ex, d1);
     if (!rc)
-      rc = frame_case(buf, size, solver, ratio, max_steps, xc[l], yc[l], rf, rin, eg, d3);
+      rc = frame_case(cb, cs, solver, ratio, max_steps, xc[l], yc[l], rf, rin, ey, d2);
+    if (!rc)
+      rc = frame_case(cb, cs, solver, ratio, max_steps, xc[l], yc[l], rf, rin, eg, d3);
+    free(cb);
     if (rc)
       break;
     c11 += d1[0] / s / nloc;

@@ -20,6 +20,10 @@ add_dependencies(test_run_dem_errors doline)
 doline_add_test(test_run_void_load SOURCES test_run_void_load.c ${PROJECT_SOURCE_DIR}/apps/doline/run_void_load.c
   LIBS doline::io doline::bem doline::dem LABELS unit)
 target_include_directories(test_run_void_load PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
+# The frame test of run_void_elastic.c (cut to the frame) on the bonded lattice of known tensor.
+doline_add_test(test_run_dem_frame SOURCES test_run_dem_frame.c ${PROJECT_SOURCE_DIR}/apps/doline/run_void_elastic.c
+  ${PROJECT_SOURCE_DIR}/apps/doline/run_void_load.c LIBS doline::io doline::bem doline::dem LABELS unit)
+target_include_directories(test_run_dem_frame PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline ${PROJECT_SOURCE_DIR}/tests/hybrid)
 doline_add_test(test_run_io SOURCES test_run_io.c LIBS doline::io LABELS unit
   ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-io)
 doline_add_test(test_ensemble SOURCES test_ensemble.c LIBS doline::io LABELS verify
