@@ -42,6 +42,8 @@ struct dem_static {
   double scale[2];        /* median diagonal: translation, rotation */
   double kreg[2];
   double reg_frac;        /* regularisation fraction in use */
+  int fvalid, f_rebuilds; /* the sim's fx, fy, mz are those of the last apply: at this */
+  int64_t f_step;         /* rebuild count and engine step (restep need not recompute them) */
   st_el *el;
   int nel, el_cap;
   int64_t *bcol;          /* column block hi: row blocks brow[bcol[hi]..bcol[hi+1]-1] */
@@ -324,6 +326,7 @@ static void release(dem_static *st)
   st->nel = 0;
   st->np = st->n = 0;
   st->sim = NULL;
+  st->fvalid = 0;
 }
 
 void dem_static_destroy(dem_static *st)
@@ -1205,9 +1208,18 @@ static int apply_impl(dem_static *st, dem_sim *s, const double *du, const unsign
     }
   }
   /* contacts that were not active and now overlap start with zero shear force (as in the
-   * engine); rebuild the lists for the new positions, then the new out-of-balance forces */
-  s->dirty = 1;
-  int rc = dem_rebuild(s);
+   * engine); the lists are rebuilt by the engine's own rule (a particle moved more than
+   * skin/2 since the last rebuild, cycle.c: the listed pairs include every pair that can
+   * touch before that), then the new out-of-balance forces */
+  {
+    const double lim2 = 0.25 * s->skin * s->skin;
+    for (int i = 0; i < p->n && !s->dirty; i++) {
+      const double ddx = p->x[i] - p->x0[i], ddy = p->y[i] - p->y0[i];
+      if (!(ddx * ddx + ddy * ddy <= lim2))
+        s->dirty = 1;
+    }
+  }
+  int rc = s->dirty ? dem_rebuild(s) : DOLINE_OK;
   if (rc)
     return rc;
   double *f = malloc(sizeof(double) * 3 * (size_t)p->n);
@@ -1230,6 +1242,9 @@ static int apply_impl(dem_static *st, dem_sim *s, const double *du, const unsign
   free(f);
   st->rep.ratio_after = s->ratio;
   st->stamp = -1; /* the system is spent */
+  st->fvalid = 1;
+  st->f_rebuilds = s->rebuilds;
+  st->f_step = s->step;
   st->rep.t_apply = now() - t0;
   return DOLINE_OK;
 }
@@ -1246,7 +1261,149 @@ int dem_static_apply(dem_static *st, dem_sim *s, const double *du)
  * strain, ~1e-5, between steps, less than the initial-stress terms K leaves out anyway):
  * the new out-of-balance force in the first step's dof order (particles by ID), a solve,
  * the elements collected at the current state, du applied. */
-static int restep(dem_static *st, dem_sim *s, const dem_static_opts *opts, double *acc)
+/* Anderson acceleration of the reused-factor steps (Walker & Ni 2011, "type II"): the
+ * fixed-point map x -> x + g(x), g = K0^-1 r(x) the modified-Newton step with the first
+ * factor K0, is mixed over the last m steps: step = g - (dX + dG) gamma, gamma minimising
+ * |g - dG gamma| in a norm that weighs rotations by the mean radius squared (so that every
+ * dof counts in metres). K0 differs from the tangent of the final state by the contacts that
+ * opened, closed or changed between sticking and sliding (a few hundred springs of a million
+ * around the cavity); the plain iteration converges on those modes only slowly (or not, where
+ * K0 is softer than the tangent: sliding contacts that stick again), and the mixing is the
+ * secant (multisecant Broyden) correction for them. The history lives in the system order
+ * of the first assembly. */
+typedef struct st_aa {
+  int m, n, cnt, head;    /* depth, length, columns held, next column */
+  double *dx, *dg;        /* m columns of n: the steps taken, the changes of g */
+  double *gprev, *xlast;  /* g of the last step, the last step applied */
+  double *w;              /* norm weight per dof */
+  int have;               /* gprev, xlast set */
+} st_aa;
+
+static void aa_free(st_aa *a)
+{
+  if (!a)
+    return;
+  free(a->dx), free(a->dg), free(a->gprev), free(a->xlast), free(a->w);
+  memset(a, 0, sizeof *a);
+}
+
+static int aa_init(st_aa *a, int m, const dem_static *st, const dem_sim *s)
+{
+  memset(a, 0, sizeof *a);
+  a->m = m;
+  a->n = st->n;
+  const size_t n = (size_t)st->n;
+  a->dx = malloc(sizeof(double) * n * (size_t)m);
+  a->dg = malloc(sizeof(double) * n * (size_t)m);
+  a->gprev = malloc(sizeof(double) * n);
+  a->xlast = malloc(sizeof(double) * n);
+  a->w = malloc(sizeof(double) * n);
+  if (!a->dx || !a->dg || !a->gprev || !a->xlast || !a->w) {
+    aa_free(a);
+    return doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the Anderson history (%d x %d)", m,
+                        st->n);
+  }
+  double rm = 0.0;
+  for (int i = 0; i < s->p.n; i++)
+    rm += s->p.r[i];
+  rm = s->p.n > 0 ? rm / s->p.n : 1.0;
+  for (int d = 0; d < st->n; d++)
+    a->w[d] = d % 3 == 2 ? rm * rm : 1.0;
+  return DOLINE_OK;
+}
+
+/* The step was applied as-is (a full step, or the first after a reset): it starts the
+ * history. */
+static void aa_start(st_aa *a, const double *g)
+{
+  memcpy(a->gprev, g, sizeof(double) * (size_t)a->n);
+  memcpy(a->xlast, g, sizeof(double) * (size_t)a->n);
+  a->cnt = a->head = 0;
+  a->have = 1;
+}
+
+/* g (in) -> the step to apply (out). */
+static void aa_mix(st_aa *a, double *g)
+{
+  const int n = a->n;
+  if (!a->have) {
+    aa_start(a, g);
+    return;
+  }
+  double *cx = a->dx + (size_t)a->head * n, *cg = a->dg + (size_t)a->head * n;
+  for (int d = 0; d < n; d++) {
+    cx[d] = a->xlast[d];
+    cg[d] = g[d] - a->gprev[d];
+  }
+  a->head = (a->head + 1) % a->m;
+  if (a->cnt < a->m)
+    a->cnt++;
+  memcpy(a->gprev, g, sizeof(double) * (size_t)n);
+  /* normal equations of the least-squares problem, oldest columns dropped while the Gram
+   * matrix is near singular (its Cholesky pivot below 1e-10 of the diagonal) */
+  enum { MMAX = 16 };
+  int col[MMAX], m = a->cnt;
+  for (int q = 0; q < m; q++) /* newest first */
+    col[q] = ((a->head - 1 - q) % a->m + a->m) % a->m;
+  double G[MMAX][MMAX], b[MMAX], gam[MMAX];
+  for (int i = 0; i < m; i++) {
+    const double *gi = a->dg + (size_t)col[i] * n;
+    for (int j = 0; j <= i; j++) {
+      const double *gj = a->dg + (size_t)col[j] * n;
+      double t = 0.0;
+      for (int d = 0; d < n; d++)
+        t += a->w[d] * gi[d] * gj[d];
+      G[i][j] = G[j][i] = t;
+    }
+    double t = 0.0;
+    for (int d = 0; d < n; d++)
+      t += a->w[d] * gi[d] * g[d];
+    b[i] = t;
+  }
+  double L[MMAX][MMAX];
+  int ok = 0;
+  while (m > 0 && !ok) {
+    ok = 1;
+    for (int i = 0; i < m && ok; i++)
+      for (int j = 0; j <= i; j++) {
+        double t = G[i][j];
+        for (int k = 0; k < j; k++)
+          t -= L[i][k] * L[j][k];
+        if (i == j) {
+          if (!(t > 1e-10 * G[i][i])) {
+            ok = 0;
+            break;
+          }
+          L[i][i] = sqrt(t);
+        } else {
+          L[i][j] = t / L[j][j];
+        }
+      }
+    if (!ok)
+      m--; /* the oldest column goes */
+  }
+  a->cnt = m;
+  for (int i = 0; i < m; i++) {
+    double t = b[i];
+    for (int k = 0; k < i; k++)
+      t -= L[i][k] * gam[k];
+    gam[i] = t / L[i][i];
+  }
+  for (int i = m - 1; i >= 0; i--) {
+    double t = gam[i];
+    for (int k = i + 1; k < m; k++)
+      t -= L[k][i] * gam[k];
+    gam[i] = t / L[i][i];
+  }
+  for (int q = 0; q < m; q++) {
+    const double *cxq = a->dx + (size_t)col[q] * n, *cgq = a->dg + (size_t)col[q] * n;
+    for (int d = 0; d < n; d++)
+      g[d] -= gam[q] * (cxq[d] + cgq[d]);
+  }
+  memcpy(a->xlast, g, sizeof(double) * (size_t)n);
+}
+
+static int restep(dem_static *st, dem_sim *s, const dem_static_opts *opts, double *acc, st_aa *aa)
 {
   double t0 = now();
   int rc = prepare(s);
@@ -1254,7 +1411,10 @@ static int restep(dem_static *st, dem_sim *s, const dem_static_opts *opts, doubl
     return rc;
   if (s->p.n != st->np)
     return doline_error(DOLINE_EINVAL, "dem static: particles changed between static steps");
-  flush(s);
+  /* nothing moved since the last apply (which zeroed the velocities and computed the forces) */
+  const int fresh = st->fvalid && s->rebuilds == st->f_rebuilds && s->step == st->f_step && !s->dirty;
+  if (!fresh)
+    flush(s);
   const int n = st->n, np = st->np;
   int *cur = malloc(sizeof(int) * (size_t)np);
   double *f = malloc(sizeof(double) * (size_t)n), *b = malloc(sizeof(double) * (size_t)n);
@@ -1272,7 +1432,15 @@ static int restep(dem_static *st, dem_sim *s, const dem_static_opts *opts, doubl
       goto out;
     }
   }
-  forces(s, f);
+  if (fresh) {
+    for (int i = 0; i < np; i++) {
+      f[3 * i] = s->p.fx[i];
+      f[3 * i + 1] = s->p.fy[i];
+      f[3 * i + 2] = s->p.mz[i];
+    }
+  } else {
+    forces(s, f);
+  }
   for (int k = 0; k < np; k++)
     for (int c = 0; c < 3; c++) {
       const int d = 3 * k + c;
@@ -1300,6 +1468,8 @@ static int restep(dem_static *st, dem_sim *s, const dem_static_opts *opts, doubl
   if ((rc = dem_static_solve_rhs(st, b, du)))
     goto out;
   t0 = now();
+  if (aa)
+    aa_mix(aa, du);
   for (int k = 0; k < np; k++)
     for (int c = 0; c < 3; c++) {
       duc[3 * cur[k] + c] = du[3 * k + c];
@@ -1323,7 +1493,7 @@ out:
 /* ---------------------------------------------------------------- drivers */
 
 /* A static step with a new factorisation (assembly at the current state). */
-static int full_step(dem_static *st, dem_sim *s, const dem_static_opts *opts, double *acc)
+static int full_step(dem_static *st, dem_sim *s, const dem_static_opts *opts, double *acc, st_aa *aa)
 {
   int rc;
   if ((rc = assemble_impl(st, s, opts, acc)) || (rc = dem_static_factorize(st)))
@@ -1332,11 +1502,14 @@ static int full_step(dem_static *st, dem_sim *s, const dem_static_opts *opts, do
   if (!du)
     return doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the solution");
   if (!(rc = dem_static_solve_rhs(st, NULL, du))) {
+    if (aa && !(rc = aa_init(aa, aa->m, st, s)))
+      aa_start(aa, du);
     if (acc)
       for (int k = 0; k < st->np; k++)
         for (int c = 0; c < 3; c++)
           acc[3 * (int64_t)st->ids[k] + c] += du[3 * k + c];
-    rc = dem_static_apply(st, s, du);
+    if (!rc)
+      rc = dem_static_apply(st, s, du);
   }
   free(du);
   return rc;
@@ -1348,13 +1521,18 @@ int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report 
   dem_static_opts_default(&dflt);
   if (!opts)
     opts = &dflt;
-  const int iters = opts->iterations > 0 ? opts->iterations : 4;
+  const int iters = opts->iterations > 0 ? opts->iterations : dflt.iterations;
   const double target = opts->ratio > 0.0 ? opts->ratio : 1e-9;
+  if (opts->reuse < 0 || opts->reuse > 1 || opts->accel < 0 || opts->accel > 16 || opts->relax_steps < 0)
+    return doline_error(DOLINE_EINVAL, "dem static: reuse %d (0, 1), accel %d (0-16), relax_steps %d (>= 0)",
+                        opts->reuse, opts->accel, opts->relax_steps);
   dem_static *st;
   int rc = dem_static_create(&st);
   if (rc)
     return rc;
   double *acc = NULL;
+  st_aa aa, *pa = NULL;
+  memset(&aa, 0, sizeof aa);
   dem_static_report tot;
   memset(&tot, 0, sizeof tot);
   if (opts->nextra > 0 && iters > 1) {
@@ -1364,36 +1542,68 @@ int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report 
       goto out;
     }
   }
-  if ((rc = full_step(st, s, opts, acc)))
+  if (opts->reuse && opts->accel > 0 && iters > 1) {
+    aa.m = opts->accel;
+    pa = &aa;
+  }
+  if ((rc = full_step(st, s, opts, acc, pa)))
     goto out;
   tot = st->rep;
   tot.ratio_first = st->rep.ratio_after;
   tot.ratio_steps[0] = st->rep.ratio_after;
   tot.iterations = 1;
   tot.nfactor = 1;
+  if (opts->step_hook)
+    opts->step_hook(s, 1, &st->rep, opts->step_hook_ctx);
   /* further steps reuse the factor while that reduces the ratio 10-fold per step (the
-   * stiffness changes with the geometry, ~ rotation); otherwise they re-factorise */
-  int reuse = st->rep.nclosed == 0 && st->rep.nopened == 0 && st->rep.nslip_changed == 0;
-  /* contacts that opened or changed between sticking and sliding make the linearised steps
-   * chatter (and accumulate slip no dynamic path would): those are left to the dynamics */
+   * stiffness changes with the geometry, ~ rotation); otherwise they re-factorise; with
+   * opts->reuse every further step reuses the first factor */
+  int reuse = opts->reuse || (st->rep.nclosed == 0 && st->rep.nopened == 0 && st->rep.nslip_changed == 0);
+  /* contacts that opened or changed between sticking and sliding make the re-linearised
+   * steps chatter (and accumulate slip no dynamic path would): those are left to the
+   * dynamics, unless persist or reuse (the residual is always the engine's out-of-balance
+   * force: the Coulomb cap and the separation are applied in every step) */
   while (!rc && tot.iterations < iters && st->rep.ratio_after > target) {
-    if (!opts->persist && (st->rep.nopened > 0 || st->rep.nslip_changed > 0)) {
+    if (!opts->persist && !opts->reuse && (st->rep.nopened > 0 || st->rep.nslip_changed > 0)) {
       tot.stopped = 1;
       break;
     }
+    if (opts->relax_steps > 0) {
+      /* a short dynamic relaxation between the static steps: the contacts that changed
+       * find their state locally, the static step then takes the long-wave remainder */
+      double r = 0.0;
+      const int64_t s0 = dem_step(s);
+      rc = dem_cycle_to_equilibrium(s, target, opts->relax_steps, &r);
+      if (rc == DOLINE_ENOCONV) {
+        doline_error_clear();
+        rc = DOLINE_OK;
+      }
+      if (rc)
+        break;
+      tot.dyn_steps += dem_step(s) - s0;
+      st->rep.ratio_after = r;
+      if (pa)
+        pa->have = 0; /* the dynamic motion is no step of the map: restart the history */
+      if (r <= target) {
+        tot.ratio_after = r;
+        break;
+      }
+    }
     const double before = st->rep.ratio_after;
     if (reuse) {
-      rc = restep(st, s, opts, acc);
+      rc = restep(st, s, opts, acc, pa);
     } else {
-      rc = full_step(st, s, opts, acc);
+      rc = full_step(st, s, opts, acc, NULL);
       tot.t_analyze += st->rep.t_analyze;
       tot.t_factorize += st->rep.t_factorize;
       tot.nfactor++;
     }
     const dem_static_report *r = &st->rep;
     /* a reused step costs a solve, ~5 % of a factorisation; a changed contact set changes K */
-    reuse = r->ratio_after <= 0.1 * before && r->nclosed == 0 && r->nopened == 0 &&
-            r->nslip_changed == 0;
+    if (!opts->reuse)
+      reuse = r->ratio_after <= 0.1 * before && r->nclosed == 0 && r->nopened == 0 && r->nslip_changed == 0;
+    else if (pa && r->ratio_after > 3.0 * before)
+      pa->have = 0; /* the mixed step went wrong: plain steps from here, a new history */
     tot.t_assemble += r->t_assemble;
     tot.t_solve += r->t_solve;
     tot.t_apply += r->t_apply;
@@ -1407,11 +1617,14 @@ int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report 
     if (tot.iterations < 8)
       tot.ratio_steps[tot.iterations] = r->ratio_after;
     tot.iterations++;
+    if (!rc && opts->step_hook)
+      opts->step_hook(s, tot.iterations, r, opts->step_hook_ctx);
   }
 out:
   if (rep)
     *rep = tot;
   free(acc);
+  aa_free(&aa);
   dem_static_destroy(st);
   return rc;
 }
@@ -1431,7 +1644,7 @@ int dem_static_equilibrate(dem_sim *s, const dem_static_opts *opts, double ratio
   double ratio = r.ratio_after;
   if (!(ratio <= ratio_target))
     rc = dem_cycle_to_equilibrium(s, ratio_target, max_steps, &ratio);
-  r.dyn_steps = dem_step(s) - s0;
+  r.dyn_steps += dem_step(s) - s0; /* with the static solve's interludes (relax_steps) */
   r.dyn_ratio = ratio;
   if (rep)
     *rep = r;
@@ -1472,7 +1685,20 @@ int dem_equilibrate(dem_sim *s, dem_solver solver, const dem_static_opts *opts,
   if (solver == DEM_SOLVER_STATIC_DYNAMIC) {
     rc = dem_static_equilibrate(s, opts, ratio_target, max_steps, &r);
   } else if (solver == DEM_SOLVER_STATIC) {
-    rc = dem_static_solve(s, opts, &r);
+    /* the static steps alone to the case's ratio (dem_static.h): one factorisation, the
+     * further steps with it, Anderson mixed */
+    dem_static_opts o;
+    if (opts)
+      o = *opts;
+    else
+      dem_static_opts_default(&o);
+    if (!o.reuse && !o.persist) {
+      o.reuse = 1;
+      o.accel = o.accel > 0 ? o.accel : DEM_STATIC_ACCEL;
+      o.iterations = o.iterations > DEM_STATIC_ITERATIONS ? o.iterations : DEM_STATIC_ITERATIONS;
+      o.ratio = ratio_target;
+    }
+    rc = dem_static_solve(s, &o, &r);
     r.dyn_ratio = r.ratio_after;
     if (!rc && !(r.ratio_after <= ratio_target))
       rc = doline_error(DOLINE_ENOCONV, "dem static: solve ratio %.3g above %.3g after %d static "

@@ -63,6 +63,7 @@ extern "C" {
 
 enum { DEM_STATIC_MAX_IDS = 16 }; /* IDs kept per category in the report */
 
+struct dem_static_report;
 typedef struct dem_static_opts {
   double reg;     /* regularisation spring, fraction of the median diagonal stiffness (-);
                    * 0 = 1e-8 (the default) */
@@ -83,6 +84,20 @@ typedef struct dem_static_opts {
                    * (default): contacts at the Coulomb limit slide, no shear stiffness in K */
   int raw;        /* 1: K exactly as assembled, for checks: no dof held (not even fixed
                    * ones), no regularisation (the rules below are off) */
+  int reuse;      /* 1: every further static step reuses the first factorisation (modified
+                   * Newton about the state of the first assembly, whatever the contacts do;
+                   * implies persist: each step's right-hand side is the engine's true
+                   * out-of-balance force, opened contacts and the Coulomb cap included);
+                   * 0: re-factorise when contacts changed (the rule of dem_static_solve) */
+  int accel;      /* with reuse: Anderson acceleration over the last accel steps (0-16; 0 =
+                   * plain modified Newton). The stale factor misses the contacts that changed;
+                   * the mixing is their secant correction */
+  int relax_steps; /* > 0: at most this many dynamic relaxation steps (dem_cycle_to_equilibrium
+                   * to opts.ratio) before every further static step (alternating) */
+  /* called after every static step of dem_static_solve (monitoring, benches; NULL: none) with
+   * the step's number (1 = the first) and its report; the sim must not be changed */
+  void (*step_hook)(const dem_sim *sim, int step, const struct dem_static_report *rep, void *ctx);
+  void *step_hook_ctx;
 } dem_static_opts;
 
 void dem_static_opts_default(dem_static_opts *o);
@@ -129,11 +144,14 @@ typedef struct dem_static_report {
 /* ---- one call ---- */
 
 /* Linearises, solves K du = f and applies du (the static step), repeated up to
- * opts->iterations times until the solve ratio is <= opts->ratio (or, unless opts->persist,
- * until a step opened contacts or changed them between sticking and sliding). A further
- * step reuses the last factor (modified Newton: only the new out-of-balance force) while
- * that cuts the ratio 10-fold per step and no contact opened, closed or changed between
- * sticking and sliding; else it re-assembles and re-factorises at the current state.
+ * opts->iterations times until the solve ratio is <= opts->ratio (or, unless opts->persist
+ * or opts->reuse, until a step opened contacts or changed them between sticking and
+ * sliding). A further step reuses the last factor (modified Newton: only the new
+ * out-of-balance force) while that cuts the ratio 10-fold per step and no contact opened,
+ * closed or changed between sticking and sliding; else it re-assembles and re-factorises at
+ * the current state. With opts->reuse every further step reuses the first factor, mixed by
+ * Anderson acceleration over opts->accel steps: one factorisation for the whole solve,
+ * each further step costs a solve and a force evaluation (see opts).
  * rep may be NULL; its times are sums over the steps, the rule counts those of the last
  * factorisation. */
 int dem_static_solve(dem_sim *sim, const dem_static_opts *opts, dem_static_report *rep);
@@ -155,9 +173,17 @@ typedef enum dem_solver {
 int dem_solver_parse(const char *word, dem_solver *solver);
 const char *dem_solver_name(dem_solver solver);
 
+/* DEM_SOLVER_STATIC: the static steps alone to the case's ratio target. Unless opts chose
+ * reuse or persist, dem_equilibrate runs dem_static_solve with reuse = 1, accel =
+ * DEM_STATIC_ACCEL (or opts.accel), at most DEM_STATIC_ITERATIONS steps (or more if
+ * opts.iterations says so), stopping at ratio_target: one factorisation for the solve. On the
+ * 390 000-particle benchmark's excavation increment (bench/RESULTS.md) this reaches the
+ * dynamic relaxation's ratio 1e-8 in 12 steps, 25 CPU s, within 0.74 % of its surface Uy. */
+enum { DEM_STATIC_ACCEL = 10, DEM_STATIC_ITERATIONS = 50 };
+
 /* Brings sim to equilibrium with the chosen solver; ratio_target and max_steps as for
- * dem_cycle_to_equilibrium (DEM_SOLVER_STATIC: ratio_target only decides the returned
- * status: DOLINE_ENOCONV when the static steps end above it, the state is kept). rep
+ * dem_cycle_to_equilibrium (DEM_SOLVER_STATIC: see above; max_steps is not used;
+ * DOLINE_ENOCONV when the static steps end above ratio_target, the state is kept). rep
  * (may be NULL) gets the static report with dyn_steps and dyn_ratio filled for every solver. */
 int dem_equilibrate(dem_sim *sim, dem_solver solver, const dem_static_opts *opts,
                     double ratio_target, int64_t max_steps, dem_static_report *rep);

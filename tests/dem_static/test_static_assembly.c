@@ -11,6 +11,10 @@
  *    no unique equilibrium: two dynamic relaxations (local damping 0.7 and 0.5) differ by
  *    1.7-1.8 % here, so the check is 3 times that spread (3.3-3.7 % seen), in fewer steps.
  *    Bonded, elastic cases (test_static_gravity) agree to 1e-5.
+ *  - the static procedure alone to equilibrium (opts.reuse + opts.accel, what solver = static
+ *    runs): one factorisation, then steps with it on the engine's true out-of-balance force,
+ *    Anderson mixed, to ratio 1e-8; held to the same spread (4.4 % surface, 3.0 % field seen,
+ *    60 steps; the same steps without the mixing stall near 1e-4).
  * Both copies come from the same seed (bitwise the same assembly) and are first brought to
  * the same static equilibrium (ratio 1e-12) so that only the removal differs. */
 #include <math.h>
@@ -196,6 +200,40 @@ int main(void)
   CHECK(es / ms <= fmax(0.01, 3.0 * es2 / ms2));
   CHECK(e / m <= fmax(0.01, 3.0 * e2 / m2));
   CHECK(sd_steps < dyn_steps);
+  /* the static procedure on its own to equilibrium (opts.reuse + opts.accel: one
+   * factorisation, then steps with it and the engine's true out-of-balance force, Anderson
+   * mixed): it must reach the dynamic relaxation's ratio, and land within the path spread */
+  {
+    dem_sim *c = make();
+    CHECK(dem_static_solve(c, &o, &rep) == DOLINE_OK);
+    CHECK(dem_particles_delete_if(c, in_zone, &z, &ndel) == DOLINE_OK && ndel == nd);
+    dem_static_opts q;
+    dem_static_opts_default(&q);
+    q.reuse = 1;
+    q.accel = 10;
+    q.iterations = 100;
+    q.ratio = 1e-8;
+    CHECK(dem_static_solve(c, &q, &rep) == DOLINE_OK);
+    double *xc = malloc(sizeof(double) * nk), *yc = malloc(sizeof(double) * nk), sc[24];
+    dem_get_field(c, DEM_X, nk, keep, xc);
+    dem_get_field(c, DEM_Y, nk, keep, yc);
+    dem_get_field(c, DEM_Y, 24, top, sc);
+    double e3, m3, es3, ms3;
+    compare(nk, x0, y0, xc, yc, xb, yb, s0y, sc, sb, &e3, &m3, &es3, &ms3);
+    /* the engine's own ratio of the state left: one step from rest */
+    CHECK(dem_cycle(c, 1) == DOLINE_OK);
+    printf("static (reuse, Anderson 10): %d steps, %d factorisation, ratio %.2e (engine, one step "
+           "later: %.2e), vs dynamic: surface Uy %.3e of the peak, field %.3e of the max\n",
+           rep.iterations, rep.nfactor, rep.ratio_after, dem_solve_ratio(c), es3 / ms3, e3 / m3);
+    CHECK(rep.nfactor == 1);
+    CHECK(rep.ratio_after <= 1e-8);
+    CHECK(dem_solve_ratio(c) <= 1e-7);
+    CHECK(es3 / ms3 <= fmax(0.01, 3.0 * es2 / ms2));
+    CHECK(e3 / m3 <= fmax(0.01, 3.0 * e2 / m2));
+    free(xc);
+    free(yc);
+    dem_destroy(c);
+  }
   free(ids), free(del), free(keep), free(x0), free(y0), free(xa), free(ya), free(xb), free(yb);
   dem_destroy(a);
   dem_destroy(b);
