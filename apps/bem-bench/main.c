@@ -31,22 +31,6 @@ static void free_profiles(bench_profiles *pr)
   }
 }
 
-/* Splits values at the 2n+1 points (samples, then staggered mid-points) into u and du.
- * Mid-points clamped to the box edge (the end samples of a profile as wide as the box)
- * span less than dx; their difference is scaled to dx. */
-static void split(const double *pts, const double *ux, const double *uy, size_t n, double dx,
-                  double *u, double *du)
-{
-  const double *s = pts + n, *sx = ux + n, *sy = uy + n;
-  for (size_t i = 0; i < n; i++) {
-    double scale = dx / (s[i + 1] - s[i]);
-    u[2 * i] = ux[i];
-    u[2 * i + 1] = uy[i];
-    du[2 * i] = scale * (sx[i + 1] - sx[i]);
-    du[2 * i + 1] = scale * (sy[i + 1] - sy[i]);
-  }
-}
-
 static int compute(const bench_options *o, bench_profiles *pr, bem_info *info, double *t_analytic)
 {
   size_t n = (size_t)(2 * o->xmax / o->dx + 0.5) + 1, np = 2 * n + 1;
@@ -61,28 +45,27 @@ static int compute(const bench_options *o, bench_profiles *pr, bem_info *info, d
       rc = doline_error(DOLINE_ENOMEM, "no memory for %zu samples", n);
   }
   if (!rc) {
+    /* n = round(2 xmax / dx) + 1, as bem_profile_points counts them */
+    (void)bem_profile_points(o->xmax, o->dx, o->mode == BEM_MODE_BOX ? 0.5 * o->p.width : HUGE_VAL, pts);
     for (size_t i = 0; i < n; i++)
-      pts[i] = pr->x[i] = -o->xmax + i * o->dx;
-    double edge = o->mode == BEM_MODE_BOX ? 0.5 * o->p.width : HUGE_VAL;
-    for (size_t j = 0; j <= n; j++)
-      pts[n + j] = fmin(edge, fmax(-edge, -o->xmax - 0.5 * o->dx + j * o->dx));
+      pr->x[i] = pts[i];
     rc = bem_benchmark_surface(&o->p, o->mode, o->load, pts, np, ux, uy, info);
   }
   if (!rc) {
-    split(pts, ux, uy, n, o->dx, pr->u[MODEL_BEM], pr->du[MODEL_BEM]);
+    bem_profile_split(pts, ux, uy, n, o->dx, pr->u[MODEL_BEM], pr->du[MODEL_BEM]);
     double t0 = now();
     bem_analytic_params ap;
     bem_analytic_params_from_benchmark(&o->p, &ap);
     rc = bem_analytic_kirsch_surface(&ap, np, pts, ux, uy);
     if (!rc)
-      split(pts, ux, uy, n, o->dx, pr->u[MODEL_KIRSCH], pr->du[MODEL_KIRSCH]);
+      bem_profile_split(pts, ux, uy, n, o->dx, pr->u[MODEL_KIRSCH], pr->du[MODEL_KIRSCH]);
     bem_analytic_mindlin *md = NULL;
     if (!rc)
       rc = bem_analytic_mindlin_create(&ap, 0, &md);
     if (!rc)
       rc = bem_analytic_mindlin_surface(md, np, pts, ux, uy);
     if (!rc)
-      split(pts, ux, uy, n, o->dx, pr->u[MODEL_MINDLIN], pr->du[MODEL_MINDLIN]);
+      bem_profile_split(pts, ux, uy, n, o->dx, pr->u[MODEL_MINDLIN], pr->du[MODEL_MINDLIN]);
     bem_analytic_mindlin_destroy(md);
     *t_analytic = now() - t0;
   }

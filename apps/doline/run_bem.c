@@ -236,19 +236,6 @@ fail:
   return rc;
 }
 
-/* Values at the 2n+1 points (samples, then staggered mid-points) to u and du (bem-bench). */
-static void split(const double *pts, const double *ux, const double *uy, size_t n, double dx, double *u, double *du)
-{
-  const double *s = pts + n, *sx = ux + n, *sy = uy + n;
-  for (size_t i = 0; i < n; i++) {
-    double scale = dx / (s[i + 1] - s[i]);
-    u[2 * i] = ux[i];
-    u[2 * i + 1] = uy[i];
-    du[2 * i] = scale * (sx[i + 1] - sx[i]);
-    du[2 * i + 1] = scale * (sy[i + 1] - sy[i]);
-  }
-}
-
 static int ground_surface(const run_bem *b, const double *pts, size_t np, double *ux, double *uy, bem_info *info)
 {
   bem_model *m = NULL;
@@ -293,11 +280,10 @@ int run_bem_compute(run_bem *b, doline_progress *pg)
   }
   if (rc)
     goto done;
+  /* n = round(2 xmax / dx) + 1, as bem_profile_points counts them */
+  (void)bem_profile_points(b->xmax, b->dx, b->mode == BEM_MODE_BOX ? 0.5 * b->p.width : HUGE_VAL, pts);
   for (size_t i = 0; i < n; i++)
-    pts[i] = b->x[i] = -b->xmax + i * b->dx;
-  double edge = b->mode == BEM_MODE_BOX ? 0.5 * b->p.width : HUGE_VAL;
-  for (size_t j = 0; j <= n; j++)
-    pts[n + j] = fmin(edge, fmax(-edge, -b->xmax - 0.5 * b->dx + j * b->dx));
+    b->x[i] = pts[i];
   pts[np] = b->xv;
   doline_progress_field(pg, "stage", "BEM solve");
   doline_progress_update(pg, 1);
@@ -309,7 +295,7 @@ int run_bem_compute(run_bem *b, doline_progress *pg)
     doline_error_prefix(rc, "BEM solve: ");
     goto done;
   }
-  split(pts, ux, uy, n, b->dx, b->u[M_BEM], b->du[M_BEM]);
+  bem_profile_split(pts, ux, uy, n, b->dx, b->u[M_BEM], b->du[M_BEM]);
   b->uy_axis = uy[np];
   doline_log_info("BEM: %zu unknowns, assembly %.3f s, solve %.3f s", b->info.nunknowns, b->info.t_assemble,
                   b->info.t_solve);
@@ -326,14 +312,14 @@ int run_bem_compute(run_bem *b, doline_progress *pg)
     pts[i] -= b->xv;
   rc = bem_analytic_kirsch_surface(&ap, np, pts, ux, uy);
   if (!rc)
-    split(pts, ux, uy, n, b->dx, b->u[M_KIRSCH], b->du[M_KIRSCH]);
+    bem_profile_split(pts, ux, uy, n, b->dx, b->u[M_KIRSCH], b->du[M_KIRSCH]);
   bem_analytic_mindlin *md = NULL;
   if (!rc)
     rc = bem_analytic_mindlin_create(&ap, 0, &md);
   if (!rc)
     rc = bem_analytic_mindlin_surface(md, np, pts, ux, uy);
   if (!rc)
-    split(pts, ux, uy, n, b->dx, b->u[M_MINDLIN], b->du[M_MINDLIN]);
+    bem_profile_split(pts, ux, uy, n, b->dx, b->u[M_MINDLIN], b->du[M_MINDLIN]);
   bem_analytic_mindlin_destroy(md);
   if (rc)
     doline_error_prefix(rc, "analytical solutions: ");

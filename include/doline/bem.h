@@ -330,6 +330,17 @@ int bem_benchmark_surface(const bem_benchmark_params *p, bem_mode mode, bem_load
 int bem_benchmark_surface_diff(const bem_benchmark_params *p, bem_mode mode, bem_loading loading,
                                const double *x, size_t n, double dx, double *dux, double *duy);
 
+/* The sample points of a surface profile with its differences (bem-bench, doline run mode
+ * bem): pts[0..n-1] = -xmax + i dx (the n = round(2 xmax / dx) + 1 samples), then the n + 1
+ * staggered mid-points pts[n + j] = -xmax - dx/2 + j dx clamped to [-edge, edge] (edge: the
+ * box's half-width, HUGE_VAL for the half plane); 2 n + 1 values. Returns n. */
+size_t bem_profile_points(double xmax, double dx, double edge, double *pts);
+/* Values at those 2 n + 1 points to the profile u[2i] = (ux, uy)(x_i) and its differences
+ * du[2i] = u(x_i + dx/2) - u(x_i - dx/2); a difference over clamped mid-points (closer than dx)
+ * is scaled to dx. */
+void bem_profile_split(const double *pts, const double *ux, const double *uy, size_t n, double dx, double *u,
+                       double *du);
+
 #ifdef __cplusplus
 }
 #endif
