@@ -48,5 +48,5 @@ echo "full:   $(tail -1 "$out/full.out")"
 echo "hybrid wall $hw s, user $hu s, peak RSS $((hm / 1024)) MB"
 echo "full   wall $fw s, user $fu s, peak RSS $((fm / 1024)) MB"
 awk -v fw="$fw" -v hw="$hw" -v fu="$fu" -v hu="$hu" \
-  'BEGIN { printf "wall-time ratio full / hybrid: %.1f; CPU ratio %s\n", fw / hw, hu > 0 ? sprintf("%.1f", fu / hu) : "-" }'
+  'BEGIN { printf "wall-time ratio full / hybrid: %.1f; CPU ratio %s\n", fw / hw, (hu > 0 ? sprintf("%.1f", fu / hu) : "-") }'
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
