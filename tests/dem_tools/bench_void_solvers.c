@@ -329,7 +329,9 @@ int main(int argc, char **argv)
     argc = m;
   }
   if (argc < 5) {
-    fprintf(stderr, "usage: %s CHECKPOINT XC YC RADIUS [RATIO [MAX_STEPS [SOLVERS]]]\n", argv[0]);
+    fprintf(stderr, "usage: %s CHECKPOINT XC YC RADIUS [RATIO [MAX_STEPS [SOLVERS [WALL_MU]]]] [--csv DIR] [--ref FILE] "
+                    "[--iterations N] [--persist P] [--static-ratio R] [--reuse U] [--accel M] [--relax-steps S] "
+                    "[--damping A] (see the header of bench_void_solvers.c)\n", argv[0]);
     return 2;
   }
   double xc = atof(argv[2]), yc = atof(argv[3]), radius = atof(argv[4]);
