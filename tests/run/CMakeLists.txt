@@ -47,6 +47,11 @@ doline_add_test(test_run_growth SOURCES test_run_growth.c ${PROJECT_SOURCE_DIR}/
   ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-growth TIMEOUT 600)
 target_include_directories(test_run_growth PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
 set_property(TEST test_run_growth APPEND PROPERTY ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+# The paper's behaviours (issue 8 item 2): mud and alluvium growth in a small full-DEM box
+# (~3.5 CPU-min: long, CI skips it).
+doline_add_test(test_growth_behaviour SOURCES test_growth_behaviour.c LIBS doline::io LABELS long
+  ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/growth-behaviour TIMEOUT 1800)
+add_dependencies(test_growth_behaviour doline)
 # doline report (issue 8): Tables 5 and 6 from synthetic growth run files.
 doline_add_test(test_run_growth_report SOURCES test_run_growth_report.c LIBS doline::io LABELS unit
   ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/run-growth-report TIMEOUT 120)
