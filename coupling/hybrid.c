@@ -195,6 +195,14 @@ static int check_breaks(cpl_hybrid *h)
   return DOLINE_OK;
 }
 
+void cpl_hybrid_unit_response(cpl_hybrid *h, size_t b, int a)
+{
+  h->ubuf[2 * h->band[b] + a] = 1.0; /* ubuf is zero elsewhere */
+  cpl_transfer_gather(h->tr, h->ubuf, h->upoly);
+  h->ubuf[2 * h->band[b] + a] = 0.0;
+  cpl_hybrid_farfield_forces(h);
+}
+
 /* k_ff per band particle from P^T K P, and the coupled time step. */
 static int compute_kff(cpl_hybrid *h)
 {
@@ -203,10 +211,7 @@ static int compute_kff(cpl_hybrid *h)
   for (size_t b = 0; b < h->n_band; b++) {
     double rows = 0.0, diag = 0.0;
     for (int a = 0; a < 2; a++) {
-      h->ubuf[2 * h->band[b] + a] = 1.0;
-      cpl_transfer_gather(h->tr, h->ubuf, h->upoly);
-      h->ubuf[2 * h->band[b] + a] = 0.0;
-      cpl_hybrid_farfield_forces(h); /* fbuf = -(P^T K P) e */
+      cpl_hybrid_unit_response(h, b, a); /* fbuf = -(P^T K P) e */
       double s = 0.0;
       for (size_t q = 0; q < h->n_band; q++)
         s += fabs(h->fbuf[2 * h->band[q]]) + fabs(h->fbuf[2 * h->band[q] + 1]);

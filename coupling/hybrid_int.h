@@ -64,6 +64,9 @@ int cpl_hybrid_setup_band(cpl_hybrid *h);
 /* fbuf's band entries = -P^T K (upoly in operator order): the far-field force of the
  * interface displacement in h->upoly (polyline order). */
 void cpl_hybrid_farfield_forces(cpl_hybrid *h);
+/* fbuf's band entries = -P^T K P e for e the unit displacement of band particle b's
+ * component a (0 ux, 1 uy); ubuf must be zero and is left so. */
+void cpl_hybrid_unit_response(cpl_hybrid *h, size_t b, int a);
 /* Applies F_w - P^T K P du_I to every band particle at its current position; checks the band
  * strain (the guard). */
 int cpl_hybrid_apply_forces(cpl_hybrid *h);

@@ -35,38 +35,34 @@ static int build_block(cpl_hybrid *h)
     return doline_error(DOLINE_ENOMEM, "hybrid static: no memory for the far-field block of %zu band dofs "
                         "(%lld entries)", nd, (long long)cap);
   }
-  /* the diagonal first, for the drop tolerance */
+  /* every column once; the drop tolerance needs the largest diagonal entry, so the entries
+   * are filtered after all columns are in */
   double dmax = 0.0;
+  int64_t ne = 0;
   memset(h->ubuf, 0, 2 * h->n_all * sizeof *h->ubuf);
-  for (int pass = 0; pass < 2; pass++) {
-    int64_t ne = 0;
-    for (size_t b = 0; b < h->n_band; b++)
-      for (int a = 0; a < 2; a++) {
-        h->ubuf[2 * h->band[b] + a] = 1.0;
-        cpl_transfer_gather(h->tr, h->ubuf, h->upoly);
-        h->ubuf[2 * h->band[b] + a] = 0.0;
-        cpl_hybrid_farfield_forces(h); /* fbuf = -E e */
-        for (size_t q = 0; q < h->n_band; q++) {
-          col[2 * q] = -h->fbuf[2 * h->band[q]];
-          col[2 * q + 1] = -h->fbuf[2 * h->band[q] + 1];
-        }
-        size_t j = 2 * b + (size_t)a;
-        if (pass == 0) {
-          dmax = fmax(dmax, fabs(col[j]));
-          continue;
-        }
-        for (size_t i = 0; i < nd; i++) {
-          if (fabs(col[i]) <= 1e-12 * dmax)
-            continue;
-          h->extra_i[ne] = DEM_STATIC_DOF(h->band_ids[i / 2], (int)(i % 2));
-          h->extra_j[ne] = DEM_STATIC_DOF(h->band_ids[j / 2], (int)(j % 2));
-          h->extra_v[ne] = col[i];
-          ne++;
-        }
-      }
-    if (pass == 1)
-      h->n_extra = (int)ne;
+  for (size_t j = 0; j < nd; j++) {
+    cpl_hybrid_unit_response(h, j / 2, (int)(j % 2)); /* fbuf = -E e_j */
+    for (size_t q = 0; q < h->n_band; q++) {
+      col[2 * q] = -h->fbuf[2 * h->band[q]];
+      col[2 * q + 1] = -h->fbuf[2 * h->band[q] + 1];
+    }
+    dmax = fmax(dmax, fabs(col[j]));
+    for (size_t i = 0; i < nd; i++) {
+      h->extra_i[ne] = DEM_STATIC_DOF(h->band_ids[i / 2], (int)(i % 2));
+      h->extra_j[ne] = DEM_STATIC_DOF(h->band_ids[j / 2], (int)(j % 2));
+      h->extra_v[ne] = col[i];
+      ne++;
+    }
   }
+  int64_t kept = 0;
+  for (int64_t e = 0; e < ne; e++)
+    if (fabs(h->extra_v[e]) > 1e-12 * dmax) {
+      h->extra_i[kept] = h->extra_i[e];
+      h->extra_j[kept] = h->extra_j[e];
+      h->extra_v[kept] = h->extra_v[e];
+      kept++;
+    }
+  h->n_extra = (int)kept;
   free(col);
   if (!(dmax > 0))
     return doline_error(DOLINE_ERANGE, "hybrid static: the far field has no stiffness on the band (%zu band "
