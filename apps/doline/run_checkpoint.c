@@ -320,6 +320,35 @@ int run_model_blob_case(const void *blob, size_t size, char **case_path, char **
   return model_parse(blob, size, case_path, case_text, &rep, v);
 }
 
+char *run_path_dir(const char *path)
+{
+  const char *slash = path ? strrchr(path, '/') : NULL;
+  size_t n = !slash ? 1 : slash == path ? 1 : (size_t)(slash - path);
+  char *d = malloc(n + 1);
+  if (d) {
+    memcpy(d, slash ? path : ".", n);
+    d[n] = '\0';
+  }
+  return d;
+}
+
+int run_checkpoint_case(const run_checkpoint *ck, doline_case **c)
+{
+  *c = NULL;
+  char *path = NULL, *text = NULL, *cdir = NULL;
+  int rc = run_model_blob_case(ck->model, ck->model_size, &path, &text);
+  if (rc)
+    return doline_error_prefix(rc, "%s: ", ck->path);
+  rc = (cdir = run_path_dir(path)) ? doline_case_parse_string_at(text, path, cdir, c)
+                                   : doline_error(DOLINE_ENOMEM, "out of memory");
+  if (rc)
+    doline_error_prefix(rc, "%s: the case it holds: ", ck->path);
+  free(cdir);
+  free(path);
+  free(text);
+  return rc;
+}
+
 int run_model_restore(const run_setup *s, run_model *m, run_checkpoint *ck)
 {
   memset(m, 0, sizeof *m);

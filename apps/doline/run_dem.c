@@ -276,7 +276,7 @@ static int checkpoint_assembly(const run_model *m, const char *dir)
 }
 
 int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quiet, run_checkpoint *ck,
-                    run_results *res)
+                    run_checkpoint *from, run_results *res)
 {
   run_results_init(res);
   res->seed = s->seed;
@@ -292,6 +292,15 @@ int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quie
     if (!rc)
       doline_log_info("restored the DEM box of %s: %d particles, %d bonds, stage %s, round %lld", ck->path,
                       dem_particle_count(m.sim), dem_bond_count(m.sim), ck->stage, ck->round);
+  } else if (from) {
+    /* the box another run stored (run_assembly_source_read matched its case to this one):
+     * the run goes on exactly as that run did after its generation */
+    rc = run_model_restore(s, &m, from);
+    if (!rc)
+      doline_log_info("assembly from %s (generated there in %.1f s): %d particles, %d bonds", from->path,
+                      m.assembly.seconds, dem_particle_count(m.sim), dem_bond_count(m.sim));
+    if (!rc)
+      rc = doline_h5_set_attr(h5, "/", "assembly_from", from->path);
   } else {
     rc = run_model_build(s, &m, pg);
   }
@@ -300,7 +309,7 @@ int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quie
   if (!rc)
     rc = doline_h5_flush(h5);
   if (!rc && !ck)
-    rc = checkpoint_assembly(&m, dir);
+    rc = checkpoint_assembly(&m, dir); /* a run from a stored box too: it can be resumed */
   if (!rc) {
     m.resume_rounds = ck && !strcmp(ck->stage, "growth");
     doline_progress_field(pg, "stage", "attach");

@@ -110,22 +110,6 @@ static char *dup_s(const char *s)
   return d;
 }
 
-/* The directory part of a case file's path ("." without one; NULL path: "."), malloc'ed:
- * where the case's relative paths refer to. */
-static char *dir_of(const char *path)
-{
-  const char *slash = path ? strrchr(path, '/') : NULL;
-  if (!slash)
-    return dup_s(".");
-  size_t n = slash == path ? 1 : (size_t)(slash - path);
-  char *d = malloc(n + 1);
-  if (d) {
-    memcpy(d, path, n);
-    d[n] = '\0';
-  }
-  return d;
-}
-
 int run_case_text(const run_request *rq, char **text, char **dir)
 {
   *text = NULL;
@@ -153,7 +137,7 @@ int run_case_text(const run_request *rq, char **text, char **dir)
     return rc;
   }
   if (dir) {
-    char *d = dir_of(rq->case_path);
+    char *d = run_path_dir(rq->case_path);
     if (!d) {
       free(t);
       return doline_error(DOLINE_ENOMEM, "out of memory");
@@ -471,9 +455,10 @@ static int run_bem_mode(const doline_case *c, run_bem *b, const char *dir, int q
 }
 
 /* modes dem and hybrid once the output directory exists (run_dem.c does the work); ck: the
- * checkpoint a resumed run continues from (NULL: a new run). */
+ * checkpoint a resumed run continues from (NULL: a new run); box: the stored assembly a new
+ * run starts from ([case] assembly; NULL: generate it). */
 static int run_dem_mode(const doline_case *c, const run_setup *s, const char *dir, int quiet,
-                        run_checkpoint *ck, run_report *rep)
+                        run_checkpoint *ck, run_checkpoint *box, run_report *rep)
 {
   char buf[512], from[4400];
   run_dem_describe(s, buf, sizeof buf);
@@ -483,7 +468,7 @@ static int run_dem_mode(const doline_case *c, const run_setup *s, const char *di
   run_session ss;
   if (session_open(c, dir, s->hybrid ? "hybrid" : "dem", buf, ck ? from : NULL, &ss, rep))
     return rep->status;
-  int rc = run_dem_execute(s, ss.h5, dir, quiet, ck, &rep->res);
+  int rc = run_dem_execute(s, ss.h5, dir, quiet, ck, box, &rep->res);
   session_close(&ss, rc, dir, rep);
   return rep->status;
 }
@@ -491,23 +476,18 @@ static int run_dem_mode(const doline_case *c, const run_setup *s, const char *di
 /* doline run --resume DIR: the last good checkpoint of DIR and the case it carries (the
  * effective text of the run that wrote it, so the resumed run is that run whatever happened
  * to the case file since). Relative paths in it refer to the original case file's directory. */
+/* 1 when the paths a and b name the same existing directory. */
+static int same_dir(const char *a, const char *b)
+{
+  struct stat sa, sb;
+  return !stat(a, &sa) && !stat(b, &sb) && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
 static int load_checkpoint_case(const char *rdir, run_checkpoint *ck, doline_case **c)
 {
   *c = NULL;
   int rc = run_checkpoint_read(rdir, ck);
-  if (rc)
-    return rc;
-  char *path = NULL, *text = NULL;
-  if ((rc = run_model_blob_case(ck->model, ck->model_size, &path, &text)))
-    return doline_error_prefix(rc, "%s: ", ck->path);
-  char *cdir = dir_of(path);
-  rc = cdir ? doline_case_parse_string_at(text, path, cdir, c) : doline_error(DOLINE_ENOMEM, "out of memory");
-  if (rc)
-    doline_error_prefix(rc, "%s: the case it holds: ", ck->path);
-  free(cdir);
-  free(path);
-  free(text);
-  return rc;
+  return rc ? rc : run_checkpoint_case(ck, c);
 }
 
 int run_execute(const run_request *rq, run_report *rep)
@@ -519,8 +499,9 @@ int run_execute(const run_request *rq, run_report *rep)
   run_bem *b = NULL;
   run_setup *setup = NULL;
   char *dir = NULL;
-  run_checkpoint ck, *resume = NULL;
+  run_checkpoint ck, *resume = NULL, src, *from = NULL;
   memset(&ck, 0, sizeof ck);
+  memset(&src, 0, sizeof src);
   int rc;
   if (rq->resume_dir) {
     resume = &ck;
@@ -569,11 +550,28 @@ int run_execute(const run_request *rq, run_report *rep)
     set_msg(rep, RUN_BAD_INPUT, "--resume: the checkpoint's case is not of mode dem or hybrid");
     goto out;
   }
+  /* [case] assembly: the stored box is read and matched to this case before any output (a
+   * resumed run has its own checkpoint, so the key is only for new runs) */
+  if (setup && setup->assembly_dir && !resume) {
+    if ((rc = run_assembly_source_read(c, setup->assembly_dir, &src))) {
+      set_msg(rep, rc == DOLINE_ENOMEM ? RUN_FAILED : RUN_BAD_INPUT, doline_errmsg());
+      goto out;
+    }
+    from = &src;
+  }
   /* Everything is checked: only now does output appear (a resumed run writes where it was). */
   if (resume)
     rc = (dir = dup_s(rq->resume_dir)) ? DOLINE_OK : doline_error(DOLINE_ENOMEM, "out of memory");
   else
     rc = run_output_dir(rq, c, &dir);
+  if (!rc && from && same_dir(dir, setup->assembly_dir)) {
+    set_msg(rep, RUN_BAD_INPUT, "");
+    snprintf(rep->message, sizeof rep->message,
+             "%s:%d: [case] assembly: %s is this run's own output directory, whose run.h5 and checkpoint the "
+             "run would replace; allowed: another directory (give the run another [case] name or --output DIR)",
+             doline_case_path(c), doline_case_line(c, "case", "assembly"), setup->assembly_dir);
+    goto out;
+  }
   if (!rc)
     rc = run_mkdirs(dir);
   if (rc) {
@@ -582,7 +580,7 @@ int run_execute(const run_request *rq, run_report *rep)
   }
   snprintf(rep->dir, sizeof rep->dir, "%s", dir);
   if (setup)
-    run_dem_mode(c, setup, dir, rq->quiet, resume, rep);
+    run_dem_mode(c, setup, dir, rq->quiet, resume, from, rep);
   else
     run_bem_mode(c, b, dir, rq->quiet, rep);
 out:
@@ -593,6 +591,7 @@ out:
   run_bem_destroy(b);
   free(setup);
   run_checkpoint_free(&ck);
+  run_checkpoint_free(&src);
   doline_case_destroy(c);
   return rep->status;
 }

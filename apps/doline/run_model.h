@@ -59,6 +59,8 @@ typedef struct run_setup {
   dem_solver solver;                 /* [case] solver */
   long long seed;
   int threads;                       /* 0: OpenMP default */
+  const char *assembly_dir;          /* [case] assembly: a run directory whose checkpoint holds
+                                      * the settled box to start from (NULL: generate it) */
   double width, height, gravity;     /* [domain], m, m/s^2 */
   /* [patch] (mode hybrid) */
   double patch_width, patch_depth, band_width, band_strain_limit;
@@ -172,7 +174,7 @@ int run_picture_write(const run_model *m, const run_picture_ref *ref, const char
 /* The whole DEM-based run into an open run file (run_exec.c calls it once the output
  * directory, log and run file exist): build, attach (dem or hybrid), the void; res filled. */
 int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quiet,
-                    struct run_checkpoint *resume, run_results *res);
+                    struct run_checkpoint *resume, struct run_checkpoint *from, run_results *res);
 /* A one-line description of the setup for the log. */
 void run_dem_describe(const run_setup *s, char *buf, size_t size);
 
@@ -234,10 +236,28 @@ int run_checkpoint_get(void *ck, const char *name, const void **data, size_t *si
 int run_model_pack(const run_model *m, void **blob, size_t *size);
 /* The case path and text of a "model" blob (malloc'ed), to rebuild the setup on resume. */
 int run_model_blob_case(const void *blob, size_t size, char **case_path, char **case_text);
+/* The case a checkpoint holds, parsed with its relative paths taken from the original case
+ * file's directory (so it is the case of the run that wrote the checkpoint). */
+int run_checkpoint_case(const run_checkpoint *ck, doline_case **c);
+/* The directory part of a path ("." without one), malloc'ed: where a case's relative paths
+ * refer to. */
+char *run_path_dir(const char *path);
 /* Fills m (as run_model_build would, without generating) from a checkpoint read: the sim
  * moves from ck to m (ck->sim becomes NULL), its thread count set from s; the rest from
  * ck->model. DOLINE_ECORRUPT when the blob is not a model. */
 int run_model_restore(const run_setup *s, run_model *m, run_checkpoint *ck);
+
+/* ---- a stored assembly ([case] assembly; run_assembly_source.c) -------------------------- */
+
+/* Reads the checkpoint of the run directory dir for case c's [case] assembly: it must be of
+ * stage "assembly" (the settled, bonded box before any void) and its case must agree with c
+ * on everything that makes the box: every key of [domain], [equilibrium], the [material.*]
+ * and [layer.*] sections (the same names in the same order), [patch] in mode hybrid, and
+ * [case] mode and seed (numbers compared in SI, defaults included). Anything else ([void],
+ * [output], [bem], [case] solver, threads, ...) may differ. A mismatch: DOLINE_EINVAL with
+ * `CASE:LINE: [section] key: ...` naming both values. On success ck holds the box for
+ * run_model_restore; the caller frees it with run_checkpoint_free. */
+int run_assembly_source_read(const doline_case *c, const char *dir, run_checkpoint *ck);
 void run_checkpoint_free(run_checkpoint *ck); /* frees the contents, leaves ck zeroed */
 
 #endif

@@ -110,10 +110,8 @@ int run_setup_read(const doline_case *c, run_setup *s)
   if ((rc = gi(c, "case", "seed", &s->seed)) || (rc = gi(c, "case", "threads", &v)))
     return rc;
   s->threads = (int)v;
-  if (doline_case_has(c, "case", "assembly"))
-    return setup_fail(c, DOLINE_EUNSUP, "case", "assembly",
-                      "starting mode = %s from a stored assembly is not supported by doline run yet; allowed: leave it unset (the assembly is generated from the seed)",
-                      mode);
+  if (doline_case_has(c, "case", "assembly") && (rc = doline_case_get_string(c, "case", "assembly", &s->assembly_dir)))
+    return rc;
   double thick = 1.0;
   if ((rc = gd(c, "domain", "width", &s->width)) || (rc = gd(c, "domain", "height", &s->height)) ||
       (rc = gd(c, "domain", "gravity", &s->gravity)) || (rc = gd(c, "domain", "thickness", &thick)))

@@ -11,7 +11,9 @@
  *   - the diagnostics that split the DEM-BEM difference (issue 5 item 1, run_void_int.h): the
  *     released forces' resultant is the deleted weight (equilibrium of the deleted set), the
  *     frame test's C22 and C66 against the oedometric M and E/(2(1 + nu)), the hole test's
- *     restored void (an elastic response) and its weight mode against the BEM.
+ *     restored void (an elastic response) and its weight mode against the BEM;
+ *   - [case] assembly: a run from the stored box repeats the profile bitwise; mismatching
+ *     cases are refused with nothing written.
  * Tolerances are from 5 seeds of this case (bench/RESULTS.md, "Full-DEM benchmark (doline run
  * mode dem)"), not from one run: see the comments at each check.
  *   test_run_dem DOLINE_BIN WORKDIR */
@@ -213,5 +215,41 @@ int main(int argc, char **argv)
    * reference: the BEM box's sides are frictionless */
   CHECK(log && strstr(log, "mode dem: 3 walls made frictionless"));
   free(log);
+
+  /* [case] assembly: a new run from this run's stored box is this run again after its
+   * generation (the same box, the same steps), so its profile is bitwise the first one's;
+   * a case that differs in what makes the box is refused before anything is written. */
+  char again[4400], csv1[4400], csv2[4500];
+  snprintf(again, sizeof again, "%s/from-box", work);
+  CHECK(sh("'%s' run --quiet --output '%s' --set case.assembly='%s' '%s'", bin, again, dir, casefile) == 0);
+  snprintf(csv1, sizeof csv1, "%s/profile.csv", dir);
+  snprintf(csv2, sizeof csv2, "%s/benchmark-cavity-coarse/profile.csv", again);
+  size_t s1 = 0, s2 = 0;
+  char *p1 = slurp_n(csv1, &s1), *p2 = slurp_n(csv2, &s2);
+  CHECK(p1 && p2 && s1 == s2 && !memcmp(p1, p2, s1));
+  free(p1);
+  free(p2);
+  char rpath[4500];
+  snprintf(rpath, sizeof rpath, "%s/benchmark-cavity-coarse/run.log", again);
+  log = slurp(rpath);
+  CHECK(log && strstr(log, "assembly from ") && !strstr(log, "generating the DEM box"));
+  free(log);
+  snprintf(rpath, sizeof rpath, "%s/benchmark-cavity-coarse/run.h5", again);
+  char *af = h5_attr(rpath, "assembly_from");
+  CHECK(af && strstr(af, "checkpoint.ck"));
+  free(af);
+  char refused[4400];
+  snprintf(refused, sizeof refused, "%s/refused", work);
+  CHECK(sh("'%s' run --quiet --output '%s' --set case.assembly='%s' --set material.benchmark.friction=0.4 '%s'", bin,
+           refused, dir, casefile) == 2);
+  CHECK(strstr(out_buf, "[material.benchmark] friction: 0.4 here, 0.5 in the assembly of") != NULL);
+  CHECK(sh("'%s' run --quiet --output '%s' --set case.assembly='%s' --set case.seed=7 '%s'", bin, refused, dir,
+           casefile) == 2);
+  CHECK(strstr(out_buf, "[case] seed: 7 here, 1 in the assembly") != NULL);
+  CHECK(!path_exists("%s", refused));
+  /* its own output directory: the run would replace the box it starts from */
+  CHECK(sh("'%s' run --quiet --output '%s' --set case.assembly='%s' '%s'", bin, work, dir, casefile) == 2);
+  CHECK(strstr(out_buf, "this run's own output directory") != NULL);
+  CHECK(path_exists("%s/checkpoint.ck", dir));
   return check_report("test_run_dem");
 }
