@@ -1,0 +1,118 @@
+#!/usr/bin/env python3
+"""Seed statistics of the cavity benchmark (issue 5 item 1, issue 7 item 3), from finished runs.
+
+  bench/benchmark/seeds.py [--near 40] [--bem CSV] [--full RUN ...] [--hybrid RUN ...]
+
+RUN: a run directory holding profile.csv (doline run mode dem or hybrid, method M1-M4), or a
+directory with one such run below it (--output DIR of doline run). For each group:
+  - per seed and for the mean profile: max |DEM - BEM| of Uy and Ux over |x| <= near, as a
+    percentage of the BEM's peak |Uy| and peak |Ux| there (the BEM columns of the runs
+    themselves, averaged: bemps = plane-strain equivalents of the measured E, nu; bem2d = the
+    2-D pair), or of --bem (a bem-bench CSV: x, ux_bem, uy_bem) for the hybrid group;
+  - the largest standard error of the mean profile (s / sqrt(n)) over the near field, in the
+    same percentages: below it a difference of the mean is not resolved by n seeds;
+  - Uy above the cavity (x = 0), mean and sample standard deviation.
+With both groups: the hybrid mean profile against the full-DEM mean (issue 7 item 3), over
+the near field and over every common sample, as percentages of the full-DEM runs' BEM peak
+|Uy| (bemps) and of the full-DEM mean's own peak |Uy|, with the standard error of the
+difference of the two means. Units: mm in the output; the CSVs are in m (x right, y up).
+Standard library only (runs with any python3)."""
+import argparse
+import csv
+import glob
+import math
+import os
+import sys
+
+
+def load(run):
+    f = os.path.join(run, "profile.csv")
+    if not os.path.isfile(f):
+        hits = glob.glob(os.path.join(run, "*", "profile.csv"))
+        if len(hits) != 1:
+            sys.exit("%s: no profile.csv (or more than one below it)" % run)
+        f = hits[0]
+    with open(f) as fh:
+        return f, {float(r["x"]): {k: float(v) for k, v in r.items()} for r in csv.DictReader(fh)}
+
+
+def mean_of(profiles, xs, col):
+    return {x: sum(p[x][col] for p in profiles) / len(profiles) for x in xs}
+
+
+def se_of(profiles, xs, col, m):
+    n = len(profiles)
+    if n < 2:
+        return {x: 0.0 for x in xs}
+    return {x: math.sqrt(sum((p[x][col] - m[x]) ** 2 for p in profiles) / (n - 1) / n) for x in xs}
+
+
+def worst(a, b, xs):
+    return max(abs(a[x] - b[x]) for x in xs)
+
+
+def group(name, runs, near, pair, bem_csv):
+    loaded = [load(r) for r in runs]
+    profiles = [p for _, p in loaded]
+    xs = sorted(set.intersection(*(set(p) for p in profiles)))
+    nf = [x for x in xs if abs(x) <= near + 1e-9]
+    if bem_csv:
+        with open(bem_csv) as fh:
+            ext = {float(r["x"]): r for r in csv.DictReader(fh)}
+        bux = {x: float(ext[x]["ux_bem"]) for x in xs}
+        buy = {x: float(ext[x]["uy_bem"]) for x in xs}
+        label = os.path.basename(bem_csv)
+    else:
+        bux, buy = mean_of(profiles, xs, "ux_" + pair), mean_of(profiles, xs, "uy_" + pair)
+        label = pair
+    py = max(abs(buy[x]) for x in nf)
+    px = max(abs(bux[x]) for x in nf)
+    print("%s: %d runs, near field |x| <= %g m, BEM %s: peak |Uy| %.4f mm, peak |Ux| %.4f mm"
+          % (name, len(runs), near, label, 1e3 * py, 1e3 * px))
+    for f, p in loaded:
+        uy = {x: p[x]["uy_dem"] for x in xs}
+        ux = {x: p[x]["ux_dem"] for x in xs}
+        print("  %-60s |dUy| %5.1f %%  |dUx| %5.1f %%  Uy(0) %.4f mm"
+              % (os.path.dirname(f)[-60:], 100 * worst(uy, buy, nf) / py, 100 * worst(ux, bux, nf) / px,
+                 1e3 * p[0.0]["uy_dem"] if 0.0 in p else float("nan")))
+    my, mx = mean_of(profiles, xs, "uy_dem"), mean_of(profiles, xs, "ux_dem")
+    sy, sx = se_of(profiles, xs, "uy_dem", my), se_of(profiles, xs, "ux_dem", mx)
+    u0 = [p[0.0]["uy_dem"] for p in profiles if 0.0 in p]
+    m0 = sum(u0) / len(u0)
+    sd0 = math.sqrt(sum((u - m0) ** 2 for u in u0) / (len(u0) - 1)) if len(u0) > 1 else 0.0
+    print("  mean profile: |dUy| %.1f %%, |dUx| %.1f %% (largest standard error %.1f %% / %.1f %%); "
+          "Uy(0) %.4f +- %.4f mm (sd)"
+          % (100 * worst(my, buy, nf) / py, 100 * worst(mx, bux, nf) / px, 100 * max(sy[x] for x in nf) / py,
+             100 * max(sx[x] for x in nf) / px, 1e3 * m0, 1e3 * sd0))
+    return {"xs": xs, "my": my, "mx": mx, "sy": sy, "sx": sx, "py": py, "px": px}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--near", type=float, default=40.0, help="near field half width, m (issue 5: 40)")
+    ap.add_argument("--pair", default="bemps", choices=["bemps", "bem2d"], help="the runs' BEM columns")
+    ap.add_argument("--bem", help="bem-bench CSV as the hybrid group's BEM (default: the runs' own columns)")
+    ap.add_argument("--full", nargs="*", default=[], help="full-DEM runs (mode dem)")
+    ap.add_argument("--hybrid", nargs="*", default=[], help="hybrid runs")
+    a = ap.parse_args()
+    if not a.full and not a.hybrid:
+        ap.error("give --full and/or --hybrid runs")
+    full = group("full DEM", a.full, a.near, a.pair, None) if a.full else None
+    hyb = group("hybrid", a.hybrid, a.near, a.pair, a.bem) if a.hybrid else None
+    if full and hyb:
+        xs = sorted(set(full["xs"]) & set(hyb["xs"]))
+        own = max(abs(full["my"][x]) for x in xs if abs(x) <= a.near + 1e-9)
+        for title, sel in (("near field |x| <= %g m" % a.near, [x for x in xs if abs(x) <= a.near + 1e-9]),
+                           ("every common sample (%g to %g m)" % (xs[0], xs[-1]), xs)):
+            dy = max(abs(hyb["my"][x] - full["my"][x]) for x in sel)
+            dx = max(abs(hyb["mx"][x] - full["mx"][x]) for x in sel)
+            se = max(math.hypot(hyb["sy"][x], full["sy"][x]) for x in sel)
+            print("hybrid mean vs full-DEM mean, %s: max |dUy| %.4f mm = %.1f %% of the full-DEM BEM peak |Uy| "
+                  "(%.1f %% of the full-DEM mean's own peak %.4f mm), max |dUx| %.4f mm = %.1f %% of that peak; "
+                  "standard error of the difference up to %.1f %%"
+                  % (title, 1e3 * dy, 100 * dy / full["py"], 100 * dy / own, 1e3 * own, 1e3 * dx,
+                     100 * dx / full["py"], 100 * se / full["py"]))
+
+
+if __name__ == "__main__":
+    main()
