@@ -61,6 +61,9 @@ static int check_params(const bem_benchmark_params *p, bem_mode mode)
     return doline_error(DOLINE_ERANGE, "benchmark: %d cavity elements out of range 1..4096 (0 = 64)", p->elements);
   if (!(p->dh > 0.0))
     return doline_error(DOLINE_ERANGE, "benchmark: d/h = %g must be > 0", p->dh);
+  if (!(p->h_near >= 0.0) || !(p->h_far >= 0.0))
+    return doline_error(DOLINE_ERANGE, "benchmark: element sizes h_near %g m, h_far %g m must be >= 0 (0: the defaults)",
+                        p->h_near, p->h_far);
   if (mode < BEM_MODE_BOX || mode > BEM_MODE_FULLPLANE)
     return doline_error(DOLINE_EINVAL, "benchmark: unknown mode %d", (int)mode);
   return DOLINE_OK;
@@ -121,13 +124,20 @@ int bem_benchmark_model(const bem_benchmark_params *p, bem_mode mode, bem_loadin
     double hw = mode == BEM_MODE_BOX ? 0.5 * p->width : p->halfplane_size;
     double H = mode == BEM_MODE_BOX ? p->height : p->halfplane_size;
     /* surface: finest (r/3, but no coarser than the cavity spacing allows) above the cavity */
-    double h0 = fmin(p->radius / 3.0, p->depth / 10.0), hmax = fmax(hw / 10.0, h0);
+    double h0 = p->h_near > 0.0 ? p->h_near : fmin(p->radius / 3.0, p->depth / 10.0);
+    double hmax = fmax(p->h_far > 0.0 ? p->h_far : hw / 10.0, h0);
+    double hside = fmax(p->h_far > 0.0 ? p->h_far : H / 8.0, 2.0 * h0);
     size_t nh, nside, nbot;
     double gsurf, gside;
     grade_for(hw, h0, hmax, &nh, &gsurf);
-    grade_for(H, 2.0 * h0, fmax(H / 8.0, 2.0 * h0), &nside, &gside);
-    nbot = (size_t)ceil(2.0 * hw / fmax(H / 8.0, hw / 8.0));
+    grade_for(H, 2.0 * h0, hside, &nside, &gside);
+    nbot = (size_t)ceil(2.0 * hw / (p->h_far > 0.0 ? p->h_far : fmax(H / 8.0, hw / 8.0)));
     if (nbot < 8) nbot = 8;
+    if (nbot > 4096) {
+      bem_model_destroy(m);
+      return doline_error(DOLINE_ERANGE, "benchmark: h_far = %g m puts %zu elements on the %g m bottom; allowed: at most 4096 (h_far >= %g m)",
+                          p->h_far, nbot, 2.0 * hw, 2.0 * hw / 4096);
+    }
     int ids[4];
     rc = bem_model_add_segment(m, BEM_BC_DISPLACEMENT, -hw, -H, hw, -H, nbot, BEM_FINE_NONE, 1.0, &ids[0]);
     if (!rc) rc = bem_model_add_segment(m, BEM_BC_ROLLER, hw, -H, hw, 0.0, nside, BEM_FINE_END, gside, &ids[1]);

@@ -236,7 +236,7 @@ int bem_ground_model(const bem_ground *gd, bem_model **out, bem_ground_info *inf
   rc = bem_model_set_geostatic(m, &gs);
   /* element sizes */
   gctx c = {.gd = gd, .h = gd->h > 0.0 ? gd->h : 2.0};
-  c.hmax = fmax(c.h, gd->width / 20.0);
+  c.hmax = fmax(c.h, gd->h_far > 0.0 ? gd->h_far : gd->width / 20.0);
   c.fx0 = HUGE_VAL; c.fx1 = -HUGE_VAL; c.fy0 = HUGE_VAL; c.fy1 = 0.0;
   if (gd->has_patch) {
     c.fx0 = gd->patch_x0; c.fx1 = gd->patch_x1; c.fy0 = gd->patch_y0;

@@ -129,8 +129,9 @@ static const doline_key_spec keys[] = {
 
   /* ------------------------------------------------------------ [bem] */
   DBL("bem", "element_size", "m", 0, 100, MINO, "2 m",
-      "element length along the DEM interface and the cavity"),
-  DBL("bem", "far_element_size", "m", 0, 1e4, MINO, "10 m", "element length along the far box sides"),
+      "element length on the ground surface and boundaries next to the DEM patch and the cavity (mode bem with one layer: only when set, else min(r/3, depth/10) as bem-bench)"),
+  DBL("bem", "far_element_size", "m", 0.1, 1e4, OPT, NULL,
+      "largest element length, far from the patch and the cavity (unset: width/20; mode bem with one layer: width/20 on the surface, height/8 on the sides and bottom, as bem-bench)"),
   ENUM("bem", "load", "gravity|uniform", "gravity",
        "initial stress at the cavity: the geostatic gradient, or uniform at the centre value as Kirsch assumes (DESIGN 8)"),
   ENUM("bem", "mode", "box|halfplane|fullplane", "box",

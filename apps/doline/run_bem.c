@@ -177,6 +177,12 @@ int run_bem_prepare(const doline_case *c, run_bem **out)
   b->p.g = g;
   b->p.dh = getd(c, "bem", "fixed_depth_ratio");
   b->p.elements = (int)ne;
+  /* mesh sizes: the layered box always takes element_size; the one-layer benchmark mesh keeps
+   * bem-bench's own grading unless the case sets them */
+  if (doline_case_has(c, "bem", "element_size"))
+    b->p.h_near = getd(c, "bem", "element_size");
+  if (doline_case_has(c, "bem", "far_element_size"))
+    b->p.h_far = getd(c, "bem", "far_element_size");
 
   b->use_ground = nl > 1 || b->xv != 0.0;
   b->analytic = nl == 1;
@@ -201,6 +207,7 @@ int run_bem_prepare(const doline_case *c, run_bem **out)
     b->gd.x_ref = b->xv;
     b->gd.y_ref = -depth;
     b->gd.h = getd(c, "bem", "element_size");
+    b->gd.h_far = b->p.h_far;
     b->gd.has_cavity = 1;
     b->gd.cavity_x = b->xv;
     b->gd.cavity_y = -depth;

@@ -393,6 +393,9 @@ static int farfield_ground(const run_setup *s, bem_ground *gd)
   if (doline_case_get_double(cs, "bem", "element_size", &h))
     return doline_error_prefix(DOLINE_EPARSE, "[bem] element_size: ");
   gd->h = h;
+  if (doline_case_has(cs, "bem", "far_element_size") &&
+      doline_case_get_double(cs, "bem", "far_element_size", &gd->h_far))
+    return doline_error_prefix(DOLINE_EPARSE, "[bem] far_element_size: ");
   gd->has_patch = 1;
   gd->patch_x0 = -s->patch_width / 2;
   gd->patch_x1 = s->patch_width / 2;

@@ -253,6 +253,8 @@ typedef struct bem_ground {
   bem_loading loading;             /* GRAVITY, or UNIFORM at (x_ref, y_ref) (m) */
   double x_ref, y_ref;
   double h;                        /* m, fine element size (0: 2 m) */
+  double h_far;                    /* m, largest element size, far from the patch and cavity
+                                    * (0: width / 20) */
   int has_patch;                   /* 1: cut out the patch */
   double patch_x0, patch_x1, patch_y0; /* m, patch_x0 < patch_x1, -height < patch_y0 < 0 */
   int mesh_patch;                  /* 1: mesh the patch as regions too */
@@ -309,6 +311,9 @@ typedef struct bem_benchmark_params {
   double halfplane_size; /* m: half-plane truncation S: box of width 2 S and depth S (16000);
                           * the error falls like 1/S (about 0.3 % of the peak at 16 km) */
   bem_reference reference;
+  double h_near;   /* m, element size on the surface above the cavity (0: min(r/3, depth/10)) */
+  double h_far;    /* m, largest element size at the far ends of the surface, sides and bottom
+                    * (0: half width / 10 on the surface, height / 8 on the sides and bottom) */
 } bem_benchmark_params;
 
 void bem_benchmark_defaults(bem_benchmark_params *p);
