@@ -50,7 +50,7 @@ static const doline_key_spec keys[] = {
       "random assemblies to run (seeds seed, seed+1, ...); the paper ran 2-10 per setup"),
   INT("case", "threads", 0, 4096, 0, "0", "OpenMP threads (0: OMP_NUM_THREADS or all cores)"),
   PATH("case", "assembly", DOLINE_KEY_PATH_IN, OPT, NULL,
-       "run directory whose checkpoint holds a settled box (stage assembly) to start from instead of generating one; its case must agree on [domain], [equilibrium], [material.*], [layer.*], [patch] (hybrid), [case] mode and seed"),
+       "run directory whose checkpoint holds a settled box (stage assembly) to start from instead of generating one; its case must agree on what makes the box ([domain], [equilibrium], [layer.*], the particle, contact and bond keys of [material.*], [patch] width and depth, [case] mode and seed)"),
   ENUM("case", "log_level", "error|warn|info|debug", "info", "least important log messages shown"),
 
   /* ------------------------------------------------------------ [domain] */

@@ -10,11 +10,18 @@
 #include "doline/error.h"
 #include "run_model.h"
 
-/* Sections whose keys make the box. [case] mode and seed are checked on their own. */
-static int box_section(const char *sec, int hybrid)
+/* Keys that make the box: every key of [domain], [equilibrium], [layer.*]; the particle,
+ * contact and bond keys of [material.*] (not the far field's elastic constants, which only the
+ * BEM reads); [patch] width and depth in mode hybrid (the band and its guard act after the
+ * generation). [case] mode and seed are checked on their own. */
+static int box_key(const char *sec, const char *key, int hybrid)
 {
-  return !strcmp(sec, "domain") || !strcmp(sec, "equilibrium") || !strcmp(sec, "material.*") ||
-         !strcmp(sec, "layer.*") || (hybrid && !strcmp(sec, "patch"));
+  if (!strcmp(sec, "material.*"))
+    return strcmp(key, "bem_modulus") && strcmp(key, "bem_poisson") && strcmp(key, "bulk_density") &&
+           strcmp(key, "k0");
+  if (!strcmp(sec, "patch"))
+    return hybrid && (!strcmp(key, "width") || !strcmp(key, "depth"));
+  return !strcmp(sec, "domain") || !strcmp(sec, "equilibrium") || !strcmp(sec, "layer.*");
 }
 
 static int fail(const doline_case *c, const char *sec, const char *key, const char *fmt, const char *here,
@@ -27,8 +34,8 @@ static int fail(const doline_case *c, const char *sec, const char *key, const ch
   snprintf(msg, sizeof msg, fmt, here, there);
   return doline_error(DOLINE_EINVAL,
                       "%s%s: [%s] %s: %s in the assembly of %s; allowed: the values the stored box was made with "
-                      "(every key of [domain], [equilibrium], [material.*], [layer.*], [patch] in mode hybrid, and "
-                      "[case] mode, seed), or no [case] assembly",
+                      "(the keys of [domain], [equilibrium], [layer.*], [material.*] but the far field's, [patch] "
+                      "width and depth, [case] mode and seed), or no [case] assembly",
                       doline_case_path(c), where, sec, key, msg, ckpath);
 }
 
@@ -123,7 +130,7 @@ static int same_box(const doline_case *c, const doline_case *o, int hybrid, cons
         return rc;
       continue;
     }
-    if (!box_section(k->section, hybrid))
+    if (!box_key(k->section, k->key, hybrid))
       continue;
     const char *star = strchr(k->section, '*');
     if (!star) {

@@ -251,10 +251,11 @@ int run_model_restore(const run_setup *s, run_model *m, run_checkpoint *ck);
 
 /* Reads the checkpoint of the run directory dir for case c's [case] assembly: it must be of
  * stage "assembly" (the settled, bonded box before any void) and its case must agree with c
- * on everything that makes the box: every key of [domain], [equilibrium], the [material.*]
- * and [layer.*] sections (the same names in the same order), [patch] in mode hybrid, and
- * [case] mode and seed (numbers compared in SI, defaults included). Anything else ([void],
- * [output], [bem], [case] solver, threads, ...) may differ. A mismatch: DOLINE_EINVAL with
+ * on everything that makes the box: every key of [domain], [equilibrium] and [layer.*], the
+ * particle, contact and bond keys of [material.*] (the same sections in the same order; the
+ * far field's bem_modulus, bem_poisson, bulk_density, k0 may differ), [patch] width and
+ * depth in mode hybrid, and [case] mode and seed (numbers compared in SI, defaults included).
+ * Anything else ([void], [output], [bem], the band, [case] solver, threads, ...) may differ. A mismatch: DOLINE_EINVAL with
  * `CASE:LINE: [section] key: ...` naming both values. On success ck holds the box for
  * run_model_restore; the caller frees it with run_checkpoint_free. */
 int run_assembly_source_read(const doline_case *c, const char *dir, run_checkpoint *ck);
