@@ -83,3 +83,9 @@ doline_add_test(test_run_picture SOURCES test_run_picture.c ${PROJECT_SOURCE_DIR
 target_include_directories(test_run_picture PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
 set_property(TEST test_run_picture APPEND PROPERTY ENVIRONMENT
   "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+# The frame test at several depths of a stored assembly (DESIGN.md section 8: moduli vary with
+# depth; bench/RESULTS.md "Full-DEM benchmark"): a program, not a test.
+add_executable(frame_depths frame_depths.c ${PROJECT_SOURCE_DIR}/apps/doline/run_void_elastic.c
+  ${PROJECT_SOURCE_DIR}/apps/doline/run_void_load.c)
+target_link_libraries(frame_depths PRIVATE doline::io doline::bem doline::dem m)
+target_include_directories(frame_depths PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
