@@ -7,8 +7,10 @@
  * projection's plane-strain E and nu and the oedometric M = C22 the run's oedometric step
  * measures. For bench/RESULTS.md; a program, not a test.
  * usage: frame_depths CHECKPOINT YSURF XSPAN NLOC RF DEPTH... (m; RF the frame radius, 10) */
+#define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
+#include <time.h>
 
 #include "doline/dem.h"
 #include "doline/dem_static.h"
@@ -64,13 +66,17 @@ int main(int argc, char **argv)
       yc[l] = ysurf - d;
     }
     run_frame_test ft;
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
     if (run_void_frame_test(sim, DEM_SOLVER_STATIC, 1e-8, 200000, nloc, xc, yc, rf, rmax, 1e-5, &ft)) {
       fprintf(stderr, "depth %g m: %s\n", d, doline_errmsg());
       bad = 1;
       continue;
     }
+    clock_gettime(CLOCK_MONOTONIC, &t1);
     printf("%g,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.4f,%.4f,%.1f\n", d, ft.C11 / 1e9, ft.C22 / 1e9, ft.C12 / 1e9,
-           ft.C21 / 1e9, ft.C66 / 1e9, ft.C11 / ft.C22, ft.sd_C22 / 1e9, ft.E_ps / 1e9, ft.nu_ps, ft.seconds);
+           ft.C21 / 1e9, ft.C66 / 1e9, ft.C11 / ft.C22, ft.sd_C22 / 1e9, ft.E_ps / 1e9, ft.nu_ps,
+           (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec));
     fflush(stdout);
   }
   dem_destroy(sim);
