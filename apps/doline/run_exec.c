@@ -473,9 +473,6 @@ static int run_dem_mode(const doline_case *c, const run_setup *s, const char *di
   return rep->status;
 }
 
-/* doline run --resume DIR: the last good checkpoint of DIR and the case it carries (the
- * effective text of the run that wrote it, so the resumed run is that run whatever happened
- * to the case file since). Relative paths in it refer to the original case file's directory. */
 /* 1 when the paths a and b name the same existing directory. */
 static int same_dir(const char *a, const char *b)
 {
@@ -483,6 +480,9 @@ static int same_dir(const char *a, const char *b)
   return !stat(a, &sa) && !stat(b, &sb) && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
+/* doline run --resume DIR: the last good checkpoint of DIR and the case it carries (the
+ * effective text of the run that wrote it, so the resumed run is that run whatever happened
+ * to the case file since). Relative paths in it refer to the original case file's directory. */
 static int load_checkpoint_case(const char *rdir, run_checkpoint *ck, doline_case **c)
 {
   *c = NULL;
