@@ -55,6 +55,9 @@ void dem_rocktest_params_default(dem_rocktest_params *p)
   p->style_window = 0.005;
   p->brittle_drop = 0.2;
   p->ductile_drop = 0.05;
+  p->strain_increment = 0.0;
+  p->increment_ratio = 1e-3;
+  p->increment_steps = 200000;
   p->density_scaling = 0;
   p->unbreakable = 0;
   p->nthreads = 1;
@@ -79,6 +82,11 @@ static int check_params(const dem_rocktest_params *p)
     return doline_error(DOLINE_EINVAL, "rocktest: strain rate %g 1/s, strain limit %g, intervals "
                         "%d/%d steps, step cap and wall modulus must be positive",
                         p->strain_rate, p->strain_limit, p->servo_interval, p->sample_interval);
+  if (!(p->strain_increment >= 0 && p->strain_increment < 0.01) ||
+      (p->strain_increment > 0 && !(p->increment_ratio > 0 && p->increment_steps > 0)))
+    return doline_error(DOLINE_ERANGE, "rocktest: strain increment %g must be in [0, 0.01), and "
+                        "with one the increment ratio %g and step cap %lld positive",
+                        p->strain_increment, p->increment_ratio, (long long)p->increment_steps);
   if (!(p->grip_frac > 0 && p->grip_frac < 0.4) || !(p->circle_frac > 0 && p->circle_frac <= 0.5))
     return doline_error(DOLINE_ERANGE, "rocktest: grip fraction %g must be in (0, 0.4), circle "
                         "fraction %g in (0, 0.5]", p->grip_frac, p->circle_frac);
@@ -515,6 +523,89 @@ static int rt_record(rt *t, int64_t step, double ea, double el, double sa, doubl
   return DOLINE_OK;
 }
 
+/* Quasi-static biaxial loading (strain_increment > 0; see dem_rocktest_params): per increment
+ * the platens move by the increment at strain_rate, stop, and the sample relaxes with the
+ * lateral servo on until the solve ratio and the lateral stress are at equilibrium; the row is
+ * the equilibrium state. Relaxation is checked every RT_RELAX_CHUNK cycles (the solve ratio is
+ * computed at the last step of each chunk), the row's wall stresses are the chunk's averages.
+ * The stop rules are those of the continuous loading. */
+enum { RT_RELAX_CHUNK = 20 };
+
+static int rt_biaxial_increments(rt *t, double pressure, double H0, double W0,
+                                 dem_rocktest_result *out, int64_t *step_out)
+{
+  const dem_rocktest_params *p = t->p;
+  dem_sim *s = t->s;
+  const double tol = p->confine_tol * fabs(pressure) + 1e3;
+  const double cutoff = p->peak_cutoff > 0 ? p->peak_cutoff : p->strain_limit;
+  const double stop_from = p->peak_cutoff > 0 ? p->peak_cutoff : 0.0;
+  double sa0, sl0, qpk = 0.0, epk = 0.0;
+  int64_t step = 0;
+  rt_wall_stress(t, &sa0, &sl0);
+  int rc = rt_record(t, 0, 0.0, 0.0, sa0, sl0);
+  rt_chunk ch = {t, (1u << W_LEFT) | (1u << W_RIGHT), pressure, 0, 0.0, 0.0, 0};
+  while (!rc && step < p->max_steps) {
+    /* increment k ends at the strain k h: the step count from the current time step (it grows
+     * when the lateral walls lose their contacts at p = 0) at about strain_rate, the platen
+     * velocity so that the move ends on the target (no drift of the increments) */
+    double W, H, dt;
+    rt_box(t, &W, &H);
+    if ((rc = dem_timestep(s, &dt)))
+      break;
+    const double de = fmax((out->increments + 1) * p->strain_increment - (H0 - H) / H0,
+                           0.1 * p->strain_increment);
+    int64_t nmove = (int64_t)llround(de / (p->strain_rate * dt));
+    if (nmove < 1)
+      nmove = 1;
+    const double vp = 0.5 * de * H0 / ((double)nmove * dt);
+    dem_wall_set_velocity(s, W_BOT, 0.0, vp);
+    dem_wall_set_velocity(s, W_TOP, 0.0, -vp);
+    if ((rc = rt_cycle_servo(t, &ch, nmove)))
+      break;
+    step += nmove;
+    dem_wall_set_velocity(s, W_BOT, 0.0, 0.0);
+    dem_wall_set_velocity(s, W_TOP, 0.0, 0.0);
+    int64_t rel = 0;
+    double sa = 0.0, sl = 0.0;
+    for (;;) {
+      ch.acc_a = ch.acc_l = 0.0;
+      ch.nacc = 0;
+      if ((rc = rt_cycle_servo(t, &ch, RT_RELAX_CHUNK)))
+        break;
+      rel += RT_RELAX_CHUNK;
+      sa = ch.acc_a / ch.nacc;
+      sl = ch.acc_l / ch.nacc;
+      if (dem_solve_ratio(s) <= p->increment_ratio && fabs(sl - pressure) <= tol)
+        break;
+      if (rel >= p->increment_steps) {
+        out->increments_capped++;
+        break;
+      }
+    }
+    if (rc)
+      break;
+    step += rel;
+    out->relax_steps += rel;
+    out->increments++;
+    rt_box(t, &W, &H);
+    const double ea = (H - H0) / H0, el = (W - W0) / W0;
+    if ((rc = rt_record(t, step, ea, el, sa, sl)))
+      break;
+    const double q = sl - sa;
+    if (fabs(ea) <= cutoff && q > qpk) {
+      qpk = q;
+      epk = fabs(ea);
+    }
+    if (fabs(ea) >= p->strain_limit)
+      break;
+    if (fabs(ea) >= stop_from && fabs(ea) - epk >= p->post_peak_strain &&
+        q <= (1.0 - p->post_peak_drop) * qpk)
+      break;
+  }
+  *step_out = step;
+  return rc;
+}
+
 void dem_rocktest_result_free(dem_rocktest_result *r)
 {
   if (!r)
@@ -676,7 +767,10 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
   double qpk = 0.0, epk = 0.0;
   int64_t step = 0;
 
-  if (kind == DEM_TEST_BIAXIAL) {
+  if (kind == DEM_TEST_BIAXIAL && p->strain_increment > 0) {
+    if ((rc = rt_biaxial_increments(&t, pressure, H0, W0, out, &step)))
+      goto out;
+  } else if (kind == DEM_TEST_BIAXIAL) {
     const double vp = 0.5 * p->strain_rate * H0;
     double sa0, sl0;
     rt_wall_stress(&t, &sa0, &sl0);

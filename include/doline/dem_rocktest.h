@@ -148,6 +148,20 @@ typedef struct dem_rocktest_params {
   double brittle_drop, ductile_drop; /* dem_curve_peak thresholds (-) */
   double seat_pressure;     /* Pa (<= 0): bond under min(p, seat_pressure), then unload to p;
                              * 0 (default): bond at p, the paper's procedure */
+  /* Quasi-static (strain-controlled) biaxial loading, PFC's way: strain_increment > 0 moves the
+   * platens by that axial strain (magnitude) at strain_rate, stops them and cycles (lateral
+   * servo on) until the solve ratio is <= increment_ratio and the lateral stress is within
+   * confine_tol |p| + 1 kPa of p, at most increment_steps cycles (then the increment is counted
+   * as capped); one curve row per increment, taken at that equilibrium (wall stresses averaged
+   * over its last 20 cycles). 0 (default): continuous loading at strain_rate. Why: at p = 0
+   * the mud is far from equilibrium at 0.002/s (held at 0.35 % strain its stress relaxes from
+   * -0.021 to -0.011 MPa with 18 further breaks; the peak falls by ~20 % per halving of the rate).
+   * Mud p = 0, seeds 1-10 to 3 %: mean peak -0.0174 / -0.0186 MPa at h = 2e-4 / 1e-4 (+7 %, per-seed
+   * sd 17 %: single unconfined peaks are chaotic), at 7.7 / 12.7 x the cycles of the continuous
+   * test; -0.1 MPa: 2.1-2.5 x (tests/dem/test_rocktest_quasistatic.c) */
+  double strain_increment;  /* axial strain per increment (-), e.g. 2e-4; 0: off */
+  double increment_ratio;   /* solve ratio that ends an increment's relaxation (-), 1e-3 */
+  int64_t increment_steps;  /* step cap of one relaxation, 200000 */
   int density_scaling;      /* 1: density scaling in the tests (reported); default 0 */
   int unbreakable;          /* 1: bond strengths set to 1e30 Pa (elastic checks) */
   int nthreads;             /* threads of one test's sim (1 recommended: 200 particles) */
@@ -213,7 +227,10 @@ typedef struct dem_rocktest_result {
   double porosity0;      /* circle porosity at the start of loading (-) */
   double width0, height0;/* sample width and height at the start of loading, m */
   double dt;             /* time step, s */
-  int64_t steps;         /* loading cycles */
+  int64_t steps;         /* loading cycles (quasi-static: moves and relaxations) */
+  int increments;        /* quasi-static loading: increments done (0 in continuous loading) */
+  int increments_capped; /* ... of which the relaxation hit increment_steps */
+  int64_t relax_steps;   /* ... cycles spent relaxing (the rest of steps moved the platens) */
   int64_t confine_steps; /* confinement cycles */
   int confined;          /* 1 if the confinement reached its tolerance */
   double seconds;        /* wall time of the test, s */
