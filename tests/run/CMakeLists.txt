@@ -47,11 +47,17 @@ doline_add_test(test_run_growth SOURCES test_run_growth.c ${PROJECT_SOURCE_DIR}/
   ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-growth TIMEOUT 600)
 target_include_directories(test_run_growth PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
 set_property(TEST test_run_growth APPEND PROPERTY ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
-# The paper's behaviours (issue 8 item 2): mud and alluvium growth in a small full-DEM box
-# (~3.5 CPU-min: long, CI skips it).
+# The paper's behaviours (issue 8 item 2): mud, alluvium and salt growth in a small full-DEM box
+# (~6 CPU-min: long, CI skips it); then alluvium-on-mud and salt-on-mud in the same box against
+# the uniform runs' onset volumes (~8 CPU-min; the fixture runs the uniform test first).
 doline_add_test(test_growth_behaviour SOURCES test_growth_behaviour.c LIBS doline::io LABELS long
-  ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/growth-behaviour TIMEOUT 1800)
+  ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/growth-behaviour TIMEOUT 3600)
 add_dependencies(test_growth_behaviour doline)
+set_property(TEST test_growth_behaviour PROPERTY FIXTURES_SETUP growth_uniform)
+add_test(NAME test_growth_layered COMMAND test_growth_behaviour ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/growth-layered
+  layered ${CMAKE_CURRENT_BINARY_DIR}/growth-behaviour)
+set_tests_properties(test_growth_layered PROPERTIES LABELS long TIMEOUT 3600 FIXTURES_REQUIRED growth_uniform
+  ENVIRONMENT "DOLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=1;OPENBLAS_NUM_THREADS=1")
 # doline report (issue 8): Tables 5 and 6 from synthetic growth run files.
 doline_add_test(test_run_growth_report SOURCES test_run_growth_report.c LIBS doline::io LABELS unit
   ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/run-growth-report TIMEOUT 120)
