@@ -14,8 +14,10 @@
  *    near = max(5 m, depth/2, a) of the zone's axis, du_flank the median du of the samples
  *    between near and 2 near (a uniform settlement is no collapse); subsurface motion: the
  *    90th percentile of |du| of the particles whose reference position lies in the overburden
- *    (|x - xc| <= near, from 0.5 m above the round's zone crown to 1 m below the surface), so
- *    that one loose particle falling off a cavity wall does not count but a moving roof does;
+ *    (|x - xc| <= near, from 0.5 m above the round's zone crown to 1 m below the surface; when
+ *    that band is thinner than 2 rmax, the whole bridge from the crown up, the surface layer
+ *    included), so that one loose particle falling off a cavity wall does not count but a
+ *    moving roof does;
  *    the markers (three verticals above the zone, every 2 m) give the subsurface uy columns; collapse onset (DESIGN 3, paper 3.4):
  *    the first round in which both exceed [void] collapse_threshold;
  *  - cavity (dem_sinkhole.h): the connected empty region around the zone; sustained when it is
@@ -23,7 +25,8 @@
  *    removed so far (the removed volume has not been filled by the surrounding material) and
  *    the round reached its equilibrium (a cavity still closing at the step cap is not);
  *  - T/D (paper 2.3): sustained cavity: T/D_cav = roof (surface above the crown minus the
- *    crown) / cavity width; otherwise T/D_col = T / D_col with T the thickness of the cover
+ *    crown) / cavity width (at the onset: of the onset round, or of the round before when its
+ *    cavity was sustained and the onset is its roof's fall); otherwise T/D_col = T / D_col with T the thickness of the cover
  *    above the zone's layer when that layer is buried under another material (the "strong
  *    material" of the layered models), else the overburden above the zone's crown, and D_col
  *    the width of the particles displaced more than collapse_threshold plus the band's median
@@ -568,7 +571,15 @@ static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t
         best = fabs(y0 - ymid) + fabs(x0 - g->xc), mid_uy = uy;
     }
   }
-  if ((rc = subsurface_motion(g, near, g->yf + sr->b + 0.5, m->y_surface - 1.0, &sub)))
+  /* The overburden band: from 0.5 m above the zone's crown to 1 m below the surface; under a
+   * bridge too thin for that band to hold a layer of particles (2 rmax) the bridge itself, the
+   * surface particles included, is the overburden (else a thin roof's fall is no collapse) */
+  double y_lo = g->yf + sr->b + 0.5, y_hi = m->y_surface - 1.0;
+  if (y_hi - y_lo < 2.0 * g->s->ap.rmax) {
+    y_lo = g->yf + sr->b;
+    y_hi = m->y_surface + 1.0;
+  }
+  if ((rc = subsurface_motion(g, near, y_lo, y_hi, &sub)))
     return rc;
   row[GR_SUB_UY] = mid_uy;
   row[GR_SUB_UY_MAX] = sub_max;
@@ -1008,9 +1019,15 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
     if (row[GR_COLLAPSE] > 0 && st->onset == 0) {
       st->onset = i;
       st->onset_volume = st->removed;
+      /* the round before, when its cavity was sustained: the cavity whose roof fell in this
+       * round (salt, alluvium: paper 2.3 takes T/D of that cavity, its roof over its width) */
+      const double *prev = st->nrows > 0 ? st->rows + (size_t)(st->nrows - 1) * GR_NCOL : NULL;
       if (row[GR_SUSTAINED] > 0 && isfinite(row[GR_TD_CAV])) {
         st->td_kind = 1, st->td_crit = row[GR_TD_CAV];
         st->T = row[GR_CAV_ROOF], st->D = row[GR_CAV_WIDTH];
+      } else if (prev && prev[GR_SUSTAINED] > 0 && isfinite(prev[GR_TD_CAV])) {
+        st->td_kind = 1, st->td_crit = prev[GR_TD_CAV];
+        st->T = prev[GR_CAV_ROOF], st->D = prev[GR_CAV_WIDTH];
       } else {
         st->td_kind = 2, st->td_crit = row[GR_TD_COL];
         st->T = row[GR_T], st->D = row[GR_D_COL];

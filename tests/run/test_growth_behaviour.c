@@ -18,7 +18,7 @@
  *    fewer than 1 % of the bonds break in all those rounds together; the roof over the cavity
  *    thins from more than 6 m to at most 1.92 m (3 mean particle diameters: "a few") in the
  *    last of them; the failure moves the surface at least 100 x the largest motion before;
- *    the collapse onset is not flagged before it.
+ *    the collapse onset is that round, with T/D_crit the T/D_cav of the cavity that fell.
  * Measured (bench/RESULTS.md, "Sinkhole growth"): mud 1 and 4 mm before its onset at 6.5 m^3;
  * alluvium at most 8 mm per round for 37 rounds, then 8.1 m in round 38 at 82 m^3; salt
  * sustained 44 rounds with no break and at most 2.6 mm per round while its roof thinned from
@@ -70,7 +70,7 @@ static const char *const col_name[C_NCOL] = {"surface_motion", "cavity_sustained
 typedef struct growth_run {
   size_t n;
   double *c[C_NCOL];
-  double onset_round, onset_volume;
+  double onset_round, onset_volume, td_crit, td_kind;
 } growth_run;
 
 static void free_run(growth_run *g)
@@ -112,6 +112,8 @@ static int read_run(const char *work, const char *name, growth_run *g)
     bad = !(g->c[k] = column(h, col_name[k], n));
   g->onset_round = growth_value(h, "/growth/onset_round");
   g->onset_volume = growth_value(h, "/growth/onset_volume");
+  g->td_crit = growth_value(h, "/growth/td_crit");
+  g->td_kind = growth_value(h, "/growth/td_kind");
   doline_h5_close(h);
   g->n = bad ? 0 : n;
   if (bad)
@@ -217,8 +219,12 @@ static int uniform(const char *doline, const char *src, const char *work)
       CHECK(breaks < 0.01 * salt.c[C_BONDS][0]);
       CHECK(roof0 > 6.0 && roof <= 3.0 * MEAN_DIAMETER);
       CHECK(at >= 100.0 * before);
-      /* a collapse onset, not before the bridge fails (round kf + 1) */
-      CHECK(isfinite(salt.onset_round) && salt.onset_round >= (double)(kf + 1));
+      /* the collapse onset is the bridge's fall (round kf + 1), and T/D_crit is the T/D_cav of
+       * the cavity that fell: its roof (<= 3 mean diameters, above) over its width (2 x the
+       * zone's half-width a at least; measured 1.26 m / 17.8 m = 0.071, the paper's salt 0.02-0.08) */
+      printf("salt: T/D_crit %.4g (kind %.0f)\n", salt.td_crit, salt.td_kind);
+      CHECK(salt.onset_round == (double)(kf + 1));
+      CHECK(salt.td_kind == 1 && salt.td_crit > 0 && salt.td_crit < 0.15);
     }
   }
   free_run(&mud);
