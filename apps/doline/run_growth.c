@@ -25,8 +25,9 @@
  *    removed so far (the removed volume has not been filled by the surrounding material) and
  *    the round reached its equilibrium (a cavity still closing at the step cap is not);
  *  - T/D (paper 2.3): sustained cavity: T/D_cav = roof (surface above the crown minus the
- *    crown) / cavity width (at the onset: of the onset round, or of the round before when its
- *    cavity was sustained and the onset is its roof's fall); otherwise T/D_col = T / D_col with T the thickness of the cover
+ *    crown) / cavity width (at the onset: of the onset round, or, under a uniform cover, of the
+ *    round before when its cavity was sustained and the onset is its roof's fall); otherwise
+ *    T/D_col = T / D_col with T the thickness of the cover
  *    above the zone's layer when that layer is buried under another material (the "strong
  *    material" of the layered models), else the overburden above the zone's crown, and D_col
  *    the width of the particles displaced more than collapse_threshold plus the band's median
@@ -1019,9 +1020,10 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
     if (row[GR_COLLAPSE] > 0 && st->onset == 0) {
       st->onset = i;
       st->onset_volume = st->removed;
-      /* the round before, when its cavity was sustained: the cavity whose roof fell in this
-       * round (salt, alluvium: paper 2.3 takes T/D of that cavity, its roof over its width) */
-      const double *prev = st->nrows > 0 ? st->rows + (size_t)(st->nrows - 1) * GR_NCOL : NULL;
+      /* uniform cover: the round before, when its cavity was sustained, holds the cavity whose
+       * roof fell in this round (salt, alluvium: paper 2.3 takes T/D of that cavity, its roof
+       * over its width); the layered models keep T = the cover over the destabilised width */
+      const double *prev = st->nrows > 0 && g.T_cover <= 0 ? st->rows + (size_t)(st->nrows - 1) * GR_NCOL : NULL;
       if (row[GR_SUSTAINED] > 0 && isfinite(row[GR_TD_CAV])) {
         st->td_kind = 1, st->td_crit = row[GR_TD_CAV];
         st->T = row[GR_CAV_ROOF], st->D = row[GR_CAV_WIDTH];
