@@ -523,6 +523,47 @@ static int rt_record(rt *t, int64_t step, double ea, double el, double sa, doubl
   return DOLINE_OK;
 }
 
+/* The biaxial peak search and stop rules, shared by the continuous and the quasi-static
+ * loading: the peak deviator is sought up to cutoff; the test stops at the strain limit or,
+ * from stop_from on, past a post-peak drop. The post-peak stop only past the peak cut-off: the
+ * peak is sought up to it (paper Fig. 6a, mud 2 %), and the annealing mud, after a first drop,
+ * hardens again to a higher peak before the cut-off (seed 1, p = 0: stopped at 0.96 % with
+ * -0.027 MPa, the peak is -0.033 MPa at 2.0 %); stopping at the first drop took that as the
+ * peak and called the curve brittle. */
+typedef struct rt_peak {
+  double cutoff, stop_from; /* axial strains (-) */
+  double qpk, epk;          /* the peak deviator so far (Pa) and its axial strain */
+} rt_peak;
+
+static rt_peak rt_peak_init(const dem_rocktest_params *p)
+{
+  rt_peak pk = {p->peak_cutoff > 0 ? p->peak_cutoff : p->strain_limit, p->peak_cutoff > 0 ? p->peak_cutoff : 0.0,
+                0.0, 0.0};
+  return pk;
+}
+
+/* Records the row at the current box (wall stresses sa, sl) and applies the rules: *stop 1 when
+ * the test is over. */
+static int rt_biaxial_row(rt *t, int64_t step, double H0, double W0, double sa, double sl, rt_peak *pk, int *stop)
+{
+  const dem_rocktest_params *p = t->p;
+  double W, H;
+  rt_box(t, &W, &H);
+  const double ea = (H - H0) / H0, el = (W - W0) / W0;
+  *stop = 0;
+  int rc = rt_record(t, step, ea, el, sa, sl);
+  if (rc)
+    return rc;
+  const double q = sl - sa;
+  if (fabs(ea) <= pk->cutoff && q > pk->qpk) {
+    pk->qpk = q;
+    pk->epk = fabs(ea);
+  }
+  *stop = fabs(ea) >= p->strain_limit || (fabs(ea) >= pk->stop_from && fabs(ea) - pk->epk >= p->post_peak_strain &&
+                                          q <= (1.0 - p->post_peak_drop) * pk->qpk);
+  return DOLINE_OK;
+}
+
 /* Quasi-static biaxial loading (strain_increment > 0; see dem_rocktest_params): per increment
  * the platens move by the increment at strain_rate, stop, and the sample relaxes with the
  * lateral servo on until the solve ratio and the lateral stress are at equilibrium; the row is
@@ -537,9 +578,8 @@ static int rt_biaxial_increments(rt *t, double pressure, double H0, double W0,
   const dem_rocktest_params *p = t->p;
   dem_sim *s = t->s;
   const double tol = p->confine_tol * fabs(pressure) + 1e3;
-  const double cutoff = p->peak_cutoff > 0 ? p->peak_cutoff : p->strain_limit;
-  const double stop_from = p->peak_cutoff > 0 ? p->peak_cutoff : 0.0;
-  double sa0, sl0, qpk = 0.0, epk = 0.0;
+  rt_peak pk = rt_peak_init(p);
+  double sa0, sl0;
   int64_t step = 0;
   rt_wall_stress(t, &sa0, &sl0);
   int rc = rt_record(t, 0, 0.0, 0.0, sa0, sl0);
@@ -587,19 +627,8 @@ static int rt_biaxial_increments(rt *t, double pressure, double H0, double W0,
     step += rel;
     out->relax_steps += rel;
     out->increments++;
-    rt_box(t, &W, &H);
-    const double ea = (H - H0) / H0, el = (W - W0) / W0;
-    if ((rc = rt_record(t, step, ea, el, sa, sl)))
-      break;
-    const double q = sl - sa;
-    if (fabs(ea) <= cutoff && q > qpk) {
-      qpk = q;
-      epk = fabs(ea);
-    }
-    if (fabs(ea) >= p->strain_limit)
-      break;
-    if (fabs(ea) >= stop_from && fabs(ea) - epk >= p->post_peak_strain &&
-        q <= (1.0 - p->post_peak_drop) * qpk)
+    int stop = 0;
+    if ((rc = rt_biaxial_row(t, step, H0, W0, sa, sl, &pk, &stop)) || stop)
       break;
   }
   *step_out = step;
@@ -763,8 +792,8 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
     out->porosity0 = mc.porosity;
   }
   const double cutoff = p->peak_cutoff > 0 ? p->peak_cutoff : p->strain_limit;
-  const double stop_from = p->peak_cutoff > 0 ? p->peak_cutoff : 0.0;
-  double qpk = 0.0, epk = 0.0;
+  rt_peak pk = rt_peak_init(p);
+  double qpk = 0.0, epk = 0.0; /* direct tension's peak */
   int64_t step = 0;
 
   if (kind == DEM_TEST_BIAXIAL && p->strain_increment > 0) {
@@ -790,28 +819,13 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
       step += ns;
       if (step % p->sample_interval)
         continue;
-      double W, H;
-      rt_box(&t, &W, &H);
       const double sa = ch.acc_a / ch.nacc, sl = ch.acc_l / ch.nacc;
       ch.acc_a = ch.acc_l = 0.0;
       ch.nacc = 0;
-      const double ea = (H - H0) / H0, el = (W - W0) / W0;
-      if ((rc = rt_record(&t, step, ea, el, sa, sl)))
+      int stop = 0;
+      if ((rc = rt_biaxial_row(&t, step, H0, W0, sa, sl, &pk, &stop)))
         goto out;
-      const double q = sl - sa;
-      if (fabs(ea) <= cutoff && q > qpk) {
-        qpk = q;
-        epk = fabs(ea);
-      }
-      if (fabs(ea) >= p->strain_limit)
-        break;
-      /* the post-peak stop only past the peak cut-off: the peak is sought up to it (paper
-       * Fig. 6a, mud 2 %), and the annealing mud, after a first drop, hardens again to a higher
-       * peak before the cut-off (seed 1, p = 0: stopped at 0.96 % with -0.027 MPa, the peak
-       * is -0.033 MPa at 2.0 %); stopping at the first drop took that as the peak and called
-       * the curve brittle */
-      if (fabs(ea) >= stop_from && fabs(ea) - epk >= p->post_peak_strain &&
-          q <= (1.0 - p->post_peak_drop) * qpk)
+      if (stop)
         break;
     }
   } else {

@@ -11,27 +11,12 @@
 
 #include "check.h"
 #include "doline/dem_rocktest.h"
+#include "rocktest_mud.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
 
-static void mud(dem_material *m)
-{
-  dem_material_default(m);
-  m->density = 2715.0;
-  m->emod = m->pb_emod = 0.1e9;
-  m->kratio = m->pb_kratio = 2.5;
-  m->friction = 0.5;
-  m->damp_n = 0.7;
-  m->damp_s = 0.0;
-  m->pb_ten = 0.1e6;
-  m->pb_coh = 0.02e6;
-  m->pb_phi = 2.4 * M_PI / 180.0;
-  m->pb_mcf = 1.0;
-  m->pb_rmul = 1.0;
-  m->anneal = 1;
-}
 
 static double last_strain(const dem_rocktest_result *r)
 {
@@ -41,7 +26,7 @@ static double last_strain(const dem_rocktest_result *r)
 int main(void)
 {
   dem_material m;
-  mud(&m);
+  rocktest_mud(&m);
   dem_rocktest_params tp;
   dem_rocktest_params_default(&tp);
   tp.strain_limit = 0.03;

@@ -20,6 +20,7 @@
 
 #include "check.h"
 #include "doline/dem_rocktest.h"
+#include "rocktest_mud.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -38,22 +39,6 @@ static const double PEAK_TOL = 0.10; /* |mean change| when h is halved */
 static const double RATE_MIN = 0.05; /* continuous: the mean falls by more than this */
 static const double OVER_MIN = 0.15; /* continuous at 0.001/s above quasi-static */
 
-static void mud(dem_material *m)
-{
-  dem_material_default(m);
-  m->density = 2715.0;
-  m->emod = m->pb_emod = 0.1e9;
-  m->kratio = m->pb_kratio = 2.5;
-  m->friction = 0.5;
-  m->damp_n = 0.7;
-  m->damp_s = 0.0;
-  m->pb_ten = 0.1e6;
-  m->pb_coh = 0.02e6;
-  m->pb_phi = 2.4 * M_PI / 180.0;
-  m->pb_mcf = 1.0;
-  m->pb_rmul = 1.0;
-  m->anneal = 1;
-}
 
 static double row(const dem_rocktest_result *r, size_t i, int c) { return r->curve[DEM_RT_NCOL * i + c]; }
 static double dev(const dem_rocktest_result *r, size_t i)
@@ -122,7 +107,7 @@ static void compare(const char *what, const dem_rocktest_result *a, const dem_ro
 int main(void)
 {
   dem_material m;
-  mud(&m);
+  rocktest_mud(&m);
   dem_rocktest_params tp;
   dem_rocktest_params_default(&tp);
   const double rate = tp.strain_rate; /* 0.002/s, the case's */
