@@ -535,10 +535,15 @@ typedef struct rt_peak {
   double qpk, epk;          /* the peak deviator so far (Pa) and its axial strain */
 } rt_peak;
 
+/* The strain up to which a peak is sought: the case's cut-off, else the whole test. */
+static double rt_peak_cutoff(const dem_rocktest_params *p)
+{
+  return p->peak_cutoff > 0 ? p->peak_cutoff : p->strain_limit;
+}
+
 static rt_peak rt_peak_init(const dem_rocktest_params *p)
 {
-  rt_peak pk = {p->peak_cutoff > 0 ? p->peak_cutoff : p->strain_limit, p->peak_cutoff > 0 ? p->peak_cutoff : 0.0,
-                0.0, 0.0};
+  rt_peak pk = {rt_peak_cutoff(p), p->peak_cutoff > 0 ? p->peak_cutoff : 0.0, 0.0, 0.0};
   return pk;
 }
 
@@ -673,7 +678,7 @@ static int rt_analyse(const dem_rocktest_params *p, dem_rocktest_result *r)
      * tension the tensile stress itself */
     q[i] = tension ? sa[i] : sl[i] - sa[i];
   }
-  const double cutoff = p->peak_cutoff > 0 ? p->peak_cutoff : p->strain_limit;
+  const double cutoff = rt_peak_cutoff(p);
   size_t nc = 0;
   while (nc < n && e[nc] <= cutoff)
     nc++;
@@ -791,15 +796,13 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
       goto out;
     out->porosity0 = mc.porosity;
   }
-  const double cutoff = p->peak_cutoff > 0 ? p->peak_cutoff : p->strain_limit;
-  rt_peak pk = rt_peak_init(p);
-  double qpk = 0.0, epk = 0.0; /* direct tension's peak */
   int64_t step = 0;
 
   if (kind == DEM_TEST_BIAXIAL && p->strain_increment > 0) {
     if ((rc = rt_biaxial_increments(&t, pressure, H0, W0, out, &step)))
       goto out;
   } else if (kind == DEM_TEST_BIAXIAL) {
+    rt_peak pk = rt_peak_init(p);
     const double vp = 0.5 * p->strain_rate * H0;
     double sa0, sl0;
     rt_wall_stress(&t, &sa0, &sl0);
@@ -830,6 +833,8 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
     }
   } else {
     /* direct tension: walls away, grips of particles at the top and bottom bands */
+    const double cutoff = rt_peak_cutoff(p);
+    double qpk = 0.0, epk = 0.0;
     for (int k = 0; k < 4; k++) {
       dem_wall *w = &s->wall[k];
       w->x0 += 1e6, w->x1 += 1e6;
