@@ -48,6 +48,7 @@ void dem_rocktest_params_default(dem_rocktest_params *p)
   p->sample_interval = 50;
   p->confine_tol = 0.01;
   p->confine_ratio = 1e-4;
+  p->unconfined_seat = -1e3;
   p->confine_steps = 200000;
   p->max_steps = 3000000;
   p->elastic_lo = 0.1;
@@ -58,6 +59,7 @@ void dem_rocktest_params_default(dem_rocktest_params *p)
   p->strain_increment = 0.0;
   p->increment_ratio = 1e-3;
   p->increment_steps = 200000;
+  p->increment_above = -INFINITY;
   p->density_scaling = 0;
   p->unbreakable = 0;
   p->nthreads = 1;
@@ -87,6 +89,9 @@ static int check_params(const dem_rocktest_params *p)
     return doline_error(DOLINE_ERANGE, "rocktest: strain increment %g must be in [0, 0.01), and "
                         "with one the increment ratio %g and step cap %lld positive",
                         p->strain_increment, p->increment_ratio, (long long)p->increment_steps);
+  if (!(p->unconfined_seat < 0 && p->unconfined_seat >= -1e5))
+    return doline_error(DOLINE_ERANGE, "rocktest: the unconfined test's bonding stress %g Pa must "
+                        "be in [-100 kPa, 0) (compression negative)", p->unconfined_seat);
   if (!(p->grip_frac > 0 && p->grip_frac < 0.4) || !(p->circle_frac > 0 && p->circle_frac <= 0.5))
     return doline_error(DOLINE_ERANGE, "rocktest: grip fraction %g must be in (0, 0.4), circle "
                         "fraction %g in (0, 0.5]", p->grip_frac, p->circle_frac);
@@ -192,6 +197,7 @@ typedef struct rt {
   double *buf;             /* n positions */
   double vw[4];            /* outward velocities of the stress-controlled walls, m/s */
   double cw;               /* wall dashpot coefficient 2 beta_n sqrt(m_mean k_w), N s/m */
+  double mtot;             /* sample mass, kg per m of thickness */
   dem_material mat;        /* the test's material (annealing switched on at bonding) */
   int brk_seen, brk_t, brk_s; /* break records counted so far, by mode (the list only grows) */
   size_t nrows, caprows;
@@ -253,6 +259,7 @@ static int rt_build(rt *t, const dem_material *m, const dem_rocktest_sample *smp
     for (int i = 0; i < smp->n; i++)
       mbar += m->density * M_PI * smp->r[i] * smp->r[i] / smp->n;
     t->cw = 2.0 * m->damp_n * sqrt(mbar * t->kw);
+    t->mtot = mbar * smp->n;
   }
   /* platens overhang the sample and the lateral walls reach past the platens, so neither
    * pair loses the sample's corners while they move */
@@ -329,6 +336,8 @@ static void rt_servo(rt *t, unsigned mask, double p)
     const double dF = F[k] - (-p * L); /* p < 0: a compressive target force */
     double v = t->vw[k];
     v += (dF - t->p->damping * fabs(dF) * ((v > 0) - (v < 0))) / M * dt;
+    if (p == 0.0 && F[k] <= 0.0 && v > 0.0)
+      v = 0.0; /* unloaded, a zero-target wall stops instead of drifting away */
     if (v > t->p->servo_vmax)
       v = t->p->servo_vmax;
     if (v < -t->p->servo_vmax)
@@ -390,9 +399,9 @@ static void rt_stop_walls(rt *t)
   }
 }
 
-/* Confinement to p by servo on all four walls, then cycling: done when both wall stresses
- * are within tol |p| + 1 kPa of p and the solve ratio is below confine_ratio. */
-static int rt_confine(rt *t, double p, int64_t *steps, int *ok)
+/* One confinement stage to p by servo on all four walls: done when both wall stresses are
+ * within tol |p| + 1 kPa of p and the solve ratio is below confine_ratio. */
+static int rt_confine_stage(rt *t, double p, int64_t *steps, int *ok)
 {
   const dem_rocktest_params *pp = t->p;
   const double tol = pp->confine_tol * fabs(p) + 1e3;
@@ -418,6 +427,41 @@ static int rt_confine(rt *t, double p, int64_t *steps, int *ok)
   }
   rt_stop_walls(t);
   *steps = done;
+  return DOLINE_OK;
+}
+
+/* The mean stress the sample's weight left in it when it settled, -rho_b g H / 2, Pa. */
+static double rt_weight_stress(const rt *t)
+{
+  double W, H;
+  rt_box(t, &W, &H);
+  return -0.5 * t->mtot * t->p->settle_gravity / W;
+}
+
+/* Confinement to p. The gravity-settled sample, with gravity now off, holds the overlaps of
+ * its weight. Released at once towards a low stress it springs apart: at p = 0 (walls at zero
+ * force, or fixed) the contacts open and it flies as a granular gas (mud seed 1: 1.6 kJ per m of
+ * kinetic energy, no contact left after 3000 cycles, 0.006 m/s rms after 200 000; local damping
+ * does not act in free flight), and bonds would join flying particles. So a target less
+ * compressive than the mean stress the weight left, p_w = -rho_b g H / 2, is reached in halving
+ * stages from p_w, each to equilibrium with the walls in contact; a stronger confinement is
+ * applied at once (p <= p_w: the sample is pushed together, it does not spring apart). The
+ * stages run from `from` (p_w, or the stress the sample is at) down to within 2 x of p or 2 kPa. */
+static int rt_confine(rt *t, double from, double p, int64_t *steps, int *ok)
+{
+  int64_t done = 0, st;
+  int rc, okk;
+  *ok = 1;
+  for (double pk = from; pk < 2.0 * fmin(p, -1e3); pk *= 0.5) {
+    if ((rc = rt_confine_stage(t, pk, &st, &okk)))
+      return rc;
+    done += st;
+    *ok = *ok && okk;
+  }
+  if ((rc = rt_confine_stage(t, p, &st, &okk)))
+    return rc;
+  *steps = done + st;
+  *ok = *ok && okk;
   return DOLINE_OK;
 }
 
@@ -768,16 +812,24 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
 
   /* 1. confinement before bonding (paper 5.3); optionally bonding under a seating stress
    * (PFC's material genesis) and unloading to p afterwards */
-  const double pbond = p->seat_pressure < pressure ? p->seat_pressure : pressure;
-  if ((rc = rt_confine(&t, pbond, &out->confine_steps, &out->confined)))
+  double pbond = p->seat_pressure < pressure ? p->seat_pressure : pressure;
+  if (pbond == 0.0)
+    pbond = p->unconfined_seat; /* at zero force the contacts are not closed: see rt_confine */
+  if ((rc = rt_confine(&t, rt_weight_stress(&t), pbond, &out->confine_steps, &out->confined)))
     goto out;
   /* 2. bonds at zero force */
+  {
+    dem_energy e;
+    if ((rc = dem_energies(s, &e)))
+      goto out;
+    out->kinetic0 = e.kinetic;
+  }
   if ((rc = rt_bond(&t, &out->bonds0)))
     goto out;
   if (pbond < pressure) {
     int64_t st2;
     int ok2;
-    if ((rc = rt_confine(&t, pressure, &st2, &ok2)))
+    if ((rc = rt_confine(&t, pbond, pressure, &st2, &ok2)))
       goto out;
     out->confine_steps += st2;
     out->confined = out->confined && ok2;
@@ -798,7 +850,7 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
   }
   int64_t step = 0;
 
-  if (kind == DEM_TEST_BIAXIAL && p->strain_increment > 0) {
+  if (kind == DEM_TEST_BIAXIAL && p->strain_increment > 0 && pressure >= p->increment_above) {
     if ((rc = rt_biaxial_increments(&t, pressure, H0, W0, out, &step)))
       goto out;
   } else if (kind == DEM_TEST_BIAXIAL) {
@@ -970,7 +1022,7 @@ int dem_rocktest_stiffness(const dem_material *m, const dem_rocktest_sample *smp
     }
     int64_t st;
     int ok;
-    if ((rc = rt_confine(&t, pressure, &st, &ok)) || (rc = rt_bond(&t, NULL)) ||
+    if ((rc = rt_confine(&t, rt_weight_stress(&t), pressure, &st, &ok)) || (rc = rt_bond(&t, NULL)) ||
         (rc = dem_cycle_to_equilibrium(t.s, 1e-7, 400000, NULL))) {
       if (rc == DOLINE_ENOCONV) {
         doline_error_clear();

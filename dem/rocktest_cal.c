@@ -115,6 +115,7 @@ int dem_calibrate(const dem_material *m, const dem_calibration_params *p, dem_ca
     memcpy(out->rate_pressures, p->rate_pressures, sizeof(double) * (size_t)nr);
   dem_rocktest_params slow = p->test;
   slow.strain_rate *= nr ? p->rate_factor : 1.0;
+  slow.strain_increment *= nr ? p->rate_factor : 1.0; /* quasi-static tests: half the increment */
   const int nw = p->nworkers > 0 ? p->nworkers : 1;
   int rc = DOLINE_OK, done = 0;
   char msg[512] = "";

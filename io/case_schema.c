@@ -223,8 +223,13 @@ static const doline_key_spec keys[] = {
   INT("calibration", "workers", 0, 64, 0, "0", "tests run at once (one thread each); 0: [case] threads, or the cores"),
   DBL("calibration", "seating_pressure", "Pa", -1e8, 0, 0, "0 MPa",
       "bond under min(p, this) and unload to p before the test (PFC's seating stress); 0: bond at p, the paper's procedure (5.3)"),
+  DBL("calibration", "strain_increment", "1", 0, 0.01, MAXO, "0",
+      "quasi-static loading: the platens move by this axial strain, stop, and the sample is cycled to increment_ratio; 0: continuous at strain_rate"),
+  DBL("calibration", "increment_ratio", "1", 0, 1, MINO, "1e-3", "solve ratio that ends each increment's relaxation"),
+  DBL("calibration", "quasi_static_above", "Pa", -1e9, 0, 0, "-1000 MPa",
+      "with strain_increment > 0, only the tests at confining stresses >= this load quasi-statically (0 MPa: the unconfined only)"),
   BOOL("calibration", "rate_check", "true",
-       "repeat the first assembly's tests at -0.1 and -4 MPa at half the strain rate and report the change (quasi-static check)"),
+       "repeat the first assembly's tests at 0, -0.1 and -4 MPa at half the strain rate (half the increment where quasi-static) and report the change"),
 };
 
 const doline_key_spec *doline_case_schema(size_t *n)

@@ -185,6 +185,9 @@ static int read_setup(const doline_case *c, setup *u)
   GETD(cal, "grip_fraction", tp->grip_frac);
   GETD(cal, "elastic_pressure", cp->elastic_pressure);
   GETD(cal, "seating_pressure", tp->seat_pressure);
+  GETD(cal, "strain_increment", tp->strain_increment);
+  GETD(cal, "increment_ratio", tp->increment_ratio);
+  GETD(cal, "quasi_static_above", tp->increment_above);
   if (!(tp->elastic_hi > tp->elastic_lo) || !(tp->brittle_drop > tp->ductile_drop))
     return doline_error(DOLINE_ERANGE, "[calibration]: need elastic_low < elastic_high and "
                         "ductile_drop < brittle_drop");
@@ -331,7 +334,7 @@ static int write_table4(const char *dir, const char *matname, const dem_calibrat
              "ductile here.\n", 100 * cp->test.brittle_drop, 100 * cp->test.style_window,
           100 * cp->test.ductile_drop);
   if (rate_text && *rate_text)
-    fprintf(f, "\n## Quasi-static check (first assembly, half the strain rate)\n\n%s", rate_text);
+    fprintf(f, "\n## Quasi-static check (first assembly, half the strain rate, or half the increment where quasi-static)\n\n%s", rate_text);
   fprintf(f, "\nWall time %.1f s (%d workers).\n", cal->seconds, cp->nworkers);
   fclose(f);
 
@@ -374,9 +377,9 @@ static int write_h5(const char *dir, const doline_case *c, const dem_calibration
                            "peak_at_cutoff", "style", "drop", "E2d", "nu2d", "E_ps", "nu_ps",
                            "elastic_ok", "E2d_circle", "nu2d_circle", "servo_err_max",
                            "servo_err_rms", "breaks_t_peak", "breaks_s_peak", "breaks_t",
-                           "breaks_s", "bonds0", "porosity0", "steps", "seconds", "dt"};
+                           "breaks_s", "bonds0", "kinetic0", "porosity0", "steps", "seconds", "dt"};
     const char *units[] = {"1", "1", "Pa", "Pa", "Pa", "1", "1", "1", "1", "Pa", "1", "Pa", "1",
-                           "1", "Pa", "1", "Pa", "Pa", "1", "1", "1", "1", "1", "1", "1", "s", "s"};
+                           "1", "Pa", "1", "Pa", "Pa", "1", "1", "1", "1", "1", "J/m", "1", "1", "s", "s"};
     enum { NP = sizeof names / sizeof names[0] };
     if ((rc = doline_h5_table_create(h, "/peaks", NP, names, units)) ||
         (rc = doline_h5_set_attr(h, "/peaks", "style_codes", "0 brittle, 1 brittle-ductile, 2 ductile")))
@@ -390,7 +393,7 @@ static int write_h5(const char *dir, const doline_case *c, const dem_calibration
                           r->elastic.E2d, r->elastic.nu2d, r->elastic.E_ps, r->elastic.nu_ps,
                           r->elastic_ok, r->elastic_circle.E2d, r->elastic_circle.nu2d,
                           r->servo_err_max, r->servo_err_rms, r->breaks_t_peak, r->breaks_s_peak,
-                          r->breaks_t, r->breaks_s, r->bonds0, r->porosity0, (double)r->steps,
+                          r->breaks_t, r->breaks_s, r->bonds0, r->kinetic0, r->porosity0, (double)r->steps,
                           r->seconds, r->dt};
         if ((rc = doline_h5_table_append(h, "/peaks", row)))
           goto out;
@@ -585,10 +588,10 @@ static int write_figures(const char *dir, const char *matname, const dem_calibra
   return DOLINE_OK;
 }
 
-/* Quasi-static check: the first assembly's tests at -0.1 and -4 MPa (those in the list) again
- * at half the strain rate, run by dem_calibrate with the others (rate_setup); the relative
- * change of the peak. */
-static const double rate_want[2] = {-0.1e6, -4e6};
+/* Quasi-static check: the first assembly's tests at 0, -0.1 and -4 MPa (those in the list)
+ * again at half the strain rate (half the strain increment where the loading is quasi-static),
+ * run by dem_calibrate with the others (rate_setup); the relative change of the peak. */
+static const double rate_want[3] = {0.0, -0.1e6, -4e6};
 
 static void rate_setup(setup *u, double *buf)
 {
@@ -598,7 +601,7 @@ static void rate_setup(setup *u, double *buf)
   cp->rate_factor = 0.5;
   if (!u->rate_check)
     return;
-  for (int k = 0; k < 2; k++)
+  for (int k = 0; k < 3; k++)
     for (int j = 0; j < cp->npressures; j++)
       if (fabs(cp->pressures[j] - rate_want[k]) < 1e3) {
         buf[cp->nrate++] = rate_want[k];
@@ -610,10 +613,10 @@ static int rate_check(const setup *u, const dem_calibration *cal, char *text, si
 {
   size_t len = 0;
   text[0] = 0;
-  const double slow = u->cp.test.strain_rate * cal->rate_factor;
+  const dem_rocktest_params *tp = &u->cp.test;
   len += (size_t)snprintf(text + len, size - len,
-                          "| p (MPa) | sigma1 at rate %g/s (MPa) | at %g/s (MPa) | change | E2D change |\n|---|---|---|---|---|\n",
-                          u->cp.test.strain_rate, slow);
+                          "| p (MPa) | loading | sigma1 (MPa) | halved: loading | sigma1 (MPa) | change | E2D change |\n"
+                          "|---|---|---|---|---|---|---|\n");
   for (int k = 0; k < cal->nrate; k++) {
     const double want = cal->rate_pressures[k];
     int j = find_p(cal, want);
@@ -623,12 +626,19 @@ static int rate_check(const setup *u, const dem_calibration *cal, char *text, si
     const dem_rocktest_result *f = &cal->tests[j];
     double d = (r->sigma1 - f->sigma1) / f->sigma1;
     double de = f->elastic_ok && r->elastic_ok ? (r->elastic.E2d - f->elastic.E2d) / f->elastic.E2d : NAN;
-    doline_log_info("rate check p = %g MPa: sigma1 %.4g MPa at %g/s, %.4g MPa at %g/s (%+.1f %%), E2D %+.1f %%",
-                    want / 1e6, f->sigma1 / 1e6, u->cp.test.strain_rate, r->sigma1 / 1e6, slow,
-                    100 * d, 100 * de);
+    char l0[64], l1[64];
+    if (tp->strain_increment > 0 && want >= tp->increment_above) {
+      snprintf(l0, sizeof l0, "quasi-static, increment %g", tp->strain_increment);
+      snprintf(l1, sizeof l1, "increment %g", tp->strain_increment * cal->rate_factor);
+    } else {
+      snprintf(l0, sizeof l0, "%g/s", tp->strain_rate);
+      snprintf(l1, sizeof l1, "%g/s", tp->strain_rate * cal->rate_factor);
+    }
+    doline_log_info("rate check p = %g MPa: sigma1 %.4g MPa (%s), %.4g MPa (%s): %+.1f %%, E2D %+.1f %%",
+                    want / 1e6, f->sigma1 / 1e6, l0, r->sigma1 / 1e6, l1, 100 * d, 100 * de);
     if (len < size)
-      len += (size_t)snprintf(text + len, size - len, "| %g | %.4f | %.4f | %+.1f %% | %+.1f %% |\n",
-                              want / 1e6, f->sigma1 / 1e6, r->sigma1 / 1e6, 100 * d, 100 * de);
+      len += (size_t)snprintf(text + len, size - len, "| %g | %s | %.4f | %s | %.4f | %+.1f %% | %+.1f %% |\n",
+                              want / 1e6, l0, f->sigma1 / 1e6, l1, r->sigma1 / 1e6, 100 * d, 100 * de);
   }
   return DOLINE_OK;
 }
@@ -742,7 +752,7 @@ int cmd_calibrate(int argc, char **argv)
                   "%d workers, output %s", case_path, u.matname, u.cp.nassemblies, u.cp.seed0,
                   u.cp.npressures, u.cp.tension ? " + tension" : "", u.cp.test.strain_rate,
                   u.cp.nworkers, dir);
-  double rate_p[2];
+  double rate_p[3];
   rate_setup(&u, rate_p);
   const int total = u.cp.nassemblies * (u.cp.npressures + (u.cp.tension ? 1 : 0)) + u.cp.nrate;
   prog pr = {NULL};

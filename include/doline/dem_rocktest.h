@@ -102,7 +102,10 @@ const char *dem_failure_style_name(dem_failure_style s);
  * weight: rho g H would be 0.2 MPa over 8 m, as large as the mud's strength):
  *  1. four walls touching the packing (E_w, wall friction 0.01): platens (bottom, top) and
  *     lateral walls; the walls are servo-controlled to the isotropic stress p and cycled
- *     to equilibrium (confinement BEFORE bonding, as the paper's 5.3 says);
+ *     to equilibrium (confinement BEFORE bonding, as the paper's 5.3 says). A target below
+ *     the stress the sample's weight left in it (rho_b g H / 2, ~85 kPa) is reached in halving
+ *     stages, so the sample does not spring apart; the unconfined test (p = 0, and direct
+ *     tension) is bonded under unconfined_seat (1 kPa) and unloaded to 0 after bonding;
  *  2. parallel bonds installed within the surface gap (zero initial force);
  *  3. biaxial: the platens move towards each other at the axial strain rate while the
  *     lateral walls stay servo-controlled to p; direct tension: the walls are taken away and
@@ -111,7 +114,10 @@ const char *dem_failure_style_name(dem_failure_style s);
  * The "servo": a stress-controlled wall is a rigid body of mass M driven by the sample's force
  * against the target force -p L and integrated per step with local damping (integral control:
  * no stress lag at a steady wall velocity); M = f N (k_w dt^2 + c_w dt) keeps it stable against
- * N = L / (2 rmin) stiff wall contacts (k_w = 2 E_w) and their dashpots (dem/rocktest.c). All reported stresses are COMPRESSION NEGATIVE; strains are
+ * N = L / (2 rmin) stiff wall contacts (k_w = 2 E_w) and their dashpots (dem/rocktest.c). At a
+ * zero target a wall that carries no force stops (nothing pushes it, nothing should pull it;
+ * without this it kept the speed of its last contact and drifted away from the sample).
+ * All reported stresses are COMPRESSION NEGATIVE; strains are
  * extension positive (compressive strain negative). */
 
 typedef enum dem_rocktest_kind { DEM_TEST_BIAXIAL = 0, DEM_TEST_TENSION = 1 } dem_rocktest_kind;
@@ -148,6 +154,10 @@ typedef struct dem_rocktest_params {
   double brittle_drop, ductile_drop; /* dem_curve_peak thresholds (-) */
   double seat_pressure;     /* Pa (<= 0): bond under min(p, seat_pressure), then unload to p;
                              * 0 (default): bond at p, the paper's procedure */
+  double unconfined_seat;   /* Pa (< 0, default -1 kPa, the confinement's tolerance): the
+                             * unconfined test (p = 0, and direct tension) bonds under this
+                             * stress, then unloads to 0. At zero force the solve ratio says
+                             * nothing (it is 0 in free flight) and the sample is not at rest */
   /* Quasi-static (strain-controlled) biaxial loading, PFC's way: strain_increment > 0 moves the
    * platens by that axial strain (magnitude) at strain_rate, stops them and cycles (lateral
    * servo on) until the solve ratio is <= increment_ratio and the lateral stress is within
@@ -156,12 +166,17 @@ typedef struct dem_rocktest_params {
    * over its last 20 cycles). 0 (default): continuous loading at strain_rate. Why: at p = 0
    * the mud is far from equilibrium at 0.002/s (held at 0.35 % strain its stress relaxes from
    * -0.021 to -0.011 MPa with 18 further breaks; the peak falls by ~20 % per halving of the rate).
-   * Mud p = 0, seeds 1-10 to 3 %: mean peak -0.0174 / -0.0186 MPa at h = 2e-4 / 1e-4 (+7 %, per-seed
-   * sd 17 %: single unconfined peaks are chaotic), at 7.7 / 12.7 x the cycles of the continuous
-   * test; -0.1 MPa: 2.1-2.5 x (tests/dem/test_rocktest_quasistatic.c) */
+   * Mud p = 0, seeds 1-10 to 3 %, bonded at rest (rt_confine): mean peak -0.0341 / -0.0351 MPa at
+   * h = 2e-4 / 1e-4 (+2.8 %; per seed -1.6 to +11 %), at ~5 / ~7.5 x the cycles of the continuous
+   * test, whose peak falls from -0.055 to -0.045 MPa from 0.002/s to 0.001/s; -0.1 MPa: 2.1-2.5 x
+   * (tests/dem/test_rocktest_quasistatic.c). The calibration cases load the unconfined test so
+   * (increment_above = 0) */
   double strain_increment;  /* axial strain per increment (-), e.g. 2e-4; 0: off */
   double increment_ratio;   /* solve ratio that ends an increment's relaxation (-), 1e-3 */
   int64_t increment_steps;  /* step cap of one relaxation, 200000 */
+  double increment_above;   /* with strain_increment > 0, only the biaxial tests at a confining
+                             * stress >= this (Pa, less compressive) load quasi-statically, the
+                             * others continuously; default -inf: all. 0: the unconfined only */
   int density_scaling;      /* 1: density scaling in the tests (reported); default 0 */
   int unbreakable;          /* 1: bond strengths set to 1e30 Pa (elastic checks) */
   int nthreads;             /* threads of one test's sim (1 recommended: 200 particles) */
@@ -224,6 +239,7 @@ typedef struct dem_rocktest_result {
   int breaks_t_peak, breaks_s_peak; /* bond breaks (tension, shear) up to the peak */
   int breaks_t, breaks_s;           /* all breaks */
   int bonds0;            /* bonds installed */
+  double kinetic0;       /* kinetic energy of the sample when they were installed, J per m */
   double porosity0;      /* circle porosity at the start of loading (-) */
   double width0, height0;/* sample width and height at the start of loading, m */
   double dt;             /* time step, s */

@@ -1,11 +1,13 @@
 /* test_rocktest_cutoff: a biaxial test with a peak cut-off (paper Fig. 6a: the mud's peak is
  * taken up to 2 % axial strain) is not stopped by the post-peak rule before the cut-off.
- * The unconfined annealing mud (Table 3, sample seed 1) loses > 20 % after a first peak at
- * 0.5 % strain and then hardens again: stopped there (the rule before the fix), its "peak" was
- * -0.027 MPa and the curve brittle; run to the cut-off, the peak within 2 % is higher.
- * Checks: with the cut-off the curve reaches it and the peak found lies within it and is
- * stronger than the peak of the same curve up to 1 %; without a cut-off the post-peak rule
- * still ends the same test early (well before the strain limit). */
+ * The unconfined annealing mud (Table 3, sample seed 4) loses > 20 % within 0.5 % strain after
+ * a first peak at 0.18 % strain (-0.057 MPa); stopped there (the rule before the fix), the curve
+ * ended at 0.7 % and nothing of it up to the 2 % cut-off was seen. (Before the unconfined test
+ * bonded its sample at rest, seed 1 showed the same and hardened past its first peak; the
+ * sample bonded at rest does not.)
+ * Checks: with the cut-off the curve reaches it, the peak found lies within it and is at least
+ * the largest stress up to 1 %; without a cut-off the post-peak rule still ends the same test
+ * early (well before the strain limit). */
 #include <math.h>
 #include <stdio.h>
 
@@ -32,7 +34,7 @@ int main(void)
   tp.strain_limit = 0.03;
   tp.peak_cutoff = 0.02;
   dem_rocktest_sample smp;
-  if (dem_rocktest_sample_generate(&m, &tp, 1, &smp)) {
+  if (dem_rocktest_sample_generate(&m, &tp, 4, &smp)) {
     fprintf(stderr, "sample: %s\n", doline_errmsg());
     return 1;
   }
@@ -50,7 +52,7 @@ int main(void)
            dem_failure_style_name(r.peak.style));
     CHECK(last_strain(&r) >= tp.peak_cutoff);
     CHECK(fabs(r.eps_peak) <= tp.peak_cutoff + 1e-12);
-    CHECK(-r.sigma1 > 1.1 * q1); /* the first peak is not the peak within the cut-off */
+    CHECK(-r.sigma1 >= q1); /* the peak is sought over the whole cut-off, not up to a stop */
   }
   dem_rocktest_result_free(&r);
   tp.peak_cutoff = 0.0;

@@ -34,7 +34,10 @@ static const double LIMIT = 0.005; /* test strain (-): elastic part, first peak 
  * zero, mean of seeds 1-4 +4.1 %, single-seed sd ~10 %, so ~5 % for the mean of 4: the bound is
  * 2 sd); halving the rate of the continuous loading changed them by -23.4, -1.5, -10.7, -15.8,
  * -21.1 % (always down, mean of 1-4 -12.9 %), and continuous loading at 0.001/s was above the
- * quasi-static h/2 peak by 56, 44, 21, 58, 37 % (mean of 1-4 +45 %). */
+ * quasi-static h/2 peak by 56, 44, 21, 58, 37 % (mean of 1-4 +45 %). With the sample bonded at
+ * rest (session 6, rt_confine's staged unloading) seeds 1-4 give -7.6, +1.0, +3.9, +11.4 % on
+ * halving h (mean +2.2 %), -16.3, -11.9, -17.8, -13.1 % on halving the rate (mean -14.8 %), and
+ * +56, +32, +9, +23 % continuous over quasi-static (mean +30 %): the bounds hold either way. */
 static const double PEAK_TOL = 0.10; /* |mean change| when h is halved */
 static const double RATE_MIN = 0.05; /* continuous: the mean falls by more than this */
 static const double OVER_MIN = 0.15; /* continuous at 0.001/s above quasi-static */
@@ -142,6 +145,40 @@ int main(void)
   printf("mean over seeds 1-%d: peak change on halving the increment %+.1f %%, on halving the "
          "rate %+.1f %%; continuous at half the rate above quasi-static by %+.1f %%\n", NSEED,
          100 * mq, 100 * mc, 100 * mo);
+  /* the calibration's choice (quasi_static_above = 0): only the unconfined test is loaded in
+   * increments, a confined one continuously; the selection changes nothing else */
+  {
+    dem_rocktest_sample smp;
+    if (dem_rocktest_sample_generate(&m, &tp, 1, &smp)) {
+      fprintf(stderr, "sample: %s\n", doline_errmsg());
+      return 1;
+    }
+    dem_rocktest_params sel;
+    dem_rocktest_params_default(&sel);
+    sel.strain_limit = 0.001;
+    sel.post_peak_drop = 2.0;
+    sel.strain_increment = H;
+    sel.increment_above = 0.0;
+    dem_rocktest_params all = sel;
+    all.increment_above = -INFINITY;
+    dem_rocktest_params cont = sel;
+    cont.strain_increment = 0.0;
+    dem_rocktest_result r0, r0all, r1, r1cont;
+    CHECK(dem_rocktest_run(&m, &smp, &sel, DEM_TEST_BIAXIAL, 0.0, &r0) == DOLINE_OK);
+    CHECK(dem_rocktest_run(&m, &smp, &all, DEM_TEST_BIAXIAL, 0.0, &r0all) == DOLINE_OK);
+    CHECK(dem_rocktest_run(&m, &smp, &sel, DEM_TEST_BIAXIAL, -0.1e6, &r1) == DOLINE_OK);
+    CHECK(dem_rocktest_run(&m, &smp, &cont, DEM_TEST_BIAXIAL, -0.1e6, &r1cont) == DOLINE_OK);
+    printf("quasi_static_above 0: p = 0 %d increments, p = -0.1 MPa %d increments (peaks %.5f / "
+           "%.5f MPa, continuous alone %.5f MPa)\n", r0.increments, r1.increments,
+           r0.sigma1 / 1e6, r1.sigma1 / 1e6, r1cont.sigma1 / 1e6);
+    CHECK(r0.increments > 0 && r0.increments == r0all.increments && r0.sigma1 == r0all.sigma1);
+    CHECK(r1.increments == 0 && r1.steps == r1cont.steps && r1.sigma1 == r1cont.sigma1);
+    dem_rocktest_result_free(&r0);
+    dem_rocktest_result_free(&r0all);
+    dem_rocktest_result_free(&r1);
+    dem_rocktest_result_free(&r1cont);
+    dem_rocktest_sample_free(&smp);
+  }
   CHECK(fabs(mq) < PEAK_TOL);
   /* the test discriminates: the continuous loading is rate-dependent and over-strong */
   CHECK(mc < -RATE_MIN);
