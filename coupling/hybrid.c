@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "doline/coupling.h"
+#include "doline/dem_measure.h"
 #include "doline/io.h"
 #include "hybrid_int.h"
 
@@ -55,6 +56,7 @@ void cpl_hybrid_destroy(cpl_hybrid *h)
   free(h->ty);
   free(h->surf_ids);
   free(h->surf_x0);
+  free(h->surf_top0);
   free(h->uI_ref);
   free(h->extra_i);
   free(h->extra_j);
@@ -366,7 +368,8 @@ static int pick_surface(cpl_hybrid *h, const int *ids, const double *xy, const d
   int *best = malloc((nb ? nb : 1) * sizeof *best);
   h->surf_ids = malloc((nb ? nb : 1) * sizeof *h->surf_ids);
   h->surf_x0 = malloc(2 * (nb ? nb : 1) * sizeof *h->surf_x0);
-  if (!best || !h->surf_ids || !h->surf_x0) {
+  h->surf_top0 = malloc((nb ? nb : 1) * sizeof *h->surf_top0);
+  if (!best || !h->surf_ids || !h->surf_x0 || !h->surf_top0) {
     free(best);
     return doline_error(DOLINE_ENOMEM, "hybrid: no memory for the surface particles");
   }
@@ -406,7 +409,7 @@ static int pick_surface(cpl_hybrid *h, const int *ids, const double *xy, const d
     h->n_surf++;
   }
   free(best);
-  return DOLINE_OK;
+  return cpl_hybrid_surface_tops(h, h->surf_top0);
 }
 
 /* Takes the interface walls out of play (see coupling.h): frictionless, slid along their own
@@ -699,20 +702,34 @@ int cpl_hybrid_profile(cpl_hybrid *h, const double *x_out, size_t n_out, double 
   const bem_ground *gd = cpl_farfield_ground(h->ff);
   double *dx = malloc((h->n_surf + 1) * sizeof *dx), *du = malloc(2 * (h->n_surf + 1) * sizeof *du);
   double *bx = malloc((n_out + 2) * sizeof *bx), *bu = malloc(2 * (n_out + 2) * sizeof *bu);
-  double *uI = malloc((size_t)h->n * sizeof *uI);
+  double *uI = malloc((size_t)h->n * sizeof *uI), *top = NULL;
   int rc = DOLINE_OK;
   if (!dx || !du || !bx || !bu || !uI) {
     rc = doline_error(DOLINE_ENOMEM, "cpl_hybrid_profile: no memory");
     goto done;
   }
+  /* A surface particle deleted since the reference (it fell into the growing zone) gives uy
+   * from the deformed free surface: the ground height above its reference x now minus then
+   * (dem_surface_height). Its ux is unknown (NAN, skipped by the stitch). */
   size_t nd = 0;
   for (size_t k = 0; k < h->n_surf; k++) {
     dem_particle p;
-    if (dem_particle_get(h->sim, h->surf_ids[k], &p) != DOLINE_OK) { /* deleted since the switch */
+    dx[nd] = h->surf_x0[2 * k];
+    if (dem_particle_get(h->sim, h->surf_ids[k], &p) != DOLINE_OK) {
       doline_error_clear();
+      if (!top) {
+        if (!(top = malloc((h->n_surf + 1) * sizeof *top))) {
+          rc = doline_error(DOLINE_ENOMEM, "cpl_hybrid_profile: no memory");
+          goto done;
+        }
+        if ((rc = cpl_hybrid_surface_tops(h, top)))
+          goto done;
+      }
+      du[2 * nd] = NAN;
+      du[2 * nd + 1] = top[k] - h->surf_top0[k];
+      nd += isfinite(du[2 * nd + 1]);
       continue;
     }
-    dx[nd] = h->surf_x0[2 * k];
     du[2 * nd] = p.x - h->surf_x0[2 * k];
     du[2 * nd + 1] = p.y - h->surf_x0[2 * k + 1];
     nd++;
@@ -734,6 +751,7 @@ int cpl_hybrid_profile(cpl_hybrid *h, const double *x_out, size_t n_out, double 
   cpl_profile_input in = {dx, du, nd, bx, bu, nb, gd->patch_x0, gd->patch_x1, window};
   rc = cpl_profile_stitch(&in, x_out, n_out, u_out, edge_jump);
 done:
+  free(top);
   free(dx);
   free(du);
   free(bx);
@@ -764,5 +782,17 @@ int cpl_hybrid_profile_reset(cpl_hybrid *h)
     k++;
   }
   h->n_surf = k;
-  return DOLINE_OK;
+  return cpl_hybrid_surface_tops(h, h->surf_top0);
+}
+
+int cpl_hybrid_surface_tops(const cpl_hybrid *h, double *top)
+{
+  double *xs = malloc((h->n_surf + 1) * sizeof *xs);
+  if (!xs)
+    return doline_error(DOLINE_ENOMEM, "hybrid: no memory for the surface heights");
+  for (size_t k = 0; k < h->n_surf; k++)
+    xs[k] = h->surf_x0[2 * k];
+  int rc = dem_surface_height(h->sim, h->n_surf, xs, top);
+  free(xs);
+  return rc;
 }

@@ -39,6 +39,8 @@ struct cpl_hybrid {
   size_t n_surf;
   int *surf_ids;
   double *surf_x0;     /* 2 per surface particle: position at the profile reference */
+  double *surf_top0;   /* per surface particle: ground height above its reference x then, m (the
+                        * deformed free surface where the particle is deleted since) */
   double *uI_ref;      /* n: interface displacement at the profile reference (NULL: the switch) */
   double dt_dem, dt, kff_max, kdiag_max;
   double wall_force[3][2], f0_res[3][2], wall_mismatch;
@@ -70,5 +72,9 @@ void cpl_hybrid_unit_response(cpl_hybrid *h, size_t b, int a);
 /* Applies F_w - P^T K P du_I to every band particle at its current position; checks the band
  * strain (the guard). */
 int cpl_hybrid_apply_forces(cpl_hybrid *h);
+
+/* The ground height (highest disk surface, dem_surface_height) above each surface particle's
+ * reference x now, m: top[n_surf]. */
+int cpl_hybrid_surface_tops(const cpl_hybrid *h, double *top);
 
 #endif

@@ -4,7 +4,8 @@
  * Layout (native byte order, no padding): the 8-byte tag, then the counts (int32 n, uint64
  * m, n_all, n_band, n_surf, int32 has_uI_ref), the parameters field by field, the switch-time
  * candidates (n_all int32 IDs, 2 n_all positions), fw and fw_tan (3 n_band each), the surface
- * particles (n_surf int32 IDs, 2 n_surf positions), uI_ref (n, if any) and the scalars. What
+ * particles (n_surf int32 IDs, 2 n_surf positions, n_surf ground heights), uI_ref (n, if any)
+ * and the scalars. What
  * follows from these (P, the band, the buffers) is rebuilt by cpl_hybrid_setup_band exactly as
  * at the switch; the masses come from the sim. */
 #include <math.h>
@@ -144,6 +145,7 @@ static void write_all(cursor *c, const cpl_hybrid *h)
   put(c, h->fw_tan, 3 * h->n_band * sizeof(double));
   put_ids(c, h->surf_ids, h->n_surf);
   put(c, h->surf_x0, 2 * h->n_surf * sizeof(double));
+  put(c, h->surf_top0, h->n_surf * sizeof(double));
   if (h->uI_ref)
     put(c, h->uI_ref, (size_t)h->n * sizeof(double));
   scalars(c, (cpl_hybrid *)h, 0);
@@ -171,7 +173,7 @@ static int counts_fit(size_t size, uint64_t n_all, uint64_t n_band, uint64_t n_s
   const uint64_t big = (uint64_t)1 << 40;
   if (n_all > big || n_band > n_all || n_surf > n_all)
     return 0;
-  uint64_t need = n_all * (4 + 16) + n_band * 48 + n_surf * (4 + 16) + (has_ref ? (uint64_t)n * 8 : 0);
+  uint64_t need = n_all * (4 + 16) + n_band * 48 + n_surf * (4 + 24) + (has_ref ? (uint64_t)n * 8 : 0);
   return need <= size;
 }
 
@@ -228,14 +230,16 @@ int cpl_hybrid_restore(dem_sim *sim, cpl_farfield *ff, const void *blob, size_t 
     h->n_surf = (size_t)n_surf;
     h->surf_ids = malloc(s1 * sizeof *h->surf_ids);
     h->surf_x0 = malloc(2 * s1 * sizeof *h->surf_x0);
+    h->surf_top0 = malloc(s1 * sizeof *h->surf_top0);
     if (has_ref)
       h->uI_ref = malloc((size_t)(n ? n : 1) * sizeof *h->uI_ref);
-    if (!h->surf_ids || !h->surf_x0 || (has_ref && !h->uI_ref))
+    if (!h->surf_ids || !h->surf_x0 || !h->surf_top0 || (has_ref && !h->uI_ref))
       rc = doline_error(DOLINE_ENOMEM, "hybrid state: no memory");
   }
   if (!rc) {
     get_ids(&c, h->surf_ids, h->n_surf);
     get(&c, h->surf_x0, 2 * h->n_surf * sizeof(double));
+    get(&c, h->surf_top0, h->n_surf * sizeof(double));
     if (has_ref)
       get(&c, h->uI_ref, (size_t)n * sizeof(double));
     scalars(&c, h, 1);

@@ -4,29 +4,30 @@
 #include "doline/coupling.h"
 
 /* Local linear least-squares fit of the DEM samples within `w` of x0 (tent weights),
- * evaluated at x0; the samples may be on one side only (at the patch edges). */
+ * evaluated at x0, per component; the samples may be on one side only (at the patch edges). A
+ * NAN component (the ux of a surface particle deleted since the reference, whose uy comes from
+ * the deformed free surface) is left out of that component's fit only. */
 static int dem_at(const cpl_profile_input *in, double x0, double u[2])
 {
-  double s0 = 0, s1 = 0, s2 = 0, t0[2] = {0, 0}, t1[2] = {0, 0};
-  size_t m = 0;
-  for (size_t i = 0; i < in->n_dem; i++) {
-    double d = in->dem_x[i] - x0;
-    if (fabs(d) > in->window)
-      continue;
-    double w = 1.0 - fabs(d) / in->window + 1e-12;
-    s0 += w; s1 += w * d; s2 += w * d * d;
-    for (int k = 0; k < 2; k++) {
-      t0[k] += w * in->dem_u[2 * i + k];
-      t1[k] += w * d * in->dem_u[2 * i + k];
+  for (int k = 0; k < 2; k++) {
+    double s0 = 0, s1 = 0, s2 = 0, t0 = 0, t1 = 0;
+    size_t m = 0;
+    for (size_t i = 0; i < in->n_dem; i++) {
+      double d = in->dem_x[i] - x0, v = in->dem_u[2 * i + k];
+      if (fabs(d) > in->window || !isfinite(v))
+        continue;
+      double w = 1.0 - fabs(d) / in->window + 1e-12;
+      s0 += w; s1 += w * d; s2 += w * d * d;
+      t0 += w * v;
+      t1 += w * d * v;
+      m++;
     }
-    m++;
+    if (m == 0)
+      return doline_error(DOLINE_EINVAL, "cpl_profile_stitch: no DEM surface particle within %g m of x = %g m",
+                          in->window, x0);
+    double det = s0 * s2 - s1 * s1;
+    u[k] = (m >= 2 && det > 1e-12 * s0 * s2) ? (s2 * t0 - s1 * t1) / det : t0 / s0;
   }
-  if (m == 0)
-    return doline_error(DOLINE_EINVAL, "cpl_profile_stitch: no DEM surface particle within %g m of x = %g m",
-                        in->window, x0);
-  double det = s0 * s2 - s1 * s1;
-  for (int k = 0; k < 2; k++)
-    u[k] = (m >= 2 && det > 1e-12 * s0 * s2) ? (s2 * t0[k] - s1 * t1[k]) / det : t0[k] / s0;
   return DOLINE_OK;
 }
 

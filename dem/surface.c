@@ -43,6 +43,58 @@ int dem_surface_profile(const dem_sim *s, double x0, double x1, int nb, double *
   return DOLINE_OK;
 }
 
+static int cmp_x(const void *a, const void *b)
+{
+  double x = ((const double *)a)[0], y = ((const double *)b)[0];
+  return (x > y) - (x < y);
+}
+
+int dem_surface_height(const dem_sim *s, size_t n, const double *x, double *y)
+{
+  if (n && (!x || !y))
+    return doline_error(DOLINE_EINVAL, "dem: surface height: NULL points");
+  /* the points sorted by x (x, index pairs), so each disk visits only those under it */
+  double *sx = malloc(2 * (n ? n : 1) * sizeof *sx);
+  if (!sx)
+    return doline_error(DOLINE_ENOMEM, "dem: surface height: cannot sort %zu points", n);
+  size_t m = 0; /* finite abscissae only: a NaN (an empty slot) gets NaN */
+  for (size_t k = 0; k < n; k++) {
+    y[k] = isfinite(x[k]) ? -INFINITY : NAN;
+    if (isfinite(x[k])) {
+      sx[2 * m] = x[k];
+      sx[2 * m + 1] = (double)k;
+      m++;
+    }
+  }
+  n = m;
+  qsort(sx, n, 2 * sizeof *sx, cmp_x);
+  const dem_particles *p = &s->p;
+  for (int i = 0; i < p->n; i++) {
+    const double xi = p->x[i], ri = p->r[i];
+    size_t lo = 0, hi = n; /* first point with x >= xi - ri */
+    while (lo < hi) {
+      size_t mid = (lo + hi) / 2;
+      if (sx[2 * mid] < xi - ri)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    for (size_t k = lo; k < n && sx[2 * k] <= xi + ri; k++) {
+      const double dx = sx[2 * k] - xi, h = ri * ri - dx * dx;
+      const size_t j = (size_t)sx[2 * k + 1];
+      if (h >= 0.0 && p->y[i] + sqrt(h) > y[j])
+        y[j] = p->y[i] + sqrt(h);
+    }
+  }
+  for (size_t k = 0; k < n; k++) {
+    const size_t j = (size_t)sx[2 * k + 1];
+    if (y[j] == -INFINITY)
+      y[j] = NAN;
+  }
+  free(sx);
+  return DOLINE_OK;
+}
+
 static int tracker_alloc(int n, dem_tracker **out)
 {
   dem_tracker *t = calloc(1, sizeof *t);
@@ -179,6 +231,33 @@ int dem_tracker_create_surface(const dem_sim *s, double x0, double x1, int nb, d
   dem_tracker_reset(t, s);
   *out = t;
   return DOLINE_OK;
+}
+
+int dem_tracker_surface_tops(const dem_tracker *t, const dem_sim *s, double *top0)
+{
+  return dem_surface_height(s, (size_t)t->n, t->x0, top0);
+}
+
+int dem_tracker_get_surface(const dem_tracker *t, const dem_sim *s, const double *top0, double *ux,
+                            double *uy, int *ngone)
+{
+  int gone = 0, rc = dem_tracker_get(t, s, NULL, NULL, ux, uy, &gone);
+  if (rc || gone == 0) {
+    if (ngone)
+      *ngone = gone;
+    return rc;
+  }
+  double *h = malloc(sizeof(double) * (size_t)t->n);
+  if (!h)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the deformed surface of %d slots", t->n);
+  rc = dem_surface_height(s, (size_t)t->n, t->x0, h);
+  for (int k = 0; !rc && k < t->n; k++)
+    if (!isfinite(uy[k]))
+      uy[k] = h[k] - top0[k]; /* NAN for an empty bin (x0 and top0 NAN) */
+  free(h);
+  if (ngone)
+    *ngone = gone;
+  return rc;
 }
 
 int dem_tracker_get(const dem_tracker *t, const dem_sim *s, double *x, double *y, double *ux,

@@ -18,6 +18,7 @@ typedef struct dem_ctx {
   dem_tracker *surf;   /* surface particle line, one bin per mean particle diameter */
   int n;               /* its size */
   double *x0, *y0;     /* reference positions, m */
+  double *top0;        /* ground height at x0 at the reference, m: the deformed free surface */
   double *ux, *uy;     /* scratch */
   double window;       /* half-width of the local average, m */
   dem_static_opts opts;
@@ -41,42 +42,48 @@ static int dem_cb_reset(run_model *m)
   int rc = dem_tracker_reset(c->surf, m->sim);
   if (!rc)
     rc = dem_tracker_reference(c->surf, c->x0, c->y0);
+  if (!rc)
+    rc = dem_tracker_surface_tops(c->surf, m->sim, c->top0);
   return rc;
 }
 
 /* Displacements of the surface particles within +-window of each x, with triangular
  * weights 1 - |x0 - x| / window on their reference abscissae: single particles move by
  * their own rotation and contact adjustments, the average over a few diameters is the
- * displacement of the ground surface. Deleted particles are skipped; no particle in the
+ * displacement of the ground surface. A surface particle deleted since the reference (it fell
+ * into the growing zone) gives uy from the deformed free surface instead: the ground height at
+ * its reference abscissa now minus then (dem_tracker_get_surface); without it the sinkhole left the
+ * profile once its surface particles were gone. Its ux is unknown and skipped. No sample in the
  * window gives NAN. */
 static int dem_cb_surface(run_model *m, const double *x, size_t n, double *u)
 {
   dem_ctx *c = m->ctx;
-  int rc = dem_tracker_get(c->surf, m->sim, NULL, NULL, c->ux, c->uy, NULL);
+  int rc = dem_tracker_get_surface(c->surf, m->sim, c->top0, c->ux, c->uy, NULL);
   if (rc)
     return rc;
   for (size_t i = 0; i < n; i++) {
-    double sw = 0, sx = 0, sy = 0;
+    double wx = 0, wy = 0, sx = 0, sy = 0;
     for (int k = 0; k < c->n; k++) {
       double d = fabs(c->x0[k] - x[i]);
-      if (!(d < c->window) || !isfinite(c->ux[k]) || !isfinite(c->uy[k]))
+      if (!(d < c->window))
         continue;
       double w = 1.0 - d / c->window;
-      sw += w;
-      sx += w * c->ux[k];
-      sy += w * c->uy[k];
+      if (isfinite(c->ux[k]))
+        wx += w, sx += w * c->ux[k];
+      if (isfinite(c->uy[k]))
+        wy += w, sy += w * c->uy[k];
     }
-    u[2 * i] = sw > 0 ? sx / sw : NAN;
-    u[2 * i + 1] = sw > 0 ? sy / sw : NAN;
+    u[2 * i] = wx > 0 ? sx / wx : NAN;
+    u[2 * i + 1] = wy > 0 ? sy / wy : NAN;
   }
   return DOLINE_OK;
 }
 
-/* blob: int32 n | n int32 IDs | n x0 | n y0 | double window (native layout, same build). */
+/* blob: int32 n | n int32 IDs | n x0 | n y0 | n top0 | double window (native layout, same build). */
 static int dem_cb_pack_ref(run_model *m, void **blob, size_t *size)
 {
   dem_ctx *c = m->ctx;
-  size_t n = (size_t)c->n, bytes = sizeof(int32_t) + n * (sizeof(int32_t) + 2 * sizeof(double)) + sizeof(double);
+  size_t n = (size_t)c->n, bytes = sizeof(int32_t) + n * (sizeof(int32_t) + 3 * sizeof(double)) + sizeof(double);
   unsigned char *b = malloc(bytes), *q = b;
   if (!b)
     return doline_error(DOLINE_ENOMEM, "out of memory for the surface reference");
@@ -89,6 +96,7 @@ static int dem_cb_pack_ref(run_model *m, void **blob, size_t *size)
   }
   memcpy(q, c->x0, n * sizeof(double)), q += n * sizeof(double);
   memcpy(q, c->y0, n * sizeof(double)), q += n * sizeof(double);
+  memcpy(q, c->top0, n * sizeof(double)), q += n * sizeof(double);
   memcpy(q, &c->window, sizeof(double));
   *blob = b;
   *size = bytes;
@@ -103,14 +111,15 @@ static int dem_cb_restore_ref(run_model *m, const void *blob, size_t size)
   if (size >= sizeof n32)
     memcpy(&n32, q, sizeof n32);
   size_t n = n32 >= 0 ? (size_t)n32 : 0;
-  if (n32 < 0 || size != sizeof(int32_t) + n * (sizeof(int32_t) + 2 * sizeof(double)) + sizeof(double))
+  if (n32 < 0 || size != sizeof(int32_t) + n * (sizeof(int32_t) + 3 * sizeof(double)) + sizeof(double))
     return doline_error(DOLINE_ECORRUPT, "surface reference: %zu bytes do not hold a surface line", size);
   q += sizeof n32;
   int *ids = malloc(sizeof(int) * (n + 1));
   double *x0 = malloc(sizeof(double) * (n + 1)), *y0 = malloc(sizeof(double) * (n + 1));
   double *ux = malloc(sizeof(double) * (n + 1)), *uy = malloc(sizeof(double) * (n + 1));
+  double *top0 = malloc(sizeof(double) * (n + 1));
   dem_tracker *t = NULL;
-  int rc = ids && x0 && y0 && ux && uy ? DOLINE_OK : doline_error(DOLINE_ENOMEM, "out of memory");
+  int rc = ids && x0 && y0 && ux && uy && top0 ? DOLINE_OK : doline_error(DOLINE_ENOMEM, "out of memory");
   if (!rc) {
     for (size_t k = 0; k < n; k++) {
       int32_t id;
@@ -119,17 +128,18 @@ static int dem_cb_restore_ref(run_model *m, const void *blob, size_t size)
     }
     memcpy(x0, q, n * sizeof(double)), q += n * sizeof(double);
     memcpy(y0, q, n * sizeof(double)), q += n * sizeof(double);
+    memcpy(top0, q, n * sizeof(double)), q += n * sizeof(double);
     memcpy(&c->window, q, sizeof(double));
     rc = dem_tracker_restore((int)n, ids, x0, y0, &t);
   }
   free(ids);
   if (rc) {
-    free(x0), free(y0), free(ux), free(uy);
+    free(x0), free(y0), free(ux), free(uy), free(top0);
     return rc;
   }
   dem_tracker_destroy(c->surf);
-  free(c->x0), free(c->y0), free(c->ux), free(c->uy);
-  c->surf = t, c->n = (int)n, c->x0 = x0, c->y0 = y0, c->ux = ux, c->uy = uy;
+  free(c->x0), free(c->y0), free(c->ux), free(c->uy), free(c->top0);
+  c->surf = t, c->n = (int)n, c->x0 = x0, c->y0 = y0, c->ux = ux, c->uy = uy, c->top0 = top0;
   return DOLINE_OK;
 }
 
@@ -143,6 +153,7 @@ static void dem_cb_detach(run_model *m)
   free(c->y0);
   free(c->ux);
   free(c->uy);
+  free(c->top0);
   free(c);
   m->ctx = NULL;
 }
@@ -209,11 +220,14 @@ int run_dem_attach(run_model *m, doline_h5 *h5)
   c->y0 = malloc(sizeof(double) * (size_t)c->n);
   c->ux = malloc(sizeof(double) * (size_t)c->n);
   c->uy = malloc(sizeof(double) * (size_t)c->n);
-  if (!c->x0 || !c->y0 || !c->ux || !c->uy)
+  c->top0 = malloc(sizeof(double) * (size_t)c->n);
+  if (!c->x0 || !c->y0 || !c->ux || !c->uy || !c->top0)
     return doline_error(DOLINE_ENOMEM, "out of memory for %d surface particles", c->n);
   /* Two mean diameters each side (about 5 surface particles), at least the profile spacing. */
   c->window = fmax(4 * rmean, s->profile_spacing);
   rc = dem_tracker_reference(c->surf, c->x0, c->y0);
+  if (!rc)
+    rc = dem_tracker_surface_tops(c->surf, m->sim, c->top0);
   char buf[160];
   snprintf(buf, sizeof buf, "%d surface particles in %d bins of %g m, local average +-%g m", c->n, nbins,
            (x1 - x0) / nbins, c->window);

@@ -54,6 +54,10 @@ void dem_principal(double sxx, double syy, double sxy, double *s1, double *s3, d
  * height of the highest disk surface above it (y_p + sqrt(R^2 - (x_k - x_p)^2)); NAN where no
  * disk covers x_k. */
 int dem_surface_profile(const dem_sim *sim, double x0, double x1, int nbins, double *y);
+/* The same at n arbitrary abscissae x (any order): y[k] the height of the highest disk surface
+ * above x[k], NAN where no disk covers it. The deformed free surface: where the surface
+ * particles of a profile have fallen into a void and were deleted, the ground is still there. */
+int dem_surface_height(const dem_sim *sim, size_t n, const double *x, double *y);
 
 /* ---- trackers: marker particles, the surface particle line ---- */
 
@@ -82,6 +86,14 @@ int dem_tracker_get(const dem_tracker *t, const dem_sim *sim, double *x, double 
                     double *uy, int *ngone);
 /* Reference positions, m. */
 int dem_tracker_reference(const dem_tracker *t, double *x0, double *y0);
+/* The surface particle line's deformed free surface. dem_tracker_surface_tops: the ground
+ * height (dem_surface_height) above each slot's reference x now, m; taken with the reference,
+ * it is top0 of dem_tracker_get_surface, which gives what dem_tracker_get gives, except that a
+ * particle deleted since (fallen into a void) gets uy = ground height above its reference x now
+ * minus top0 (ux stays NAN): the ground's subsidence where its surface particle is gone. */
+int dem_tracker_surface_tops(const dem_tracker *t, const dem_sim *sim, double *top0);
+int dem_tracker_get_surface(const dem_tracker *t, const dem_sim *sim, const double *top0, double *ux,
+                            double *uy, int *ngone);
 
 /* ---- extensometers ---- */
 

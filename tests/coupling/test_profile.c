@@ -1,5 +1,6 @@
 /* The stitched surface profile: a smooth field sampled by noisy irregular DEM points inside
  * the patch and by BEM nodes outside comes back continuous and close to the field. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -38,6 +39,24 @@ int main(void)
   CHECK_NEAR(err, 0.0, 0.01 * 7.4e-5);
   CHECK_NEAR(jump[1], 0.0, 0.01 * 7.4e-5);
   CHECK_NEAR(jump[0], 0.0, 0.01 * 7.4e-5);
+  /* Samples whose ux is unknown (surface particles deleted since the reference: uy from the
+   * deformed free surface, ux NAN) count in uy and not in ux: every fourth sample of the middle
+   * 20 m loses its ux, and both components stay within the same bound. */
+  {
+    double keep[ND];
+    for (int i = 0; i < ND; i++) {
+      keep[i] = du[2 * i];
+      if (fabs(dx[i]) < 10.0 && i % 4 == 0)
+        du[2 * i] = NAN;
+    }
+    CHECK(cpl_profile_stitch(&in, xo, NO, uo, jump) == DOLINE_OK);
+    double e2 = 0;
+    for (int i = 0; i < NO; i++)
+      e2 = fmax(e2, fmax(fabs(uo[2 * i] - trough_ux(xo[i])), fabs(uo[2 * i + 1] - trough_uy(xo[i]))));
+    CHECK_NEAR(e2, 0.0, 0.01 * 7.4e-5);
+    for (int i = 0; i < ND; i++)
+      du[2 * i] = keep[i];
+  }
   /* A DEM offset of 1e-5 m (a discontinuity) shows up as the edge jump. */
   for (int i = 0; i < ND; i++) du[2 * i + 1] += 1e-5;
   CHECK(cpl_profile_stitch(&in, xo, NO, uo, jump) == DOLINE_OK);

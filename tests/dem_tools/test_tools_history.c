@@ -43,6 +43,20 @@ int main(void)
   CHECK(dem_surface_profile(s, -0.5, 4.5, 5, prof) == DOLINE_OK);
   CHECK_NEAR(prof[0], 1.0, 1e-12);
   CHECK_NEAR(prof[2], 1.5, 1e-12);
+  {
+    /* heights at points in any order: on the raised disk's flank, between two disks, outside */
+    double hx[4] = {2.3, 0.5, -2.0, 0.0}, hy[4];
+    CHECK(dem_surface_height(s, 4, hx, hy) == DOLINE_OK);
+    CHECK_NEAR(hy[0], 1.0 + sqrt(0.25 - 0.09), 1e-12); /* disk at (2, 1), R 0.5 */
+    CHECK_NEAR(hy[1], 0.5, 1e-12);                      /* where the disks at x 0 and 1 touch */
+    CHECK(isnan(hy[2]));
+    CHECK_NEAR(hy[3], 1.0, 1e-12);
+    for (int k = 0; k < 5; k++) { /* the bin centres give dem_surface_profile's values */
+      double xk = (double)k, yk;
+      CHECK(dem_surface_height(s, 1, &xk, &yk) == DOLINE_OK);
+      CHECK_NEAR(yk, prof[k], 1e-12);
+    }
+  }
   dem_tracker *line;
   CHECK(dem_tracker_create_surface(s, -0.5, 4.5, 5, &line) == DOLINE_OK);
   CHECK(dem_tracker_ids(line)[2] == id[2] && dem_tracker_size(line) == 5);
@@ -54,6 +68,22 @@ int main(void)
   CHECK_NEAR(ux[2], 0.1, 1e-12);
   CHECK_NEAR(uyy[2], -0.3, 1e-12);
   CHECK(gone == 1 && isnan(uyy[4]));
+  {
+    /* the deformed free surface: the raised disk of bin 2 (now at (2.1, 0.7)) deleted, its slot's
+     * uy is the ground's drop above its reference x = 2.1: from its own top 1.2 to the flank of
+     * the disk under it, sqrt(0.25 - 0.01) */
+    double top0[5], uxs[5], uys[5];
+    dem_tracker_reset(line, s);
+    CHECK(dem_tracker_surface_tops(line, s, top0) == DOLINE_OK);
+    CHECK_NEAR(top0[2], 1.2, 1e-12);
+    dem_particles_delete(s, 1, &id[2]);
+    CHECK(dem_tracker_get_surface(line, s, top0, uxs, uys, &gone) == DOLINE_OK);
+    CHECK(gone == 2 && isnan(uxs[2]) && isnan(uys[4]));
+    CHECK_NEAR(uys[2], sqrt(0.24) - 1.2, 1e-12);
+    CHECK_NEAR(uys[0], 0.0, 1e-12);
+    double nx = NAN, ny = 0.0; /* an empty slot's NAN abscissa gives NAN */
+    CHECK(dem_surface_height(s, 1, &nx, &ny) == DOLINE_OK && isnan(ny));
+  }
   dem_tracker_destroy(line);
   dem_tracker *mk;
   double pts[2] = {0.1, 0.45};
