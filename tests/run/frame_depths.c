@@ -6,7 +6,9 @@
  * over |x| <= XSPAN (m). Prints per depth C11, C22, C12, C66 (GPa), C11/C22, the isotropic
  * projection's plane-strain E and nu and the oedometric M = C22 the run's oedometric step
  * measures. For bench/RESULTS.md; a program, not a test.
- * usage: frame_depths CHECKPOINT YSURF XSPAN NLOC RF DEPTH... (m; RF the frame radius, 10) */
+ * usage: frame_depths CHECKPOINT YSURF XSPAN NLOC RF DEPTH... (m; RF the frame radius, 10)
+ * FRAME_STRAIN in the environment sets the frame strain (default 1e-5, the run's): the secant
+ * tensor at a larger strain shows how far the network is from linear at the cavity's strains. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,6 +26,12 @@ int main(int argc, char **argv)
     return 2;
   }
   double ysurf = atof(argv[2]), span = atof(argv[3]), rf = atof(argv[5]);
+  const char *se = getenv("FRAME_STRAIN");
+  const double strain = se ? atof(se) : 1e-5;
+  if (!(strain > 0 && strain < 0.01)) {
+    fprintf(stderr, "frame_depths: FRAME_STRAIN %s must be in (0, 0.01)\n", se);
+    return 2;
+  }
   int nloc = atoi(argv[4]);
   if (nloc < 1 || nloc > 64 || !(rf > 0)) {
     fprintf(stderr, "frame_depths: NLOC 1-64, RF > 0\n");
@@ -55,8 +63,8 @@ int main(int argc, char **argv)
       rmax = p.r;
   }
   free(ids);
-  printf("%s: %d particles, rmax %.3f m, frames r = %g m at %d places over |x| <= %g m\n", argv[1], np, rmax, rf,
-         nloc, span);
+  printf("%s: %d particles, rmax %.3f m, frames r = %g m at %d places over |x| <= %g m, strain %g\n", argv[1], np,
+         rmax, rf, nloc, span, strain);
   printf("depth_m,C11_GPa,C22_GPa,C12_GPa,C21_GPa,C66_GPa,C11_over_C22,sd_C22_GPa,E_ps_GPa,nu_ps,seconds\n");
   int bad = 0;
   for (int a = 6; a < argc; a++) {
@@ -68,7 +76,7 @@ int main(int argc, char **argv)
     run_frame_test ft;
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
-    if (run_void_frame_test(sim, DEM_SOLVER_STATIC, 1e-8, 200000, nloc, xc, yc, rf, rmax, 1e-5, &ft)) {
+    if (run_void_frame_test(sim, DEM_SOLVER_STATIC, 1e-8, 200000, nloc, xc, yc, rf, rmax, strain, &ft)) {
       fprintf(stderr, "depth %g m: %s\n", d, doline_errmsg());
       bad = 1;
       continue;
