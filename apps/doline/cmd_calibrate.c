@@ -629,7 +629,8 @@ static int rate_check(const setup *u, const dem_calibration *cal, char *text, si
     char l0[64], l1[64];
     if (tp->strain_increment > 0 && want >= tp->increment_above) {
       snprintf(l0, sizeof l0, "quasi-static, increment %g", tp->strain_increment);
-      snprintf(l1, sizeof l1, "increment %g", tp->strain_increment * cal->rate_factor);
+      snprintf(l1, sizeof l1, "increment %g, moves at %g/s", tp->strain_increment * cal->rate_factor,
+               tp->strain_rate * cal->rate_factor);
     } else {
       snprintf(l0, sizeof l0, "%g/s", tp->strain_rate);
       snprintf(l1, sizeof l1, "%g/s", tp->strain_rate * cal->rate_factor);
