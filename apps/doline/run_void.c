@@ -51,17 +51,36 @@
  * to the frame (run_void_elastic.c), 9 solves of ~1 500 particles at r = 10 m whatever the box. */
 #define RUN_DIAG_MAX_PARTICLES 20000
 
-/* Profiles. The first five are the issue's comparison; the last two are the diagnostic rows
+/* Profiles. The first five are the issue's comparison; the next two are the diagnostic rows
  * (run_void_int.h) that split the DEM-BEM difference, both with the plane-strain pair:
  *   bemwall  the BEM box with the DEM box's bottom (a low-friction wall: a roller) instead of
  *            a fixed one, geostatic load (boundary conditions);
  *   bemload  the same box loaded by the forces the deleted particles exerted on the others,
  *            removed, on a cavity of their contact points' mean radius (the DEM's own load:
- *            what is left between it and the DEM is the medium). */
-enum { P_DEM = 0, P_BEM2D, P_BEMPS, P_KIRSCH, P_MINDLIN, P_BEMWALL, P_BEMLOAD, NP };
-#define NCMP 4 /* compared BEM rows: bem2d, bemps, bemwall, bemload */
-static const char *const pname[NP] = {"dem", "bem2d", "bemps", "kirsch", "mindlin", "bemwall", "bemload"};
-static const int cmp_row[NCMP] = {P_BEM2D, P_BEMPS, P_BEMWALL, P_BEMLOAD};
+ *            what is left between it and the DEM is the medium);
+ * the last, bemsec, is the BEM box with the secant constants at the cavity's strain (the
+ * medium's nonlinearity at the void's strains, /frame_secant). */
+enum { P_DEM = 0, P_BEM2D, P_BEMPS, P_KIRSCH, P_MINDLIN, P_BEMWALL, P_BEMLOAD, P_BEMSEC, NP };
+#define NCMP 5 /* compared BEM rows: bem2d, bemps, bemwall, bemload, bemsec */
+static const char *const pname[NP] = {"dem", "bem2d", "bemps", "kirsch", "mindlin", "bemwall", "bemload", "bemsec"};
+static const int cmp_row[NCMP] = {P_BEM2D, P_BEMPS, P_BEMWALL, P_BEMLOAD, P_BEMSEC};
+
+/* The largest strain change at the cavity wall in the plane-strain Kirsch solution (Brady &
+ * Brown 2006, ch. 7: sigma_rr = 0 and sigma_tt = (1 + K0) sigma_v + 2 (1 - K0) sigma_v cos 2 theta
+ * at r = a), excavated from sigma_v (magnitude) and K0 sigma_v, with plane-strain E, nu: at the
+ * springline d sigma_tt = (2 - K0) sigma_v, d sigma_rr = -K0 sigma_v; at the crown
+ * d sigma_tt = (2 K0 - 1) sigma_v, d sigma_rr = -sigma_v; eps = ((1 - nu^2) d s1 - nu (1 + nu) d s2) / E. */
+static double kirsch_wall_strain(double sigma_v, double k0, double E, double nu)
+{
+  const double d[2][2] = {{(2 - k0) * sigma_v, -k0 * sigma_v}, {(2 * k0 - 1) * sigma_v, -sigma_v}};
+  double e = 0;
+  for (int k = 0; k < 2; k++) {
+    const double ett = ((1 - nu * nu) * d[k][0] - nu * (1 + nu) * d[k][1]) / E;
+    const double err = ((1 - nu * nu) * d[k][1] - nu * (1 + nu) * d[k][0]) / E;
+    e = fmax(e, fmax(fabs(ett), fabs(err)));
+  }
+  return e;
+}
 
 typedef struct bulk {
   int ncircles;
@@ -378,7 +397,7 @@ static int bem_run(const bem_benchmark_params *bp, const profile *p, double xv, 
                    bem_info *info)
 {
   size_t np = 2 * p->n + 2;
-  double *xs = malloc(np * sizeof *xs);
+  double *xs = calloc(np, sizeof *xs); /* calloc: gcc cannot see the loop below fill it */
   if (!xs)
     return doline_error(DOLINE_ENOMEM, "out of memory");
   for (size_t i = 0; i < np; i++)
@@ -411,7 +430,8 @@ static double peak_abs(const profile *p, const double *a, int comp, int down)
 }
 
 static int write_outputs(const run_model *m, const profile *p, const bulk *b, const dem_void_report *vr,
-                         const run_released *rl, const run_frame_test *ft, const run_hole_test *ht,
+                         const run_released *rl, const run_frame_test *ft, const run_frame_test *fs,
+                         const run_hole_test *ht,
                          const double near[NCMP][2], const double peaks[NCMP][2], int moved,
                          double umax, doline_h5 *h5, const char *dir, const run_results *res)
 {
@@ -460,7 +480,7 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
     rc = doline_h5_set_attr(h5, "/profile", "description",
                             "excavation-induced ground-surface displacement from the reference state (bonded equilibrium before the void): u at x, du = U(x + dx/2) - U(x - dx/2); x to the right from the box centre, y up; "
                             "dem: the surface particle line averaged over +-2 mean diameters; bem2d: BEM box with the measured 2-D pair E2D, nu2D; bemps: with the plane-strain equivalents; kirsch, mindlin: with the plane-strain pair; all with the measured K0 and bulk density; "
-                            "diagnostic rows with the plane-strain pair: bemwall: the BEM box with a roller bottom (the DEM box's low-friction bottom wall), geostatic load; bemload: that box loaded by the forces the deleted particles exerted on the remaining ones, removed (Fourier series to 16 harmonics), on a cavity of the contact points' mean radius (/released)");
+                            "diagnostic rows with the plane-strain pair: bemwall: the BEM box with a roller bottom (the DEM box's low-friction bottom wall), geostatic load; bemload: that box loaded by the forces the deleted particles exerted on the remaining ones, removed (Fourier series to 16 harmonics), on a cavity of the contact points' mean radius (/released); bemsec: the BEM box with the secant constants of the frame test at the cavity's wall strain (/frame_secant; without a frame test the plane-strain pair)");
   double row[1 + 4 * NP];
   for (size_t i = 0; i < p->n && !rc; i++) {
     row[0] = p->x[i];
@@ -483,7 +503,7 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
     }
     if (!rc)
       rc = doline_h5_set_attr(h5, "/comparison", "description",
-                              "near field |x - x_void| <= 40 m: max |DEM - BEM| of Uy and Ux, the BEM's peak subsidence (its peak |Uy| when it has no subsidence) and peak |Ux| over the whole profile, and their ratios; model 0: BEM with the 2-D pair (E2D, nu2D), 1: with the plane-strain equivalents; diagnostic rows (plane-strain pair): 2: bemwall (roller bottom as the DEM box), 3: bemload (that box with the DEM's released forces)");
+                              "near field |x - x_void| <= 40 m: max |DEM - BEM| of Uy and Ux, the BEM's peak subsidence (its peak |Uy| when it has no subsidence) and peak |Ux| over the whole profile, and their ratios; model 0: BEM with the 2-D pair (E2D, nu2D), 1: with the plane-strain equivalents; diagnostic rows (plane-strain pair): 2: bemwall (roller bottom as the DEM box), 3: bemload (that box with the DEM's released forces); 4: bemsec, the plane-strain BEM at the frame test's secant constants at the cavity's wall strain (/frame_secant; without a frame test the plane-strain pair)");
   }
   /* /released: the load the void released in the DEM (run_void_int.h) */
   if (!rc) {
@@ -515,6 +535,18 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
                               "frame test of the assembly before the void (run_void_int.h): affine strain 'strain' on every particle, those outside circles of radius 'radius' at the cavity and the two measurement circles held, the inside relaxed; "
                               "C_ij from the stress change of the inner circles (means over the circles), G_isotropy = (C22 - C12)/2 (what the oedometric step implies), K, G the isotropic projection, E_ps, nu_ps its plane-strain pair (not given to the BEM: a cross-check of the oedometric constants)");
   }
+  /* /frame_secant: the same at the cavity's wall strain (the bemsec row's constants) */
+  if (!rc && fs->nloc > 0) {
+    const char *fn[] = {"strain", "C11", "C12", "C21", "C22", "C66", "K", "G", "E_ps", "nu_ps", "seconds"};
+    const char *fu[] = {"1", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa", "Pa", "1", "s"};
+    double fr[] = {fs->strain, fs->C11, fs->C12, fs->C21, fs->C22, fs->C66, fs->K, fs->G, fs->E_ps, fs->nu_ps, fs->seconds};
+    rc = doline_h5_table_create(h5, "/frame_secant", sizeof fr / sizeof fr[0], fn, fu);
+    if (!rc)
+      rc = doline_h5_table_append(h5, "/frame_secant", fr);
+    if (!rc)
+      rc = doline_h5_set_attr(h5, "/frame_secant", "description",
+                              "the frame test of /frame at 'strain', the largest strain change at the cavity wall of the plane-strain Kirsch solution (sigma_v = bulk density g depth, the measured K0) with the secant constants themselves (one fixed-point step from the small-strain ones): the secant tensor; its E_ps, nu_ps are the bemsec row's");
+  }
   /* /hole: the hole's compliance by load mode (mode dem) */
   if (!rc && ht->nsurf > 0) {
     const char *hn[] = {"mode", "dem_uy", "bem_uy", "ratio"};
@@ -544,6 +576,7 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
     {"nearfield_uy_bemps", near[1][1] / peaks[1][1]}, {"nearfield_ux_bemps", near[1][0] / peaks[1][0]},
     {"nearfield_uy_bemwall", near[2][1] / peaks[2][1]}, {"nearfield_ux_bemwall", near[2][0] / peaks[2][0]},
     {"nearfield_uy_bemload", near[3][1] / peaks[3][1]}, {"nearfield_ux_bemload", near[3][0] / peaks[3][0]},
+    {"nearfield_uy_bemsec", near[4][1] / peaks[4][1]}, {"nearfield_ux_bemsec", near[4][0] / peaks[4][0]},
     {"E2d", b->E2d}, {"nu2d", b->nu2d}, {"E_ps", b->E_ps}, {"nu_ps", b->nu_ps}, {"k0", b->k0},
     {"bulk_density", b->rho_por}, {"porosity", b->porosity}, {"particles_removed", vr->removed},
     {"void_seconds", vr->seconds}, {"void_steps", (double)vr->steps}, {"void_equilibria", vr->rounds},
@@ -594,7 +627,8 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
   snprintf(l1, sizeof l1, "BEM E2D %.3g GPa, nu2D %.3f", b->E2d / 1e9, b->nu2d);
   snprintf(l2, sizeof l2, "BEM plane strain %.3g GPa, %.3f", b->E_ps / 1e9, b->nu_ps);
   const char *labels[NP] = {l0, l1, l2, "Kirsch (plane strain)", "Mindlin (plane strain)",
-                            "BEM plane strain, roller bottom", "BEM with the DEM's released forces"};
+                            "BEM plane strain, roller bottom", "BEM with the DEM's released forces",
+                            "BEM, secant constants at the cavity's strain"};
   const double *u[NP], *du[NP];
   for (int k = 0; k < NP; k++) {
     u[k] = p->u[k];
@@ -620,8 +654,9 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   memset(&b, 0, sizeof b);
   run_released rl;
   memset(&rl, 0, sizeof rl);
-  run_frame_test ft;
+  run_frame_test ft, fs;
   memset(&ft, 0, sizeof ft);
+  memset(&fs, 0, sizeof fs);
   run_hole_test ht;
   memset(&ht, 0, sizeof ht);
   profile p;
@@ -674,6 +709,27 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
       doline_log_info("frame test (3 circles r = %.2f m at the cavity depth, strain 1e-5): C11 %.4g, C22 %.4g (s.d. %.2g), C12 %.4g, C21 %.4g, C66 %.4g (s.d. %.2g) GPa; isotropy from C22, C12 would give G %.4g GPa; isotropic projection K %.4g, G %.4g GPa: plane strain E %.4g GPa, nu %.4f (%.1f s)",
                       ft.rf, ft.C11 / 1e9, ft.C22 / 1e9, ft.sd_C22 / 1e9, ft.C12 / 1e9, ft.C21 / 1e9, ft.C66 / 1e9,
                       ft.sd_C66 / 1e9, ft.G_oed / 1e9, ft.K / 1e9, ft.G / 1e9, ft.E_ps / 1e9, ft.nu_ps, ft.seconds);
+    /* The secant constants at the cavity's own strain (bench/RESULTS.md, session 6: the network
+     * is ~20 % softer at 3e-4 than at 1e-5, and the isotropic DEM follows the BEM run with the
+     * softer one): the frame test again at the Kirsch wall strain of the small-strain constants,
+     * then once more at the wall strain of the secant constants found (a fixed-point step). */
+    const double sv = b.rho_por * s->gravity * s->void_depth;
+    for (int it = 0; !rc && ft.nloc > 0 && it < 2; it++) {
+      const run_frame_test *base = it ? &fs : &ft;
+      double eps = kirsch_wall_strain(sv, b.k0, base->E_ps, base->nu_ps);
+      if (!(eps > 1e-7 && eps < 5e-3)) {
+        doline_log_warn("the cavity's wall strain %.3g is out of the frame test's range: no secant constants", eps);
+        fs.nloc = 0;
+        break;
+      }
+      double t1 = run_now();
+      rc = run_void_frame_test(m->sim, s->solver, s->round_ratio, s->round_max_steps, 3, fx, fy, b.rc, s->ap.rmax, eps, &fs);
+      fs.seconds = run_now() - t1;
+      if (!rc)
+        doline_log_info("frame test at the cavity's wall strain %.3g (Kirsch, sigma_v %.4g kPa, K0 %.3f, with the %s constants): C11 %.4g, C22 %.4g, C12 %.4g, C66 %.4g GPa: plane strain E %.4g GPa, nu %.4f (%.1f s)",
+                        eps, sv / 1e3, b.k0, it ? "secant" : "small-strain", fs.C11 / 1e9, fs.C22 / 1e9, fs.C12 / 1e9,
+                        fs.C66 / 1e9, fs.E_ps / 1e9, fs.nu_ps, fs.seconds);
+    }
   }
   if (rc)
     goto out;
@@ -826,6 +882,22 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
                       bp.E / 1e9, bp.nu, bp.K0, bp.rho, info.nunknowns, info.t_assemble + info.t_solve);
     }
   }
+  /* The secant row: the plane-strain BEM at the frame test's secant constants at the cavity's
+   * strain; without a frame test (mode hybrid with the far field's constants, a box too small for
+   * the circles) the plane-strain pair (the row repeats bemps). */
+  if (!rc) {
+    bp.E = fs.nloc > 0 ? fs.E_ps : b.E_ps;
+    bp.nu = fs.nloc > 0 ? fs.nu_ps : b.nu_ps;
+    if (!(bp.nu >= 0 && bp.nu < 0.5))
+      rc = doline_error(DOLINE_ERANGE, "secant Poisson ratio %g outside [0, 0.5) of the BEM", bp.nu);
+    else if (!(rc = bem_run(&bp, &p, s->void_x, v, ux, uy, &info))) {
+      split(&p, v, dx, P_BEMSEC);
+      p.axis_uy[P_BEMSEC] = v[2 * (np - 1) + 1];
+      doline_log_info("BEM box (bemsec: E %.4g GPa, nu %.4f, %s): %zu unknowns", bp.E / 1e9, bp.nu,
+                      fs.nloc > 0 ? "the secant constants at the cavity's strain" : "no frame test: the plane-strain pair",
+                      info.nunknowns);
+    }
+  }
   /* The diagnostic rows (plane-strain pair): the DEM box's roller bottom, then its own load. */
   for (int k = P_BEMWALL; k <= P_BEMLOAD && !rc; k++) {
     bp.E = b.E_ps;
@@ -921,7 +993,8 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   }
   double near[NCMP][2], peaks[NCMP][2];
   static const char *const cmp_name[NCMP] = {"(2-D pair)", "(plane-strain equivalents)", "bemwall (roller bottom)",
-                                             "bemload (the DEM's released forces)"};
+                                             "bemload (the DEM's released forces)",
+                                             "bemsec (secant constants at the cavity's strain)"};
   for (int k = 0; k < NCMP; k++) {
     const double *bu = p.u[cmp_row[k]];
     near[k][0] = near_diff(&p, p.u[P_DEM], bu, 0, s->void_x);
@@ -971,7 +1044,7 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
                   b.rho_por * s->gravity * M_PI * s->void_radius * s->void_radius / 1e3, 1e3 * p.axis_uy[P_DEM],
                   1e3 * p.axis_uy[P_BEM2D], 1e3 * p.axis_uy[P_BEMPS]);
   doline_progress_field(pg, "stage", "writing");
-  rc = write_outputs(m, &p, &b, &vr, &rl, &ft, &ht, (const double(*)[2])near, (const double(*)[2])peaks, vr_moved, vr_umax, h5, dir, res);
+  rc = write_outputs(m, &p, &b, &vr, &rl, &ft, &fs, &ht, (const double(*)[2])near, (const double(*)[2])peaks, vr_moved, vr_umax, h5, dir, res);
   if (!rc && pref) {
     /* The particles after the void (paper Fig. 4a setup), by [output] picture_colour. */
     char path[4200], title[256];

@@ -126,7 +126,7 @@ int main(int argc, char **argv)
   snprintf(path, sizeof path, "%s/profile.csv", dir);
   char *csv = slurp(path);
   static const char head[] = "x,ux_dem,uy_dem,ux_bem2d,uy_bem2d,ux_bemps,uy_bemps,ux_kirsch,uy_kirsch,ux_mindlin,uy_mindlin,"
-                             "ux_bemwall,uy_bemwall,ux_bemload,uy_bemload,dux_dem,duy_dem";
+                             "ux_bemwall,uy_bemwall,ux_bemload,uy_bemload,ux_bemsec,uy_bemsec,dux_dem,duy_dem";
   CHECK(csv && !strncmp(csv, head, sizeof head - 1));
   free(csv);
   if (x && uyd && uxd && uyb && uxb && n == 81) {
@@ -167,12 +167,22 @@ int main(int argc, char **argv)
   }
   free(x), free(uyd), free(uxd), free(uyb), free(uxb);
 
-  /* /comparison (four rows: the 2-D pair, the plane-strain pair, the roller bottom, the DEM's
-   * own load) and the attributes. */
+  /* /comparison (five rows: the 2-D pair, the plane-strain pair, the roller bottom, the DEM's
+   * own load, the secant constants at the cavity's strain) and the attributes. */
   size_t nc = 0;
   double *rel = h5_column(file, "/comparison", "rel_uy", &nc);
-  CHECK(rel && nc == 4);
+  CHECK(rel && nc == 5);
   free(rel);
+  /* The secant tensor at the cavity's wall strain: a larger strain than the small-strain frame
+   * test's 1e-5, and a network no stiffer there (contacts open and slide, none close: the 400 m
+   * box's E_ps falls by ~20 % from 1e-5 to 3e-4). */
+  {
+    double es = col1(file, "/frame_secant", "strain"), Es = col1(file, "/frame_secant", "E_ps");
+    double E0 = col1(file, "/frame", "E_ps");
+    printf("frame test: E_ps %.4g GPa at 1e-5, %.4g GPa at the cavity's wall strain %.3g\n", E0 / 1e9, Es / 1e9, es);
+    CHECK(es > 1e-5 && es < 5e-3);
+    CHECK(Es > 0 && Es <= 1.01 * E0);
+  }
 
   /* The released load: the deleted particles were in equilibrium, so their forces on the
    * others add up to their weight, downwards (the pre-void solve ratio is 1e-6: 1e-3). The
