@@ -8,7 +8,7 @@ directory with one such run below it (--output DIR of doline run). For each grou
   - per seed and for the mean profile: max |DEM - BEM| of Uy and Ux over |x| <= near, as a
     percentage of the BEM's peak |Uy| and peak |Ux| there (the BEM columns of the runs
     themselves, averaged: bemps = plane-strain equivalents of the measured E, nu; bem2d = the
-    2-D pair), or of --bem (a bem-bench CSV: x, ux_bem, uy_bem) for the hybrid group;
+    2-D pair; bemsec = the secant constants at the cavity's strain, runs of 0e4eb36 on), or of --bem (a bem-bench CSV: x, ux_bem, uy_bem) for the hybrid group;
   - the largest standard error of the mean profile (s / sqrt(n)) over the near field, in the
     same percentages: below it a difference of the mean is not resolved by n seeds;
   - Uy above the cavity (x = 0), mean and sample standard deviation.
@@ -90,7 +90,7 @@ def group(name, runs, near, pair, bem_csv):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--near", type=float, default=40.0, help="near field half width, m (issue 5: 40)")
-    ap.add_argument("--pair", default="bemps", choices=["bemps", "bem2d"], help="the runs' BEM columns")
+    ap.add_argument("--pair", default="bemps", choices=["bemps", "bem2d", "bemsec"], help="the runs' BEM columns (bemsec: the secant constants at the cavity's strain)")
     ap.add_argument("--bem", help="bem-bench CSV as the hybrid group's BEM (default: the runs' own columns)")
     ap.add_argument("--full", nargs="*", default=[], help="full-DEM runs (mode dem)")
     ap.add_argument("--hybrid", nargs="*", default=[], help="hybrid runs")
