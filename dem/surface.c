@@ -18,29 +18,14 @@ int dem_surface_profile(const dem_sim *s, double x0, double x1, int nb, double *
   if (nb < 1 || !(x1 > x0))
     return doline_error(DOLINE_EINVAL, "dem: profile [%g, %g] m with %d bins invalid", x0, x1, nb);
   const double w = (x1 - x0) / nb;
+  double *xc = malloc(sizeof(double) * (size_t)nb);
+  if (!xc)
+    return doline_error(DOLINE_ENOMEM, "dem: profile of %d bins: out of memory", nb);
   for (int k = 0; k < nb; k++)
-    y[k] = -INFINITY;
-  const dem_particles *p = &s->p;
-  for (int i = 0; i < p->n; i++) {
-    double xi = p->x[i], ri = p->r[i];
-    int k0 = (int)ceil((xi - ri - x0) / w - 0.5), k1 = (int)floor((xi + ri - x0) / w - 0.5);
-    if (k0 < 0)
-      k0 = 0;
-    if (k1 > nb - 1)
-      k1 = nb - 1;
-    for (int k = k0; k <= k1; k++) {
-      double dx = x0 + (k + 0.5) * w - xi, h = ri * ri - dx * dx;
-      if (h < 0.0)
-        continue;
-      double top = p->y[i] + sqrt(h);
-      if (top > y[k])
-        y[k] = top;
-    }
-  }
-  for (int k = 0; k < nb; k++)
-    if (y[k] == -INFINITY)
-      y[k] = NAN;
-  return DOLINE_OK;
+    xc[k] = x0 + (k + 0.5) * w;
+  int rc = dem_surface_height(s, (size_t)nb, xc, y);
+  free(xc);
+  return rc;
 }
 
 static int cmp_x(const void *a, const void *b)
@@ -242,11 +227,10 @@ int dem_tracker_get_surface(const dem_tracker *t, const dem_sim *s, const double
                             double *uy, int *ngone)
 {
   int gone = 0, rc = dem_tracker_get(t, s, NULL, NULL, ux, uy, &gone);
-  if (rc || gone == 0) {
-    if (ngone)
-      *ngone = gone;
+  if (ngone)
+    *ngone = gone;
+  if (rc || gone == 0)
     return rc;
-  }
   double *h = malloc(sizeof(double) * (size_t)t->n);
   if (!h)
     return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the deformed surface of %d slots", t->n);
@@ -255,8 +239,6 @@ int dem_tracker_get_surface(const dem_tracker *t, const dem_sim *s, const double
     if (!isfinite(uy[k]))
       uy[k] = h[k] - top0[k]; /* NAN for an empty bin (x0 and top0 NAN) */
   free(h);
-  if (ngone)
-    *ngone = gone;
   return rc;
 }
 

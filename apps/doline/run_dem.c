@@ -225,9 +225,7 @@ int run_dem_attach(run_model *m, doline_h5 *h5)
     return doline_error(DOLINE_ENOMEM, "out of memory for %d surface particles", c->n);
   /* Two mean diameters each side (about 5 surface particles), at least the profile spacing. */
   c->window = fmax(4 * rmean, s->profile_spacing);
-  rc = dem_tracker_reference(c->surf, c->x0, c->y0);
-  if (!rc)
-    rc = dem_tracker_surface_tops(c->surf, m->sim, c->top0);
+  rc = dem_cb_reset(m); /* the reference positions and ground heights */
   char buf[160];
   snprintf(buf, sizeof buf, "%d surface particles in %d bins of %g m, local average +-%g m", c->n, nbins,
            (x1 - x0) / nbins, c->window);

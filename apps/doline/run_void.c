@@ -868,9 +868,14 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   bp.dh = dh;
   bp.elements = (int)ne;
   bem_info info;
-  for (int k = P_BEM2D; k <= P_BEMPS && !rc; k++) {
-    bp.E = k == P_BEM2D ? b.E2d : b.E_ps;
-    bp.nu = k == P_BEM2D ? b.nu2d : b.nu_ps;
+  /* The geostatic box with the measured constants: the 2-D pair, the plane-strain pair, and the
+   * secant constants at the cavity's strain (bemsec; without a frame test, e.g. mode hybrid with
+   * the far field's constants or a box too small for the circles, the plane-strain pair again). */
+  static const int geo_row[3] = {P_BEM2D, P_BEMPS, P_BEMSEC};
+  for (int r = 0; r < 3 && !rc; r++) {
+    const int k = geo_row[r];
+    bp.E = k == P_BEM2D ? b.E2d : k == P_BEMSEC && fs.nloc > 0 ? fs.E_ps : b.E_ps;
+    bp.nu = k == P_BEM2D ? b.nu2d : k == P_BEMSEC && fs.nloc > 0 ? fs.nu_ps : b.nu_ps;
     if (!(bp.nu >= 0 && bp.nu < 0.5)) {
       rc = doline_error(DOLINE_ERANGE, "measured Poisson ratio %g (%s) outside [0, 0.5) of the BEM", bp.nu, pname[k]);
       break;
@@ -878,24 +883,11 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     if (!(rc = bem_run(&bp, &p, s->void_x, v, ux, uy, &info))) {
       split(&p, v, dx, k);
       p.axis_uy[k] = v[2 * (np - 1) + 1];
-      doline_log_info("BEM box (%s: E %.4g GPa, nu %.4f, K0 %.4f, rho %.1f kg/m^3): %zu unknowns, %.2f s", pname[k],
-                      bp.E / 1e9, bp.nu, bp.K0, bp.rho, info.nunknowns, info.t_assemble + info.t_solve);
-    }
-  }
-  /* The secant row: the plane-strain BEM at the frame test's secant constants at the cavity's
-   * strain; without a frame test (mode hybrid with the far field's constants, a box too small for
-   * the circles) the plane-strain pair (the row repeats bemps). */
-  if (!rc) {
-    bp.E = fs.nloc > 0 ? fs.E_ps : b.E_ps;
-    bp.nu = fs.nloc > 0 ? fs.nu_ps : b.nu_ps;
-    if (!(bp.nu >= 0 && bp.nu < 0.5))
-      rc = doline_error(DOLINE_ERANGE, "secant Poisson ratio %g outside [0, 0.5) of the BEM", bp.nu);
-    else if (!(rc = bem_run(&bp, &p, s->void_x, v, ux, uy, &info))) {
-      split(&p, v, dx, P_BEMSEC);
-      p.axis_uy[P_BEMSEC] = v[2 * (np - 1) + 1];
-      doline_log_info("BEM box (bemsec: E %.4g GPa, nu %.4f, %s): %zu unknowns", bp.E / 1e9, bp.nu,
-                      fs.nloc > 0 ? "the secant constants at the cavity's strain" : "no frame test: the plane-strain pair",
-                      info.nunknowns);
+      doline_log_info("BEM box (%s: E %.4g GPa, nu %.4f, K0 %.4f, rho %.1f kg/m^3%s): %zu unknowns, %.2f s", pname[k],
+                      bp.E / 1e9, bp.nu, bp.K0, bp.rho,
+                      k != P_BEMSEC ? "" : fs.nloc > 0 ? "; the secant constants at the cavity's strain"
+                                                       : "; no frame test: the plane-strain pair",
+                      info.nunknowns, info.t_assemble + info.t_solve);
     }
   }
   /* The diagnostic rows (plane-strain pair): the DEM box's roller bottom, then its own load. */
