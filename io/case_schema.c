@@ -162,6 +162,8 @@ static const doline_key_spec keys[] = {
   DBL("void", "max_removed_volume", "m^3", 0, 1e9, 0, "0 m^3",
       "growth: stop when the removed volume (particle area x t) reaches it; 0 = no limit"),
   INT("void", "rounds_after_collapse", 0, 1e6, 0, "5", "growth: rounds still run after the collapse onset"),
+  DBL("void", "min_removed_volume", "m^3", 0, 1e9, 0, "0 m^3",
+      "growth: rounds_after_collapse stops no run before this removed volume (Table 6's stages: 220 m^3)"),
   DBL("void", "collapse_threshold", "m", 0, 100, MINO, "0.05 m",
       "collapse onset: surface and subsurface above the zone move more than this in one round (DESIGN 3)"),
 

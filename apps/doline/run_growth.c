@@ -6,7 +6,8 @@
  * within round_max_steps (a cap reached is logged and recorded, the run goes on). Then the
  * round is measured (run_growth_int.h columns) and written: a row of /rounds, rounds.csv, the
  * surface displacements /profiles/rNNNN, pictures on the snapshot rounds. Stop at
- * max_removed_volume, max_rounds, rounds_after_collapse rounds after the onset, or when the
+ * max_removed_volume, max_rounds, rounds_after_collapse rounds after the onset (once
+ * min_removed_volume is removed), or when the
  * half plane above the zone's flat side holds less than the round's area.
  *
  * Definitions (README "Sinkhole growth"):
@@ -959,10 +960,10 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
     doline_log_info("growth: mode %s writes no checkpoints in the rounds; a resumed run starts again from the assembly",
                     s->hybrid ? "hybrid" : "dem");
   doline_log_info("growth: zone at depth %g m (flat side y = %.3f m, x = %g m), e = %g m, A0 = %g m^2, f(i) = %s; "
-                  "stop at %g m^3 / %d rounds / %d rounds after the onset; T cover %g m; %d markers",
+                  "stop at %g m^3 / %d rounds / %d rounds after the onset (not before %g m^3); T cover %g m; %d markers",
                   s->void_depth, g.yf, g.xc, s->eccentricity, s->area0,
                   s->law == DEM_GROWTH_DOUBLE ? "2^(i-1)" : s->law == DEM_GROWTH_EXP ? "e^(i-1)" : "1", s->max_removed_volume,
-                  s->max_rounds, s->rounds_after_collapse, g.T_cover, g.st.nmark);
+                  s->max_rounds, s->rounds_after_collapse, s->min_removed_volume, g.T_cover, g.st.nmark);
   if (pg) {
     doline_progress_set_total(pg, s->max_rounds);
     doline_progress_field(pg, "stage", "rounds");
@@ -984,7 +985,8 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
       why = "max_rounds";
       break;
     }
-    if (st->onset > 0 && i > st->onset + s->rounds_after_collapse) {
+    /* min_removed_volume keeps a run going that collapsed early, up to Table 6's late stage */
+    if (st->onset > 0 && i > st->onset + s->rounds_after_collapse && st->removed >= s->min_removed_volume) {
       why = "rounds_after_collapse";
       break;
     }

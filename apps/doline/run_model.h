@@ -82,7 +82,7 @@ typedef struct run_setup {
   int deletion_steps, reduction_steps;
   double reduction_factor;           /* radius multiplier per step = 1 - [void] reduction_factor */
   int max_rounds, rounds_after_collapse;
-  double max_removed_volume, collapse_threshold; /* m^3, m */
+  double max_removed_volume, min_removed_volume, collapse_threshold; /* m^3, m^3, m */
   /* [equilibrium] */
   double settle_ratio, round_ratio;
   int64_t settle_max_steps, round_max_steps;

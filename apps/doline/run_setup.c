@@ -209,6 +209,7 @@ int run_setup_read(const doline_case *c, run_setup *s)
       (rc = gi(c, "void", "reduction_steps", &rsteps)) || (rc = gd(c, "void", "reduction_factor", &rf)) ||
       (rc = gi(c, "void", "max_rounds", &mrounds)) || (rc = gi(c, "void", "rounds_after_collapse", &rac)) ||
       (rc = gd(c, "void", "max_removed_volume", &s->max_removed_volume)) ||
+      (rc = gd(c, "void", "min_removed_volume", &s->min_removed_volume)) ||
       (rc = gd(c, "void", "collapse_threshold", &s->collapse_threshold)))
     return rc;
   s->deletion_steps = (int)dsteps;

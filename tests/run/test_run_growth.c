@@ -6,7 +6,8 @@
  *   zone's b, the surface hardly moves (< 5 mm), no collapse onset;
  *   weak (bonds of 1 kPa): the roof fails: the cavity is not sustained, the surface above
  *   subsides by more than the threshold and the collapse onset is detected, after which the
- *   run stops rounds_after_collapse rounds later.
+ *   run stops rounds_after_collapse rounds later; with min_removed_volume set beyond that
+ *   stop, it goes on until that volume is removed.
  * Also asserted: the removed volume is the sum of the rounds' areas, each round removes its
  * target within one particle, the stop at max_removed_volume, the files (/rounds, /stages,
  * /growth, /profiles, rounds.csv, pictures). */
@@ -193,10 +194,11 @@ typedef struct outcome {
   double removed, onset_round, onset_volume, td_crit;
   int sustained_last, collapse_any;
   double uy_axis, subsidence, cav_height_last, b_last;
+  double removed_before_last; /* removed volume after the round before the last */
 } outcome;
 
 static void run_case(const char *root, const char *name, double strength, double max_volume,
-                     int max_rounds, outcome *o)
+                     double min_volume, int max_rounds, outcome *o)
 {
   char dir[1024], path[1200];
   snprintf(dir, sizeof dir, "%s/%s", root, name);
@@ -219,7 +221,7 @@ static void run_case(const char *root, const char *name, double strength, double
   s.void_depth = 7.0, s.void_x = 0.0, s.eccentricity = 1.0, s.area0 = 1.5;
   s.law = DEM_GROWTH_CONSTANT;
   s.max_rounds = max_rounds, s.rounds_after_collapse = 1;
-  s.max_removed_volume = max_volume, s.collapse_threshold = 0.05;
+  s.max_removed_volume = max_volume, s.min_removed_volume = min_volume, s.collapse_threshold = 0.05;
   s.round_ratio = 1e-4, s.round_max_steps = 40000;
   s.snapshot_rounds = 3, s.pictures = 1, s.picture_colour = "displacement";
   s.profile_spacing = 0.5, s.profile_half_width = 0, s.depression_threshold = 0.05;
@@ -272,6 +274,7 @@ static void run_case(const char *root, const char *name, double strength, double
            sus[k], hgt[k], bb[k], col[k]);
   }
   o->sustained_last = n ? sus[n - 1] > 0 : 0;
+  o->removed_before_last = n > 1 ? vol[n - 2] : 0;
   double *g = NULL;
   size_t gn = 0;
   CHECK(doline_h5_table_column(h5, "/growth", "onset_round", &g, &gn) == DOLINE_OK && gn == 1);
@@ -309,7 +312,7 @@ int main(int argc, char **argv)
   const char *root = argc > 1 ? argv[1] : "run-growth";
   outcome st, wk;
   /* strong: 6 rounds of 1.5 m^2, stopped by max_removed_volume = 7 m^3 (after round 5) */
-  run_case(root, "strong", 1e9, 7.0, 20, &st);
+  run_case(root, "strong", 1e9, 7.0, 0.0, 20, &st);
   CHECK(st.rounds == 5);
   CHECK(st.removed >= 7.0 && st.removed < 7.0 + 1.5 + M_PI * R * R);
   CHECK(st.sustained_last == 1);
@@ -319,7 +322,7 @@ int main(int argc, char **argv)
   CHECK_NEAR(st.cav_height_last, st.b_last, R + 0.1);
   CHECK(fabs(st.uy_axis) < 0.005);
   /* weak: the roof fails; onset detected, then one more round */
-  run_case(root, "weak", 1e3, 0.0, 12, &wk);
+  run_case(root, "weak", 1e3, 0.0, 0.0, 12, &wk);
   printf("weak: onset round %g at %.2f m^3, T/D %.3g; last round %zu, subsidence %.3f m\n", wk.onset_round,
          wk.onset_volume, wk.td_crit, wk.rounds, wk.subsidence);
   CHECK(wk.collapse_any == 1);
@@ -328,5 +331,15 @@ int main(int argc, char **argv)
   CHECK(wk.subsidence > 0.05);
   CHECK(wk.sustained_last == 0);
   CHECK(isfinite(wk.td_crit) && wk.td_crit > 0);
+  /* weak with min_removed_volume one round beyond that stop: rounds_after_collapse waits for it,
+   * the run stops in the first round after the one that reached it */
+  outcome wm;
+  double vmin = wk.removed + 1.5;
+  run_case(root, "weak-min", 1e3, 0.0, vmin, 12, &wm);
+  printf("weak-min: onset round %g, last round %zu, removed %.2f m^3 (min %.2f)\n", wm.onset_round, wm.rounds,
+         wm.removed, vmin);
+  CHECK(wm.onset_round == wk.onset_round);
+  CHECK((double)wm.rounds > wm.onset_round + 1);
+  CHECK(wm.removed >= vmin && wm.removed_before_last < vmin);
   return check_report("test_run_growth");
 }
