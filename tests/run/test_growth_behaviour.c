@@ -121,14 +121,16 @@ static int read_run(const char *work, const char *name, growth_run *g)
   return g->n > 0 ? 0 : 1;
 }
 
-/* Runs cases/deadsea/CASE.ini in the small box (EXTRA: more --set options) into WORK/CASE. */
+/* Runs cases/deadsea/CASE.ini in the small box (EXTRA: more --set options) into WORK/CASE. The
+ * cases' min_removed_volume (220 m^3, Table 6's stage in the 400 m model) is off here: the
+ * small box's runs stop rounds_after_collapse rounds after the onset, as they were measured. */
 static int run_case(const char *doline, const char *src, const char *work, const char *name, const char *extra,
                     growth_run *g)
 {
   if (sh("OMP_NUM_THREADS=1 '%s' run --quiet --output '%s' --set case.mode=dem --set domain.width=30m "
          "--set domain.height=20m --set void.depth=10m --set void.area0=2m^2 --set void.eccentricity=1m "
          "--set equilibrium.round_max_steps=60000 --set output.pictures=false --set output.profile_half_width=0m "
-         "%s '%s/cases/deadsea/%s.ini' > '%s/%s.out' 2>&1",
+         "--set 'void.min_removed_volume=0 m^3' %s '%s/cases/deadsea/%s.ini' > '%s/%s.out' 2>&1",
          doline, work, extra, src, name, work, name) != 0) {
     fprintf(stderr, "%s: the run failed (see %s/%s.out)\n", name, work, name);
     memset(g, 0, sizeof *g);
