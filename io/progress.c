@@ -13,6 +13,7 @@
 
 struct doline_progress {
   char label[32];
+  char unit[16];          /* what is counted: "step" unless set */
   long long total;
   doline_progress_mode mode;
   FILE *stream;           /* NULL: the log stream */
@@ -56,6 +57,7 @@ int doline_progress_create(const char *label, long long total, doline_progress *
   if (!p)
     return doline_error(DOLINE_ENOMEM, "progress: out of memory");
   snprintf(p->label, sizeof p->label, "%s", label ? label : "");
+  snprintf(p->unit, sizeof p->unit, "step");
   p->total = total > 0 ? total : 0;
   p->mode = DOLINE_PROGRESS_AUTO;
   p->tty_interval = 0.2;  /* at most 5 redraws per second */
@@ -127,6 +129,12 @@ void doline_progress_set_total(doline_progress *p, long long total)
     p->total = total > 0 ? total : 0;
 }
 
+void doline_progress_set_unit(doline_progress *p, const char *unit)
+{
+  if (p)
+    snprintf(p->unit, sizeof p->unit, "%s", unit && *unit ? unit : "step");
+}
+
 void doline_progress_field(doline_progress *p, const char *name, const char *fmt, ...)
 {
   if (!p || !name || !fmt)
@@ -178,7 +186,7 @@ int doline_progress_format(const doline_progress *p, long long step, double elap
     APPEND("  %lld", step);
   double rate = elapsed > 0 ? (double)step / elapsed : 0.0;
   if (rate > 0)
-    APPEND("  %.3g step/s", rate);
+    APPEND("  %.3g %s/s", rate, p->unit);
   char d[32];
   if (p->total > 0 && step >= p->total) {
     fmt_duration(d, sizeof d, elapsed);

@@ -965,7 +965,13 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
                   s->law == DEM_GROWTH_DOUBLE ? "2^(i-1)" : s->law == DEM_GROWTH_EXP ? "e^(i-1)" : "1", s->max_removed_volume,
                   s->max_rounds, s->rounds_after_collapse, s->min_removed_volume, g.T_cover, g.st.nmark);
   if (pg) {
-    doline_progress_set_total(pg, s->max_rounds);
+    /* the total: the rounds that reach max_removed_volume (each removes at least its target),
+     * at most max_rounds; a collapse may stop the run earlier */
+    int planned = 0;
+    for (double v = 0.0; planned < s->max_rounds && !(s->max_removed_volume > 0 && v >= s->max_removed_volume);)
+      v += dem_growth_factor(s->law, ++planned) * s->area0;
+    doline_progress_set_total(pg, planned);
+    doline_progress_set_unit(pg, "round");
     doline_progress_field(pg, "stage", "rounds");
   }
   growth_state *st = &g.st;

@@ -77,6 +77,15 @@ int main(void)
   CHECK(strstr(line, "settle  250/1000   25.0%  25 step/s  ETA 0:00:30  round=4  SR=2.5e-05") == line);
   doline_progress_format(p, 1000, 3725.0, line, sizeof line);
   CHECK(strstr(line, "took 1:02:05") != NULL);
+  /* another unit: 2 of 14 rounds in 100 s, 0.02 round/s, 12 left -> 600 s; "" is "step" again */
+  doline_progress_set_total(p, 14);
+  doline_progress_set_unit(p, "round");
+  doline_progress_format(p, 2, 100.0, line, sizeof line);
+  CHECK(strstr(line, "settle  2/14   14.3%  0.02 round/s  ETA 0:10:00") == line);
+  doline_progress_set_unit(p, "");
+  doline_progress_format(p, 2, 100.0, line, sizeof line);
+  CHECK(strstr(line, "0.02 step/s") != NULL);
+  doline_progress_set_total(p, 1000);
 
   /* Terminal mode: at most one redraw per 0.2 s. */
   FILE *out = tmpfile();
