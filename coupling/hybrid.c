@@ -658,6 +658,9 @@ int cpl_hybrid_get_info(const cpl_hybrid *h, cpl_hybrid_info *info)
   info->n_nodes = h->m;
   info->n_dofs = (size_t)h->n;
   info->n_surface = h->n_surf;
+  info->n_support_grown = h->tr ? cpl_transfer_support_growth(h->tr, &info->support_growth_max) : 0;
+  if (!h->tr)
+    info->support_growth_max = 1.0;
   info->dt_dem = h->dt_dem;
   info->dt = h->dt;
   info->kff_max_over_m = h->kff_max;

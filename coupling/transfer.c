@@ -10,6 +10,8 @@ struct cpl_transfer {
   size_t *row_ptr;  /* CSR of P: rows = nodes, columns = band particles */
   size_t *col;
   double *val;
+  size_t n_enlarged;    /* nodes whose automatic support had to grow */
+  double max_growth;    /* largest growth factor of an automatic support */
 };
 
 /* Distance from point p to segment a-b. */
@@ -150,9 +152,11 @@ int cpl_transfer_create(const double *node_xy, size_t n_nodes, const double *par
   t->val = malloc(cap * sizeof *t->val);
   if (rc == DOLINE_OK && (!t->row_ptr || !t->col || !t->val))
     rc = doline_error(DOLINE_ENOMEM, "cpl_transfer_create: no memory");
+  t->max_growth = 1.0;
   for (size_t n = 0; rc == DOLINE_OK && n < n_nodes; n++) {
     double rho = params->support_radius;
-    if (rho == 0) {
+    const int automatic = rho == 0;
+    if (automatic) {
       double h = 0;
       if (n > 0)
         h = fmax(h, seg_len(node_xy, n - 1, n));
@@ -162,6 +166,21 @@ int cpl_transfer_create(const double *node_xy, size_t n_nodes, const double *par
     }
     t->row_ptr[n] = nnz;
     rc = fit_node(t, node_xy, n, part_xy, rho, &nnz, &cap);
+    /* An automatic support grows where the band is sparse (the top end of a side, where the
+     * settled surface lies below the far field's ground): x 1.25 per try, up to 3.05 x. The
+     * fit stays linear, so it extrapolates from the particles below. A support given by
+     * the caller is kept. */
+    double grow = 1.0;
+    while (automatic && rc == DOLINE_EINVAL && grow < 3.0) {
+      doline_error_clear();
+      grow *= 1.25;
+      nnz = t->row_ptr[n];
+      rc = fit_node(t, node_xy, n, part_xy, grow * rho, &nnz, &cap);
+    }
+    if (grow > 1.0 && rc == DOLINE_OK) {
+      t->n_enlarged++;
+      t->max_growth = fmax(t->max_growth, grow);
+    }
   }
   if (rc != DOLINE_OK) {
     cpl_transfer_destroy(t);
@@ -176,6 +195,13 @@ size_t cpl_transfer_node_count(const cpl_transfer *t) { return t->n_nodes; }
 size_t cpl_transfer_band_count(const cpl_transfer *t) { return t->n_band; }
 const size_t *cpl_transfer_band_indices(const cpl_transfer *t) { return t->band; }
 size_t cpl_transfer_nnz(const cpl_transfer *t) { return t->row_ptr[t->n_nodes]; }
+
+size_t cpl_transfer_support_growth(const cpl_transfer *t, double *max_factor)
+{
+  if (max_factor)
+    *max_factor = t->max_growth;
+  return t->n_enlarged;
+}
 
 void cpl_transfer_gather(const cpl_transfer *t, const double *u_part, double *u_node)
 {

@@ -66,6 +66,10 @@ static int write_info(const run_model *m, hybrid_ctx *c)
   if (!rc)
     rc = set_num(h, "surface_particles", "%.0f", (double)in.n_surface);
   if (!rc)
+    rc = set_num(h, "support_grown_nodes", "%.0f", (double)in.n_support_grown);
+  if (!rc)
+    rc = set_num(h, "support_growth_max", "%.4g", in.support_growth_max);
+  if (!rc)
     rc = set_num(h, "dt_dem", "%.6g", in.dt_dem);
   if (!rc)
     rc = set_num(h, "dt_coupled", "%.6g", in.dt);
@@ -99,7 +103,8 @@ static int write_info(const run_model *m, hybrid_ctx *c)
     rc = set_num(h, "time_static", "%.4g", c->static_time);
   if (!rc)
     rc = doline_h5_set_attr(h, "/hybrid", "units",
-                            "counts, switch_check_steps, switch_settle_steps: 1; switch_surface_motion: m (largest |u| of the stitched profile after "
+                            "counts, switch_check_steps, switch_settle_steps: 1; support_growth_max: 1 (the largest factor by which an interface node's "
+                            "MLS support grew where the band is sparse); switch_surface_motion: m (largest |u| of the stitched profile after "
                             "switch_check_steps coupled steps without a void, from the switch); switch_ratio_*: 1 (solve ratio "
                             "target in the walls before the switch, reached in switch_settle_steps steps; before and after "
                             "the check); switch_force_imbalance_x, _y, patch_weight: N (per m; total force of the walls on "
@@ -544,6 +549,10 @@ int run_hybrid_attach(run_model *m, doline_h5 *h5)
                   in.n_band, s->band_width, in.n_surface, in.dt_dem, in.dt, in.wall_force_mismatch,
                   in.wall_force[0][0], in.wall_force[0][1], in.wall_force[2][0], in.wall_force[2][1],
                   in.wall_force[1][0], in.wall_force[1][1], imb[0], imb[1], weight);
+  if (in.n_support_grown)
+    doline_log_info("hybrid: %zu interface node%s with few band particles (the top ends of the sides, where the "
+                    "patch's settled surface lies below the far field's ground at y = 0): their MLS support grew "
+                    "up to %.3g x", in.n_support_grown, in.n_support_grown > 1 ? "s" : "", in.support_growth_max);
   /* Equilibrium at the switch (issue 7 item 2): the settled patch, now held by the far field
    * instead of the walls, is cycled for a while with no void; its surface must stay put. The
    * check lasts about two periods of the benchmark patch's slowest vertical mode (4 H / c with

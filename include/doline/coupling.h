@@ -32,9 +32,11 @@ typedef struct cpl_transfer_params {
 } cpl_transfer_params;
 
 /* Builds P for the open polyline of n_nodes interface nodes node_xy[2n] (x, y) and the n_part
- * candidate particles part_xy[2p]. Fails with DOLINE_EINVAL if a node has too few band
- * particles around it or they are too close to collinear for the linear fit (widen the band
- * or enlarge the support), naming the node and its position. */
+ * candidate particles part_xy[2p]. An automatic support grows (x 1.25 per try, five tries:
+ * up to 3.05 x) at a node with too few band particles or nearly collinear ones; a given
+ * support_radius does not. Fails with DOLINE_EINVAL if a node still has too few band particles around it
+ * or they are too close to collinear for the linear fit (widen the band or enlarge the
+ * support), naming the node and its position. */
 int cpl_transfer_create(const double *node_xy, size_t n_nodes, const double *part_xy,
                         size_t n_part, const cpl_transfer_params *params, cpl_transfer **out);
 void cpl_transfer_destroy(cpl_transfer *t);
@@ -45,6 +47,8 @@ size_t cpl_transfer_band_count(const cpl_transfer *t);
 const size_t *cpl_transfer_band_indices(const cpl_transfer *t);
 /* Number of stored non-zeros of P (per displacement component). */
 size_t cpl_transfer_nnz(const cpl_transfer *t);
+/* Number of nodes whose automatic support had to grow, and the largest factor (1: none). */
+size_t cpl_transfer_support_growth(const cpl_transfer *t, double *max_factor);
 
 /* u_node[2n] = P u_part: u_part[2p] are displacements of ALL n_part particles (those outside
  * the band are not read). */
@@ -179,6 +183,8 @@ void cpl_hybrid_params_default(cpl_hybrid_params *p);
 typedef struct cpl_hybrid_info {
   size_t n_band, n_nodes, n_dofs;  /* band particles, interface nodes, dofs 2 m */
   size_t n_surface;                /* DEM surface particles of the profile */
+  size_t n_support_grown;          /* interface nodes whose MLS support had to grow (cpl_transfer_create) */
+  double support_growth_max;       /* -: the largest growth factor (1: none) */
   double dt_dem, dt;               /* s: engine step with walls, coupled step in force */
   double kff_max_over_m;           /* 1/s^2: max_p k_ff,p / m_p (row-sum rule) */
   double kdiag_max_over_m;         /* 1/s^2: the same with the diagonal of P^T K P only */

@@ -1,5 +1,6 @@
 /* The band transfer P: exact for linear fields, work-consistent, and P^T conserves the
- * resultant force and moment (consequences of the linear reproduction, see coupling.h). */
+ * resultant force and moment (consequences of the linear reproduction, see coupling.h); the
+ * automatic support grows where the band is sparse (a settled surface below the ground). */
 #include <stdlib.h>
 #include <string.h>
 
@@ -114,6 +115,10 @@ int main(void)
   CHECK(outside_zero);
   cpl_transfer_destroy(t);
 
+  /* 4b. A full band needs no support growth. */
+  double gmax = 0;
+  CHECK(cpl_transfer_support_growth(t, &gmax) == 0 && gmax == 1.0);
+
   /* 5. A band thinner than one particle row cannot determine a linear fit: clear error. */
   prm.band_width = 0.05;
   t = (cpl_transfer *)1;
@@ -121,6 +126,39 @@ int main(void)
   CHECK(t == NULL);
   CHECK(strstr(doline_errmsg(), "interface node") != NULL);
   printf("thin band: %s\n", doline_errmsg());
+
+  /* 6. The settled surface 2.4 m below the far field's ground (the mud patch: 1.47 m, plus
+   * the sag at the walls): the top nodes of the sides have too few band particles within the
+   * automatic 3 m support; it grows there, and the fit still reproduces a linear field
+   * exactly (a property of the MLS fit, whatever the support). A given 3 m support fails. */
+  double *low;
+  size_t nl = make_particles(-50, 50, -60, -2.4, 0.64, &low);
+  prm.band_width = 2.0;
+  prm.support_radius = 0;
+  CHECK(cpl_transfer_create(node, nn, low, nl, &prm, &t) == DOLINE_OK);
+  if (t) {
+    size_t ng = cpl_transfer_support_growth(t, &gmax);
+    printf("surface at -2.4 m: %zu nodes grew their support, up to %.3g x\n", ng, gmax);
+    CHECK(ng >= 2 && ng <= 6); /* the top one or two nodes of each side */
+    CHECK(gmax > 1.0 && gmax <= 3.06);
+    double *ul = malloc(2 * nl * sizeof *ul);
+    for (size_t p = 0; p < nl; p++)
+      for (int k = 0; k < 2; k++)
+        ul[2 * p + k] = c[k] + A[k][0] * low[2 * p] + A[k][1] * low[2 * p + 1];
+    cpl_transfer_gather(t, ul, un);
+    err = 0;
+    for (size_t n = 0; n < nn; n++)
+      for (int k = 0; k < 2; k++)
+        err = fmax(err, fabs(un[2 * n + k] - (c[k] + A[k][0] * node[2 * n] + A[k][1] * node[2 * n + 1])));
+    CHECK_NEAR(err, 0.0, 1e-12);
+    free(ul);
+    cpl_transfer_destroy(t);
+  }
+  prm.support_radius = 3.0;
+  t = (cpl_transfer *)1;
+  CHECK(cpl_transfer_create(node, nn, low, nl, &prm, &t) == DOLINE_EINVAL && t == NULL);
+  printf("given 3 m support: %s\n", doline_errmsg());
+  free(low);
 
   free(in); free(f); free(fp); free(u); free(un); free(part); free(node);
   return check_report("test_cpl_transfer");
