@@ -344,6 +344,11 @@ int cmd_report(int argc, char **argv)
   const char *snames[64];
   double drow[64];
   size_t ns = setups(&rs, snames, 64), nd = depths(&rs, drow, 64);
+  if (run_mkdirs(outdir) != DOLINE_OK) {
+    fprintf(stderr, "doline report: %s\n", doline_errmsg());
+    free(rs.r);
+    return 1;
+  }
   char p5[4200], p6[4200], pm[4200];
   snprintf(p5, sizeof p5, "%s/table5.csv", outdir);
   snprintf(p6, sizeof p6, "%s/table6.csv", outdir);

@@ -194,6 +194,14 @@ int main(int argc, char **argv)
     CHECK(strstr(md, "7 finished growth runs read (2 skipped") != NULL);
     free(md);
   }
+  /* --output into directories that do not exist yet: made, the same table written */
+  snprintf(cmd, sizeof cmd, "rm -rf '%s/new' && '%s' report --output '%s/new/tables' '%s' > /dev/null 2>&1", root,
+           argv[1], root, root);
+  st = system(cmd);
+  CHECK(st == 0);
+  snprintf(pm, sizeof pm, "%s/new/tables/table5.csv", root);
+  CHECK(csv_row(pm, "mud,30,", v, 11));
+  CHECK_NEAR(v[2], 0.6, 1e-9);
   /* usage errors */
   snprintf(cmd, sizeof cmd, "'%s' report > /dev/null 2>&1", argv[1]);
   st = system(cmd);
