@@ -550,9 +550,10 @@ int run_hybrid_attach(run_model *m, doline_h5 *h5)
                   in.wall_force[0][0], in.wall_force[0][1], in.wall_force[2][0], in.wall_force[2][1],
                   in.wall_force[1][0], in.wall_force[1][1], imb[0], imb[1], weight);
   if (in.n_support_grown)
-    doline_log_info("hybrid: %zu interface node%s with few band particles (the top ends of the sides, where the "
-                    "patch's settled surface lies below the far field's ground at y = 0): their MLS support grew "
-                    "up to %.3g x", in.n_support_grown, in.n_support_grown > 1 ? "s" : "", in.support_growth_max);
+    doline_log_info("hybrid: %zu interface node%s had too few band particles within the automatic MLS support, "
+                    "which grew there up to %.3g x (usually the top ends of the sides: the patch's mean settled "
+                    "surface is at y = %.3f m, the far field's ground at y = 0)", in.n_support_grown,
+                    in.n_support_grown > 1 ? "s" : "", in.support_growth_max, m->y_surface);
   /* Equilibrium at the switch (issue 7 item 2): the settled patch, now held by the far field
    * instead of the walls, is cycled for a while with no void; its surface must stay put. The
    * check lasts about two periods of the benchmark patch's slowest vertical mode (4 H / c with
