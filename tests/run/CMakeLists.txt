@@ -95,3 +95,7 @@ add_executable(frame_depths frame_depths.c ${PROJECT_SOURCE_DIR}/apps/doline/run
   ${PROJECT_SOURCE_DIR}/apps/doline/run_void_load.c)
 target_link_libraries(frame_depths PRIVATE doline::io doline::bem doline::dem m)
 target_include_directories(frame_depths PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
+# Surface profiles of several runs on one figure (the particle-size series of issue 5 item 3):
+# a program, not a test.
+add_executable(profile_overlay profile_overlay.c)
+target_link_libraries(profile_overlay PRIVATE doline::plot doline::io)
