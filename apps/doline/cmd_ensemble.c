@@ -28,8 +28,11 @@ static void usage(FILE *f)
           "become free (N ranks: N - 1 run tasks); without it (or with --no-mpi) the tasks run one\n"
           "after another. Tasks whose run.h5 says status \"ok\" for the same case text are not run\n"
           "again. Summary: DIRECTORY/summary.h5, summary.csv, summary-stats.csv.\n"
+          "To stop a long suite cleanly: touch DIRECTORY/STOP; the running tasks finish, no new\n"
+          "one starts, the rest are listed as not run; remove STOP and run again to go on.\n"
           "  --list     print the tasks and whether each is done, run nothing\n"
-          "Exit status: 0 every task ok, 1 some task failed, 2 bad suite or usage.\n");
+          "Exit status: 0 every task ok, 1 some task failed or not run, 2 bad suite, usage, or a\n"
+          "DIRECTORY/STOP left from an earlier run while tasks are to do.\n");
 }
 
 typedef struct progress_ctx {
@@ -115,6 +118,11 @@ int cmd_ensemble(int argc, char **argv)
     if (!ens_task_done(s, t, &out[t]))
       pending[npending++] = t;
   }
+  if (!list && !st && npending > 0 && ens_stop_requested(s)) {
+    fprintf(stderr, "doline ensemble: %s/STOP exists (a stop asked of an earlier run); remove it to run the %zu "
+            "tasks to do\n", s->directory, npending);
+    st = 2;
+  }
   if (list && !st) {
     for (size_t t = 0; t < s->ntasks; t++)
       printf("%zu %s %s\n", t, s->tasks[t].dir, out[t].task == (int)t ? "done" : "to do");
@@ -135,41 +143,50 @@ int cmd_ensemble(int argc, char **argv)
                     s->name, s->ntasks, s->ncases, s->ndepths ? s->ndepths : 1, s->nseeds ? s->nseeds : 1,
                     s->ntasks - npending, npending, where);
     progress_ctx pc = {s, 0, npending, NULL};
-    if (doline_progress_create("ensemble", (long long)npending, &pc.pg) == DOLINE_OK)
+    if (doline_progress_create("ensemble", (long long)npending, &pc.pg) == DOLINE_OK) {
       doline_progress_set_interval(pc.pg, -1, 60);
+      doline_progress_set_unit(pc.pg, "task");
+    }
     if (size > 1) {
       ens_mpi_master(s, pending, npending, size, out, report, &pc);
     } else {
-      for (size_t i = 0; i < npending; i++) {
+      for (size_t i = 0; i < npending && !ens_stop_requested(s); i++) {
         ens_run_task(s, pending[i], 0, &out[pending[i]]);
         report(&out[pending[i]], &pc);
       }
     }
     doline_progress_finish(pc.pg, (long long)pc.done);
     doline_progress_destroy(pc.pg);
-    size_t nok = 0, nran = 0;
+    size_t nok = 0, nran = 0, nnot = 0;
     for (size_t t = 0; t < s->ntasks; t++) {
-      if (out[t].task != (int)t) { /* no outcome came back (cannot happen unless a rank died) */
+      if (out[t].task != (int)t) { /* not handed out (STOP), or no outcome came back (a rank died) */
+        const int stop = ens_stop_requested(s);
         memset(&out[t], 0, sizeof out[t]);
         out[t].task = (int)t;
-        out[t].status = RUN_FAILED;
+        out[t].status = stop ? ENS_NOT_RUN : RUN_FAILED;
         out[t].rank = -1;
         for (int k = 0; k < RUN_NRESULTS; k++)
           out[t].res[k] = NAN;
-        snprintf(out[t].message, sizeof out[t].message, "no outcome received for this task");
+        snprintf(out[t].message, sizeof out[t].message, "%s",
+                 stop ? "DIRECTORY/STOP stopped the hand-out of tasks" : "no outcome received for this task");
       }
       nok += out[t].status == RUN_OK;
       nran += out[t].ran;
+      nnot += out[t].status == ENS_NOT_RUN;
     }
     if (ens_write_summary(s, out, size)) {
       fprintf(stderr, "doline ensemble: summary: %s\n", doline_errmsg());
       st = 1;
     } else {
-      printf("ensemble %s: %zu tasks: %zu ok, %zu failed; %zu run now, %zu done before\n", s->name, s->ntasks, nok,
-             s->ntasks - nok, nran, s->ntasks - nran);
+      char notrun[96] = "";
+      if (nnot)
+        snprintf(notrun, sizeof notrun, ", %zu not run (%s/STOP)", nnot, s->directory);
+      printf("ensemble %s: %zu tasks: %zu ok, %zu failed%s; %zu run now, %zu done before\n", s->name, s->ntasks, nok,
+             s->ntasks - nok - nnot, notrun, nran, s->ntasks - nran - nnot);
       for (size_t t = 0; t < s->ntasks; t++)
         if (out[t].status != RUN_OK)
-          printf("  failed: %s: %s\n", s->tasks[t].dir, out[t].message);
+          printf("  %s: %s: %s\n", out[t].status == ENS_NOT_RUN ? "not run" : "failed", s->tasks[t].dir,
+                 out[t].message);
       printf("summary: %s/summary.h5, summary.csv, summary-stats.csv\n", s->directory);
       st = nok == s->ntasks ? 0 : 1;
     }

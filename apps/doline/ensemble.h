@@ -49,11 +49,14 @@ void ens_suite_destroy(ens_suite *s);
 /* The request that runs task t (the same path as `doline run` with --set). */
 void ens_task_request(const ens_task *t, run_request *rq);
 
+/* ens_outcome.status of a task not handed out because DIRECTORY/STOP appeared. */
+#define ENS_NOT_RUN (-1)
+
 /* Outcome of one task, as gathered by rank 0 (fixed size: sent as bytes between ranks of
  * the same build). */
 typedef struct ens_outcome {
   int task;              /* index, -1: none */
-  int status;            /* RUN_OK, RUN_FAILED, RUN_BAD_INPUT */
+  int status;            /* RUN_OK, RUN_FAILED, RUN_BAD_INPUT, ENS_NOT_RUN */
   int ran;               /* 1: run now, 0: found done from an earlier invocation */
   int have_results;
   double wall;           /* s */
@@ -69,6 +72,10 @@ void ens_run_task(const ens_suite *s, size_t t, int rank, ens_outcome *o);
 /* 1 when task t is done: its directory holds a run file with status "ok" whose case text is
  * the task's case text (a changed case or suite reruns it); fills o from the run file. */
 int ens_task_done(const ens_suite *s, size_t t, ens_outcome *o);
+
+/* 1 when DIRECTORY/STOP exists: the ensemble hands out no more tasks (running ones finish;
+ * the rest are reported as not run), so a long suite can be stopped cleanly and resumed. */
+int ens_stop_requested(const ens_suite *s);
 
 /* Writes DIRECTORY/summary.h5, summary.csv (one row per task) and summary-stats.csv (mean
  * and standard deviation over seeds per case and depth), each atomically. */

@@ -1,6 +1,7 @@
 /* The MPI side of doline ensemble: dynamic hand-out of tasks by rank 0 (ensemble.h).
  * Protocol: a worker sends an outcome (task -1 for its first request) with tag TAG_RESULT; rank
- * 0 answers with the next task index, or -1 to stop, with tag TAG_TASK. Outcomes travel as
+ * 0 answers with the next task index, or -1 to stop (no task left, or DIRECTORY/STOP exists),
+ * with tag TAG_TASK. Outcomes travel as
  * bytes: every rank runs the same binary on the same kind of machine. Rank 0 waits with
  * MPI_Iprobe and short sleeps rather than a blocking receive, so that it does not spin a core
  * that a worker on the same node needs. */
@@ -50,7 +51,6 @@ int ens_mpi_bcast_flag(int flag)
 void ens_mpi_master(const ens_suite *s, const size_t *pending, size_t npending, int size, ens_outcome *out,
                     void (*report)(const ens_outcome *o, void *ctx), void *ctx)
 {
-  (void)s;
   size_t next = 0;
   int stopped = 0;
   ens_outcome o;
@@ -70,7 +70,7 @@ void ens_mpi_master(const ens_suite *s, const size_t *pending, size_t npending, 
         report(&out[o.task], ctx);
     }
     int task = -1;
-    if (next < npending)
+    if (next < npending && !ens_stop_requested(s))
       task = (int)pending[next++];
     else
       stopped++;
@@ -112,7 +112,7 @@ void ens_mpi_master(const ens_suite *s, const size_t *pending, size_t npending, 
                     void (*report)(const ens_outcome *o, void *ctx), void *ctx)
 {
   (void)size;
-  for (size_t i = 0; i < npending; i++) {
+  for (size_t i = 0; i < npending && !ens_stop_requested(s); i++) {
     ens_run_task(s, pending[i], 0, &out[pending[i]]);
     if (report)
       report(&out[pending[i]], ctx);

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "ensemble.h"
 
@@ -78,6 +79,13 @@ int ens_task_done(const ens_suite *s, size_t t, ens_outcome *o)
   return done;
 }
 
+int ens_stop_requested(const ens_suite *s)
+{
+  char path[4200];
+  snprintf(path, sizeof path, "%s/STOP", s->directory);
+  return access(path, F_OK) == 0;
+}
+
 /* ---------------------------------------------------------------- summary */
 
 static double task_depth(const ens_suite *s, const ens_outcome *o)
@@ -92,7 +100,7 @@ static long long task_seed(const ens_suite *s, const ens_outcome *o)
   return k->has_seed ? k->seed : o->have_results ? o->seed : -1;
 }
 
-static const char *status_word(int st) { return st == RUN_OK ? "ok" : "failed"; }
+static const char *status_word(int st) { return st == RUN_OK ? "ok" : st == ENS_NOT_RUN ? "not run" : "failed"; }
 
 /* CSV field: quoted when it holds a comma, quote or line break. */
 static void csv_str(FILE *f, const char *v)
@@ -259,7 +267,7 @@ static int write_h5(const ens_suite *s, const ens_outcome *o, const group *g, si
     rc = doline_h5_table_create(h, "/tasks", ntc, tnames, tunits);
   if (!rc)
     rc = doline_h5_set_attr(h, "/tasks", "description",
-                            "one row per task (case x depth x seed); exit_status 0 ok, 1 run failed, 2 bad input; ran 1: run "
+                            "one row per task (case x depth x seed); exit_status 0 ok, 1 run failed, 2 bad input, -1 not run (DIRECTORY/STOP); ran 1: run "
                             "by this invocation, 0: done before; results of the BEM surface profile; strings in /task_*");
   for (size_t t = 0; t < s->ntasks && !rc; t++) {
     const ens_outcome *x = &o[t];

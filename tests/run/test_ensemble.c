@@ -10,7 +10,7 @@
  * 2. A suite with a depth that puts the cavity above the surface: that task is marked failed
  *    with its message, the others succeed; a rerun runs only the failed task; after fixing
  *    the suite the rerun runs only the fixed task; a run file left "running" (a killed run)
- *    is rerun alone.
+ *    is rerun alone; a DIRECTORY/STOP file keeps it from starting tasks.
  * 3. 6 mode-dem tasks (a small bonded box, 2 depths x 3 seeds): bitwise the single runs, and
  *    the seeds give different results (spread > 0). */
 #include "run_test.h"
@@ -259,6 +259,16 @@ static void part2(void)
   CHECK(sh("sed 's/^radius = 5 m/radius = 4 m/' '%s/cases/benchmark-cavity-bem.ini' > '%s'", src, copy) == 0);
   snprintf(text, sizeof text, "[suite]\ncases = %s\ndepths = 30 m, 35 m, 40 m\nseeds = 1\ndirectory = ensfail\n", copy);
   write_file(suite, text);
+  CHECK(ensemble(suite, "2") == 0);
+  CHECK(strstr(out_buf, "3 tasks: 3 ok, 0 failed; 3 run now, 0 done before") != NULL);
+
+  /* DIRECTORY/STOP: with tasks to do the ensemble refuses to start (status 2, nothing run);
+   * removed, it runs them. */
+  CHECK(sh("sed 's/^radius = 5 m/radius = 4.5 m/' '%s/cases/benchmark-cavity-bem.ini' > '%s'", src, copy) == 0);
+  CHECK(sh("touch '%s/STOP'", dir) == 0);
+  CHECK(ensemble(suite, "2") == 2);
+  CHECK(strstr(out_buf, "ensfail/STOP exists") != NULL && strstr(out_buf, "remove it to run the 3 tasks to do"));
+  CHECK(sh("rm '%s/STOP'", dir) == 0);
   CHECK(ensemble(suite, "2") == 0);
   CHECK(strstr(out_buf, "3 tasks: 3 ok, 0 failed; 3 run now, 0 done before") != NULL);
 
