@@ -7,8 +7,8 @@
  * round is measured (run_growth_int.h columns) and written: a row of /rounds, rounds.csv, the
  * surface displacements /profiles/rNNNN, pictures on the snapshot rounds. Stop at
  * max_removed_volume, max_rounds, rounds_after_collapse rounds after the onset (once
- * min_removed_volume is removed), or when the
- * half plane above the zone's flat side holds less than the round's area.
+ * min_removed_volume is removed), or when the half plane above the zone's flat side holds
+ * less than the round's area.
  *
  * Definitions (README "Sinkhole growth"):
  *  - surface motion of a round: largest |du - du_flank| of the surface samples within

@@ -331,8 +331,8 @@ int main(int argc, char **argv)
   CHECK(wk.subsidence > 0.05);
   CHECK(wk.sustained_last == 0);
   CHECK(isfinite(wk.td_crit) && wk.td_crit > 0);
-  /* weak with min_removed_volume one round beyond that stop: rounds_after_collapse waits for it,
-   * the run stops in the first round after the one that reached it */
+  /* weak with min_removed_volume one round beyond that stop: rounds_after_collapse waits for it;
+   * the last round is the first whose removed volume reaches it */
   outcome wm;
   double vmin = wk.removed + 1.5;
   run_case(root, "weak-min", 1e3, 0.0, vmin, 12, &wm);
