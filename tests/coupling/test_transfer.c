@@ -57,6 +57,9 @@ int main(void)
   size_t nb = cpl_transfer_band_count(t);
   printf("particles %zu, band %zu, nodes %zu, nnz %zu\n", np, nb, nn, cpl_transfer_nnz(t));
   CHECK(nb > 0 && nb < np);
+  /* A full band needs no support growth. */
+  double gmax = 0;
+  CHECK(cpl_transfer_support_growth(t, &gmax) == 0 && gmax == 1.0);
 
   /* 1. A linear displacement field u = c + A x (amplitudes ~1e-3 m) is transferred exactly;
    * round-off of the 3x3 fit over ~100 weights stays far below 1e-12 m. */
@@ -114,10 +117,6 @@ int main(void)
     if (!in[p] && (fp[2 * p] != 0 || fp[2 * p + 1] != 0)) outside_zero = 0;
   CHECK(outside_zero);
   cpl_transfer_destroy(t);
-
-  /* 4b. A full band needs no support growth. */
-  double gmax = 0;
-  CHECK(cpl_transfer_support_growth(t, &gmax) == 0 && gmax == 1.0);
 
   /* 5. A band thinner than one particle row cannot determine a linear fit: clear error. */
   prm.band_width = 0.05;
