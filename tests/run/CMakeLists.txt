@@ -98,4 +98,4 @@ target_include_directories(frame_depths PRIVATE ${PROJECT_SOURCE_DIR}/apps/dolin
 # Surface profiles of several runs on one figure (the particle-size series of issue 5 item 3):
 # a program, not a test.
 add_executable(profile_overlay profile_overlay.c)
-target_link_libraries(profile_overlay PRIVATE doline::plot doline::io)
+target_link_libraries(profile_overlay PRIVATE doline::plot doline::io m)

@@ -4,6 +4,7 @@
  * Usage: profile_overlay OUT.png TITLE LABEL=profile.csv [LABEL=profile.csv ...]
  * [--bem COLUMN_SUFFIX] (default bem2d: ux_bem2d, uy_bem2d of the last file) [--xmax M] */
 #define _POSIX_C_SOURCE 200809L
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -64,7 +65,7 @@ static int read_profile(const char *path, const char *bem, prof *p)
       v[k++] = strtod(tok, NULL);
     double *dst[5] = {p->x, p->ux, p->uy, p->bx, p->by};
     for (int c = 0; c < 5; c++)
-      dst[c][p->n] = col[c] < k ? (c ? 1e3 * v[col[c]] : v[col[c]]) : 0.0; /* mm */
+      dst[c][p->n] = col[c] < k ? (c ? 1e3 * v[col[c]] : v[col[c]]) : NAN; /* mm; a short row: a gap */
     p->n++;
   }
   fclose(f);
