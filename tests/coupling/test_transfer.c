@@ -126,9 +126,9 @@ int main(void)
   CHECK(strstr(doline_errmsg(), "interface node") != NULL);
   printf("thin band: %s\n", doline_errmsg());
 
-  /* 6. The settled surface 2.4 m below the far field's ground (the mud patch: 1.47 m, plus
-   * the sag at the walls): the top nodes of the sides have too few band particles within the
-   * automatic 3 m support; it grows there, and the fit still reproduces a linear field
+  /* 6. The settled surface 2.4 m below the far field's ground (the mud patch's mean surface is
+   * 1.47 m below; 2.4 m leaves the top nodes surely short): they have too few band particles
+   * within the automatic 3 m support; it grows there, and the fit still reproduces a linear field
    * exactly (a property of the MLS fit, whatever the support). A given 3 m support fails. */
   double *low;
   size_t nl = make_particles(-50, 50, -60, -2.4, 0.64, &low);
