@@ -635,8 +635,6 @@ static int rate_check(const setup *u, const dem_calibration *cal, char *text, si
       snprintf(l0, sizeof l0, "%g/s", tp->strain_rate);
       snprintf(l1, sizeof l1, "%g/s", tp->strain_rate * cal->rate_factor);
     }
-    doline_log_info("rate check p = %g MPa: sigma1 %.4g MPa (%s), %.4g MPa (%s): %+.1f %%, E2D %+.1f %% (nan: no elastic fit)",
-                    want / 1e6, f->sigma1 / 1e6, l0, r->sigma1 / 1e6, l1, 100 * d, 100 * de);
     /* no E2D change without both elastic fits: say which curve had none */
     char ec[64];
     if (isfinite(de))
@@ -644,6 +642,8 @@ static int rate_check(const setup *u, const dem_calibration *cal, char *text, si
     else
       snprintf(ec, sizeof ec, "no elastic fit (%s)",
                !f->elastic_ok && !r->elastic_ok ? "both" : !f->elastic_ok ? "first" : "halved");
+    doline_log_info("rate check p = %g MPa: sigma1 %.4g MPa (%s), %.4g MPa (%s): %+.1f %%, E2D %s", want / 1e6,
+                    f->sigma1 / 1e6, l0, r->sigma1 / 1e6, l1, 100 * d, ec);
     if (len < size)
       len += (size_t)snprintf(text + len, size - len, "| %g | %s | %.4f | %s | %.4f | %+.1f %% | %s |\n",
                               want / 1e6, l0, f->sigma1 / 1e6, l1, r->sigma1 / 1e6, 100 * d, ec);

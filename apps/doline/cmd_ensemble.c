@@ -147,20 +147,16 @@ int cmd_ensemble(int argc, char **argv)
       doline_progress_set_interval(pc.pg, -1, 60);
       doline_progress_set_unit(pc.pg, "task");
     }
-    if (size > 1) {
+    if (size > 1)
       ens_mpi_master(s, pending, npending, size, out, report, &pc);
-    } else {
-      for (size_t i = 0; i < npending && !ens_stop_requested(s); i++) {
-        ens_run_task(s, pending[i], 0, &out[pending[i]]);
-        report(&out[pending[i]], &pc);
-      }
-    }
+    else
+      ens_run_serial(s, pending, npending, out, report, &pc);
     doline_progress_finish(pc.pg, (long long)pc.done);
     doline_progress_destroy(pc.pg);
     size_t nok = 0, nran = 0, nnot = 0;
+    const int stop = ens_stop_requested(s);
     for (size_t t = 0; t < s->ntasks; t++) {
       if (out[t].task != (int)t) { /* not handed out (STOP), or no outcome came back (a rank died) */
-        const int stop = ens_stop_requested(s);
         memset(&out[t], 0, sizeof out[t]);
         out[t].task = (int)t;
         out[t].status = stop ? ENS_NOT_RUN : RUN_FAILED;

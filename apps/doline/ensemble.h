@@ -77,6 +77,11 @@ int ens_task_done(const ens_suite *s, size_t t, ens_outcome *o);
  * the rest are reported as not run), so a long suite can be stopped cleanly and resumed. */
 int ens_stop_requested(const ens_suite *s);
 
+/* Runs the npending tasks of `pending` one after another in this process, out[task] and
+ * report(out + task) for each, until DIRECTORY/STOP appears. */
+void ens_run_serial(const ens_suite *s, const size_t *pending, size_t npending, ens_outcome *out,
+                    void (*report)(const ens_outcome *o, void *ctx), void *ctx);
+
 /* Writes DIRECTORY/summary.h5, summary.csv (one row per task) and summary-stats.csv (mean
  * and standard deviation over seeds per case and depth), each atomically. */
 int ens_write_summary(const ens_suite *s, const ens_outcome *o, int nranks);

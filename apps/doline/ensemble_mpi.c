@@ -112,11 +112,7 @@ void ens_mpi_master(const ens_suite *s, const size_t *pending, size_t npending, 
                     void (*report)(const ens_outcome *o, void *ctx), void *ctx)
 {
   (void)size;
-  for (size_t i = 0; i < npending && !ens_stop_requested(s); i++) {
-    ens_run_task(s, pending[i], 0, &out[pending[i]]);
-    if (report)
-      report(&out[pending[i]], ctx);
-  }
+  ens_run_serial(s, pending, npending, out, report, ctx);
 }
 
 void ens_mpi_worker(const ens_suite *s, int rank)

@@ -86,6 +86,16 @@ int ens_stop_requested(const ens_suite *s)
   return access(path, F_OK) == 0;
 }
 
+void ens_run_serial(const ens_suite *s, const size_t *pending, size_t npending, ens_outcome *out,
+                    void (*report)(const ens_outcome *o, void *ctx), void *ctx)
+{
+  for (size_t i = 0; i < npending && !ens_stop_requested(s); i++) {
+    ens_run_task(s, pending[i], 0, &out[pending[i]]);
+    if (report)
+      report(&out[pending[i]], ctx);
+  }
+}
+
 /* ---------------------------------------------------------------- summary */
 
 static double task_depth(const ens_suite *s, const ens_outcome *o)
