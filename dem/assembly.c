@@ -147,6 +147,9 @@ static int check_params(const dem_sim *s, const dem_assembly_params *p)
                                        "be positive");
   if (p->settle_static != 0 && p->settle_static != 1)
     return doline_error(DOLINE_EINVAL, "dem: settle_static %d must be 0 or 1", p->settle_static);
+  if (p->settle_hook && (p->settle_hook_steps < 0 || p->settle_hook_steps % 10))
+    return doline_error(DOLINE_EINVAL, "dem: settle_hook_steps %lld must be a multiple of 10 (the "
+                        "equilibrium-check interval)", (long long)p->settle_hook_steps);
   if (p->placement != DEM_PLACE_EXPAND && p->placement != DEM_PLACE_DEPOSIT)
     return doline_error(DOLINE_EINVAL, "dem: placement %d unknown (allowed: %d expand, %d deposit)",
                         p->placement, DEM_PLACE_EXPAND, DEM_PLACE_DEPOSIT);
@@ -369,6 +372,104 @@ static int cycle_phase(dem_sim *s, double target, int64_t cap, dem_phase_report 
   return rc;
 }
 
+/* Puts the caller's materials back; returns rc, or the first error of doing so when rc is 0. */
+static int restore_materials(dem_sim *s, const dem_material *saved, int rc)
+{
+  for (int m = 0; m < s->nmat; m++) {
+    int e = dem_material_set(s, m, &saved[m]);
+    if (e && !rc)
+      rc = e;
+  }
+  return rc;
+}
+
+/* Step 3 from its settling cycles on, then step 4: the part of the generation that
+ * dem_assembly_resume continues. The sim holds the settling copies of the materials, saved[]
+ * the caller's, which are back in the sim when this returns (also on an error). rep->seconds
+ * and rep->settle (steps, seconds) hold what was spent before the call. */
+static int settle_finish(dem_sim *s, const dem_assembly_params *p, const dem_material *saved,
+                         dem_assembly_report *rep)
+{
+  const double t_start = now() - rep->seconds, t_settle = now() - rep->settle.seconds;
+  const int64_t s0 = dem_step(s) - rep->settle.steps;
+  const int64_t hs = p->settle_hook ? p->settle_hook_steps : 0;
+  int rc, restore = 1;
+  double ratio = 0.0;
+  /* in chunks of hs steps between the hook calls; the engine checks the ratio every 10 steps
+   * from the start of each call, so chunks of a multiple of 10 check on the same steps */
+  for (;;) {
+    int64_t left = p->settle_steps - (dem_step(s) - s0);
+    int64_t chunk = hs > 0 && hs < left ? hs : left;
+    rc = dem_cycle_to_equilibrium(s, p->settle_ratio, chunk > 0 ? chunk : 0, &ratio);
+    rep->settle.steps = dem_step(s) - s0;
+    rep->settle.ratio = ratio;
+    rep->settle.seconds = now() - t_settle;
+    if (rc != DOLINE_ENOCONV || chunk >= left)
+      break;
+    rep->seconds = now() - t_start;
+    if ((rc = p->settle_hook(p->settle_hook_ctx, s, rep)))
+      break;
+  }
+  if (rc == DOLINE_ENOCONV)
+    rc = doline_error(DOLINE_ENOCONV, "dem: settling: solve ratio %.3g above %.3g after %lld steps",
+                      ratio, p->settle_ratio, (long long)rep->settle.steps);
+  rep->settle.converged = rc == DOLINE_OK;
+  /* friction restored; annealing only after the bonds are installed (step 4) */
+  for (int m = 0; m < s->nmat; m++) {
+    dem_material mm = saved[m];
+    mm.anneal = 0;
+    int e = dem_material_set(s, m, &mm);
+    if (e && !rc)
+      rc = e;
+  }
+  const int settle_rc = rc;
+  rc = DOLINE_OK;
+
+  /* bulk figures of the settled assembly (also when settling hit its cap) */
+  {
+    if ((rc = surface_mean(s, p, &rep->y_surface)))
+      goto out;
+    rep->y_top = top_of(s);
+    double a2 = 0.0, mass = 0.0;
+    for (int i = 0; i < s->p.n; i++) {
+      a2 += M_PI * s->p.r[i] * s->p.r[i];
+      mass += s->p.m[i];
+    }
+    double vol = p->width * (rep->y_surface - p->y0);
+    rep->porosity = 1.0 - a2 / vol;
+    rep->bulk_density = mass / vol;
+  }
+  if (settle_rc) {
+    rc = settle_rc; /* its message is still the last one recorded */
+    goto out;
+  }
+
+  /* 4. final layers, friction restored (above), bonds, bonded equilibrium */
+  double t0 = now();
+  if ((rc = assign_all(s, p, rep->y_top)))
+    goto out;
+  if (p->bond) {
+    if ((rc = dem_bonds_install(s, p->gap, &rep->bonds)))
+      goto out;
+    /* annealing from now on: failed bonds may re-form (B5.1 step 2) */
+    restore = 0;
+    for (int m = 0; m < s->nmat; m++)
+      if ((rc = dem_material_set(s, m, &saved[m])))
+        goto out;
+  }
+  rc = cycle_phase(s, p->bonded_ratio, p->bonded_steps, &rep->bonded);
+  rep->bonded.seconds = now() - t0;
+  rep->bonds_intact = dem_bond_count(s);
+  if (p->density_scaling)
+    dem_set_density_scaling(s, 0);
+out:
+  /* the caller's materials as given (annealing too), also after an early exit */
+  if (restore)
+    rc = restore_materials(s, saved, rc);
+  rep->seconds = now() - t_start;
+  return rc;
+}
+
 int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly_report *rep)
 {
   dem_assembly_report local;
@@ -482,68 +583,31 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
     rep->predict.converged = sr.ratio_after <= p->settle_ratio;
     rep->predict.seconds = now() - tp;
   }
-  rc = cycle_phase(s, p->settle_ratio, p->settle_steps, &rep->settle);
-  rep->settle.seconds = now() - t0 - rep->predict.seconds;
-  /* friction restored; annealing only after the bonds are installed (step 4) */
-  for (int m = 0; m < s->nmat; m++) {
-    dem_material mm = saved[m];
-    mm.anneal = 0;
-    int e = dem_material_set(s, m, &mm);
-    if (e && !rc)
-      rc = e;
-  }
-  const int settle_rc = rc;
-  rc = DOLINE_OK;
-
-  /* bulk figures of the settled assembly (also when settling hit its cap) */
-  {
-    if ((rc = surface_mean(s, p, &rep->y_surface)))
-      goto out;
-    rep->y_top = top_of(s);
-    double a2 = 0.0, mass = 0.0;
-    for (int i = 0; i < s->p.n; i++) {
-      a2 += M_PI * s->p.r[i] * s->p.r[i];
-      mass += s->p.m[i];
-    }
-    double vol = p->width * (rep->y_surface - p->y0);
-    rep->porosity = 1.0 - a2 / vol;
-    rep->bulk_density = mass / vol;
-  }
-  if (settle_rc) {
-    rc = settle_rc; /* its message is still the last one recorded */
-    goto out;
-  }
-
-  /* 4. final layers, friction restored (above), bonds, bonded equilibrium */
-  t0 = now();
-  if ((rc = assign_all(s, p, rep->y_top)))
-    goto out;
-  if (p->bond) {
-    if ((rc = dem_bonds_install(s, p->gap, &rep->bonds)))
-      goto out;
-    /* annealing from now on: failed bonds may re-form (B5.1 step 2) */
-    restore = 0;
-    for (int m = 0; m < s->nmat; m++)
-      if ((rc = dem_material_set(s, m, &saved[m])))
-        goto out;
-    rc = cycle_phase(s, p->bonded_ratio, p->bonded_steps, &rep->bonded);
-  } else {
-    rc = cycle_phase(s, p->bonded_ratio, p->bonded_steps, &rep->bonded);
-  }
-  rep->bonded.seconds = now() - t0;
-  rep->bonds_intact = dem_bond_count(s);
-  if (p->density_scaling)
-    dem_set_density_scaling(s, 0);
+  rep->settle.seconds = now() - t0 - rep->predict.seconds; /* the setting up of step 3 */
+  rep->seconds = now() - t_start;
+  restore = 0; /* settle_finish restores the materials whatever happens */
+  rc = settle_finish(s, p, saved, rep);
 out:
   /* the caller's materials as given (annealing too), also after an early exit */
   if (restore)
-    for (int m = 0; m < s->nmat; m++) {
-      int e = dem_material_set(s, m, &saved[m]);
-      if (e && !rc)
-        rc = e;
-    }
+    rc = restore_materials(s, saved, rc);
   rep->seconds = now() - t_start;
   gsl_rng_free(rng);
   free(r), free(x), free(y), free(saved);
   return rc;
+}
+
+int dem_assembly_resume(dem_sim *s, const dem_assembly_params *p, const dem_material *mats, int nmat,
+                        dem_assembly_report *rep)
+{
+  if (!s || !p || !mats || !rep)
+    return doline_error(DOLINE_EINVAL, "dem: dem_assembly_resume needs a sim, parameters, materials and a report");
+  if (nmat != s->nmat)
+    return doline_error(DOLINE_EINVAL, "dem: resuming a generation: %d materials given, the sim has %d", nmat,
+                        s->nmat);
+  if (s->p.n != rep->particles || rep->settle.steps < 0 || rep->settle.steps > p->settle_steps)
+    return doline_error(DOLINE_EINVAL, "dem: resuming a generation: the sim holds %d particles, the report %d "
+                        "after %lld settling steps (cap %lld): not the state a settle hook saw",
+                        s->p.n, rep->particles, (long long)rep->settle.steps, (long long)p->settle_steps);
+  return settle_finish(s, p, mats, rep);
 }

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "ensemble.h"
+#include "run_model.h"
 
 static void outcome_from_report(const run_report *rep, int rank, size_t t, ens_outcome *o)
 {
@@ -26,16 +27,47 @@ static void outcome_from_report(const run_report *rep, int rank, size_t t, ens_o
   snprintf(o->message, sizeof o->message, "%s", rep->status == RUN_OK ? "" : rep->message);
 }
 
+/* 1 when the task's directory holds a checkpoint of the task's own case (the effective text,
+ * seed and depth included): a run killed before it finished (a session's end, a lost node),
+ * which the task continues from (doline run --resume: bit for bit the uninterrupted run)
+ * instead of starting again. *what gets "stage S, round N". */
+static int resumable(const ens_task *k, const run_request *rq, char *what, size_t nwhat)
+{
+  char *want = NULL, *path = NULL, *text = NULL;
+  run_checkpoint ck;
+  memset(&ck, 0, sizeof ck);
+  int ok = run_case_text(rq, &want, NULL) == DOLINE_OK && run_checkpoint_read(k->dir, &ck) == DOLINE_OK &&
+           run_model_blob_case(ck.model, ck.model_size, &path, &text) == DOLINE_OK && !strcmp(text, want);
+  if (ok)
+    snprintf(what, nwhat, "stage %s, round %lld", ck.stage, ck.round);
+  run_checkpoint_free(&ck);
+  free(want), free(path), free(text);
+  doline_error_clear();
+  return ok;
+}
+
 void ens_run_task(const ens_suite *s, size_t t, int rank, ens_outcome *o)
 {
   run_request rq;
   ens_task_request(&s->tasks[t], &rq);
+  char what[96] = "";
+  int resume = resumable(&s->tasks[t], &rq, what, sizeof what);
+  if (resume)
+    doline_log_info("task %zu (%s): continuing from its checkpoint (%s)", t, s->tasks[t].dir, what);
   /* The task's log lines go to its run.log only; the ensemble reports one line per task. */
   FILE *devnull = fopen("/dev/null", "w");
   if (devnull)
     doline_log_set_stream(devnull);
   run_report rep;
-  run_execute(&rq, &rep);
+  if (resume) {
+    run_request rr = rq;
+    rr.resume_dir = s->tasks[t].dir;
+    run_execute(&rr, &rep);
+  }
+  /* a checkpoint that cannot be resumed after all (bad input: unreadable, another build's
+   * stage) is no reason to fail the task: it runs from the start */
+  if (!resume || rep.status == RUN_BAD_INPUT)
+    run_execute(&rq, &rep);
   doline_log_set_stream(NULL);
   if (devnull)
     fclose(devnull);

@@ -299,7 +299,11 @@ int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quie
     doline_progress_set_mode(pg, DOLINE_PROGRESS_QUIET);
   run_model m;
   int rc;
-  if (ck) {
+  if (ck && !strcmp(ck->stage, "settling")) {
+    /* killed while its box settled: the generation goes on, then the run as a new one */
+    rc = run_model_resume_settling(s, &m, ck, dir, pg);
+    ck = NULL;
+  } else if (ck) {
     rc = run_model_restore(s, &m, ck);
     if (!rc)
       doline_log_info("restored the DEM box of %s: %d particles, %d bonds, stage %s, round %lld", ck->path,
@@ -314,7 +318,7 @@ int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quie
     if (!rc)
       rc = doline_h5_set_attr(h5, "/", "assembly_from", from->path);
   } else {
-    rc = run_model_build(s, &m, pg);
+    rc = run_model_build(s, &m, dir, pg);
   }
   if (!rc)
     rc = write_assembly(h5, &m);
@@ -331,7 +335,8 @@ int run_dem_execute(const run_setup *s, doline_h5 *h5, const char *dir, int quie
     /* a growth checkpoint continues its rounds; the assembly one starts the void afresh */
     run_checkpoint *gck = ck && !strcmp(ck->stage, "growth") ? ck : NULL;
     if (ck && !gck && strcmp(ck->stage, "assembly"))
-      rc = doline_error(DOLINE_EUNSUP, "%s: stage '%s' is not one this build resumes (allowed: assembly, growth)",
+      rc = doline_error(DOLINE_EUNSUP,
+                        "%s: stage '%s' is not one this build resumes (allowed: settling, assembly, growth)",
                         ck->path, ck->stage);
     else if (!strcmp(s->method, "growth"))
       rc = run_growth_execute(&m, h5, dir, pg, gck, res);

@@ -132,8 +132,14 @@ struct run_model {
   void (*detach)(run_model *m);  /* frees ctx (may be NULL) */
 };
 
-/* Creates the sim, adds the materials and generates the DEM box (s->ap). rep in m->assembly. */
-int run_model_build(const run_setup *s, run_model *m, doline_progress *pg);
+/* Creates the sim, adds the materials and generates the DEM box (s->ap). rep in m->assembly.
+ * dir not NULL (and checkpoint_rounds > 0): checkpoints of stage "settling" into dir every
+ * [output] checkpoint_interval (600 s when 0) of wall time while the box settles. */
+int run_model_build(const run_setup *s, run_model *m, const char *dir, doline_progress *pg);
+/* Continues the generation from a checkpoint of stage "settling" (run_model_restore, then
+ * dem_assembly_resume with the case's materials): m as run_model_build leaves it, bit for bit. */
+int run_model_resume_settling(const run_setup *s, run_model *m, run_checkpoint *ck, const char *dir,
+                              doline_progress *pg);
 /* Detaches and destroys the sim. */
 void run_model_free(run_model *m);
 

@@ -329,7 +329,101 @@ int run_setup_read(const doline_case *c, run_setup *s)
   return DOLINE_OK;
 }
 
-int run_model_build(const run_setup *s, run_model *m, doline_progress *pg)
+/* Settling checkpoints (stage "settling"): the settle hook writes the sim in its settling
+ * state and the report so far, once per RUN_SETTLE_CHECKPOINT_S of wall time or [output]
+ * checkpoint_interval if set; run_model_resume_settling continues from it. */
+#define RUN_SETTLE_CHECKPOINT_S 600.0
+#define RUN_SETTLE_HOOK_STEPS 1000
+
+typedef struct settle_ck {
+  run_model *m;
+  const char *dir;
+  double last, interval;
+} settle_ck;
+
+static int settle_hook(void *ctx, const dem_sim *sim, const dem_assembly_report *rep)
+{
+  settle_ck *k = ctx;
+  double now = run_now();
+  if (now - k->last < k->interval)
+    return DOLINE_OK;
+  (void)sim; /* it is k->m->sim */
+  k->m->assembly = *rep;
+  void *blob = NULL;
+  size_t n = 0;
+  int rc = run_model_pack(k->m, &blob, &n);
+  if (!rc)
+    rc = run_checkpoint_write(k->dir, "settling", 0, k->m->sim, blob, n, NULL, 0);
+  free(blob);
+  if (rc)
+    return doline_error_prefix(rc, "the settling checkpoint: ");
+  doline_log_info("checkpoint %s/%s (stage settling, %lld steps, ratio %.3g) in %.2f s", k->dir, RUN_CHECKPOINT,
+                  (long long)rep->settle.steps, rep->settle.ratio, run_now() - now);
+  k->last = run_now();
+  return DOLINE_OK;
+}
+
+/* The generation's parameters with the settle hook set when dir takes checkpoints. */
+static dem_assembly_params with_hook(const run_setup *s, settle_ck *k, run_model *m, const char *dir)
+{
+  dem_assembly_params ap = s->ap;
+  if (dir && s->checkpoint_rounds > 0) {
+    double iv = 0.0;
+    doline_case_get_double(s->c, "output", "checkpoint_interval", &iv);
+    k->m = m;
+    k->dir = dir;
+    k->last = run_now();
+    k->interval = iv > 0.0 ? iv : RUN_SETTLE_CHECKPOINT_S;
+    ap.settle_hook = settle_hook;
+    ap.settle_hook_ctx = k;
+    ap.settle_hook_steps = RUN_SETTLE_HOOK_STEPS;
+  }
+  return ap;
+}
+
+static void log_assembly(const dem_assembly_report *r)
+{
+  doline_log_info("assembly: %d particles, %d bonds; relax %lld steps %.1f s, settle %lld steps %.1f s (ratio %.3g), bonded %lld steps %.1f s (ratio %.3g); porosity %.4f, bulk density %.1f kg/m^3, surface at y = %.4f m; %.1f s",
+                  r->particles, r->bonds, (long long)r->relax.steps, r->relax.seconds, (long long)r->settle.steps,
+                  r->settle.seconds, r->settle.ratio, (long long)r->bonded.steps, r->bonded.seconds, r->bonded.ratio,
+                  r->porosity, r->bulk_density, r->y_surface, r->seconds);
+}
+
+static void set_extent(const run_setup *s, run_model *m)
+{
+  m->y_surface = m->assembly.y_surface;
+  double half = s->hybrid ? 0.5 * s->width : 0.5 * s->ap.width;
+  m->x_min = -half;
+  m->x_max = half;
+}
+
+int run_model_resume_settling(const run_setup *s, run_model *m, run_checkpoint *ck, const char *dir,
+                              doline_progress *pg)
+{
+  int rc = run_model_restore(s, m, ck);
+  if (rc)
+    return rc;
+  doline_progress_field(pg, "stage", "assembly");
+  doline_log_info("continuing the settling of %s: %d particles, %lld steps done (ratio %.3g), %.1f s spent",
+                  ck->path, dem_particle_count(m->sim), (long long)m->assembly.settle.steps,
+                  m->assembly.settle.ratio, m->assembly.seconds);
+  dem_material *mats = malloc(sizeof *mats * (size_t)(s->nmat > 0 ? s->nmat : 1));
+  if (!mats)
+    return doline_error(DOLINE_ENOMEM, "out of memory");
+  for (int k = 0; k < s->nmat; k++)
+    mats[k] = s->mat[k].mat;
+  settle_ck k;
+  dem_assembly_params ap = with_hook(s, &k, m, dir);
+  rc = dem_assembly_resume(m->sim, &ap, mats, s->nmat, &m->assembly);
+  free(mats);
+  log_assembly(&m->assembly);
+  if (rc)
+    return doline_error_prefix(rc, "generating the assembly: ");
+  set_extent(s, m);
+  return DOLINE_OK;
+}
+
+int run_model_build(const run_setup *s, run_model *m, const char *dir, doline_progress *pg)
 {
   memset(m, 0, sizeof *m);
   m->s = s;
@@ -350,20 +444,15 @@ int run_model_build(const run_setup *s, run_model *m, doline_progress *pg)
   doline_log_info("generating the DEM box %g m x %g m at (%g, %g) m: radii %g-%g m, porosity %g, seed %lu, placement %s",
                   s->ap.width, s->ap.height, s->ap.x0, s->ap.y0, s->ap.rmin, s->ap.rmax, s->ap.porosity, s->ap.seed,
                   s->ap.placement == DEM_PLACE_DEPOSIT ? "deposit" : "expand");
-  rc = dem_assembly_generate(m->sim, &s->ap, &m->assembly);
-  const dem_assembly_report *r = &m->assembly;
-  doline_log_info("assembly: %d particles, %d bonds; relax %lld steps %.1f s, settle %lld steps %.1f s (ratio %.3g), bonded %lld steps %.1f s (ratio %.3g); porosity %.4f, bulk density %.1f kg/m^3, surface at y = %.4f m; %.1f s",
-                  r->particles, r->bonds, (long long)r->relax.steps, r->relax.seconds, (long long)r->settle.steps,
-                  r->settle.seconds, r->settle.ratio, (long long)r->bonded.steps, r->bonded.seconds, r->bonded.ratio,
-                  r->porosity, r->bulk_density, r->y_surface, r->seconds);
+  settle_ck k;
+  dem_assembly_params ap = with_hook(s, &k, m, dir);
+  rc = dem_assembly_generate(m->sim, &ap, &m->assembly);
+  log_assembly(&m->assembly);
   if (rc) {
     doline_error_prefix(rc, "generating the assembly: ");
     return rc; /* the sim is kept for inspection; run_model_free frees it */
   }
-  m->y_surface = r->y_surface;
-  double half = s->hybrid ? 0.5 * s->width : 0.5 * s->ap.width;
-  m->x_min = -half;
-  m->x_max = half;
+  set_extent(s, m);
   return DOLINE_OK;
 }
 

@@ -36,6 +36,8 @@
 extern "C" {
 #endif
 
+struct dem_assembly_report;
+
 /* A horizontal layer: particles whose centre depth d (below a reference height, see
  * dem_layers_assign) satisfies top <= d < bottom get the material. */
 typedef struct dem_layer {
@@ -106,6 +108,15 @@ typedef struct dem_assembly_params {
                            * report: predict. Default 0. Measured: no fewer settling
                            * steps (the Coulomb caps after the step leave ratio 0.1-0.3;
                            * persisting through them ends in DOLINE_ESINGULAR) */
+  /* Settling checkpoints (optional; a 400 m box settles for over an hour): every
+   * settle_hook_steps steps of the settling (a multiple of 10, the engine's equilibrium-check
+   * interval, so the checks fall on the same steps as without the hook) settle_hook(ctx, sim,
+   * rep) is called with the sim in its settling state and the report filled so far
+   * (settle.steps: steps done); a nonzero return ends the generation with that code (the
+   * materials restored). dem_assembly_resume continues from a copy of that state. */
+  int (*settle_hook)(void *ctx, const dem_sim *sim, const struct dem_assembly_report *rep);
+  void *settle_hook_ctx;
+  int64_t settle_hook_steps; /* 0 (default): no calls */
 } dem_assembly_params;
 
 enum { DEM_PLACE_EXPAND = 0, DEM_PLACE_DEPOSIT = 1 };
@@ -150,6 +161,16 @@ typedef struct dem_assembly_report {
 /* Generates the assembly into sim, which must already hold the materials (indices in params)
  * and no particles. The sim's gap, gravity and damping are set from params. */
 int dem_assembly_generate(dem_sim *sim, const dem_assembly_params *p, dem_assembly_report *rep);
+
+/* Continues a generation whose settling was interrupted after a settle_hook call: sim is the
+ * state the hook saw (e.g. through dem_snapshot_write_mem / dem_snapshot_read_mem), rep the
+ * report it was given (updated here to the end), p the same parameters, and mats[0..nmat-1]
+ * the materials as the caller added them before dem_assembly_generate (the sim holds the
+ * settling copies: friction settle_friction, no annealing). The settling goes on from its step
+ * count, then step 4; the result is bit for bit that of the uninterrupted generation on the
+ * same build and thread count. */
+int dem_assembly_resume(dem_sim *sim, const dem_assembly_params *p, const dem_material *mats, int nmat,
+                        dem_assembly_report *rep);
 
 /* ---- zones ---- */
 

@@ -9,7 +9,8 @@
  * good checkpoint stays. Subrosion growth in mode dem and in mode hybrid, killed after the
  * checkpoint of round 2 and resumed, gives the uninterrupted run's rounds and profiles (hybrid:
  * the checkpoint carries the coupling's state; its /hybrid record is the same too). Finally
- * --resume of a directory without a usable checkpoint is a clean bad-input error.
+ * --resume of a directory without a usable checkpoint is a clean bad-input error. And a run
+ * killed while its box settles (stage settling) resumes the settling and ends as the whole run.
  * usage: test_run_resume DOLINE WORKDIR */
 #define _POSIX_C_SOURCE 200809L
 #include <signal.h>
@@ -91,8 +92,8 @@ static void kill_when_logged(pid_t pid, const char *runlog, const char *needle, 
   }
 }
 
-/* doline run --quiet --output ROOT [--set ...] CASE */
-static pid_t start_run(const char *root, const char *log)
+/* doline run --quiet --output ROOT [--set ...] [--set EXTRA] CASE */
+static pid_t start_run(const char *root, const char *log, const char *extra)
 {
   const char *args[32];
   int n = 0;
@@ -104,6 +105,10 @@ static pid_t start_run(const char *root, const char *log)
   for (size_t k = 0; k < NSETS; k++) {
     args[n++] = "--set";
     args[n++] = sets[k];
+  }
+  if (extra) {
+    args[n++] = "--set";
+    args[n++] = extra;
   }
   args[n++] = casefile;
   args[n] = NULL;
@@ -276,6 +281,122 @@ static void growth_resume(const char *work, const char *src, int hybrid)
   free(gf);
 }
 
+/* The last '.' before the '=' of a "section.key=value" setting (the value may hold dots). */
+static const char *key_dot(const char *set)
+{
+  const char *eq = strchr(set, '='), *dot = NULL;
+  for (const char *c = set; c < eq; c++)
+    if (*c == '.')
+      dot = c;
+  return dot;
+}
+
+/* 1 when set ("section.key=value") names key `line` starts with, in section sec. */
+static int set_matches(const char *set, const char *sec, const char *line)
+{
+  const char *dot = key_dot(set), *eq = strchr(set, '=');
+  size_t slen = (size_t)(dot - set), klen = (size_t)(eq - dot - 1);
+  return slen == strlen(sec) && !strncmp(set, sec, slen) && !strncmp(line, dot + 1, klen) &&
+         (line[klen] == ' ' || line[klen] == '=');
+}
+
+/* Text of an INI file with "section.key=value" settings applied: an existing key's line is
+ * replaced, a missing key goes right after its section's header (the section must exist). */
+static char *ini_with(const char *text, const char *const *set, size_t nset)
+{
+  size_t cap = strlen(text) + 256 * (nset + 1), n = 0;
+  char *out = malloc(cap), *present = calloc(nset, 1);
+  if (!out || !present) {
+    free(out), free(present);
+    return NULL;
+  }
+  for (int pass = 0; pass < 2; pass++) {
+    char sec[128] = "";
+    for (const char *l = text; *l;) {
+      const char *e = strchr(l, '\n');
+      size_t len = e ? (size_t)(e - l) : strlen(l);
+      char line[1024];
+      snprintf(line, sizeof line, "%.*s", (int)(len < sizeof line - 1 ? len : sizeof line - 1), l);
+      l = e ? e + 1 : l + len;
+      const char *close = line[0] == '[' ? strchr(line, ']') : NULL;
+      if (close)
+        snprintf(sec, sizeof sec, "%.*s", (int)(close - line - 1), line + 1);
+      int hit = -1;
+      for (size_t k = 0; k < nset && !close && line[0] != ';'; k++)
+        if (set_matches(set[k], sec, line))
+          hit = (int)k;
+      if (pass == 0) {
+        if (hit >= 0)
+          present[hit] = 1;
+        continue;
+      }
+      if (hit >= 0) {
+        const char *dot = key_dot(set[hit]), *eq = strchr(set[hit], '=');
+        n += (size_t)snprintf(out + n, cap - n, "%.*s = %s\n", (int)(eq - dot - 1), dot + 1, eq + 1);
+      } else {
+        n += (size_t)snprintf(out + n, cap - n, "%s\n", line);
+      }
+      for (size_t k = 0; close && k < nset; k++) {
+        const char *dot = key_dot(set[k]), *eq = strchr(set[k], '=');
+        if (!present[k] && (size_t)(dot - set[k]) == strlen(sec) && !strncmp(set[k], sec, strlen(sec)))
+          n += (size_t)snprintf(out + n, cap - n, "%.*s = %s\n", (int)(eq - dot - 1), dot + 1, eq + 1);
+      }
+    }
+  }
+  free(present);
+  return out;
+}
+
+/* 8. doline ensemble, killed while a task ran (after that task's checkpoint of round 2), and
+ * run again: the task continues from its checkpoint and ends as the single uninterrupted run
+ * of the same case (growth_resume's mode-dem run, whole_h5). */
+static void ensemble_resume(const char *work, const char *src, const char *whole_h5)
+{
+  char qpath[1100], cpath[2200], spath[2200], tdir[2300], th5[2400], runlog[2400], log[2300];
+  snprintf(qpath, sizeof qpath, "%s/cases/quickstart.ini", src ? src : ".");
+  snprintf(cpath, sizeof cpath, "%s/ens-resume.ini", work);
+  snprintf(spath, sizeof spath, "%s/ens-resume-suite.ini", work);
+  /* growth_resume's case in mode dem as a file (a suite takes no --set) */
+  static const char *const cs[] = {
+    "case.name=growth-resume", "case.mode=dem", "domain.width=30m", "domain.height=22m",
+    "layer.all.bottom=22m", "material.b1.radius_min=0.5m", "material.b1.radius_max=0.8m", "void.depth=12m",
+    "void.area0=4m^2", "void.max_rounds=6", "output.checkpoint_rounds=1", "output.pictures=false",
+    "output.snapshot_rounds=2"};
+  char *q = slurp(qpath), *text = q ? ini_with(q, cs, sizeof cs / sizeof cs[0]) : NULL;
+  CHECK(text != NULL);
+  FILE *f = fopen(cpath, "w");
+  if (f && text)
+    fputs(text, f);
+  if (f)
+    fclose(f);
+  free(q), free(text);
+  f = fopen(spath, "w");
+  if (f) {
+    fprintf(f, "[suite]\nname = ens-resume\ncases = %s\nseeds = 1\ndirectory = ens-resume-out\n", cpath);
+    fclose(f);
+  }
+  snprintf(tdir, sizeof tdir, "%s/ens-resume-out/ens-resume-s1", work); /* the case file's name */
+  snprintf(th5, sizeof th5, "%s/run.h5", tdir);
+  snprintf(runlog, sizeof runlog, "%s/run.log", tdir);
+  const char *args[] = {doline, "ensemble", spath, NULL};
+  snprintf(log, sizeof log, "%s/ens-resume-0.out", work);
+  pid_t pid = spawn(args, log);
+  kill_when_logged(pid, runlog, "checkpoint after round 2 ", NULL, 600);
+  snprintf(log, sizeof log, "%s/ens-resume-1.out", work);
+  CHECK(wait_status(spawn(args, log)) == 0);
+  char *out = slurp(log);
+  CHECK(out && strstr(out, "continuing from its checkpoint (stage growth, round "));
+  size_t nrows = 0;
+  CHECK(same_table(whole_h5, th5, "/rounds", "wall", &nrows) && nrows == 6);
+  CHECK(same_table(whole_h5, th5, "/results", NULL, NULL));
+  CHECK(same_table(whole_h5, th5, "/stages", NULL, NULL));
+  char *rf = h5_attr(th5, "resumed_from"), *st = h5_attr(th5, "status");
+  CHECK(rf && strstr(rf, "stage growth") && st && !strcmp(st, "ok"));
+  printf("ensemble killed in its task and run again: the task resumed from %s; /rounds, /results, /stages = the "
+         "single uninterrupted run bitwise\n", rf ? rf : "?");
+  free(rf), free(st), free(out);
+}
+
 int main(int argc, char **argv)
 {
   if (argc < 3) {
@@ -301,7 +422,7 @@ int main(int argc, char **argv)
   /* 1. the uninterrupted run */
   double t0 = now();
   snprintf(log, sizeof log, "%s/whole.out", work);
-  int st = wait_status(start_run(ra, log));
+  int st = wait_status(start_run(ra, log, NULL));
   CHECK(st == 0);
   double t_whole = now() - t0;
   printf("uninterrupted run: exit %d in %.1f s\n", st, t_whole);
@@ -309,7 +430,7 @@ int main(int argc, char **argv)
   /* 2. the same run, killed once its checkpoint exists and the void stage has begun */
   snprintf(log, sizeof log, "%s/killed.out", work);
   t0 = now();
-  pid_t pid = start_run(rb, log);
+  pid_t pid = start_run(rb, log, NULL);
   char runlog[2200];
   snprintf(runlog, sizeof runlog, "%s/run.log", db);
   /* once the checkpoint exists and the log says the bulk properties are measured (log lines
@@ -402,10 +523,42 @@ int main(int argc, char **argv)
   CHECK(doline_ckpt_read(ck, &f) == DOLINE_OK);
   doline_ckpt_destroy(f);
 
+  /* 7. killed while its box settles (a checkpoint of stage settling every 1000 steps) and
+   * resumed: the generation goes on where it was, and the run ends as the uninterrupted one */
+  {
+    char rc_[2048], dc[2100], ckc[2200], rcf[2200];
+    snprintf(rc_, sizeof rc_, "%s/killed-settling", work);
+    snprintf(dc, sizeof dc, "%s/" NAME, rc_);
+    snprintf(ckc, sizeof ckc, "%s/checkpoint.ck", dc);
+    snprintf(rcf, sizeof rcf, "%s/run.h5", dc);
+    snprintf(log, sizeof log, "%s/killed-settling.out", work);
+    pid = start_run(rc_, log, "output.checkpoint_interval=1e-6s");
+    snprintf(runlog, sizeof runlog, "%s/run.log", dc);
+    kill_when_logged(pid, runlog, "(stage settling, 2000 steps", ckc, 3 * t_whole + 60);
+    snprintf(log, sizeof log, "%s/resumed-settling.out", work);
+    CHECK(resume(dc, log) == 0);
+    size_t np2 = 0;
+    CHECK(same_table(raf, rcf, "/results", NULL, NULL));
+    CHECK(same_table(raf, rcf, "/profile", NULL, &np2) && np2 == nprof);
+    CHECK(same_table(raf, rcf, "/assembly", "seconds", NULL));
+    char *rs = h5_attr(rcf, "resumed_from");
+    CHECK(rs && strstr(rs, "stage settling"));
+    snprintf(pa, sizeof pa, "%s/run.log", dc);
+    lg = slurp_n(pa, &na);
+    CHECK(lg && strstr(lg, "continuing the settling of ") && strstr(lg, "(stage assembly)"));
+    printf("killed in its settling, resumed from %s: /results, /profile, /assembly (but its wall time) bitwise\n",
+           rs ? rs : "?");
+    free(rs);
+    free(lg);
+  }
+
   /* 6. subrosion growth, killed after its checkpoint of round 2 and resumed: mode dem, then
    * mode hybrid (whose checkpoint carries the coupling's state) */
   growth_resume(work, src, 0);
   growth_resume(work, src, 1);
+  char whole_h5[2200];
+  snprintf(whole_h5, sizeof whole_h5, "%s/growth-dem-whole/growth-resume/run.h5", work);
+  ensemble_resume(work, src, whole_h5);
 
   /* 5. nothing to resume */
   snprintf(pa, sizeof pa, "%s/empty", work);
