@@ -21,7 +21,8 @@ struct doline_progress {
   double plain_interval;  /* s between plain lines */
   double (*now)(void *);
   void *now_ctx;
-  double t0;              /* creation time, s */
+  double t0;              /* creation time (or the origin's), s */
+  long long step0;        /* the step at t0: the rate counts from it */
   double last;            /* time of the last line written, s (-1: none yet) */
   int line_open;          /* a terminal line without newline is showing */
   long long step;         /* the last step reported (update or finish) */
@@ -123,6 +124,14 @@ void doline_progress_set_clock(doline_progress *p, double (*now)(void *ctx), voi
   p->last = -1.0;
 }
 
+void doline_progress_set_origin(doline_progress *p, long long step0)
+{
+  if (!p)
+    return;
+  p->t0 = p->now(p->now_ctx);
+  p->step0 = step0 > 0 ? step0 : 0;
+}
+
 void doline_progress_set_total(doline_progress *p, long long total)
 {
   if (p)
@@ -184,7 +193,7 @@ int doline_progress_format(const doline_progress *p, long long step, double elap
     APPEND("  %lld/%lld  %5.1f%%", step, p->total, 100.0 * (double)step / (double)p->total);
   else
     APPEND("  %lld", step);
-  double rate = elapsed > 0 ? (double)step / elapsed : 0.0;
+  double rate = elapsed > 0 && step > p->step0 ? (double)(step - p->step0) / elapsed : 0.0;
   if (rate > 0)
     APPEND("  %.3g %s/s", rate, p->unit);
   char d[32];

@@ -981,6 +981,7 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
     rc = doline_error(DOLINE_ENOMEM, "growth: cannot allocate a row");
     goto out;
   }
+  doline_progress_set_origin(pg, st->round); /* the rate of the rounds, not of the generation */
   for (;;) {
     int i = st->round + 1;
     if (s->max_removed_volume > 0 && st->removed >= s->max_removed_volume) {

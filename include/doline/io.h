@@ -99,6 +99,9 @@ void doline_progress_set_stream(doline_progress *p, FILE *stream);
 void doline_progress_set_interval(doline_progress *p, double tty_seconds, double plain_seconds);
 void doline_progress_set_clock(doline_progress *p, double (*now)(void *ctx), void *ctx);
 void doline_progress_set_total(doline_progress *p, long long total);
+/* Restarts the clock at step step0: rate, ETA and "took" count from now and that step (the
+ * rounds of a run after its generation, or after a resume at round step0). */
+void doline_progress_set_origin(doline_progress *p, long long step0);
 /* What a step counts, shown in the rate ("round" gives "0.5 round/s"); NULL or "" restores
  * "step"; at most 15 characters are kept. */
 void doline_progress_set_unit(doline_progress *p, const char *unit);

@@ -85,6 +85,14 @@ int main(void)
   doline_progress_set_unit(p, "");
   doline_progress_format(p, 2, 100.0, line, sizeof line);
   CHECK(strstr(line, "0.02 step/s") != NULL);
+  /* an origin at step 6 (a run resumed at round 6, or the rounds after a long generation):
+   * 2 more rounds in 100 s since it, 6 left -> 0.02 step/s, ETA 300 s */
+  doline_progress_set_origin(p, 6);
+  doline_progress_format(p, 8, 100.0, line, sizeof line);
+  CHECK(strstr(line, "settle  8/14   57.1%  0.02 step/s  ETA 0:05:00") == line);
+  doline_progress_format(p, 6, 100.0, line, sizeof line); /* none since: no rate, no ETA guess */
+  CHECK(strstr(line, "step/s") == NULL && strstr(line, "ETA") != NULL);
+  doline_progress_set_origin(p, 0);
   doline_progress_set_total(p, 1000);
 
   /* Terminal mode: at most one redraw per 0.2 s. */
