@@ -124,8 +124,15 @@ int cmd_ensemble(int argc, char **argv)
     st = 2;
   }
   if (list && !st) {
-    for (size_t t = 0; t < s->ntasks; t++)
-      printf("%zu %s %s\n", t, s->tasks[t].dir, out[t].task == (int)t ? "done" : "to do");
+    for (size_t t = 0; t < s->ntasks; t++) {
+      char what[96] = "";
+      if (out[t].task == (int)t)
+        printf("%zu %s done\n", t, s->tasks[t].dir);
+      else if (ens_task_resumable(s, t, what, sizeof what))
+        printf("%zu %s to do, from its checkpoint (%s)\n", t, s->tasks[t].dir, what);
+      else
+        printf("%zu %s to do\n", t, s->tasks[t].dir);
+    }
     printf("%zu tasks, %zu to do\n", s->ntasks, npending);
     free(out);
     free(pending);

@@ -72,6 +72,9 @@ void ens_run_task(const ens_suite *s, size_t t, int rank, ens_outcome *o);
 /* 1 when task t is done: its directory holds a run file with status "ok" whose case text is
  * the task's case text (a changed case or suite reruns it); fills o from the run file. */
 int ens_task_done(const ens_suite *s, size_t t, ens_outcome *o);
+/* 1 when task t is not done but its directory holds a checkpoint of its own case, from which
+ * ens_run_task continues it; what gets "stage S, round N". */
+int ens_task_resumable(const ens_suite *s, size_t t, char *what, size_t nwhat);
 
 /* 1 when DIRECTORY/STOP exists: the ensemble hands out no more tasks (running ones finish;
  * the rest are reported as not run), so a long suite can be stopped cleanly and resumed. */

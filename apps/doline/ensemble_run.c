@@ -31,7 +31,7 @@ static void outcome_from_report(const run_report *rep, int rank, size_t t, ens_o
  * seed and depth included): a run killed before it finished (a session's end, a lost node),
  * which the task continues from (doline run --resume: bit for bit the uninterrupted run)
  * instead of starting again. *what gets "stage S, round N". */
-static int resumable(const ens_task *k, const run_request *rq, char *what, size_t nwhat)
+static int resumable_req(const ens_task *k, const run_request *rq, char *what, size_t nwhat)
 {
   char *want = NULL, *path = NULL, *text = NULL;
   run_checkpoint ck;
@@ -46,12 +46,19 @@ static int resumable(const ens_task *k, const run_request *rq, char *what, size_
   return ok;
 }
 
+int ens_task_resumable(const ens_suite *s, size_t t, char *what, size_t nwhat)
+{
+  run_request rq;
+  ens_task_request(&s->tasks[t], &rq);
+  return resumable_req(&s->tasks[t], &rq, what, nwhat);
+}
+
 void ens_run_task(const ens_suite *s, size_t t, int rank, ens_outcome *o)
 {
   run_request rq;
   ens_task_request(&s->tasks[t], &rq);
   char what[96] = "";
-  int resume = resumable(&s->tasks[t], &rq, what, sizeof what);
+  int resume = resumable_req(&s->tasks[t], &rq, what, sizeof what);
   if (resume)
     doline_log_info("task %zu (%s): continuing from its checkpoint (%s)", t, s->tasks[t].dir, what);
   /* The task's log lines go to its run.log only; the ensemble reports one line per task. */

@@ -382,6 +382,11 @@ static void ensemble_resume(const char *work, const char *src, const char *whole
   snprintf(log, sizeof log, "%s/ens-resume-0.out", work);
   pid_t pid = spawn(args, log);
   kill_when_logged(pid, runlog, "checkpoint after round 2 ", NULL, 600);
+  char cmd[2600];
+  snprintf(cmd, sizeof cmd, "'%s' ensemble --list '%s'", doline, spath);
+  CHECK(run_prog(cmd, out_buf, sizeof out_buf) == 0 &&
+        strstr(out_buf, "ens-resume-s1 to do, from its checkpoint (stage growth, round "));
+  printf("--list after the kill: %s", out_buf);
   snprintf(log, sizeof log, "%s/ens-resume-1.out", work);
   CHECK(wait_status(spawn(args, log)) == 0);
   char *out = slurp(log);
