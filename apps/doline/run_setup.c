@@ -348,7 +348,8 @@ static int settle_hook(void *ctx, const dem_sim *sim, const dem_assembly_report 
   if (now - k->last < k->interval)
     return DOLINE_OK;
   (void)sim; /* it is k->m->sim */
-  k->m->assembly = *rep;
+  if (rep != &k->m->assembly) /* a resumed settling reports into m->assembly itself */
+    k->m->assembly = *rep;
   void *blob = NULL;
   size_t n = 0;
   int rc = run_model_pack(k->m, &blob, &n);
