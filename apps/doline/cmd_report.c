@@ -54,6 +54,9 @@ typedef struct rrun {
   int collapse;
   double td, td_kind, onset_volume, removed;
   double dedi[NSTAGE];
+  double vsub;        /* m^3 per m: subsidence area of the last round's surface profile, -int uy dx */
+  long long band_breaks; /* mode hybrid: bond breaks in the interface band (-1: not hybrid) */
+  double band_strain; /* mode hybrid: largest band strain (-) */
 } rrun;
 
 typedef struct runs {
@@ -84,6 +87,31 @@ static double table_value(doline_h5 *h, const char *table, const char *col, size
     x = v[row];
   free(v);
   return x;
+}
+
+/* The subsidence area -int uy dx (m^3 per m of the 2-D section, trapezoids) of the last round's
+ * surface profile (/profiles/rNNNN: ux, uy at /profiles/x); NAN when the file has none. Set
+ * against the removed volume it is a volume balance: ~1 for a cover that neither compacts nor
+ * dilates, above 1 when the cover compacts or the ground around moves in. */
+static double subsidence_area(doline_h5 *h)
+{
+  size_t nc = 0, nr = 0;
+  if (doline_h5_table_size(h, "/rounds", &nc, &nr) != DOLINE_OK || nr == 0)
+    return NAN;
+  char pth[64];
+  snprintf(pth, sizeof pth, "/profiles/r%04zu", nr);
+  double *u = NULL, *x = NULL, a = NAN;
+  int ru = 0, rx = 0;
+  size_t du[2] = {0, 0}, dx[2] = {0, 0};
+  if (doline_h5_read_double(h, pth, &ru, du, &u) == DOLINE_OK &&
+      doline_h5_read_double(h, "/profiles/x", &rx, dx, &x) == DOLINE_OK && ru == 2 && du[1] == 2 && rx == 1 &&
+      dx[0] == du[0] && du[0] > 1) {
+    a = 0.0;
+    for (size_t k = 1; k < du[0]; k++)
+      a -= 0.5 * (u[2 * k + 1] + u[2 * k - 1]) * (x[k] - x[k - 1]);
+  }
+  free(u), free(x);
+  return a;
 }
 
 /* Reads one run file; 1 when it is a finished growth run. */
@@ -131,6 +159,16 @@ static int read_run(const char *dir, rrun *o)
               if (fabs(vol[q] - stage_vol[k]) < 1e-6)
                 o->dedi[k] = dd[q];
         free(vol), free(dd);
+        o->vsub = subsidence_area(h);
+        o->band_breaks = -1;
+        o->band_strain = NAN;
+        char *bb = NULL, *bs = NULL;
+        if (doline_h5_exists(h, "/hybrid") == 1 && doline_h5_get_attr(h, "/hybrid", "band_breaks", &bb) == DOLINE_OK &&
+            doline_h5_get_attr(h, "/hybrid", "band_strain_max", &bs) == DOLINE_OK) {
+          o->band_breaks = atoll(bb);
+          o->band_strain = atof(bs);
+        }
+        free(bb), free(bs);
         ok = 1;
       }
       doline_h5_close(h);
@@ -490,12 +528,23 @@ int cmd_report(int argc, char **argv)
     fprintf(fm, "%s (%.3f vs %.3f)\n", late[0] < late[1] ? "holds" : "does NOT hold", late[0], late[1]);
   else
     fprintf(fm, "not measurable (a run did not reach 220 m^3 or has no sinkhole there)\n");
-  fprintf(fm, "\n## Runs\n\n| run | setup | depth (m) | seed | collapse | onset (m^3) | T/D | kind | removed (m^3) | De/Di 100 / 160 / 220 |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  fprintf(fm, "\n## Runs\n\nV_sub: the subsidence area of the last round's surface profile (-integral of uy dx, m^3 "
+              "per m), over the removed volume: about 1 when the cover neither compacts nor dilates; above 1 the cover "
+              "compacts or the ground around moves in. Band: mode hybrid's interface band, its bond breaks and largest "
+              "strain (the guard's limit is [patch] band_strain_limit): damage there means the elastic far field "
+              "no longer stands for the ground it replaces, and the run's numbers are the patch's, not the paper's "
+              "full box's.\n\n| run | setup | depth (m) | seed | collapse | onset (m^3) | T/D | kind | removed (m^3) | "
+              "De/Di 100 / 160 / 220 | V_sub / removed | band breaks, max strain |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (size_t i = 0; i < rs.n; i++) {
     const rrun *r = &rs.r[i];
-    fprintf(fm, "| %s | %s | %g | %lld | %s | %.1f | %.3f | %s | %.1f | %.3f / %.3f / %.3f |\n", r->path, r->name,
-            r->depth, r->seed, r->collapse ? "yes" : "no", r->onset_volume, r->td,
-            r->td_kind == 1 ? "cav" : r->td_kind == 2 ? "col" : "-", r->removed, r->dedi[0], r->dedi[1], r->dedi[2]);
+    char band[64] = "-";
+    if (r->band_breaks >= 0)
+      snprintf(band, sizeof band, "%lld, %.2g", r->band_breaks, r->band_strain);
+    fprintf(fm, "| %s | %s | %g | %lld | %s | %.1f | %.3f | %s | %.1f | %.3f / %.3f / %.3f | %.2f | %s |\n", r->path,
+            r->name, r->depth, r->seed, r->collapse ? "yes" : "no", r->onset_volume, r->td,
+            r->td_kind == 1 ? "cav" : r->td_kind == 2 ? "col" : "-", r->removed, r->dedi[0], r->dedi[1], r->dedi[2],
+            r->removed > 0 ? r->vsub / r->removed : NAN, band);
   }
   int bad = fclose(f5) | fclose(f6) | fclose(fm);
   free(rs.r);

@@ -3,7 +3,9 @@
  * depth and seed set) in an ensemble-like directory, plus a failed run and a run that is not
  * a growth run (both skipped). Checks the means and sample standard deviations of table5.csv
  * and table6.csv against the values put in, the collapse counts, the paper's values beside
- * them, and the late-stage ordering line of report.md. Usage: test DOLINE_BINARY WORKDIR. */
+ * them, the late-stage ordering line of report.md, and the Runs table's volume balance (the
+ * subsidence area of a known last-round profile over the removed volume) and band record.
+ * Usage: test DOLINE_BINARY WORKDIR. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -89,6 +91,46 @@ static void write_run(const char *root, const char *src, const char *name, int d
   doline_h5_close(h);
 }
 
+/* Adds a last-round surface profile and a hybrid band record to a run file: 3 rounds, the
+ * profile of round 3 a triangular trough uy = -2 (1 - |x| / 30) m on |x| <= 30 m (samples every
+ * metre, kinks on samples: the trapezoids are exact), area 60 m^2; band 12 breaks, strain 0.0031. */
+static void add_profile(const char *root, const char *name, int depth, int seed)
+{
+  char path[2100];
+  snprintf(path, sizeof path, "%s/%s-d%dm-s%d/run.h5", root, name, depth, seed);
+  doline_h5 *h = NULL;
+  CHECK(doline_h5_open(path, 1, &h) == DOLINE_OK);
+  if (!h)
+    return;
+  static const char *const rn[1] = {"round"};
+  CHECK(doline_h5_table_create(h, "/rounds", 1, rn, NULL) == DOLINE_OK);
+  for (int r = 1; r <= 3; r++) {
+    double v = r;
+    CHECK(doline_h5_table_append(h, "/rounds", &v) == DOLINE_OK);
+  }
+  double x[201], u[402];
+  for (int k = 0; k < 201; k++) {
+    x[k] = k - 100.0;
+    u[2 * k] = 0.0;
+    u[2 * k + 1] = fabs(x[k]) <= 30.0 ? -2.0 * (1.0 - fabs(x[k]) / 30.0) : 0.0;
+  }
+  size_t d1[1] = {201}, d2[2] = {201, 2};
+  CHECK(doline_h5_write_double(h, "/profiles/x", 1, d1, x, "m") == DOLINE_OK);
+  CHECK(doline_h5_write_double(h, "/profiles/r0003", 2, d2, u, "m") == DOLINE_OK);
+  CHECK(doline_h5_create_group(h, "/hybrid") == DOLINE_OK);
+  CHECK(doline_h5_set_attr(h, "/hybrid", "band_breaks", "12") == DOLINE_OK);
+  CHECK(doline_h5_set_attr(h, "/hybrid", "band_strain_max", "0.0031") == DOLINE_OK);
+  doline_h5_close(h);
+}
+
+/* 1 when the line of text holding `key` ends with `tail` */
+static int row_ends(const char *text, const char *key, const char *tail)
+{
+  const char *a = strstr(text, key), *e = a ? strchr(a, '\n') : NULL;
+  size_t n = strlen(tail);
+  return e && (size_t)(e - a) >= n && !strncmp(e - n, tail, n);
+}
+
 /* the row of table5.csv / table6.csv starting with key: its comma-separated fields */
 static int csv_row(const char *path, const char *key, double *v, int nv)
 {
@@ -134,6 +176,7 @@ int main(int argc, char **argv)
   /* alluvium on mud, 30 m: T/D 0.3, 0.4 (sd 0.0707); a third seed without collapse */
   for (int s = 0; s < 2; s++)
     write_run(root, src, "alluvium-on-mud", 30, s + 1, "ok", 1, 1, 0.3 + 0.1 * s, 90, d_aom[s]);
+  add_profile(root, "mud", 30, 1); /* removed 326 m^3 (write_run): V_sub / removed = 60 / 326 */
   const double nanv[3] = {NAN, NAN, NAN};
   write_run(root, src, "alluvium-on-mud", 30, 3, "ok", 1, 0, NAN, NAN, nanv);
   /* salt at 20 m, one seed; a failed salt run and a non-growth run: skipped */
@@ -191,6 +234,9 @@ int main(int argc, char **argv)
     CHECK(strstr(md, "Lacustrine mud") != NULL);
     CHECK(strstr(md, "0.60 ± 0.10 (3) \\| 0.57 ± 0.05") != NULL);
     CHECK(strstr(md, "holds (0.150 vs 0.350)") != NULL);
+    /* the volume balance and the band of the run with a profile; "-" where there is none */
+    CHECK(row_ends(md, "mud-d30m-s1 | mud | 30 | 1 | yes |", "| 0.18 | 12, 0.0031 |"));
+    CHECK(row_ends(md, "mud-d30m-s2 | mud | 30 | 2 | yes |", "| nan | - |"));
     CHECK(strstr(md, "7 finished growth runs read (2 skipped") != NULL);
     free(md);
   }
