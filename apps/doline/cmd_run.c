@@ -56,6 +56,8 @@ static int parse_set(char *arg, run_override *o)
 int cmd_run(int argc, char **argv)
 {
   run_request rq = {0};
+  /* parse_set cuts its text in pieces: a copy, so the command line (ps, pkill -f) stays as typed */
+  static char sets[RUN_MAX_OVERRIDES][1024];
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -82,8 +84,14 @@ int cmd_run(int argc, char **argv)
           fprintf(stderr, "doline run: at most %d --set options\n", RUN_MAX_OVERRIDES);
           return 2;
         }
-        char *v = argv[++i];
-        if (!parse_set(v, &rq.overrides[rq.noverrides])) {
+        const char *v = argv[++i];
+        char *cp = sets[rq.noverrides];
+        if (strlen(v) >= sizeof sets[0]) {
+          fprintf(stderr, "doline run: --set '%.40s...': longer than %zu characters\n", v, sizeof sets[0] - 1);
+          return 2;
+        }
+        snprintf(cp, sizeof sets[0], "%s", v);
+        if (!parse_set(cp, &rq.overrides[rq.noverrides])) {
           fprintf(stderr, "doline run: --set '%s': expected SECTION.KEY=VALUE, e.g. void.depth=30m\n", v);
           return 2;
         }
