@@ -372,11 +372,15 @@ static int cycle_phase(dem_sim *s, double target, int64_t cap, dem_phase_report 
   return rc;
 }
 
-/* Puts the caller's materials back; returns rc, or the first error of doing so when rc is 0. */
-static int restore_materials(dem_sim *s, const dem_material *saved, int rc)
+/* Puts the caller's materials back (anneal 0: with annealing off, as until the bonds are
+ * installed); returns rc, or the first error of doing so when rc is 0. */
+static int restore_materials(dem_sim *s, const dem_material *saved, int anneal, int rc)
 {
   for (int m = 0; m < s->nmat; m++) {
-    int e = dem_material_set(s, m, &saved[m]);
+    dem_material mm = saved[m];
+    if (!anneal)
+      mm.anneal = 0;
+    int e = dem_material_set(s, m, &mm);
     if (e && !rc)
       rc = e;
   }
@@ -415,13 +419,7 @@ static int settle_finish(dem_sim *s, const dem_assembly_params *p, const dem_mat
                       ratio, p->settle_ratio, (long long)rep->settle.steps);
   rep->settle.converged = rc == DOLINE_OK;
   /* friction restored; annealing only after the bonds are installed (step 4) */
-  for (int m = 0; m < s->nmat; m++) {
-    dem_material mm = saved[m];
-    mm.anneal = 0;
-    int e = dem_material_set(s, m, &mm);
-    if (e && !rc)
-      rc = e;
-  }
+  rc = restore_materials(s, saved, 0, rc);
   const int settle_rc = rc;
   rc = DOLINE_OK;
 
@@ -465,7 +463,7 @@ static int settle_finish(dem_sim *s, const dem_assembly_params *p, const dem_mat
 out:
   /* the caller's materials as given (annealing too), also after an early exit */
   if (restore)
-    rc = restore_materials(s, saved, rc);
+    rc = restore_materials(s, saved, 1, rc);
   rep->seconds = now() - t_start;
   return rc;
 }
@@ -590,7 +588,7 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
 out:
   /* the caller's materials as given (annealing too), also after an early exit */
   if (restore)
-    rc = restore_materials(s, saved, rc);
+    rc = restore_materials(s, saved, 1, rc);
   rep->seconds = now() - t_start;
   gsl_rng_free(rng);
   free(r), free(x), free(y), free(saved);

@@ -21,6 +21,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "doline/case.h"
 #include "doline/dem.h"
 #include "run_test.h"
 
@@ -281,70 +282,19 @@ static void growth_resume(const char *work, const char *src, int hybrid)
   free(gf);
 }
 
-/* The last '.' before the '=' of a "section.key=value" setting (the value may hold dots). */
-static const char *key_dot(const char *set)
+/* Text of a case with settings {section, key, value} applied, through the library's own text
+ * override (the one `doline run --set` uses); NULL on an error. */
+static char *case_with(const char *text, const char *const (*set)[3], size_t nset)
 {
-  const char *eq = strchr(set, '='), *dot = NULL;
-  for (const char *c = set; c < eq; c++)
-    if (*c == '.')
-      dot = c;
-  return dot;
-}
-
-/* 1 when set ("section.key=value") names key `line` starts with, in section sec. */
-static int set_matches(const char *set, const char *sec, const char *line)
-{
-  const char *dot = key_dot(set), *eq = strchr(set, '=');
-  size_t slen = (size_t)(dot - set), klen = (size_t)(eq - dot - 1);
-  return slen == strlen(sec) && !strncmp(set, sec, slen) && !strncmp(line, dot + 1, klen) &&
-         (line[klen] == ' ' || line[klen] == '=');
-}
-
-/* Text of an INI file with "section.key=value" settings applied: an existing key's line is
- * replaced, a missing key goes right after its section's header (the section must exist). */
-static char *ini_with(const char *text, const char *const *set, size_t nset)
-{
-  size_t cap = strlen(text) + 256 * (nset + 1), n = 0;
-  char *out = malloc(cap), *present = calloc(nset, 1);
-  if (!out || !present) {
-    free(out), free(present);
-    return NULL;
+  char *t = text ? strdup(text) : NULL;
+  for (size_t k = 0; t && k < nset; k++) {
+    char *nt = NULL;
+    if (doline_case_text_override(t, set[k][0], set[k][1], set[k][2], &nt) != DOLINE_OK)
+      nt = NULL;
+    free(t);
+    t = nt;
   }
-  for (int pass = 0; pass < 2; pass++) {
-    char sec[128] = "";
-    for (const char *l = text; *l;) {
-      const char *e = strchr(l, '\n');
-      size_t len = e ? (size_t)(e - l) : strlen(l);
-      char line[1024];
-      snprintf(line, sizeof line, "%.*s", (int)(len < sizeof line - 1 ? len : sizeof line - 1), l);
-      l = e ? e + 1 : l + len;
-      const char *close = line[0] == '[' ? strchr(line, ']') : NULL;
-      if (close)
-        snprintf(sec, sizeof sec, "%.*s", (int)(close - line - 1), line + 1);
-      int hit = -1;
-      for (size_t k = 0; k < nset && !close && line[0] != ';'; k++)
-        if (set_matches(set[k], sec, line))
-          hit = (int)k;
-      if (pass == 0) {
-        if (hit >= 0)
-          present[hit] = 1;
-        continue;
-      }
-      if (hit >= 0) {
-        const char *dot = key_dot(set[hit]), *eq = strchr(set[hit], '=');
-        n += (size_t)snprintf(out + n, cap - n, "%.*s = %s\n", (int)(eq - dot - 1), dot + 1, eq + 1);
-      } else {
-        n += (size_t)snprintf(out + n, cap - n, "%s\n", line);
-      }
-      for (size_t k = 0; close && k < nset; k++) {
-        const char *dot = key_dot(set[k]), *eq = strchr(set[k], '=');
-        if (!present[k] && (size_t)(dot - set[k]) == strlen(sec) && !strncmp(set[k], sec, strlen(sec)))
-          n += (size_t)snprintf(out + n, cap - n, "%.*s = %s\n", (int)(eq - dot - 1), dot + 1, eq + 1);
-      }
-    }
-  }
-  free(present);
-  return out;
+  return t;
 }
 
 /* 8. doline ensemble, killed while a task ran (after that task's checkpoint of round 2), and
@@ -357,12 +307,13 @@ static void ensemble_resume(const char *work, const char *src, const char *whole
   snprintf(cpath, sizeof cpath, "%s/ens-resume.ini", work);
   snprintf(spath, sizeof spath, "%s/ens-resume-suite.ini", work);
   /* growth_resume's case in mode dem as a file (a suite takes no --set) */
-  static const char *const cs[] = {
-    "case.name=growth-resume", "case.mode=dem", "domain.width=30m", "domain.height=22m",
-    "layer.all.bottom=22m", "material.b1.radius_min=0.5m", "material.b1.radius_max=0.8m", "void.depth=12m",
-    "void.area0=4m^2", "void.max_rounds=6", "output.checkpoint_rounds=1", "output.pictures=false",
-    "output.snapshot_rounds=2"};
-  char *q = slurp(qpath), *text = q ? ini_with(q, cs, sizeof cs / sizeof cs[0]) : NULL;
+  static const char *const cs[][3] = {
+    {"case", "name", "growth-resume"}, {"case", "mode", "dem"}, {"domain", "width", "30m"},
+    {"domain", "height", "22m"}, {"layer.all", "bottom", "22m"}, {"material.b1", "radius_min", "0.5m"},
+    {"material.b1", "radius_max", "0.8m"}, {"void", "depth", "12m"}, {"void", "area0", "4m^2"},
+    {"void", "max_rounds", "6"}, {"output", "checkpoint_rounds", "1"}, {"output", "pictures", "false"},
+    {"output", "snapshot_rounds", "2"}};
+  char *q = slurp(qpath), *text = case_with(q, cs, sizeof cs / sizeof cs[0]);
   CHECK(text != NULL);
   FILE *f = fopen(cpath, "w");
   if (f && text)
