@@ -80,6 +80,8 @@ typedef struct run_setup {
   double void_depth, void_x, void_radius, eccentricity, area0; /* m, m, m, m, m^2 */
   dem_growth_law law;
   int deletion_steps, reduction_steps;
+  int sites;                         /* [void] sites: the void at this many sites of one assembly */
+  double site_spacing;               /* m: between neighbouring sites */
   double reduction_factor;           /* radius multiplier per step = 1 - [void] reduction_factor */
   int max_rounds, rounds_after_collapse;
   double max_removed_volume, min_removed_volume, collapse_threshold; /* m^3, m^3, m */
@@ -94,6 +96,15 @@ typedef struct run_setup {
   const char *picture_colour;        /* "displacement" | "shear" | "material" */
   double profile_spacing, profile_half_width, depression_threshold; /* m, m, (-) */
 } run_setup;
+
+/* Near field of the paper's comparison (B3, issue 5): |x - x_void| <= 40 m. */
+#define RUN_NEAR_FIELD 40.0
+
+/* Offset of site k (0-based) of [void] sites from [void] x: 0, +s, -s, +2 s, -2 s, ... */
+static inline double run_site_offset(int k, double spacing)
+{
+  return (k % 2 ? 1.0 : -1.0) * (double)((k + 1) / 2) * spacing;
+}
 
 /* Reads and checks everything modes dem and hybrid need (DOLINE_EPARSE / DOLINE_ERANGE with a
  * FILE:LINE [section] key message); s->c = c. */

@@ -201,7 +201,7 @@ int run_setup_read(const doline_case *c, run_setup *s)
   snprintf(s->method, sizeof s->method, "%s", method);
   s->circle = !strcmp(shape, "circle");
   s->law = !strcmp(law, "power2") ? DEM_GROWTH_DOUBLE : !strcmp(law, "exp") ? DEM_GROWTH_EXP : DEM_GROWTH_CONSTANT;
-  long long dsteps = 0, rsteps = 0, mrounds = 0, rac = 0;
+  long long dsteps = 0, rsteps = 0, mrounds = 0, rac = 0, nsites = 1;
   double rf = 0;
   if ((rc = gd(c, "void", "depth", &s->void_depth)) || (rc = gd(c, "void", "x", &s->void_x)) ||
       (rc = gd(c, "void", "radius", &s->void_radius)) || (rc = gd(c, "void", "eccentricity", &s->eccentricity)) ||
@@ -210,8 +210,10 @@ int run_setup_read(const doline_case *c, run_setup *s)
       (rc = gi(c, "void", "max_rounds", &mrounds)) || (rc = gi(c, "void", "rounds_after_collapse", &rac)) ||
       (rc = gd(c, "void", "max_removed_volume", &s->max_removed_volume)) ||
       (rc = gd(c, "void", "min_removed_volume", &s->min_removed_volume)) ||
-      (rc = gd(c, "void", "collapse_threshold", &s->collapse_threshold)))
+      (rc = gd(c, "void", "collapse_threshold", &s->collapse_threshold)) ||
+      (rc = gi(c, "void", "sites", &nsites)) || (rc = gd(c, "void", "site_spacing", &s->site_spacing)))
     return rc;
+  s->sites = (int)nsites;
   s->deletion_steps = (int)dsteps;
   s->reduction_steps = (int)rsteps;
   s->reduction_factor = 1.0 - rf;
@@ -224,6 +226,18 @@ int run_setup_read(const doline_case *c, run_setup *s)
   if (growth && s->circle)
     return setup_fail(c, DOLINE_EINVAL, "void", "shape",
                       "circle with method = growth; allowed: shape = half-ellipse (paper B5.1)");
+  if (s->sites > 1 && (growth || s->hybrid))
+    return setup_fail(c, DOLINE_EUNSUP, "void", "sites",
+                      "%d with %s; allowed: sites = 1, or more sites for M1-M4 in mode dem (a site starts from the state before the void; a hybrid far field would have to be restored with it)",
+                      s->sites, growth ? "method = growth" : "mode hybrid");
+  for (int k = 1; k < s->sites; k++) {
+    /* every site's near field inside the box: its samples are never clamped to the walls */
+    double xs = s->void_x + run_site_offset(k, s->site_spacing);
+    if (fabs(xs) + RUN_NEAR_FIELD > 0.5 * s->width)
+      return setup_fail(c, DOLINE_ERANGE, "void", "sites",
+                        "%d sites %g m apart put site %d at x = %g m, its near field (+-%g m) outside the %g m wide box; allowed: |x| + %g m <= [domain] width / 2 at every site (fewer sites, a smaller site_spacing or a wider box)",
+                        s->sites, s->site_spacing, k + 1, xs, RUN_NEAR_FIELD, s->width, RUN_NEAR_FIELD);
+  }
 
   /* [equilibrium] */
   long long smax = 0, rmax = 0, ci = 0;

@@ -41,8 +41,6 @@
  * tens of metres); a disk network's secant stiffness falls with the amplitude
  * (dem_rocktest.h), so the test stays at the small end that its equilibrium still resolves. */
 #define RUN_STIFFNESS_STRAIN (-1e-5)
-/* Near field of the paper's comparison (B3, issue 5): |x - x_void| <= 40 m. */
-#define RUN_NEAR_FIELD 40.0
 #define RUN_PICTURE "picture.png" /* the particles after the void */
 /* The hole test is 5 static solves of copies of the whole box: a few seconds for the coarse
  * benchmark (1900 particles), too much for the 390 000 of the full one (each solve there costs
@@ -662,6 +660,8 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   profile p;
   memset(&p, 0, sizeof p);
   double *v = NULL, *ux = NULL, *uy = NULL;
+  void *snap = NULL; /* [void] sites: the sim before the void */
+  size_t snap_size = 0;
   int vr_moved = 0;
   double vr_umax = 0;
   run_picture_ref *pref = NULL;
@@ -763,6 +763,13 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   doline_log_info("released by the void: %d particles (%.4g kN/m), %d contacts and bonds with %d remaining particles; resultant (%.4g, %.4g) kN/m, moment %.4g kN m/m, bond couples %.4g kN m/m; contact points at r = %.3f +- %.3f m, the touched centres at %.3f m; stress of the zone (first harmonic) sxx %.4g, syy %.4g, sxy %.4g kPa",
                   rl.ndeleted, rl.mass * s->gravity / 1e3, rl.ninter, rl.nwall, rl.Fx / 1e3, rl.Fy / 1e3, rl.moment / 1e3,
                   rl.couple / 1e3, rl.r_load, rl.r_load_sd, rl.r_centre, rl.sxx / 1e3, rl.syy / 1e3, rl.sxy / 1e3);
+
+  /* [void] sites > 1: the state the further sites start from (the reference state: the
+   * measurements above worked on copies) */
+  if (s->sites > 1 && (rc = dem_snapshot_write_mem(m->sim, &snap, &snap_size))) {
+    free(rid), free(rx), free(ry);
+    goto out;
+  }
 
   /* The void. */
   dem_void_params vp;
@@ -1045,7 +1052,23 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
              s->void_radius, s->void_depth);
     rc = run_picture_write(m, pref, path, title);
   }
+  if (!rc && s->sites > 1) {
+    double *xrel = malloc(p.n * sizeof *xrel);
+    rc = xrel ? DOLINE_OK : doline_error(DOLINE_ENOMEM, "out of memory");
+    for (size_t i = 0; !rc && i < p.n; i++)
+      xrel[i] = p.x[i] - s->void_x;
+    static const char *const row_names[3] = {"bem2d", "bemps", "bemsec"};
+    const double *row_u[3] = {p.u[P_BEM2D], p.u[P_BEMPS], p.u[P_BEMSEC]};
+    run_void_sites_in si = {.zone = &z, .method = method, .params = &vp, .driver = &drv, .snap = snap,
+                            .snap_size = snap_size, .removed = vr.removed, .n = p.n, .xrel = xrel,
+                            .dem_u = p.u[P_DEM], .nrows = 3, .row_names = row_names, .row_u = row_u};
+    doline_progress_field(pg, "stage", "sites");
+    if (!rc)
+      rc = run_void_sites(m, &si, h5, dir);
+    free(xrel);
+  }
 out:
+  free(snap);
   run_released_free(&rl);
   run_picture_ref_destroy(pref);
   profile_free(&p);

@@ -1,4 +1,4 @@
-/* Private to run_void.c and run_void_load.c: the load the void releases in the DEM (the forces
+/* Private to run_void.c, run_void_load.c, run_void_elastic.c and run_void_sites.c: the load the void releases in the DEM (the forces
  * the deleted particles exerted on the remaining ones) and the diagnostic BEM rows built from
  * it (issue 5 item 1: which part of the DEM-BEM difference is the load, which the boundary
  * conditions of the box, which the medium).
@@ -19,6 +19,8 @@
 #include "doline/dem.h"
 #include "doline/dem_assembly.h"
 #include "doline/dem_static.h"
+#include "doline/dem_voids.h"
+#include "doline/io.h"
 
 /* Harmonics of the released force distribution kept for the BEM load: the surface response
  * to harmonic k of a load on a circle of radius r at depth h falls like (r/h)^k, so 16 is far
@@ -119,5 +121,33 @@ typedef struct run_frame_test {
 int run_void_frame_test(const dem_sim *sim, dem_solver solver, double ratio, int64_t max_steps, int nloc,
                         const double *xc, const double *yc, double rf,
                         double rmax, double strain, run_frame_test *out);
+
+/* [void] sites (run_void_sites.c): the void of run_void_execute again at sites 2..N of the
+ * same assembly (x + run_site_offset(k)), each from the state before the first void (a
+ * snapshot), by the same method and equilibrium; the DEM profile of every site on the same
+ * samples relative to its axis, the mean and standard deviation over the sites, and the
+ * near-field errors of each site and of the mean against the BEM rows (computed once, the
+ * cavity on the axis of a box of the DEM box's size: the same for every site). Writes /sites,
+ * /sites_mean and sites.csv; m->sim is the first site's state again on return. */
+typedef struct run_model run_model;
+#define RUN_SITES_CSV "sites.csv"
+#define RUN_SITES_MAX_ROWS 4
+typedef struct run_void_sites_in {
+  const dem_zone *zone;          /* the first site's zone */
+  dem_void_method method;
+  const dem_void_params *params;
+  const dem_void_driver *driver; /* the first site's (its equilibrium acts on m->sim) */
+  const void *snap;              /* dem_snapshot_write_mem of the sim before the first void */
+  size_t snap_size;
+  int removed;                   /* the first site's deleted (or reduced) particles */
+  size_t n;                      /* samples */
+  const double *xrel;            /* sample abscissae relative to the axis, m */
+  const double *dem_u;           /* the first site's DEM profile (ux, uy pairs), m */
+  int nrows;                     /* BEM rows (at most RUN_SITES_MAX_ROWS); the last sets the s.d.'s scale */
+  const char *const *row_names;
+  const double *const *row_u;    /* each 2n (ux, uy pairs), m */
+} run_void_sites_in;
+
+int run_void_sites(run_model *m, const run_void_sites_in *in, doline_h5 *h5, const char *dir);
 
 #endif

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Seed statistics of the cavity benchmark (issue 5 item 1, issue 7 item 3), from finished runs.
 
-  bench/benchmark/seeds.py [--near 40] [--bem CSV] [--full RUN ...] [--hybrid RUN ...]
+  bench/benchmark/seeds.py [--near 40] [--bem CSV] [--sites] [--full RUN ...] [--hybrid RUN ...]
 
 RUN: a run directory holding profile.csv (doline run mode dem or hybrid, method M1-M4), or a
 directory with one such run below it (--output DIR of doline run). For each group:
@@ -16,6 +16,8 @@ With both groups: the hybrid mean profile against the full-DEM mean (issue 7 ite
 the near field and over every common sample, as percentages of the full-DEM runs' BEM peak
 |Uy| (bemps) and of the full-DEM mean's own peak |Uy|, with the standard error of the
 difference of the two means. Units: mm in the output; the CSVs are in m (x right, y up).
+--sites: each full-DEM run's mean over its [void] sites (sites.csv: ux_mean, uy_mean, x relative
+to the sites' axes) stands for its profile; the seeds are then averaged as above.
 Standard library only (runs with any python3)."""
 import argparse
 import csv
@@ -25,15 +27,20 @@ import os
 import sys
 
 
-def load(run):
-    f = os.path.join(run, "profile.csv")
+def load(run, sites=False):
+    name = "sites.csv" if sites else "profile.csv"
+    f = os.path.join(run, name)
     if not os.path.isfile(f):
-        hits = glob.glob(os.path.join(run, "*", "profile.csv"))
+        hits = glob.glob(os.path.join(run, "*", name))
         if len(hits) != 1:
-            sys.exit("%s: no profile.csv (or more than one below it)" % run)
+            sys.exit("%s: no %s (or more than one below it)" % (run, name))
         f = hits[0]
     with open(f) as fh:
-        return f, {float(r["x"]): {k: float(v) for k, v in r.items()} for r in csv.DictReader(fh)}
+        rows = {float(r["x"]): {k: float(v) for k, v in r.items()} for r in csv.DictReader(fh)}
+    if sites:  # the sites' mean is the run's DEM profile
+        for r in rows.values():
+            r["ux_dem"], r["uy_dem"] = r["ux_mean"], r["uy_mean"]
+    return f, rows
 
 
 def mean_of(profiles, xs, col):
@@ -51,8 +58,8 @@ def worst(a, b, xs):
     return max(abs(a[x] - b[x]) for x in xs)
 
 
-def group(name, runs, near, pair, bem_csv):
-    loaded = [load(r) for r in runs]
+def group(name, runs, near, pair, bem_csv, sites=False):
+    loaded = [load(r, sites) for r in runs]
     profiles = [p for _, p in loaded]
     xs = sorted(set.intersection(*(set(p) for p in profiles)))
     nf = [x for x in xs if abs(x) <= near + 1e-9]
@@ -94,10 +101,11 @@ def main():
     ap.add_argument("--bem", help="bem-bench CSV as the hybrid group's BEM (default: the runs' own columns)")
     ap.add_argument("--full", nargs="*", default=[], help="full-DEM runs (mode dem)")
     ap.add_argument("--hybrid", nargs="*", default=[], help="hybrid runs")
+    ap.add_argument("--sites", action="store_true", help="full-DEM runs: the mean over their [void] sites (sites.csv)")
     a = ap.parse_args()
     if not a.full and not a.hybrid:
         ap.error("give --full and/or --hybrid runs")
-    full = group("full DEM", a.full, a.near, a.pair, None) if a.full else None
+    full = group("full DEM" + (" (mean over sites)" if a.sites else ""), a.full, a.near, a.pair, None, a.sites) if a.full else None
     hyb = group("hybrid", a.hybrid, a.near, a.pair, a.bem) if a.hybrid else None
     if full and hyb:
         xs = sorted(set(full["xs"]) & set(hyb["xs"]))

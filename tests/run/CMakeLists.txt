@@ -15,6 +15,12 @@ doline_add_test(test_run_dem_errors SOURCES test_run_dem_errors.c LIBS doline::i
   ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/run-dem-errors TIMEOUT 120)
 add_dependencies(test_run_dem doline)
 add_dependencies(test_run_dem_errors doline)
+# [void] sites (issue 5 item 1): the void at three sites of one widened coarse box; site 2 must
+# be the run of the stored box with its void there, bit for bit (one thread).
+doline_add_test(test_run_sites SOURCES test_run_sites.c LIBS doline::io LABELS verify
+  ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/run-sites TIMEOUT 600)
+add_dependencies(test_run_sites doline)
+set_property(TEST test_run_sites APPEND PROPERTY ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 # The diagnostic BEM box of run_void (issue 5 item 1): the benchmark's box, and the released
 # geostatic forces as a load = the excavation.
 doline_add_test(test_run_void_load SOURCES test_run_void_load.c ${PROJECT_SOURCE_DIR}/apps/doline/run_void_load.c
@@ -33,7 +39,7 @@ add_test(NAME test_ensemble_mpi COMMAND test_ensemble ${_bin} ${CMAKE_CURRENT_BI
 set_tests_properties(test_ensemble_mpi PROPERTIES LABELS verify TIMEOUT 600 SKIP_RETURN_CODE 77
   ENVIRONMENT "DOLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=2;OPENBLAS_NUM_THREADS=1")
 add_dependencies(test_ensemble doline)
-foreach(t test_run_bem test_run_errors test_run_dem test_run_dem_errors test_run_io test_ensemble test_ensemble_mpi)
+foreach(t test_run_bem test_run_errors test_run_dem test_run_dem_errors test_run_sites test_run_io test_ensemble test_ensemble_mpi)
   set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT
     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 endforeach()

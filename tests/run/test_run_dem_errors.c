@@ -107,6 +107,12 @@ int main(int argc, char **argv)
   /* Mismatched void method and shape; keys this mode does not support. */
   expect("good", "--set void.shape=half-ellipse", "[void] shape: 'half-ellipse' with method = M1; allowed: shape = circle for M1-M4", NULL);
   expect("good", "--set domain.thickness=2m", "[domain] thickness: 2 m: the DEM engine works per unit thickness", "allowed: 1 m in mode = dem");
+  /* [void] sites: every site's near field inside the box; M1-M4 in mode dem only. */
+  expect("good", "--set void.sites=2", "[void] sites: 2 sites 20 m apart put site 2 at x = 20 m, its near field (+-40 m) outside the 80 m wide box",
+         "allowed: |x| + 40 m <= [domain] width / 2 at every site");
+  expect("good", "--set void.sites=2 --set void.method=growth --set void.shape=half-ellipse",
+         "[void] sites: 2 with method = growth; allowed: sites = 1, or more sites for M1-M4 in mode dem", NULL);
+  expect("good", "--set void.sites=0", "[void] sites: 0 is out of range; allowed: 1 <= sites <= 15", NULL);
   /* Hybrid: every layer's material needs the far-field constants (the case parser's check). */
   expect("good", "--set case.mode=hybrid --set patch.width=40m --set patch.depth=40m",
          "[material.benchmark] bem_modulus: required when [case] mode = hybrid", NULL);
