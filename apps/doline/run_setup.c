@@ -299,11 +299,14 @@ int run_setup_read(const doline_case *c, run_setup *s)
     return setup_fail(c, DOLINE_ERANGE, "void", "radius",
                       "%g m is smaller than a particle diameter (%g m); allowed: radius >= 2 radius_max", s->void_radius,
                       2 * m0->rmax);
-  /* The profile: whole DEM box (mode dem), the [domain] (hybrid, the stitched profile). */
-  double half = s->hybrid ? 0.5 * s->width : 0.5 * W;
+  /* The profile: whole DEM box (mode dem), the [domain] (hybrid, the stitched profile). Mode
+   * dem compares it with a BEM box of the DEM box's width centred on the void, so an off-centre
+   * void leaves |x| less of it (run_void.c uses the same default). */
+  double half = s->hybrid ? 0.5 * s->width : 0.5 * W - fabs(s->void_x);
   if (s->profile_half_width > half * (1 + 1e-12))
     return setup_fail(c, DOLINE_ERANGE, "output", "profile_half_width",
-                      "%g m reaches beyond the box; allowed: <= %g m (0: the whole width)", s->profile_half_width, half);
+                      "%g m reaches beyond the box%s; allowed: <= %g m (0: all of that)", s->profile_half_width,
+                      s->hybrid || s->void_x == 0 ? "" : " or the BEM box centred on the void", half);
   double hw = s->profile_half_width > 0 ? s->profile_half_width : half;
   if (hw / s->profile_spacing > 1e6)
     return setup_fail(c, DOLINE_ERANGE, "output", "profile_spacing",

@@ -103,7 +103,10 @@ int main(int argc, char **argv)
   expect("good", "--set material.benchmark.radius_min=0.01m --set material.benchmark.radius_max=0.02m",
          "[domain] width: a 80 m x 60 m box at radii 0.01-0.02 m needs about 5.24e+06 particles", "allowed: at most 4e+06");
   expect("good", "--set domain.width=7m --set void.radius=2m --set void.x=0m", "[domain] width: a 7 m x 60 m box is too small for particles of radius up to 1 m", NULL);
-  expect("good", "--set output.profile_half_width=50m", "[output] profile_half_width: 50 m reaches beyond the box; allowed: <= 40 m", NULL);
+  expect("good", "--set output.profile_half_width=50m", "[output] profile_half_width: 50 m reaches beyond the box; allowed: <= 40 m (0: all of that)", NULL);
+  /* an off-centre void: the BEM box of the comparison is centred on it */
+  expect("good", "--set void.x=10m --set output.profile_half_width=35m",
+         "[output] profile_half_width: 35 m reaches beyond the box or the BEM box centred on the void; allowed: <= 30 m", NULL);
   /* Mismatched void method and shape; keys this mode does not support. */
   expect("good", "--set void.shape=half-ellipse", "[void] shape: 'half-ellipse' with method = M1; allowed: shape = circle for M1-M4", NULL);
   expect("good", "--set domain.thickness=2m", "[domain] thickness: 2 m: the DEM engine works per unit thickness", "allowed: 1 m in mode = dem");

@@ -5,7 +5,8 @@
  *  - site 1 is the run's own void: its profile is /profile's DEM row, bit for bit;
  *  - site 2 is the same excavation as a run of the stored assembly with [void] x = 20 m: the same
  *    state before the void (the snapshot), the same method and equilibrium, so its profile on the
- *    common samples equals that run's, bit for bit (one thread: the engine is deterministic);
+ *    common samples equals that run's, bit for bit (one thread: the engine is deterministic); that
+ *    run's default profile is the +-60 m the BEM box centred on its void covers;
  *  - the mean and standard deviation columns are those of the site columns;
  *  - site 1's near-field errors in /sites are the run's /comparison figures (the same rule);
  *  - every site deletes about the circle's share of particles (pi r^2 (1 - n) / (pi E[R^2])). */
@@ -45,8 +46,9 @@ int main(int argc, char **argv)
   CHECK(log && strstr(log, "site 2 at x = 20 m:") && strstr(log, "site 3 at x = -20 m:"));
   CHECK(log && strstr(log, "mean over the 3 sites, 20 m apart: near field vs bem2d Uy"));
   free(log);
-  CHECK(sh("'%s' run --quiet --output '%s/b' %s --set void.x=20m --set case.assembly='%s' '%s'", bin, work, common, dir,
-           casefile) == 0);
+  /* the default profile of an off-centre void: as far as the BEM box centred on it reaches (+-60 m) */
+  CHECK(sh("'%s' run --quiet --output '%s/b' --set domain.width=160m --set void.x=20m --set case.assembly='%s' '%s'", bin,
+           work, dir, casefile) == 0);
   snprintf(fb, sizeof fb, "%s/b/benchmark-cavity-coarse/run.h5", work);
 
   size_t n = 0, nb = 0, k = 0;
@@ -87,11 +89,11 @@ int main(int argc, char **argv)
     }
     free(main_u), free(b_u), free(s1), free(s2), free(s3), free(mean), free(sd);
   }
-  /* samples -40..40 about x = 0 and 20; the run at 20 m samples -40..40 absolute: -20..40 in common */
+  /* samples -40..40 about x = 20 m; the run at 20 m samples -60..60 absolute: -20..60 in common */
   printf("site 1 = the run's profile: %d; site 2 = the run at x = 20 m on %d common samples: %d; mean, s.d.: %d\n",
          same_site1, ncommon, same_site2, stats);
   CHECK(same_site1);
-  CHECK(ncommon == 61);
+  CHECK(ncommon == 81);
   CHECK(same_site2);
   CHECK(stats);
 
