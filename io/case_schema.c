@@ -192,6 +192,8 @@ static const doline_key_spec keys[] = {
   DBL("output", "checkpoint_interval", "s", 0, 1e7, 0, "0 s",
       "also checkpoint at the end of a round once this much wall time passed since the last one (0: by rounds only)"),
   BOOL("output", "pictures", "true", "PNG pictures of the snapshots (paper Figs. 8-11)"),
+  ENUM("output", "hole_test", "auto|on|off", "auto",
+       "M1-M4, mode dem: the hole test (/hole: 5 static solves of copies of the whole box); auto: up to 20000 particles"),
   ENUM("output", "picture_colour", "displacement|shear|material", "displacement",
        "colouring of particle pictures: displacement, max shear stress or material"),
   DBL("output", "profile_spacing", "m", 0, 100, MINO, "1 m", "spacing of the surface profile samples"),

@@ -94,6 +94,7 @@ typedef struct run_setup {
   /* [output] */
   int snapshot_rounds, checkpoint_rounds, pictures, xdmf;
   const char *picture_colour;        /* "displacement" | "shear" | "material" */
+  const char *hole_test;             /* "auto" | "on" | "off" */
   double profile_spacing, profile_half_width, depression_threshold; /* m, m, (-) */
 } run_setup;
 

@@ -258,6 +258,7 @@ int run_setup_read(const doline_case *c, run_setup *s)
       (rc = doline_case_get_bool(c, "output", "pictures", &s->pictures)) ||
       (rc = doline_case_get_bool(c, "output", "xdmf", &s->xdmf)) ||
       (rc = doline_case_get_string(c, "output", "picture_colour", &s->picture_colour)) ||
+      (rc = doline_case_get_string(c, "output", "hole_test", &s->hole_test)) ||
       (rc = gd(c, "output", "profile_spacing", &s->profile_spacing)) ||
       (rc = gd(c, "output", "profile_half_width", &s->profile_half_width)) ||
       (rc = gd(c, "output", "depression_threshold", &s->depression_threshold)))

@@ -43,9 +43,9 @@
 #define RUN_STIFFNESS_STRAIN (-1e-5)
 #define RUN_PICTURE "picture.png" /* the particles after the void */
 /* The hole test is 5 static solves of copies of the whole box: a few seconds for the coarse
- * benchmark (1900 particles), too much for the 390 000 of the full one (each solve there costs
- * about what the void's own equilibrium does); above this it is skipped (the released load and
- * the bemwall / bemload rows are always there). The frame test always runs: its copies are cut
+ * benchmark (1900 particles), minutes for the 390 000 of the full one (each solve there costs
+ * about what the void's own equilibrium does); above this [output] hole_test = auto skips it
+ * (the released load and the bemwall / bemload rows are always there). The frame test always runs: its copies are cut
  * to the frame (run_void_elastic.c), 9 solves of ~1 500 particles at r = 10 m whatever the box. */
 #define RUN_DIAG_MAX_PARTICLES 20000
 
@@ -689,9 +689,12 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     b.oed_nu2d = cm->bem_nu / (1 - cm->bem_nu);
     b.oed_E2d = cm->bem_E / (1 - cm->bem_nu * cm->bem_nu);
   }
-  int diag = dem_particle_count(m->sim) <= RUN_DIAG_MAX_PARTICLES;
-  if (!diag)
-    doline_log_info("%d particles: the hole test is skipped (at most %d: 5 static solves of the whole box)",
+  int diag = !strcmp(s->hole_test, "on") ||
+             (!strcmp(s->hole_test, "auto") && dem_particle_count(m->sim) <= RUN_DIAG_MAX_PARTICLES);
+  if (!diag && !strcmp(s->hole_test, "off"))
+    doline_log_info("the hole test is skipped ([output] hole_test = off)");
+  else if (!diag)
+    doline_log_info("%d particles: the hole test is skipped ([output] hole_test = auto: at most %d, 5 static solves of the whole box; 'on' runs it)",
                     dem_particle_count(m->sim), RUN_DIAG_MAX_PARTICLES);
   if (!rc && !use_bem_constants) {
     /* the whole plane tensor where the cavity will be and at the two circles (run_void_int.h) */
