@@ -47,9 +47,21 @@ int main(int argc, char **argv)
   CHECK(log && strstr(log, "mean over the 3 sites, 20 m apart: near field vs bem2d Uy"));
   free(log);
   /* the default profile of an off-centre void: as far as the BEM box centred on it reaches (+-60 m) */
-  CHECK(sh("'%s' run --quiet --output '%s/b' --set domain.width=160m --set void.x=20m --set case.assembly='%s' '%s'", bin,
-           work, dir, casefile) == 0);
+  /* (and [output] hole_test = off: no /hole, which the small box has by default) */
+  CHECK(sh("'%s' run --quiet --output '%s/b' --set domain.width=160m --set void.x=20m --set output.hole_test=off --set case.assembly='%s' '%s'",
+           bin, work, dir, casefile) == 0);
   snprintf(fb, sizeof fb, "%s/b/benchmark-cavity-coarse/run.h5", work);
+  {
+    char p[4400];
+    snprintf(p, sizeof p, "%s/b/benchmark-cavity-coarse/run.log", work);
+    char *lb = slurp(p);
+    CHECK(lb && strstr(lb, "the hole test is skipped ([output] hole_test = off)") && !strstr(lb, "hole test ("));
+    free(lb);
+    snprintf(p, sizeof p, "%s/run.log", dir);
+    lb = slurp(p);
+    CHECK(lb && strstr(lb, "hole test (")); /* auto: the coarse box has it */
+    free(lb);
+  }
 
   size_t n = 0, nb = 0, k = 0;
   double *x = col(fa, "/sites_profile", "x", &n);
