@@ -365,8 +365,8 @@ static int session_open(const doline_case *c, const char *dir, const char *mode,
 /* The outputs a run may write, as they are found in dir (the modes write different sets). */
 static void list_outputs(const char *dir, char *buf, size_t size)
 {
-  static const char *const names[] = {RUN_FILE, RUN_LOG, RUN_CSV, RUN_PNG, "picture.png", "rounds.csv",
-                                      "profiles.png", "pictures/", RUN_CHECKPOINT};
+  static const char *const names[] = {RUN_FILE,    RUN_LOG,      "sites.csv",    "sites.png", RUN_CSV,       RUN_PNG,
+                                      "picture.png", "rounds.csv", "profiles.png", "pictures/", RUN_CHECKPOINT};
   size_t used = 0;
   buf[0] = '\0';
   for (size_t k = 0; k < sizeof names / sizeof names[0] && used < size; k++) {

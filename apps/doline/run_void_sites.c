@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "doline/io.h"
+#include "run.h"
 #include "run_model.h"
 #include "run_void_int.h"
 
@@ -106,6 +107,50 @@ static int write_profiles(doline_h5 *h5, const char *dir, const run_void_sites_i
   free(names);
   free(units);
   free(row);
+  return rc;
+}
+
+/* sites.png: the four panels of Fig. 5 for the mean over the sites, mean +- s.d., and the BEM
+ * rows (the last two given); dU by central differences of the samples (one spacing). */
+static int write_picture(const char *dir, const run_void_sites_in *in, int ns, double spacing, const double *mean,
+                         const double *sd)
+{
+  const size_t n = in->n;
+  enum { NC = 5 };
+  double *buf = malloc(sizeof(double) * 4 * n * NC);
+  if (!buf)
+    return doline_error(DOLINE_ENOMEM, "out of memory");
+  const double *u[NC], *du[NC];
+  double *uc[NC];
+  for (int k = 0; k < NC; k++)
+    uc[k] = buf + 4 * n * (size_t)k;
+  for (size_t j = 0; j < 2 * n; j++) {
+    uc[0][j] = mean[j];
+    uc[1][j] = mean[j] + sd[j];
+    uc[2][j] = mean[j] - sd[j];
+  }
+  const int r0 = in->nrows >= 2 ? in->nrows - 1 : 0, r1 = in->nrows >= 2 ? 0 : r0;
+  memcpy(uc[3], in->row_u[r0], sizeof(double) * 2 * n);
+  memcpy(uc[4], in->row_u[r1], sizeof(double) * 2 * n);
+  for (int k = 0; k < NC; k++) {
+    double *d = uc[k] + 2 * n;
+    for (size_t i = 0; i < n; i++)
+      for (int c = 0; c < 2; c++) {
+        size_t a = i > 0 ? i - 1 : i, b = i + 1 < n ? i + 1 : i;
+        d[2 * i + c] = b > a ? (uc[k][2 * b + c] - uc[k][2 * a + c]) / (double)(b - a) : NAN;
+      }
+    u[k] = uc[k];
+    du[k] = d;
+  }
+  char path[4200], title[256], l0[64], l3[64], l4[64];
+  snprintf(path, sizeof path, "%s/%s", dir, RUN_SITES_PNG);
+  snprintf(title, sizeof title, "mean of %d voids %g m apart in one box (x from each void's axis)", ns, spacing);
+  snprintf(l0, sizeof l0, "DEM, mean of %d sites", ns);
+  snprintf(l3, sizeof l3, "BEM %s", in->row_names[r0]);
+  snprintf(l4, sizeof l4, "BEM %s", in->row_names[r1]);
+  const char *labels[NC] = {l0, "mean + s.d.", "mean - s.d.", l3, l4};
+  int rc = run_plot_profiles(path, title, n, in->xrel, NC, u, du, labels);
+  free(buf);
   return rc;
 }
 
@@ -260,6 +305,8 @@ int run_void_sites(run_model *m, const run_void_sites_in *in, doline_h5 *h5, con
   }
   if (!rc)
     rc = write_profiles(h5, dir, in, ns, u, mean, sd);
+  if (!rc)
+    rc = write_picture(dir, in, ns, s->site_spacing, mean, sd);
 out:
   free(u);
   free(pts);

@@ -35,7 +35,8 @@ int main(int argc, char **argv)
   CHECK(sh("'%s' run --quiet --output '%s/a' %s --set void.sites=3 '%s'", bin, work, common, casefile) == 0);
   CHECK(strstr(out_buf, "benchmark-cavity-coarse: ok in") != NULL);
   snprintf(dir, sizeof dir, "%s/a/benchmark-cavity-coarse", work);
-  CHECK(path_exists("%s/sites.csv", dir));
+  CHECK(path_exists("%s/sites.csv", dir) && path_exists("%s/sites.png", dir));
+  CHECK(strstr(out_buf, "sites.csv, sites.png") != NULL); /* the run's "wrote DIR: ..." line */
   snprintf(fa, sizeof fa, "%s/run.h5", dir);
   char *log = NULL;
   {
