@@ -55,13 +55,15 @@ def se_of(profiles, xs, col, m):
 
 
 def worst(a, b, xs):
-    return max(abs(a[x] - b[x]) for x in xs)
+    return max(abs(a[x] - b[x]) for x in xs if math.isfinite(a[x] - b[x]))
 
 
 def group(name, runs, near, pair, bem_csv, sites=False):
     loaded = [load(r, sites) for r in runs]
     profiles = [p for _, p in loaded]
-    xs = sorted(set.intersection(*(set(p) for p in profiles)))
+    # samples every run has (the sites' means are NAN where a site's samples leave the box)
+    xs = sorted(x for x in set.intersection(*(set(p) for p in profiles))
+                if all(math.isfinite(p[x]["uy_dem"]) and math.isfinite(p[x]["ux_dem"]) for p in profiles))
     nf = [x for x in xs if abs(x) <= near + 1e-9]
     if bem_csv:
         with open(bem_csv) as fh:
