@@ -45,8 +45,9 @@
 /* The hole test is 5 static solves of copies of the whole box: a few seconds for the coarse
  * benchmark (1900 particles), minutes for the 390 000 of the full one (each solve there costs
  * about what the void's own equilibrium does); above this [output] hole_test = auto skips it
- * (the released load and the bemwall / bemload rows are always there). The frame test always runs: its copies are cut
- * to the frame (run_void_elastic.c), 9 solves of ~1 500 particles at r = 10 m whatever the box. */
+ * (the released load and the bemwall / bemload rows are always there). The frame test always
+ * runs: its copies are cut to the frame (run_void_elastic.c), 9 solves of ~1 500 particles at
+ * r = 10 m whatever the box. */
 #define RUN_DIAG_MAX_PARTICLES 20000
 
 /* Profiles. The first five are the issue's comparison; the next two are the diagnostic rows

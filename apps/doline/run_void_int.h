@@ -128,7 +128,8 @@ int run_void_frame_test(const dem_sim *sim, dem_solver solver, double ratio, int
  * samples relative to its axis, the mean and standard deviation over the sites, and the
  * near-field errors of each site and of the mean against the BEM rows (computed once, the
  * cavity on the axis of a box of the DEM box's size: the same for every site). Writes /sites,
- * /sites_mean, /sites_profile, sites.csv and sites.png; m->sim is the first site's state again on return. */
+ * /sites_mean, /sites_profile, sites.csv and sites.png; m->sim is the first site's state again
+ * on return. */
 typedef struct run_model run_model;
 #define RUN_SITES_CSV "sites.csv"
 #define RUN_SITES_PNG "sites.png"
