@@ -410,24 +410,6 @@ static int bem_run(const bem_benchmark_params *bp, const profile *p, double xv, 
   return rc;
 }
 
-/* max |a - b| over the near field, component comp. */
-static double near_diff(const profile *p, const double *a, const double *b, int comp, double xv)
-{
-  double d = 0;
-  for (size_t i = 0; i < p->n; i++)
-    if (fabs(p->x[i] - xv) <= RUN_NEAR_FIELD && isfinite(a[2 * i + comp]))
-      d = fmax(d, fabs(a[2 * i + comp] - b[2 * i + comp]));
-  return d;
-}
-
-static double peak_abs(const profile *p, const double *a, int comp, int down)
-{
-  double v = 0;
-  for (size_t i = 0; i < p->n; i++)
-    v = fmax(v, down ? -a[2 * i + comp] : fabs(a[2 * i + comp]));
-  return v;
-}
-
 static int write_outputs(const run_model *m, const profile *p, const bulk *b, const dem_void_report *vr,
                          const run_released *rl, const run_frame_test *ft, const run_frame_test *fs,
                          const run_hole_test *ht,
@@ -660,7 +642,7 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   memset(&ht, 0, sizeof ht);
   profile p;
   memset(&p, 0, sizeof p);
-  double *v = NULL, *ux = NULL, *uy = NULL;
+  double *v = NULL, *ux = NULL, *uy = NULL, *xrel = NULL;
   void *snap = NULL; /* [void] sites: the sim before the void */
   size_t snap_size = 0;
   int vr_moved = 0;
@@ -1000,21 +982,22 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     if (fabs(uxi) > res->peak_ux)
       res->peak_ux = fabs(uxi);
   }
+  xrel = malloc((p.n ? p.n : 1) * sizeof *xrel);
+  if (!xrel) {
+    rc = doline_error(DOLINE_ENOMEM, "out of memory");
+    goto out;
+  }
+  for (size_t i = 0; i < p.n; i++)
+    xrel[i] = p.x[i] - s->void_x;
   double near[NCMP][2], peaks[NCMP][2];
   static const char *const cmp_name[NCMP] = {"(2-D pair)", "(plane-strain equivalents)", "bemwall (roller bottom)",
                                              "bemload (the DEM's released forces)",
                                              "bemsec (secant constants at the cavity's strain)"};
   for (int k = 0; k < NCMP; k++) {
     const double *bu = p.u[cmp_row[k]];
-    near[k][0] = near_diff(&p, p.u[P_DEM], bu, 0, s->void_x);
-    near[k][1] = near_diff(&p, p.u[P_DEM], bu, 1, s->void_x);
-    peaks[k][0] = peak_abs(&p, bu, 0, 0);
-    peaks[k][1] = peak_abs(&p, bu, 1, 1);
-    /* A BEM profile that only rises (the removed weight lifts a soft box more than the cavity
-     * closes) has no subsidence to compare with: its peak |Uy| is the scale then. */
-    int no_sub = !(peaks[k][1] > 0);
-    if (no_sub)
-      peaks[k][1] = peak_abs(&p, bu, 1, 0);
+    near[k][0] = run_void_near_diff(p.n, xrel, p.u[P_DEM], bu, 0);
+    near[k][1] = run_void_near_diff(p.n, xrel, p.u[P_DEM], bu, 1);
+    int no_sub = run_void_peaks(p.n, bu, peaks[k]);
     doline_log_info("near field |x| <= %g m, DEM vs BEM %s: max |dUy| %.4g mm = %.1f %% of the BEM peak %s %.4g mm; max |dUx| %.4g mm = %.1f %% of the BEM peak |Ux| %.4g mm",
                     RUN_NEAR_FIELD, cmp_name[k], 1e3 * near[k][1],
                     100 * near[k][1] / peaks[k][1], no_sub ? "|Uy| (it has no subsidence)" : "subsidence",
@@ -1063,21 +1046,16 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
     rc = run_picture_write(m, pref, path, title);
   }
   if (!rc && s->sites > 1) {
-    double *xrel = malloc(p.n * sizeof *xrel);
-    rc = xrel ? DOLINE_OK : doline_error(DOLINE_ENOMEM, "out of memory");
-    for (size_t i = 0; !rc && i < p.n; i++)
-      xrel[i] = p.x[i] - s->void_x;
     static const char *const row_names[3] = {"bem2d", "bemps", "bemsec"};
     const double *row_u[3] = {p.u[P_BEM2D], p.u[P_BEMPS], p.u[P_BEMSEC]};
     run_void_sites_in si = {.zone = &z, .method = method, .params = &vp, .driver = &drv, .snap = snap,
                             .snap_size = snap_size, .removed = vr.removed, .n = p.n, .xrel = xrel,
                             .dem_u = p.u[P_DEM], .nrows = 3, .row_names = row_names, .row_u = row_u};
     doline_progress_field(pg, "stage", "sites");
-    if (!rc)
-      rc = run_void_sites(m, &si, h5, dir);
-    free(xrel);
+    rc = run_void_sites(m, &si, h5, dir);
   }
 out:
+  free(xrel);
   free(snap);
   run_released_free(&rl);
   run_picture_ref_destroy(pref);

@@ -122,6 +122,14 @@ int run_void_frame_test(const dem_sim *sim, dem_solver solver, double ratio, int
                         const double *xc, const double *yc, double rf,
                         double rmax, double strain, run_frame_test *out);
 
+/* The near-field comparison (run_void_sites.c): max |a - b| of component c (0 Ux, 1 Uy) over
+ * the samples with |xrel| <= RUN_NEAR_FIELD where a is finite; a, b are n (ux, uy) pairs, m. */
+double run_void_near_diff(size_t n, const double *xrel, const double *a, const double *b, int c);
+/* Its scales: pk[0] = peak |Ux|, pk[1] = the peak subsidence; for a profile that only rises
+ * (the removed weight lifts a soft box more than the cavity closes) pk[1] = peak |Uy|, and
+ * the return is 1. */
+int run_void_peaks(size_t n, const double *u, double pk[2]);
+
 /* [void] sites (run_void_sites.c): the void of run_void_execute again at sites 2..N of the
  * same assembly (x + run_site_offset(k)), each from the state before the first void (a
  * snapshot), by the same method and equilibrium; the DEM profile of every site on the same

@@ -17,8 +17,7 @@
 #include "run_model.h"
 #include "run_void_int.h"
 
-/* max |a - b| over the near field (|xrel| <= RUN_NEAR_FIELD), component c */
-static double near_diff(size_t n, const double *xrel, const double *a, const double *b, int c)
+double run_void_near_diff(size_t n, const double *xrel, const double *a, const double *b, int c)
 {
   double d = 0;
   for (size_t i = 0; i < n; i++)
@@ -27,9 +26,7 @@ static double near_diff(size_t n, const double *xrel, const double *a, const dou
   return d;
 }
 
-/* The scales of run_void.c's comparison: peak |Ux|, and the peak subsidence, or the peak
- * |Uy| of a profile that only rises. */
-static void peaks(size_t n, const double *u, double pk[2])
+int run_void_peaks(size_t n, const double *u, double pk[2])
 {
   double sub = 0, up = 0, ux = 0;
   for (size_t i = 0; i < n; i++) {
@@ -39,6 +36,7 @@ static void peaks(size_t n, const double *u, double pk[2])
   }
   pk[0] = ux;
   pk[1] = sub > 0 ? sub : up;
+  return !(sub > 0);
 }
 
 /* The profiles, as /sites_profile and sites.csv: x (relative to the axis), the mean and s.d.
@@ -234,9 +232,9 @@ int run_void_sites(run_model *m, const run_void_sites_in *in, doline_h5 *h5, con
       for (int c = 0; c < 2; c++)
         sd_max[c] = fmax(sd_max[c], sd[2 * i + c]);
   for (int r = 0; r < nr; r++) {
-    peaks(n, in->row_u[r], pk[r]);
+    run_void_peaks(n, in->row_u[r], pk[r]);
     for (int c = 0; c < 2; c++)
-      err_mean[r][c] = near_diff(n, in->xrel, mean, in->row_u[r], c) / pk[r][c];
+      err_mean[r][c] = run_void_near_diff(n, in->xrel, mean, in->row_u[r], c) / pk[r][c];
   }
   const char *names[3 + 2 * RUN_SITES_MAX_ROWS];
   char nbuf[2 * RUN_SITES_MAX_ROWS][32];
@@ -264,8 +262,8 @@ int run_void_sites(run_model *m, const run_void_sites_in *in, doline_h5 *h5, con
     int len = snprintf(line, sizeof line, "site %d at x = %g m: %d particles, Uy above the cavity %.4f mm; near field vs", k + 1,
                        xs[k], ndel[k], 1e3 * axis[k]);
     for (int r = 0; r < nr; r++) {
-      row[3 + 2 * r] = near_diff(n, in->xrel, uk, in->row_u[r], 1) / pk[r][1];
-      row[4 + 2 * r] = near_diff(n, in->xrel, uk, in->row_u[r], 0) / pk[r][0];
+      row[3 + 2 * r] = run_void_near_diff(n, in->xrel, uk, in->row_u[r], 1) / pk[r][1];
+      row[4 + 2 * r] = run_void_near_diff(n, in->xrel, uk, in->row_u[r], 0) / pk[r][0];
       if (len > 0 && (size_t)len < sizeof line)
         len += snprintf(line + len, sizeof line - (size_t)len, "%s %s Uy %.1f / Ux %.1f %%", r ? "," : "",
                         in->row_names[r], 100 * row[3 + 2 * r], 100 * row[4 + 2 * r]);
