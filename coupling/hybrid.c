@@ -102,7 +102,9 @@ void cpl_hybrid_farfield_forces(cpl_hybrid *h)
     h->uop[2 * h->order[k]] = h->upoly[2 * k];
     h->uop[2 * h->order[k] + 1] = h->upoly[2 * k + 1];
   }
-  dgemv_("N", &h->n, &h->n, &alpha, h->K, &h->n, h->uop, &one, &beta, h->fop, &one);
+  /* K is symmetrised (bem/operator.c): dsymv reads half of it, and this product is memory-bound
+   * (766 dofs: 4.7 MB per step; 443 vs 585 us for dgemv, session 10). */
+  dsymv_("L", &h->n, &alpha, h->K, &h->n, h->uop, &one, &beta, h->fop, &one);
   for (size_t k = 0; k < h->m; k++) {
     h->fpoly[2 * k] = h->fop[2 * h->order[k]];
     h->fpoly[2 * k + 1] = h->fop[2 * h->order[k] + 1];

@@ -9,9 +9,8 @@
 #include "doline/coupling.h"
 
 /* BLAS (OpenBLAS, Fortran interface). */
-void dgemv_(const char *trans, const int *m, const int *n, const double *alpha, const double *a,
-            const int *lda, const double *x, const int *incx, const double *beta, double *y,
-            const int *incy);
+void dsymv_(const char *uplo, const int *n, const double *alpha, const double *a, const int *lda,
+            const double *x, const int *incx, const double *beta, double *y, const int *incy);
 
 struct cpl_hybrid {
   dem_sim *sim;
