@@ -61,6 +61,7 @@ void dem_rocktest_params_default(dem_rocktest_params *p)
   p->increment_steps = 200000;
   p->increment_above = -INFINITY;
   p->density_scaling = 0;
+  p->stiffness_safety = 0.5;
   p->unbreakable = 0;
   p->nthreads = 1;
 }
@@ -1013,25 +1014,34 @@ int dem_rocktest_stiffness(const dem_material *m, const dem_rocktest_sample *smp
     return rc;
   if (!(strain < 0 && strain > -1e-2))
     return doline_error(DOLINE_ERANGE, "rocktest: stiffness strain %g must be in (-1e-2, 0)", strain);
+  if (!(p->stiffness_safety > 0 && p->stiffness_safety <= 1))
+    return doline_error(DOLINE_ERANGE, "rocktest: stiffness time step safety %g must be in (0, 1]",
+                        p->stiffness_safety);
   double C[2][2];
+  out->converged = 1;
+  out->ratio = 0.0;
   for (int dir = 0; dir < 2; dir++) { /* 0: strain xx (lateral walls), 1: strain yy (platens) */
     rt t;
-    if ((rc = rt_build(&t, m, smp, p))) {
+    if ((rc = rt_build(&t, m, smp, p)) || (rc = dem_set_timestep_safety(t.s, p->stiffness_safety))) {
       rt_free(&t);
       return rc;
     }
     int64_t st;
-    int ok;
+    int ok = 0;
+    double ratio = NAN;
     if ((rc = rt_confine(&t, rt_weight_stress(&t), pressure, &st, &ok)) || (rc = rt_bond(&t, NULL)) ||
-        (rc = dem_cycle_to_equilibrium(t.s, 1e-7, 400000, NULL))) {
-      if (rc == DOLINE_ENOCONV) {
+        (rc = dem_cycle_to_equilibrium(t.s, 1e-7, 400000, &ratio))) {
+      if (rc == DOLINE_ENOCONV) { /* reported in out->converged and out->ratio */
         doline_error_clear();
         rc = DOLINE_OK;
+        ok = 0;
       } else {
         rt_free(&t);
         return rc;
       }
     }
+    out->converged = out->converged && ok;
+    out->ratio = fmax(out->ratio, ratio);
     double dt;
     if ((rc = dem_timestep(t.s, &dt))) {
       rt_free(&t);

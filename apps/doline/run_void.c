@@ -221,6 +221,10 @@ static int measure_stiffness(run_model *m, double yc, bulk *b)
   doline_log_info("stiffness test of [material.%s]: %g m x %g m sample, %d particles, confined at %.4g kPa, strain %g: E2D %.4g GPa, nu2D %.4f; plane strain E %.4g GPa, nu %.4f (%.1f s)",
                   rm->name, tp.width, tp.height, b->sample_particles, b->pressure / 1e3, b->strain, b->s_E2d / 1e9,
                   b->s_nu2d, b->s_E_ps / 1e9, b->s_nu_ps, b->t_stiffness);
+  if (!st.converged)
+    doline_log_warn("the stiffness test of [material.%s] was not at rest before its strain step (the "
+                    "confinement's tolerance or the solve ratio 1e-7 not met; ratio %.3g): E and nu are uncertain",
+                    rm->name, st.ratio);
   if (!b->stiffness_ok)
     doline_log_warn("the stiffness test of [material.%s] gave E2D %g Pa, nu2D %g: not an elastic solid", rm->name,
                     b->s_E2d, b->s_nu2d);

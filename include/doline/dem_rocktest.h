@@ -178,6 +178,12 @@ typedef struct dem_rocktest_params {
                              * stress >= this (Pa, less compressive) load quasi-statically, the
                              * others continuously; default -inf: all. 0: the unconfined only */
   int density_scaling;      /* 1: density scaling in the tests (reported); default 0 */
+  double stiffness_safety;  /* dem_set_timestep_safety of dem_rocktest_stiffness, 0.5 (dem_assembly's
+                             * rule: with dashpots beta_n = 0.7 the central-difference limit is
+                             * 0.52 of the undamped one). At the engine's 0.8 a 178-disk sample
+                             * kept a local limit cycle (3 cm/s, ratio 0.07 after 4e5 steps),
+                             * which swamps a 1e-5 strain step. The strength tests keep 0.8: at
+                             * 0.5 their staged unloading needs more than confine_steps */
   int unbreakable;          /* 1: bond strengths set to 1e30 Pa (elastic checks) */
   int nthreads;             /* threads of one test's sim (1 recommended: 200 particles) */
 } dem_rocktest_params;
@@ -271,6 +277,9 @@ void dem_rocktest_result_free(dem_rocktest_result *r);
 typedef struct dem_stiffness {
   double c11, c22, c12, c21; /* Pa */
   dem_elastic el;            /* E2d, nu2d, E_ps, nu_ps; n_used = 0 */
+  int converged;             /* 1: in both directions the confinement met its tolerance and the
+                              * bonded sample reached solve ratio 1e-7 before the strain step */
+  double ratio;              /* the larger of the two solve ratios before the strain step (-) */
 } dem_stiffness;
 int dem_rocktest_stiffness(const dem_material *m, const dem_rocktest_sample *smp,
                            const dem_rocktest_params *p, double pressure, double strain,

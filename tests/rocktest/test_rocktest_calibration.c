@@ -12,8 +12,9 @@
  *     assembly from two fixed-wall tests (C11, C12, C22; no servo, no fit) within 10 % in E and
  *     0.05 in nu, when the fixed-wall strain (1e-3) spans the same range as the biaxial window.
  *     The network is not linear even at small strain: the fixed-wall secant E2D is 0.307, 0.245,
- *     0.222 GPa at strains 1e-5, 1e-4, 1e-3 (seed 1; the biaxial 0.211 GPa), also with contact
- *     the 1e-4 gap stays with contact friction 100 or local damping 0.3: it is the amplitude,
+ *     0.222 GPa at strains 1e-5, 1e-4, 1e-3 (seed 1, time-step safety 0.8; at the stiffness
+ *     test's 0.5, which lets the sample rest first, 0.213 GPa at 1e-3; the biaxial 0.211 GPa),
+ *     also with contact the 1e-4 gap stays with contact friction 100 or local damping 0.3: it is the amplitude,
  *     not sliding or damping;
  *  5. halving the strain rate changes the peak at -1 MPa by less than 8 % and E2D by less than
  *     5 % (quasi-static; a brittle peak is a sampling of a few bond breaks, hence 8 %). */
@@ -107,6 +108,7 @@ int main(void)
            r.elastic.E2d / 1e9, r.elastic.nu2d, st.c11 / 1e9, st.c22 / 1e9, st.c12 / 1e9, st.c21 / 1e9,
            st.el.E2d / 1e9, st.el.nu2d, st.el.E_ps / 1e9, st.el.nu_ps);
     CHECK(r.elastic_ok);
+    CHECK(st.converged == 1); /* at rest before the strain step */
     CHECK_REL(r.elastic.E2d, st.el.E2d, 0.10);
     CHECK_NEAR(r.elastic.nu2d, st.el.nu2d, 0.05);
     /* nearly symmetric (an elastic network has a potential, C12 = C21); the nonlinearity above
