@@ -39,6 +39,27 @@ int run_void_peaks(size_t n, const double *u, double pk[2])
   return !(sub > 0);
 }
 
+/* The error columns of /sites and /sites_mean after their first three: rel_uy_ROW, rel_ux_ROW. */
+static void error_columns(int nr, const char *const *row_names, const char **names, const char **units,
+                          char (*buf)[32])
+{
+  for (int r = 0; r < nr; r++) {
+    snprintf(buf[2 * r], sizeof buf[0], "rel_uy_%s", row_names[r]);
+    snprintf(buf[2 * r + 1], sizeof buf[0], "rel_ux_%s", row_names[r]);
+    names[3 + 2 * r] = buf[2 * r], names[4 + 2 * r] = buf[2 * r + 1];
+    units[3 + 2 * r] = units[4 + 2 * r] = "1";
+  }
+}
+
+/* Appends " ROW Uy a / Ux b %" per BEM row (from row[3 + 2 r], row[4 + 2 r]) to line; the new length. */
+static int append_errors(char *line, size_t cap, int len, int nr, const char *const *row_names, const double *row)
+{
+  for (int r = 0; r < nr && len > 0 && (size_t)len < cap; r++)
+    len += snprintf(line + len, cap - (size_t)len, "%s %s Uy %.1f / Ux %.1f %%", r ? "," : "", row_names[r],
+                    100 * row[3 + 2 * r], 100 * row[4 + 2 * r]);
+  return len;
+}
+
 /* The profiles, as /sites_profile and sites.csv: x (relative to the axis), the mean and s.d.
  * over the sites, the BEM rows, each site's. */
 static int write_profiles(doline_h5 *h5, const char *dir, const run_void_sites_in *in, int ns, const double *u,
@@ -241,12 +262,7 @@ int run_void_sites(run_model *m, const run_void_sites_in *in, doline_h5 *h5, con
   const char *units[3 + 2 * RUN_SITES_MAX_ROWS];
   names[0] = "x", names[1] = "deleted", names[2] = "uy_axis";
   units[0] = "m", units[1] = "1", units[2] = "m";
-  for (int r = 0; r < nr; r++) {
-    snprintf(nbuf[2 * r], sizeof nbuf[0], "rel_uy_%s", in->row_names[r]);
-    snprintf(nbuf[2 * r + 1], sizeof nbuf[0], "rel_ux_%s", in->row_names[r]);
-    names[3 + 2 * r] = nbuf[2 * r], names[4 + 2 * r] = nbuf[2 * r + 1];
-    units[3 + 2 * r] = units[4 + 2 * r] = "1";
-  }
+  error_columns(nr, in->row_names, names, units, nbuf);
   const size_t ncol = 3 + 2 * (size_t)nr;
   rc = doline_h5_table_create(h5, "/sites", ncol, names, units);
   if (!rc)
@@ -264,10 +280,8 @@ int run_void_sites(run_model *m, const run_void_sites_in *in, doline_h5 *h5, con
     for (int r = 0; r < nr; r++) {
       row[3 + 2 * r] = run_void_near_diff(n, in->xrel, uk, in->row_u[r], 1) / pk[r][1];
       row[4 + 2 * r] = run_void_near_diff(n, in->xrel, uk, in->row_u[r], 0) / pk[r][0];
-      if (len > 0 && (size_t)len < sizeof line)
-        len += snprintf(line + len, sizeof line - (size_t)len, "%s %s Uy %.1f / Ux %.1f %%", r ? "," : "",
-                        in->row_names[r], 100 * row[3 + 2 * r], 100 * row[4 + 2 * r]);
     }
+    append_errors(line, sizeof line, len, nr, in->row_names, row);
     doline_log_info("%s", line);
     rc = doline_h5_table_append(h5, "/sites", row);
   }
@@ -280,16 +294,10 @@ int run_void_sites(run_model *m, const run_void_sites_in *in, doline_h5 *h5, con
     row[0] = ns, row[1] = sd_max[1], row[2] = sd_max[0];
     char line[512];
     int len = snprintf(line, sizeof line, "mean over the %d sites, %g m apart: near field vs", ns, s->site_spacing);
-    for (int r = 0; r < nr; r++) {
-      snprintf(mb[2 * r], sizeof mb[0], "rel_uy_%s", in->row_names[r]);
-      snprintf(mb[2 * r + 1], sizeof mb[0], "rel_ux_%s", in->row_names[r]);
-      mn[3 + 2 * r] = mb[2 * r], mn[4 + 2 * r] = mb[2 * r + 1];
-      mu[3 + 2 * r] = mu[4 + 2 * r] = "1";
+    error_columns(nr, in->row_names, mn, mu, mb);
+    for (int r = 0; r < nr; r++)
       row[3 + 2 * r] = err_mean[r][1], row[4 + 2 * r] = err_mean[r][0];
-      if (len > 0 && (size_t)len < sizeof line)
-        len += snprintf(line + len, sizeof line - (size_t)len, "%s %s Uy %.1f / Ux %.1f %%", r ? "," : "",
-                        in->row_names[r], 100 * err_mean[r][1], 100 * err_mean[r][0]);
-    }
+    len = append_errors(line, sizeof line, len, nr, in->row_names, row);
     const int rl = nr - 1; /* the scale of the spread: the last row's peaks (bemsec) */
     if (len > 0 && (size_t)len < sizeof line)
       snprintf(line + len, sizeof line - (size_t)len,
