@@ -87,6 +87,7 @@ typedef struct bulk {
   double porosity, sxx, syy, k0, rho_por, rho_stress; /* means over the circles */
   double E2d, nu2d, E_ps, nu_ps;           /* used by the BEM: the oedometric step's */
   double s_E2d, s_nu2d, s_E_ps, s_nu_ps, pressure, strain; /* the sample's (cross-check) */
+  double s_ratio;  /* its solve ratio before the strain step; NaN when it did not rest */
   int stiffness_ok, sample_particles;
   double t_stiffness;
   double cx[2], cy;          /* circle centres, m */
@@ -213,6 +214,7 @@ static int measure_stiffness(run_model *m, double yc, bulk *b)
   b->t_stiffness = run_now() - t0;
   if (rc)
     return doline_error_prefix(rc, "the stiffness test of [material.%s]: ", rm->name);
+  b->s_ratio = st.converged ? st.ratio : NAN;
   b->s_E2d = st.el.E2d;
   b->s_nu2d = st.el.nu2d;
   b->s_E_ps = st.el.E_ps;
@@ -427,13 +429,13 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
     const char *names[] = {"circles", "circle_radius", "porosity", "sxx", "syy", "k0", "bulk_density",
                            "bulk_density_stress", "q", "eps_yy", "eps_xx", "dsxx", "dsyy", "M", "E2d", "nu2d", "E_ps",
                            "nu_ps", "oedometer_particles", "oedometer_seconds", "pressure", "strain", "sample_particles",
-                           "sample_E2d", "sample_nu2d", "sample_E_ps", "sample_nu_ps", "sample_seconds"};
+                           "sample_E2d", "sample_nu2d", "sample_E_ps", "sample_nu_ps", "sample_seconds", "sample_ratio"};
     const char *units[] = {"1", "m", "1", "Pa", "Pa", "1", "kg/m^3", "kg/m^3", "Pa", "1", "1", "Pa", "Pa", "Pa", "Pa", "1",
-                           "Pa", "1", "1", "s", "Pa", "1", "1", "Pa", "1", "Pa", "1", "s"};
+                           "Pa", "1", "1", "s", "Pa", "1", "1", "Pa", "1", "Pa", "1", "s", "1"};
     double row[] = {b->ncircles, b->rc, b->porosity, b->sxx, b->syy, b->k0, b->rho_por, b->rho_stress, b->q, b->eps_yy,
                     b->eps_xx, b->dsxx, b->dsyy, b->M, b->E2d, b->nu2d, b->E_ps, b->nu_ps, b->oed_particles, b->t_oed,
                     b->pressure, b->strain, b->sample_particles, b->s_E2d, b->s_nu2d, b->s_E_ps, b->s_nu_ps,
-                    b->t_stiffness};
+                    b->t_stiffness, b->s_ratio};
     rc = doline_h5_table_create(h5, "/bulk", sizeof row / sizeof row[0], names, units);
     if (!rc)
       rc = doline_h5_table_append(h5, "/bulk", row);
@@ -441,7 +443,7 @@ static int write_outputs(const run_model *m, const profile *p, const bulk *b, co
       rc = doline_h5_set_attr(h5, "/bulk", "description",
                               "bulk properties measured in the assembly: porosity, stresses (compression negative), K0 = sxx/syy, bulk density (1 - n) rho and -syy / (g h) from measurement circles at the cavity depth before the void; "
                               "E, nu (used by the BEM): an oedometric load step q on the surface of a copy of the assembly before the void: M = dsyy/eps_yy, dsxx/dsyy = nu/(1-nu) (plane strain), E = M (1+nu)(1-2nu)/(1-nu), 2-D pair nu2D = nu/(1-nu), E2D = E/(1-nu^2); "
-                              "sample_*: cross-check, dem_rocktest_stiffness of a separately generated bonded sample of the same material confined at (sxx + syy)/2, strain 'strain'");
+                              "sample_*: cross-check, dem_rocktest_stiffness of a separately generated bonded sample of the same material confined at (sxx + syy)/2, strain 'strain'; sample_ratio: its solve ratio before the strain step (NaN: the test did not rest)");
     if (rc)
       return rc;
   }
@@ -848,7 +850,7 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
 
   /* E, nu of the material, then the continuum solutions with the measured constants. */
   if (use_bem_constants) {
-    b.s_E2d = b.s_nu2d = b.s_E_ps = b.s_nu_ps = NAN; /* no cross-check: the constants are given */
+    b.s_E2d = b.s_nu2d = b.s_E_ps = b.s_nu_ps = b.s_ratio = NAN; /* no cross-check: the constants are given */
   } else {
     doline_progress_field(pg, "stage", "stiffness test");
     if ((rc = measure_stiffness(m, yc, &b)))
