@@ -32,14 +32,13 @@ doline_add_test(test_run_dem_frame SOURCES test_run_dem_frame.c ${PROJECT_SOURCE
 target_include_directories(test_run_dem_frame PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline ${PROJECT_SOURCE_DIR}/tests/hybrid)
 doline_add_test(test_run_io SOURCES test_run_io.c LIBS doline::io LABELS unit
   ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-io)
-# TIMEOUT 1500: 117-130 s on the idle machine, but one task's stiffness cross-check (a 178-disk
-# sample, run twice) took 146 s alone on a machine 2.5 x slower than usual, and the pair ran past
-# 600 s beside a 400 m run (session 9).
+# 93-115 s each on the slow machine of session 10. (Session 9 raised the timeout to 1500 s when the
+# stiffness cross-check's sample, not at rest, took 146-194 s per task; it rests since c3238a1.)
 doline_add_test(test_ensemble SOURCES test_ensemble.c LIBS doline::io LABELS verify
-  ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/ensemble TIMEOUT 1500)
+  ARGS ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/ensemble TIMEOUT 600)
 # The same under mpirun (-np 2, then -np 3); skipped (77) without mpirun or without MPI.
 add_test(NAME test_ensemble_mpi COMMAND test_ensemble ${_bin} ${CMAKE_CURRENT_BINARY_DIR}/ensemble-mpi mpi)
-set_tests_properties(test_ensemble_mpi PROPERTIES LABELS verify TIMEOUT 1500 SKIP_RETURN_CODE 77
+set_tests_properties(test_ensemble_mpi PROPERTIES LABELS verify TIMEOUT 600 SKIP_RETURN_CODE 77
   ENVIRONMENT "DOLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=2;OPENBLAS_NUM_THREADS=1")
 add_dependencies(test_ensemble doline)
 foreach(t test_run_bem test_run_errors test_run_dem test_run_dem_errors test_run_sites test_run_io test_ensemble test_ensemble_mpi)
