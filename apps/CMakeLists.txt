@@ -20,12 +20,12 @@ foreach(lib plot dem bem coupling)
     list(APPEND DOLINE_APP_LIBS doline::${lib})
   endif()
 endforeach()
-# The run framework and the ensemble driver behind `doline run` / `doline ensemble`
-# (apps/doline/run_*.c, ensemble_*.c), and the built-in default case: the bytes of
+# The run framework, the ensemble driver and the report's run list behind `doline run` /
+# `doline ensemble` / `doline report` (apps/doline/run_*.c, ensemble_*.c, report_*.c), and the built-in default case: the bytes of
 # cases/quickstart.ini (the hybrid quick start, issue 7) as a C string (reconfigured when the
 # file changes). cases/quickstart-bem.ini stays as a case file.
 file(GLOB DOLINE_RUN_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/doline/run_*.c
-     ${CMAKE_CURRENT_SOURCE_DIR}/doline/ensemble_*.c)
+     ${CMAKE_CURRENT_SOURCE_DIR}/doline/ensemble_*.c ${CMAKE_CURRENT_SOURCE_DIR}/doline/report_*.c)
 list(SORT DOLINE_RUN_FILES)
 set(_default_case ${PROJECT_SOURCE_DIR}/cases/quickstart.ini)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_default_case})

@@ -1,15 +1,18 @@
 /* doline report RUN... : the model's Tables 5 and 6 beside the paper's (issue 8 item 3).
  *
- * Each argument is a run directory (holding run.h5) or a directory whose sub-directories are
- * runs (the output of `doline ensemble`). Finished growth runs (status "ok", a /growth table)
+ * Each argument is a run directory (holding run.h5), a directory whose sub-directories are
+ * runs (the output of `doline ensemble`), or a runs.csv an earlier report wrote (report.h: the
+ * runs it lists count as if their files were there). A task (setup, depth, seed) met twice
+ * counts once: the first argument's. Finished growth runs (status "ok", a /growth table)
  * are grouped by setup ([case] name: mud, alluvium, salt, alluvium-on-mud, salt-on-mud,
  * mud-on-salt are the paper's columns; other names get columns of their own) and by subrosion
  * depth ([void] depth: 20 / 30 / 40 m are the paper's shallow / middle / deep rows; others get
  * rows of their own). Per group: T/D_crit (mean, sd over the runs with a collapse onset, and
  * how many of the runs collapsed), the removed volume at the onset (Fig. 13b), and De/Di at
  * the Table 6 stages (100, 160, 220 m^3; middle depth). The sd is the sample standard
- * deviation (n - 1); one run gives no sd. Writes report.md, table5.csv and table6.csv into
- * --output DIR (default: the first argument). */
+ * deviation (n - 1); one run gives no sd. Writes report.md, table5.csv, table6.csv and
+ * runs.csv into --output DIR (default: the first argument, or the directory of a first
+ * argument that is a runs.csv). */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
 #include <errno.h>
@@ -21,6 +24,7 @@
 
 #include "doline/case.h"
 #include "doline/io.h"
+#include "report.h"
 #include "run.h"
 
 const char cmd_report_summary[] = "Tables 5 and 6 (T/D at collapse, De/Di) of finished growth runs beside the paper's";
@@ -37,7 +41,7 @@ static const double t5[3][NSETUP][2] = {
   {{0.66, 0.01}, {0.06, 0.05}, {0.02, 0.01}, {0.22, 0.05}, {0.17, 0.1}, {NAN, NAN}},
   {{0.57, 0.05}, {0.5, 0.29}, {0.03, 0.03}, {0.32, 0.08}, {0.48, 0.15}, {0.43, 0.1}},
   {{0.57, 0.02}, {0.97, 0.1}, {0.08, 0.01}, {0.27, 0.06}, {0.51, 0.03}, {NAN, NAN}}};
-#define NSTAGE 3
+#define NSTAGE REPORT_NSTAGE
 static const double stage_vol[NSTAGE] = {100, 160, 220};
 static const char *const stage_title[NSTAGE] = {"Early", "Middle", "Late"};
 /* columns of Table 6: mud, alluvium on mud, salt on mud */
@@ -46,35 +50,19 @@ static const double t6[NSTAGE][3][2] = {{{0.09, 0.01}, {0.13, 0.06}, {0.08, 0.05
                                         {{0.13, 0.02}, {0.25, 0.1}, {0.21, 0.08}},
                                         {{0.15, 0.02}, {0.37, 0.15}, {0.33, 0.11}}};
 
-typedef struct rrun {
-  char path[4096];
-  char name[128];
-  double depth;       /* m */
-  long long seed;
-  int collapse;
-  double td, td_kind, onset_volume, removed;
-  double dedi[NSTAGE];
-  double vsub;        /* m^3 per m: subsidence area of the last round's surface profile, -int uy dx */
-  long long band_breaks; /* mode hybrid: bond breaks in the interface band (-1: not hybrid) */
-  double band_strain; /* mode hybrid: largest band strain (-) */
-} rrun;
-
-typedef struct runs {
-  rrun *r;
-  size_t n, cap;
-  int skipped;
-} runs;
-
 static void usage(FILE *f)
 {
   fprintf(f,
-          "usage: doline report [--output DIR] RUN_OR_SUITE_DIR...\n"
+          "usage: doline report [--output DIR] RUN_OR_SUITE_DIR_OR_RUNS_CSV...\n"
           "Reads the finished growth runs (run.h5 with status \"ok\" and a /growth table) in the\n"
           "given run directories, or in the sub-directories of a `doline ensemble` output\n"
-          "directory, groups them by [case] name and [void] depth, and writes the model's\n"
-          "Table 5 (T/D at the collapse onset, paper 3.4) and Table 6 (De/Di at 100, 160,\n"
-          "220 m^3 removed, middle depth) beside the paper's, mean +- sd over the seeds:\n"
-          "report.md, table5.csv, table6.csv in DIR (default: the first argument).\n"
+          "directory, and the runs listed in a runs.csv an earlier report wrote; groups them by\n"
+          "[case] name and [void] depth, and writes the model's Table 5 (T/D at the collapse\n"
+          "onset, paper 3.4) and Table 6 (De/Di at 100, 160, 220 m^3 removed, middle depth)\n"
+          "beside the paper's, mean +- sd over the seeds: report.md, table5.csv, table6.csv,\n"
+          "and runs.csv (one row per run read) in DIR (default: the first argument, or its\n"
+          "directory when it is a runs.csv). A task (case name, depth, seed) met twice counts\n"
+          "once, as the first argument has it.\n"
           "Exit status: 0 ok, 1 no finished growth run found or a file could not be written,\n"
           "2 usage.\n");
 }
@@ -124,10 +112,13 @@ static int read_run(const char *dir, rrun *o)
     return 0;
   char *status = NULL, *text = NULL;
   int ok = 0;
-  if (run_file_read(path, &status, &text, NULL, NULL, NULL, NULL) == DOLINE_OK && status &&
+  double wall = NAN;
+  if (run_file_read(path, &status, &text, NULL, &wall, NULL, NULL) == DOLINE_OK && status &&
       !strcmp(status, "ok") && text) {
     memset(o, 0, sizeof *o);
     snprintf(o->path, sizeof o->path, "%s", dir);
+    o->wall = wall;
+    report_case_hash(text, o->case_hash);
     doline_case *c = NULL;
     o->depth = NAN;
     if (doline_case_parse_string(text, path, &c) == DOLINE_OK) {
@@ -169,6 +160,10 @@ static int read_run(const char *dir, rrun *o)
           o->band_strain = atof(bs);
         }
         free(bb), free(bs);
+        char *ver = NULL;
+        if (doline_h5_get_attr(h, "/", "doline_version", &ver) == DOLINE_OK && ver)
+          snprintf(o->version, sizeof o->version, "%s", ver);
+        free(ver);
         ok = 1;
       }
       doline_h5_close(h);
@@ -179,34 +174,23 @@ static int read_run(const char *dir, rrun *o)
   return ok;
 }
 
-static int add_run(runs *rs, const rrun *r)
-{
-  if (rs->n == rs->cap) {
-    size_t cap = rs->cap ? 2 * rs->cap : 32;
-    rrun *p = realloc(rs->r, cap * sizeof *p);
-    if (!p)
-      return doline_error(DOLINE_ENOMEM, "report: out of memory");
-    rs->r = p, rs->cap = cap;
-  }
-  rs->r[rs->n++] = *r;
-  return DOLINE_OK;
-}
-
 static int cmp_str(const void *a, const void *b)
 {
   return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
-/* A run directory, or a directory of runs (one level). */
+/* A run directory, a directory of runs (one level), or a runs.csv written by an earlier report. */
 static int collect(const char *arg, runs *rs)
 {
   rrun r;
   char path[4200];
-  snprintf(path, sizeof path, "%s/%s", arg, RUN_FILE);
   struct stat sb;
+  if (!stat(arg, &sb) && S_ISREG(sb.st_mode))
+    return report_read_runs(arg, rs);
+  snprintf(path, sizeof path, "%s/%s", arg, RUN_FILE);
   if (!stat(path, &sb)) {
     if (read_run(arg, &r))
-      return add_run(rs, &r);
+      return report_add_run(rs, &r);
     rs->skipped++;
     return DOLINE_OK;
   }
@@ -248,7 +232,7 @@ static int collect(const char *arg, runs *rs)
     if (stat(file, &sb))
       continue;
     if (read_run(sub, &r))
-      rc = add_run(rs, &r);
+      rc = report_add_run(rs, &r);
     else
       rs->skipped++;
   }
@@ -364,6 +348,19 @@ int cmd_report(int argc, char **argv)
     usage(stderr);
     return 2;
   }
+  char firstdir[4096];
+  struct stat sb0;
+  if (!outdir && !stat(args[0], &sb0) && S_ISREG(sb0.st_mode)) {
+    snprintf(firstdir, sizeof firstdir, "%s", args[0]);
+    char *slash = strrchr(firstdir, '/');
+    if (slash == firstdir)
+      slash[1] = 0;
+    else if (slash)
+      *slash = 0;
+    else
+      snprintf(firstdir, sizeof firstdir, ".");
+    outdir = firstdir;
+  }
   if (!outdir)
     outdir = args[0];
   runs rs = {0};
@@ -387,7 +384,13 @@ int cmd_report(int argc, char **argv)
     free(rs.r);
     return 1;
   }
-  char p5[4200], p6[4200], pm[4200];
+  char p5[4200], p6[4200], pm[4200], pr[4200];
+  snprintf(pr, sizeof pr, "%s/runs.csv", outdir);
+  if (report_write_runs(pr, &rs) != DOLINE_OK) {
+    fprintf(stderr, "doline report: %s\n", doline_errmsg());
+    free(rs.r);
+    return 1;
+  }
   snprintf(p5, sizeof p5, "%s/table5.csv", outdir);
   snprintf(p6, sizeof p6, "%s/table6.csv", outdir);
   snprintf(pm, sizeof pm, "%s/report.md", outdir);
@@ -404,11 +407,15 @@ int cmd_report(int argc, char **argv)
               "onset_volume_sd_m3,td_cav_runs,td_col_runs\n");
   fprintf(f6, "setup,depth_m,stage,volume_m3,dedi_mean,dedi_sd,dedi_n,paper_dedi,paper_dedi_err\n");
   fprintf(fm, "# Sinkhole growth: the model's Tables 5 and 6 beside the paper's\n\n");
-  fprintf(fm, "%zu finished growth runs read (%d skipped: not finished or not growth).\n"
+  size_t nrec = 0;
+  for (size_t i = 0; i < rs.n; i++)
+    nrec += rs.r[i].recorded;
+  fprintf(fm, "%zu finished growth runs read (%zu of them rows of a runs.csv; %d skipped: not finished or not "
+              "growth; %d duplicates of a task met before, not counted).\n"
               "Cells: model mean ± sd (number of runs with a value) | paper. T/D_crit is T/D_cav "
               "(roof over cavity width) when the cavity is sustained at the onset, else T/D_col "
               "(cover or overburden thickness over the destabilised-zone width); see README "
-              "\"Sinkhole growth\".\n\n", rs.n, rs.skipped);
+              "\"Sinkhole growth\".\n\n", rs.n, nrec, rs.skipped, rs.duplicates);
   /* Table 5 */
   fprintf(fm, "## Table 5: T/D at the collapse onset\n\n| depth |");
   for (size_t k = 0; k < ns; k++)
@@ -541,8 +548,8 @@ int cmd_report(int argc, char **argv)
     char band[64] = "-";
     if (r->band_breaks >= 0)
       snprintf(band, sizeof band, "%lld, %.2g", r->band_breaks, r->band_strain);
-    fprintf(fm, "| %s | %s | %g | %lld | %s | %.1f | %.3f | %s | %.1f | %.3f / %.3f / %.3f | %.2f | %s |\n", r->path,
-            r->name, r->depth, r->seed, r->collapse ? "yes" : "no", r->onset_volume, r->td,
+    fprintf(fm, "| %s%s | %s | %g | %lld | %s | %.1f | %.3f | %s | %.1f | %.3f / %.3f / %.3f | %.2f | %s |\n", r->path,
+            r->recorded ? " (recorded)" : "", r->name, r->depth, r->seed, r->collapse ? "yes" : "no", r->onset_volume, r->td,
             r->td_kind == 1 ? "cav" : r->td_kind == 2 ? "col" : "-", r->removed, r->dedi[0], r->dedi[1], r->dedi[2],
             r->removed > 0 ? r->vsub / r->removed : NAN, band);
   }
@@ -552,6 +559,6 @@ int cmd_report(int argc, char **argv)
     fprintf(stderr, "doline report: writing into %s failed\n", outdir);
     return 1;
   }
-  printf("doline report: %zu runs -> %s, %s, %s\n", rs.n, pm, p5, p6);
+  printf("doline report: %zu runs -> %s, %s, %s, %s\n", rs.n, pm, p5, p6, pr);
   return 0;
 }

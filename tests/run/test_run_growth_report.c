@@ -4,7 +4,9 @@
  * a growth run (both skipped). Checks the means and sample standard deviations of table5.csv
  * and table6.csv against the values put in, the collapse counts, the paper's values beside
  * them, the late-stage ordering line of report.md, and the Runs table's volume balance (the
- * subsidence area of a known last-round profile over the removed volume) and band record.
+ * subsidence area of a known last-round profile over the removed volume) and band record;
+ * runs.csv, the record of the runs read: given back it stands for them, its rows and the run
+ * files of the same tasks count once, a damaged row is refused with its line and column.
  * Usage: test DOLINE_BINARY WORKDIR. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -163,7 +165,7 @@ int main(int argc, char **argv)
   const char *src = getenv("DOLINE_SOURCE_DIR");
   if (!src)
     src = ".";
-  char root[2048], cmd[8192];
+  char root[1024], cmd[16384];
   snprintf(root, sizeof root, "%s", argv[2]);
   snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", root, root);
   CHECK(system(cmd) == 0);
@@ -237,7 +239,7 @@ int main(int argc, char **argv)
     /* the volume balance and the band of the run with a profile; "-" where there is none */
     CHECK(row_ends(md, "mud-d30m-s1 | mud | 30 | 1 | yes |", "| 0.18 | 12, 0.0031 |"));
     CHECK(row_ends(md, "mud-d30m-s2 | mud | 30 | 2 | yes |", "| nan | - |"));
-    CHECK(strstr(md, "7 finished growth runs read (2 skipped") != NULL);
+    CHECK(strstr(md, "7 finished growth runs read (0 of them rows of a runs.csv; 2 skipped") != NULL);
     free(md);
   }
   /* --output into directories that do not exist yet: made, the same table written */
@@ -248,6 +250,80 @@ int main(int argc, char **argv)
   snprintf(pm, sizeof pm, "%s/new/tables/table5.csv", root);
   CHECK(csv_row(pm, "mud,30,", v, 11));
   CHECK_NEAR(v[2], 0.6, 1e-9);
+  /* runs.csv: the record of the runs read. Given back alone it stands for the run files (the
+   * same tables, %.17g round trip); given after the directory its rows are the same tasks
+   * again: counted once. */
+  char prun[2100], pcopy[2100];
+  snprintf(prun, sizeof prun, "%s/runs.csv", root);
+  char *rec = slurp(prun);
+  CHECK(rec != NULL);
+  int rows = 0;
+  for (const char *q = rec; q && (q = strchr(q, '\n')); q++)
+    rows++;
+  CHECK_NEAR(rows, 8, 0); /* header + the 7 finished growth runs */
+  free(rec);
+  snprintf(cmd, sizeof cmd, "mkdir -p '%s/rec' && cp '%s' '%s/rec/runs.csv' && '%s' report '%s/rec/runs.csv' > /dev/null 2>&1",
+           root, prun, root, argv[1], root);
+  CHECK(system(cmd) == 0);
+  /* default output: the csv's directory; the tables are those of the run files, byte for byte */
+  static const char *const tables[3] = {"table5.csv", "table6.csv", "runs.csv"};
+  for (int k = 0; k < 3; k++) {
+    char pa[2100], pb[2100];
+    snprintf(pa, sizeof pa, "%s/%s", root, tables[k]);
+    snprintf(pb, sizeof pb, "%s/rec/%s", root, tables[k]);
+    char *ta = slurp(pa), *tb = slurp(pb);
+    CHECK(ta && tb && !strcmp(ta, tb));
+    free(ta), free(tb);
+  }
+  snprintf(pcopy, sizeof pcopy, "%s/rec/table5.csv", root);
+  CHECK(csv_row(pcopy, "alluvium-on-mud,30,", v, 11));
+  CHECK_NEAR(v[3], sqrt(0.005), 1e-9);
+  snprintf(pcopy, sizeof pcopy, "%s/rec/report.md", root);
+  md = slurp(pcopy);
+  CHECK(md != NULL);
+  if (md) {
+    CHECK(strstr(md, "7 finished growth runs read (7 of them rows of a runs.csv") != NULL);
+    CHECK(row_ends(md, "mud-d30m-s1 (recorded) | mud | 30 | 1 | yes |", "| 0.18 | 12, 0.0031 |"));
+    free(md);
+  }
+  snprintf(cmd, sizeof cmd, "'%s' report --output '%s/both' '%s' '%s/rec/runs.csv' > /dev/null 2>&1", argv[1], root,
+           root, root);
+  CHECK(system(cmd) == 0);
+  snprintf(pcopy, sizeof pcopy, "%s/both/report.md", root);
+  md = slurp(pcopy);
+  CHECK(md != NULL);
+  if (md) {
+    CHECK(strstr(md, "7 finished growth runs read (0 of them rows of a runs.csv; 2 skipped: not finished or not "
+                     "growth; 7 duplicates") != NULL);
+    free(md);
+  }
+  snprintf(pcopy, sizeof pcopy, "%s/both/table5.csv", root);
+  CHECK(csv_row(pcopy, "mud,30,", v, 11));
+  CHECK_NEAR(v[0], 3, 0);
+  /* a damaged runs.csv: refused with its line and column, nothing written */
+  snprintf(cmd, sizeof cmd,
+           "sed '3s/,[0-9a-f]*$/,xyz/' '%s/rec/runs.csv' > '%s/bad.csv' && '%s' report --output '%s/badout' "
+           "'%s/bad.csv' > '%s/bad.txt' 2>&1",
+           root, root, argv[1], root, root, root);
+  st = system(cmd);
+  CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 2);
+  snprintf(pcopy, sizeof pcopy, "%s/bad.txt", root);
+  md = slurp(pcopy);
+  CHECK(md && strstr(md, "bad.csv:3: column case_hash is \"xyz\"") != NULL);
+  free(md);
+  struct stat sb;
+  snprintf(pcopy, sizeof pcopy, "%s/badout", root);
+  CHECK(stat(pcopy, &sb) != 0);
+  snprintf(cmd, sizeof cmd, "head -1 '%s/rec/runs.csv' | cut -d, -f1-5 > '%s/bad2.csv' && '%s' report '%s/bad2.csv' "
+           "> '%s/bad.txt' 2>&1", root, root, argv[1], root, root);
+  st = system(cmd);
+  CHECK(WIFEXITED(st) && WEXITSTATUS(st) == 2);
+  md = slurp(pcopy);
+  free(md);
+  snprintf(pcopy, sizeof pcopy, "%s/bad.txt", root);
+  md = slurp(pcopy);
+  CHECK(md && strstr(md, "bad2.csv:1: not a runs.csv of doline report") != NULL);
+  free(md);
   /* usage errors */
   snprintf(cmd, sizeof cmd, "'%s' report > /dev/null 2>&1", argv[1]);
   st = system(cmd);
