@@ -162,6 +162,8 @@ struct dem_sim {
   int nbreak, break_cap;
   dem_break *breaks;
   int any_break, any_anneal;
+  int anneal_full_csr; /* tests: annealing redoes the bond lists in full (dem_bond_csr), the
+                          reference of dem_bond_csr_appended's merge */
   int any_applied;  /* some particle has an applied force (dem_particle_apply) */
 
   /* blow-up check (cycle.c): limit f of dem_set_blowup_limit (0 = not set: the default,
@@ -237,6 +239,8 @@ void dem_set_step_hook(dem_sim *s, void (*fn)(dem_sim *s, void *ctx), void *ctx)
 int dem_bond_events(dem_sim *s);
 int dem_bond_append(dem_sim *s, int i, int j, int pair);
 int dem_bond_csr(dem_sim *s);
+/* The same after bonds [nb0, n) were appended to lists dem_bond_csr left clean (neighbor.c). */
+int dem_bond_csr_appended(dem_sim *s, int nb0);
 /* cycle.c */
 int dem_compute_dt(dem_sim *s);
 

@@ -439,6 +439,101 @@ int dem_bond_csr(dem_sim *s)
   return DOLINE_OK;
 }
 
+/* The bond lists after bonds were appended to a sorted list (annealing, every few steps of a
+ * bonded mud): the tail [nb0, n) is merged into place, stably (old bonds before new ones of the
+ * same first particle), which is the order dem_bond_csr's counting sort gives, so the state is
+ * bitwise the same; kbn, pair and the pair flags are already set by dem_bond_append and move
+ * with their bonds. Then bstart and the j-side incidence are recounted. O(bonds) without
+ * allocation (the merge tail lives in the permutation scratch), against the full sort, the
+ * stiffness recompute and the pair relink of dem_bond_csr. */
+int dem_bond_csr_appended(dem_sim *s, int nb0)
+{
+  dem_bonds *bd = &s->bd;
+  const int n = s->p.n, nb = bd->n, m = nb - nb0;
+  if (nb0 < 0 || m < 0 || m > 64 || !s->bstart || s->bstart_cap < n + 1 || !s->binc_off)
+    return dem_bond_csr(s);
+  int rc;
+  if ((rc = dem_grow((void **)&s->binc, sizeof(int), &s->binc_cap, nb + 1)))
+    return rc;
+  if (m == 0) {
+    s->bonds_dirty = 0;
+    return DOLINE_OK;
+  }
+  /* one tail record: i, j, mix, pair, state | fn, fs, mb, kbn, out[3] */
+  typedef struct tailrec {
+    int i, j, mix, pair;
+    unsigned char state;
+    double fn, fs, mb, kbn, out[3];
+  } tailrec;
+  tailrec *t = buf(&s->scratch, &s->scratch_bytes, sizeof(tailrec) * (size_t)m);
+  if (!t)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the bond merge buffer");
+  for (int q = 0; q < m; q++) {
+    const int k = nb0 + q;
+    tailrec r = {bd->i[k], bd->j[k], bd->mix[k], bd->pair[k], bd->state[k], bd->fn[k], bd->fs[k], bd->mb[k],
+                 bd->kbn[k], {bd->out[3 * k], bd->out[3 * k + 1], bd->out[3 * k + 2]}};
+    /* stable insertion sort by first particle */
+    int z = q;
+    while (z > 0 && t[z - 1].i > r.i) {
+      t[z] = t[z - 1];
+      z--;
+    }
+    t[z] = r;
+  }
+  /* backward merge: position d takes the larger first particle; on a tie the new bond */
+  int a = nb0 - 1, b = m - 1;
+  for (int d = nb - 1; b >= 0; d--) {
+    if (a >= 0 && bd->i[a] > t[b].i) {
+      bd->i[d] = bd->i[a];
+      bd->j[d] = bd->j[a];
+      bd->mix[d] = bd->mix[a];
+      bd->pair[d] = bd->pair[a];
+      bd->state[d] = bd->state[a];
+      bd->brk[d] = bd->brk[a];
+      bd->fn[d] = bd->fn[a];
+      bd->fs[d] = bd->fs[a];
+      bd->mb[d] = bd->mb[a];
+      bd->kbn[d] = bd->kbn[a];
+      memcpy(bd->out + 3 * (size_t)d, bd->out + 3 * (size_t)a, 3 * sizeof(double));
+      a--;
+    } else {
+      const tailrec *r = &t[b--];
+      bd->i[d] = r->i;
+      bd->j[d] = r->j;
+      bd->mix[d] = r->mix;
+      bd->pair[d] = r->pair;
+      bd->state[d] = r->state;
+      bd->brk[d] = 0;
+      bd->fn[d] = r->fn;
+      bd->fs[d] = r->fs;
+      bd->mb[d] = r->mb;
+      bd->kbn[d] = r->kbn;
+      memcpy(bd->out + 3 * (size_t)d, r->out, 3 * sizeof(double));
+    }
+  }
+  int *st = s->bstart, *off = s->binc_off;
+  memset(st, 0, sizeof(int) * (size_t)(n + 1));
+  memset(off, 0, sizeof(int) * (size_t)(n + 1));
+  for (int k = 0; k < nb; k++) {
+    st[bd->i[k] + 1]++;
+    off[bd->j[k] + 1]++;
+  }
+  for (int i = 0; i < n; i++) {
+    st[i + 1] += st[i];
+    off[i + 1] += off[i];
+  }
+  /* j-side incidence in increasing bond order (the merge tail is spent: its scratch is reused) */
+  int *pos = buf(&s->scratch, &s->scratch_bytes, sizeof(int) * (size_t)(n > 0 ? n : 1));
+  if (!pos)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the bond incidence list");
+  if (n > 0)
+    memcpy(pos, off, sizeof(int) * (size_t)n);
+  for (int k = 0; k < nb; k++)
+    s->binc[pos[bd->j[k]]++] = k;
+  s->bonds_dirty = 0;
+  return DOLINE_OK;
+}
+
 /* Stiffness sums per particle and the time step (PFC: dt = safety x min sqrt(m / k_tran),
  * sqrt(I / k_rot) over particles), with the optional density scaling. */
 int dem_compute_dt(dem_sim *s)

@@ -73,6 +73,7 @@ int dem_bond_append(dem_sim *s, int i, int j, int pair)
 int dem_anneal(dem_sim *s);
 int dem_anneal(dem_sim *s)
 {
+  const int clean = !s->bonds_dirty && !s->anneal_full_csr, nb0 = s->bd.n;
   for (int k = 0; k < s->pr.n; k++) {
     if (!s->pr.anneal_req[k])
       continue;
@@ -84,7 +85,7 @@ int dem_anneal(dem_sim *s)
       return rc;
   }
   s->any_anneal = 0;
-  return dem_bond_csr(s);
+  return clean ? dem_bond_csr_appended(s, nb0) : dem_bond_csr(s);
 }
 
 int dem_bonds_install(dem_sim *s, double gap, int *n)
