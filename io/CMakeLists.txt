@@ -14,3 +14,10 @@ endif()
 string(STRIP "${_features}" _features)
 target_compile_definitions(doline_io PRIVATE
   DOLINE_VERSION_STRING="${PROJECT_VERSION}" DOLINE_FEATURES_STRING="${_features}")
+# The source revision (git describe) of the build, refreshed at every build (io/version.c).
+set(_rev_h ${CMAKE_CURRENT_BINARY_DIR}/generated/doline_revision.h)
+add_custom_target(doline_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${_rev_h} -P ${PROJECT_SOURCE_DIR}/cmake/DolineRevision.cmake
+  BYPRODUCTS ${_rev_h} COMMENT "" VERBATIM)
+add_dependencies(doline_io doline_revision)
+target_include_directories(doline_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

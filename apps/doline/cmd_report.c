@@ -160,10 +160,12 @@ static int read_run(const char *dir, rrun *o)
           o->band_strain = atof(bs);
         }
         free(bb), free(bs);
-        char *ver = NULL;
+        char *ver = NULL, *rev = NULL;
         if (doline_h5_get_attr(h, "/", "doline_version", &ver) == DOLINE_OK && ver)
           snprintf(o->version, sizeof o->version, "%s", ver);
-        free(ver);
+        if (doline_h5_get_attr(h, "/", "doline_revision", &rev) == DOLINE_OK && rev)
+          snprintf(o->revision, sizeof o->revision, "%s", rev);
+        free(ver), free(rev);
         ok = 1;
       }
       doline_h5_close(h);

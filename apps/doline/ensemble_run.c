@@ -301,6 +301,8 @@ static int write_h5(const ens_suite *s, const ens_outcome *o, const group *g, si
   if (!rc)
     rc = doline_h5_set_attr(h, "/", "doline_version", doline_version());
   if (!rc)
+    rc = doline_h5_set_attr(h, "/", "doline_revision", doline_revision());
+  if (!rc)
     rc = doline_h5_set_attr(h, "/", "build_features", doline_build_features());
   if (!rc)
     rc = doline_h5_set_attr(h, "/", "time", when);

@@ -21,6 +21,7 @@ typedef struct rrun {
   double band_strain; /* mode hybrid: largest band strain (-) */
   double wall;        /* s, the run's wall time (NAN: not recorded) */
   char version[64];   /* doline version that made the run ("" unknown) */
+  char revision[64];  /* its source revision (git describe; "" unknown: runs before it was kept) */
   char case_hash[17]; /* FNV-1a 64 of the case text, hex: tells two runs of one task apart */
   int recorded;       /* 1: from a runs.csv */
 } rrun;

@@ -16,8 +16,8 @@
 /* The columns, in order; the reader wants exactly this header. */
 static const char runs_header[] =
   "path,setup,depth_m,seed,collapse,onset_volume_m3,td_crit,td_kind,removed_m3,dedi_100,dedi_160,dedi_220,"
-  "vsub_m2,band_breaks,band_strain,wall_s,doline_version,case_hash";
-#define NCOL 18
+  "vsub_m2,band_breaks,band_strain,wall_s,doline_version,revision,case_hash";
+#define NCOL 19
 
 void report_case_hash(const char *text, char out[17])
 {
@@ -64,7 +64,7 @@ int report_write_runs(const char *path, const runs *rs)
 {
   for (size_t i = 0; i < rs->n; i++) {
     const rrun *r = &rs->r[i];
-    if (!csv_safe(r->path) || !csv_safe(r->name) || !csv_safe(r->version))
+    if (!csv_safe(r->path) || !csv_safe(r->name) || !csv_safe(r->version) || !csv_safe(r->revision))
       return doline_error(DOLINE_EINVAL, "%s: run %s (setup %s) has a comma, quote or line break in its path or name, "
                           "which runs.csv cannot hold", path, r->path, r->name);
   }
@@ -77,9 +77,10 @@ int report_write_runs(const char *path, const runs *rs)
   fprintf(f, "%s\n", runs_header);
   for (size_t i = 0; i < rs->n; i++) {
     const rrun *r = &rs->r[i];
-    fprintf(f, "%s,%s,%.17g,%lld,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,%.17g,%.17g,%s,%s\n", r->path,
+    fprintf(f, "%s,%s,%.17g,%lld,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,%.17g,%.17g,%s,%s,%s\n", r->path,
             r->name, r->depth, r->seed, r->collapse, r->onset_volume, r->td, r->td_kind, r->removed, r->dedi[0],
-            r->dedi[1], r->dedi[2], r->vsub, r->band_breaks, r->band_strain, r->wall, r->version, r->case_hash);
+            r->dedi[1], r->dedi[2], r->vsub, r->band_breaks, r->band_strain, r->wall, r->version, r->revision,
+            r->case_hash);
   }
   if (fclose(f) || rename(tmp, path)) {
     int e = errno;
@@ -117,12 +118,13 @@ static int text_field(const char *s, char *out, size_t size)
 /* Fills a run from the NCOL fields of a row; the 0-based column that is wrong, or -1. */
 static int parse_row(char **fld, rrun *r)
 {
-  static const char *const kind[NCOL] = {"t", "t", "d", "i", "i", "d", "d", "d", "d",
-                                         "d", "d", "d", "d", "i", "d", "d", "v", "h"};
+  static const char *const kind[NCOL] = {"t", "t", "d", "i", "i", "d", "d", "d", "d", "d",
+                                         "d", "d", "d", "i", "d", "d", "v", "r", "h"};
   memset(r, 0, sizeof *r);
   double *dv[NCOL] = {NULL,      NULL,           &r->depth,      NULL,           NULL,          &r->onset_volume,
                       &r->td,    &r->td_kind,    &r->removed,    &r->dedi[0],    &r->dedi[1],   &r->dedi[2],
-                      &r->vsub,  NULL,           &r->band_strain, &r->wall,      NULL,          NULL};
+                      &r->vsub,  NULL,           &r->band_strain, &r->wall,      NULL,          NULL,
+                      NULL};
   long long coll = 0;
   for (int k = 0; k < NCOL; k++) {
     int ok = 1;
@@ -138,6 +140,9 @@ static int parse_row(char **fld, rrun *r)
       break;
     case 'v':
       ok = text_field(fld[k], r->version, sizeof r->version);
+      break;
+    case 'r':
+      ok = text_field(fld[k], r->revision, sizeof r->revision);
       break;
     case 'h':
       ok = strlen(fld[k]) == 16 && strspn(fld[k], "0123456789abcdef") == 16;
@@ -201,12 +206,12 @@ int report_read_runs(const char *path, runs *rs)
       static const char *const col[NCOL] = {"path", "setup", "depth_m", "seed", "collapse", "onset_volume_m3",
                                             "td_crit", "td_kind", "removed_m3", "dedi_100", "dedi_160", "dedi_220",
                                             "vsub_m2", "band_breaks", "band_strain", "wall_s", "doline_version",
-                                            "case_hash"};
+                                            "revision", "case_hash"};
       static const char *const allowed[NCOL] = {
         "a non-empty text", "a non-empty text", "a finite number (m)", "an integer", "0 or 1", "a number or nan",
         "a number or nan", "a number or nan", "a number or nan", "a number or nan", "a number or nan",
         "a number or nan", "a number or nan", "an integer (-1: not hybrid)", "a number or nan",
-        "a number or nan", "a text", "16 lower-case hex digits"};
+        "a number or nan", "a text", "a text", "16 lower-case hex digits"};
       rc = doline_error(DOLINE_EPARSE, "%s:%d: column %s is \"%s\"; allowed: %s", path, lineno, col[bad],
                         fld[bad], allowed[bad]);
       break;

@@ -308,8 +308,8 @@ static int session_open(const doline_case *c, const char *dir, const char *mode,
   doline_case_get_string(c, "case", "name", &name);
   if (resumed_from)
     doline_log_info("resuming from %s", resumed_from);
-  doline_log_info("run %s (%s): doline %s [%s], output %s", name, doline_case_path(c), doline_version(),
-                  doline_build_features(), dir);
+  doline_log_info("run %s (%s): doline %s (%s) [%s], output %s", name, doline_case_path(c), doline_version(),
+                  doline_revision(), doline_build_features(), dir);
   if (describe && *describe)
     doline_log_info("%s", describe);
 
@@ -339,6 +339,8 @@ static int session_open(const doline_case *c, const char *dir, const char *mode,
     rc = doline_h5_set_attr(ss->h5, "/", "seed", seedtxt);
   if (!rc)
     rc = doline_h5_set_attr(ss->h5, "/", "doline_version", doline_version());
+  if (!rc)
+    rc = doline_h5_set_attr(ss->h5, "/", "doline_revision", doline_revision());
   if (!rc)
     rc = doline_h5_set_attr(ss->h5, "/", "build_features", doline_build_features());
   if (!rc)

@@ -28,6 +28,10 @@ extern "C" {
 /* "MAJOR.MINOR.PATCH" of the installed libraries. */
 const char *doline_version(void);
 
+/* The source revision the libraries were built from (`git describe --always --dirty`, e.g.
+ * "ca56128e1f0a-dirty"), "unknown" when built outside a git checkout. */
+const char *doline_revision(void);
+
 /* Space-separated optional features this build has, e.g. "openmp mpi". */
 const char *doline_build_features(void);
 

@@ -36,15 +36,17 @@ int main(int argc, char **argv)
   CHECK(doline_h5_open(file, 0, &h) == DOLINE_OK);
   CHECK(doline_h5_get_case_text(h, &stored) == DOLINE_OK);
   CHECK(text && stored && !strcmp(text, stored));
-  const char *attrs[] = {"status", "doline_version", "build_features", "start_time", "end_time", "wall_time", "mode"};
-  char *v[7] = {0};
-  for (int i = 0; i < 7; i++)
+  const char *attrs[] = {"status",   "doline_version", "build_features", "start_time",
+                         "end_time", "wall_time",      "mode",           "doline_revision"};
+  char *v[8] = {0};
+  for (int i = 0; i < 8; i++)
     CHECK(doline_h5_get_attr(h, "/", attrs[i], &v[i]) == DOLINE_OK);
   CHECK(v[0] && !strcmp(v[0], "ok"));
   CHECK(v[1] && !strcmp(v[1], doline_version()));
   CHECK(v[3] && strlen(v[3]) == 20 && v[3][10] == 'T' && v[3][19] == 'Z'); /* ISO 8601 UTC */
   CHECK(v[4] && strcmp(v[4], v[3]) >= 0);
   CHECK(v[6] && !strcmp(v[6], "bem"));
+  CHECK(v[7] && !strcmp(v[7], doline_revision()) && *v[7]);
   size_t ncol = 0, nrow = 0;
   CHECK(doline_h5_table_size(h, "/profile", &ncol, &nrow) == DOLINE_OK);
   CHECK(ncol == 13 && nrow == 401); /* x = -200, -199, ..., 200 m */
@@ -187,7 +189,7 @@ int main(int argc, char **argv)
   free(ux);
   free(uyk);
   free(ax);
-  for (int i = 0; i < 7; i++)
+  for (int i = 0; i < 8; i++)
     free(v[i]);
   free(text);
   free(stored);

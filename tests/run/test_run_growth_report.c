@@ -122,6 +122,7 @@ static void add_profile(const char *root, const char *name, int depth, int seed)
   CHECK(doline_h5_create_group(h, "/hybrid") == DOLINE_OK);
   CHECK(doline_h5_set_attr(h, "/hybrid", "band_breaks", "12") == DOLINE_OK);
   CHECK(doline_h5_set_attr(h, "/hybrid", "band_strain_max", "0.0031") == DOLINE_OK);
+  CHECK(doline_h5_set_attr(h, "/", "doline_revision", "0123abc-test") == DOLINE_OK);
   doline_h5_close(h);
 }
 
@@ -261,6 +262,7 @@ int main(int argc, char **argv)
   for (const char *q = rec; q && (q = strchr(q, '\n')); q++)
     rows++;
   CHECK_NEAR(rows, 8, 0); /* header + the 7 finished growth runs */
+  CHECK(rec && strstr(rec, "/mud-d30m-s1,mud,30,1,1,") && strstr(rec, ",0123abc-test,")); /* the source revision */
   free(rec);
   snprintf(cmd, sizeof cmd, "mkdir -p '%s/rec' && cp '%s' '%s/rec/runs.csv' && '%s' report '%s/rec/runs.csv' > /dev/null 2>&1",
            root, prun, root, argv[1], root);
