@@ -602,7 +602,8 @@ int cpl_hybrid_cycle(cpl_hybrid *h, int64_t nsteps)
     if (rc)
       return rc;
     double t0 = now();
-    rc = dem_cycle(h->sim, chunk);
+    /* the solve ratio is that of the call's last step: the chunks before it skip its sums */
+    rc = done + chunk < nsteps ? dem_cycle_no_ratio(h->sim, chunk) : dem_cycle(h->sim, chunk);
     h->t_dem += now() - t0;
     if (rc)
       return rc;

@@ -186,8 +186,8 @@ static int force_finite(const dem_particles *p, int i)
 }
 
 /* A non-finite force on a fixed degree of freedom changes no state (a free one makes the
- * velocity non-finite at once): tested once per dem_cycle call, in the step that computes the
- * solve ratio, by this pass over the fixity bytes. */
+ * velocity non-finite at once): tested once per dem_cycle (or dem_cycle_no_ratio) call, in its
+ * last step, by this pass over the fixity bytes. */
 static int fixed_bad(const dem_sim *s)
 {
   const dem_particles *p = &s->p;
@@ -235,13 +235,13 @@ static int blowup_report(const dem_sim *s, double vlim2, double rmin)
 }
 
 /* Motion of one step; returns the blow-up flag and the limits it was tested against. */
-static int update(dem_sim *s, int want_ratio, double *vlim2, double *rmin)
+static int update(dem_sim *s, int want_ratio, int check_fixed, double *vlim2, double *rmin)
 {
   blowup_limits(s, vlim2, rmin);
-  if (!want_ratio && !s->track_energy && !s->any_applied)
-    return update_impl(s, 0, 0, 0, *vlim2, *rmin);
-  const int bad = update_impl(s, want_ratio, s->track_energy, s->any_applied, *vlim2, *rmin);
-  return bad | (want_ratio && fixed_bad(s));
+  const int bad = !want_ratio && !s->track_energy && !s->any_applied
+                    ? update_impl(s, 0, 0, 0, *vlim2, *rmin)
+                    : update_impl(s, want_ratio, s->track_energy, s->any_applied, *vlim2, *rmin);
+  return bad | (check_fixed && fixed_bad(s));
 }
 
 int dem_set_blowup_limit(dem_sim *s, double f)
@@ -286,7 +286,9 @@ static void walls_step(dem_sim *s)
   }
 }
 
-static int step_once(dem_sim *s, int want_ratio)
+/* want_ratio: this step computes the solve ratio; last: the last step of a dem_cycle call (the
+ * fixed-DOF force test) */
+static int step_once(dem_sim *s, int want_ratio, int last)
 {
   int rc;
   if (s->dirty && (rc = dem_rebuild(s)))
@@ -300,7 +302,7 @@ static int step_once(dem_sim *s, int want_ratio)
   if (s->any_anneal && (rc = dem_anneal(s)))
     return rc;
   double vlim2, rmin;
-  const int bad = update(s, want_ratio, &vlim2, &rmin);
+  const int bad = update(s, want_ratio, last, &vlim2, &rmin);
   walls_step(s);
   s->time += s->dt;
   s->step++;
@@ -314,18 +316,29 @@ void dem_set_step_hook(dem_sim *s, void (*fn)(dem_sim *s, void *ctx), void *ctx)
   s->step_hook_ctx = fn ? ctx : NULL;
 }
 
-int dem_cycle(dem_sim *s, int64_t nsteps)
+static int cycle(dem_sim *s, int64_t nsteps, int ratio)
 {
   if (nsteps < 0)
     return doline_error(DOLINE_EINVAL, "dem: step count %lld must be >= 0", (long long)nsteps);
   for (int64_t k = 0; k < nsteps; k++) {
-    int rc = step_once(s, k == nsteps - 1);
+    const int last = k == nsteps - 1;
+    int rc = step_once(s, ratio && last, last);
     if (rc)
       return rc;
     if (s->step_hook)
       s->step_hook(s, s->step_hook_ctx);
   }
   return DOLINE_OK;
+}
+
+int dem_cycle(dem_sim *s, int64_t nsteps)
+{
+  return cycle(s, nsteps, 1);
+}
+
+int dem_cycle_no_ratio(dem_sim *s, int64_t nsteps)
+{
+  return cycle(s, nsteps, 0);
 }
 
 int dem_cycle_to_equilibrium(dem_sim *s, double target, int64_t max_steps, double *ratio)

@@ -205,7 +205,7 @@ typedef struct cpl_hybrid_info {
 /* The switch (see above). sim must outlive h; ff must outlive h. */
 int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p, cpl_hybrid **out);
 void cpl_hybrid_destroy(cpl_hybrid *h);
-/* nsteps coupled DEM steps. */
+/* nsteps coupled DEM steps; dem_solve_ratio(sim) is then the ratio of the last one. */
 int cpl_hybrid_cycle(cpl_hybrid *h, int64_t nsteps);
 /* Coupled steps until the engine's solve ratio (which includes the coupled forces, being
  * external forces) is <= target, checked every 10 steps; DOLINE_ENOCONV after max_steps. */

@@ -227,8 +227,8 @@ int dem_snapshot_read_mem(dem_sim **sim, const void *buf, size_t size, const cha
  *     sqrt(vx^2 + vy^2 + (omega R_min)^2) dt < f R_min
  * (translation plus the surface speed of its rotation at the smallest radius). A non-finite
  * force or moment on a free degree of freedom makes the velocity non-finite at once; on a
- * fixed one it changes no state and is caught in the last step of the dem_cycle call (the one
- * that computes the solve ratio, by one pass over the fixity flags). Why this rule: a particle that crosses a sizeable part of a radius
+ * fixed one it changes no state and is caught in the last step of the dem_cycle call (by one
+ * pass over the fixity flags). Why this rule: a particle that crosses a sizeable part of a radius
  * in one step makes overlaps the explicit scheme cannot resolve; with a stable step
  * (dt <= 2 / omega_max) even the largest contact force moves a particle by far less than a
  * radius per step, so only an unstable step or a numerical fault gets there. It is a
@@ -252,6 +252,13 @@ int dem_snapshot_read_mem(dem_sim **sim, const void *buf, size_t size, const cha
 int dem_set_blowup_limit(dem_sim *sim, double f); /* f (-): displacement per step / R_min */
 double dem_blowup_limit(const dem_sim *sim);      /* f in force, 0 when off */
 int dem_cycle(dem_sim *sim, int64_t nsteps);
+/* dem_cycle without the solve ratio of its last step: dem_solve_ratio keeps the value of the
+ * last dem_cycle call. The state is bit for bit that of dem_cycle (the ratio only reads it);
+ * the ratio's sums (a square root per contact, bond and wall contact, twice) are ~20 % of a
+ * step. For drivers that step a few at a time and look at the ratio only now and then (the
+ * hybrid coupling exchanges forces every step, tests the ratio every 10). The blow-up check
+ * is the same, fixed degrees of freedom included (last step of the call). */
+int dem_cycle_no_ratio(dem_sim *sim, int64_t nsteps);
 /* Cycles until the solve ratio (mean |unbalanced force| / mean applied force, PFC's
  * ratio-average, over particles without fixity; 0 when no force acts at all) is
  * <= ratio_target, checked every 10 steps. Returns DOLINE_ENOCONV
