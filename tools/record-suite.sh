@@ -1,13 +1,15 @@
 #!/bin/bash
 # Keeps the Dead Sea suite's finished runs in cases/deadsea/results (see its README.md): the
-# report over the runs in the suite's output directories and the rows kept before (newer runs
-# first), and each recorded run's surface-profile picture (paper Fig. 14).
-#   bash tools/record-suite.sh [DOLINE_BINARY]     (default build/apps/doline)
+# report over the runs in the suite's output directories (and any run or ensemble directories
+# given), newer runs first, then the rows kept before; and each run's surface-profile picture
+# (paper Fig. 14) as SETUP-dDEPTHm-sSEED-profiles.png.
+#   bash tools/record-suite.sh [DOLINE_BINARY [RUN_OR_SUITE_DIR...]]   (default build/apps/doline)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${1:-build/apps/doline}
+shift || true
 res=cases/deadsea/results
-args=()
+args=("$@")
 for d in cases/deadsea/out-middle cases/deadsea/out; do
   [ -d "$d" ] && args+=("$d")
 done
@@ -18,9 +20,9 @@ if [ ${#args[@]} -eq 0 ]; then
 fi
 "$bin" report --output "$res" "${args[@]}"
 # the picture of every run the table lists whose directory is here
-tail -n +2 "$res/runs.csv" | cut -d, -f1 | while read -r dir; do
+tail -n +2 "$res/runs.csv" | cut -d, -f1-4 | while IFS=, read -r dir setup depth seed; do
   if [ -f "$dir/profiles.png" ] && [ -f "$dir/run.h5" ]; then
-    cp "$dir/profiles.png" "$res/$(basename "$dir")-profiles.png"
+    cp "$dir/profiles.png" "$res/$setup-d${depth}m-s$seed-profiles.png"
   fi
 done
 echo "record-suite: $(($(wc -l < "$res/runs.csv") - 1)) runs in $res"
