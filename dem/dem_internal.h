@@ -139,7 +139,7 @@ struct dem_sim {
   int gnx, gny;
   int *cell_start;  int cell_cap;
   int *perm, *iperm; int perm_cap;
-  void *scratch;    size_t scratch_bytes;  /* permutation buffer */
+  void *scratch;    size_t scratch_bytes;  /* scratch of the permutation, the bond merge and incidence (not held across calls) */
   void *hist;       size_t hist_bytes;     /* history transfer buffer */
   int *pr_start;    int pr_start_cap;      /* first pair of each particle as pair.i */
 

@@ -341,6 +341,28 @@ static int build_csr(dem_sim *s)
   return DOLINE_OK;
 }
 
+/* The j-side bond incidence: binc_off[j]..binc_off[j+1]-1 in binc list, in increasing order,
+ * the bonds whose second particle is j (binc_off and binc allocated for n + 1 and bonds + 1). */
+static int bond_incidence(dem_sim *s)
+{
+  const dem_bonds *bd = &s->bd;
+  const int n = s->p.n, nb = bd->n;
+  int *off = s->binc_off;
+  memset(off, 0, sizeof(int) * (size_t)(n + 1));
+  for (int k = 0; k < nb; k++)
+    off[bd->j[k] + 1]++;
+  for (int i = 0; i < n; i++)
+    off[i + 1] += off[i];
+  int *pos = buf(&s->scratch, &s->scratch_bytes, sizeof(int) * (size_t)(n > 0 ? n : 1));
+  if (!pos)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the bond incidence list");
+  if (n > 0)
+    memcpy(pos, off, sizeof(int) * (size_t)n);
+  for (int k = 0; k < nb; k++)
+    s->binc[pos[bd->j[k]]++] = k;
+  return DOLINE_OK;
+}
+
 int dem_bond_csr(dem_sim *s)
 {
   int n = s->p.n, nb = s->bd.n, rc;
@@ -405,19 +427,8 @@ int dem_bond_csr(dem_sim *s)
   }
   for (int k = 0; k < nb; k++)
     bd->kbn[k] = s->mix[bd->mix[k]].pb_emod / (s->p.r[bd->i[k]] + s->p.r[bd->j[k]]);
-  memset(off, 0, sizeof(int) * (size_t)(n + 1));
-  for (int k = 0; k < nb; k++)
-    off[bd->j[k] + 1]++;
-  for (int i = 0; i < n; i++)
-    off[i + 1] += off[i];
-  int *pos = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
-  if (!pos)
-    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the bond incidence list");
-  if (n > 0)
-    memcpy(pos, off, sizeof(int) * (size_t)n);
-  for (int k = 0; k < nb; k++)
-    s->binc[pos[bd->j[k]]++] = k;
-  free(pos);
+  if ((rc = bond_incidence(s)))
+    return rc;
   /* link bonds to their pair entries and flag bonded pairs */
   for (int k = 0; k < s->pr.n; k++)
     s->pr.bonded[k] = 0;
@@ -511,25 +522,15 @@ int dem_bond_csr_appended(dem_sim *s, int nb0)
       memcpy(bd->out + 3 * (size_t)d, r->out, 3 * sizeof(double));
     }
   }
-  int *st = s->bstart, *off = s->binc_off;
+  int *st = s->bstart;
   memset(st, 0, sizeof(int) * (size_t)(n + 1));
-  memset(off, 0, sizeof(int) * (size_t)(n + 1));
-  for (int k = 0; k < nb; k++) {
-    st[bd->i[k] + 1]++;
-    off[bd->j[k] + 1]++;
-  }
-  for (int i = 0; i < n; i++) {
-    st[i + 1] += st[i];
-    off[i + 1] += off[i];
-  }
-  /* j-side incidence in increasing bond order (the merge tail is spent: its scratch is reused) */
-  int *pos = buf(&s->scratch, &s->scratch_bytes, sizeof(int) * (size_t)(n > 0 ? n : 1));
-  if (!pos)
-    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the bond incidence list");
-  if (n > 0)
-    memcpy(pos, off, sizeof(int) * (size_t)n);
   for (int k = 0; k < nb; k++)
-    s->binc[pos[bd->j[k]]++] = k;
+    st[bd->i[k] + 1]++;
+  for (int i = 0; i < n; i++)
+    st[i + 1] += st[i];
+  /* (the merge tail is spent: bond_incidence reuses its scratch) */
+  if ((rc = bond_incidence(s)))
+    return rc;
   s->bonds_dirty = 0;
   return DOLINE_OK;
 }
