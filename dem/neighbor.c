@@ -318,6 +318,16 @@ static int build_wall_contacts(dem_sim *s, const hist_entry *h, int nh)
   return DOLINE_OK;
 }
 
+/* off[q]..off[q+1]-1: where the items with key q start, for keys in [0, n) (off has n + 1). */
+static void key_offsets(const int *key, int count, int n, int *off)
+{
+  memset(off, 0, sizeof(int) * (size_t)(n + 1));
+  for (int k = 0; k < count; k++)
+    off[key[k] + 1]++;
+  for (int i = 0; i < n; i++)
+    off[i + 1] += off[i];
+}
+
 /* Pair incidence CSR: for every particle its pairs in increasing pair index. */
 static int build_csr(dem_sim *s)
 {
@@ -328,11 +338,7 @@ static int build_csr(dem_sim *s)
   s->inc_off = off;
   if ((rc = dem_grow((void **)&s->inc, sizeof(int), &s->inc_cap, np + 1)))
     return rc;
-  memset(off, 0, sizeof(int) * (size_t)(n + 1));
-  for (int k = 0; k < np; k++)
-    off[s->pr.j[k] + 1]++;
-  for (int i = 0; i < n; i++)
-    off[i + 1] += off[i];
+  key_offsets(s->pr.j, np, n, off);
   int *pos = s->perm; /* perm is free after sorting; n ints */
   if (n > 0)
     memcpy(pos, off, sizeof(int) * (size_t)n);
@@ -348,11 +354,7 @@ static int bond_incidence(dem_sim *s)
   const dem_bonds *bd = &s->bd;
   const int n = s->p.n, nb = bd->n;
   int *off = s->binc_off;
-  memset(off, 0, sizeof(int) * (size_t)(n + 1));
-  for (int k = 0; k < nb; k++)
-    off[bd->j[k] + 1]++;
-  for (int i = 0; i < n; i++)
-    off[i + 1] += off[i];
+  key_offsets(bd->j, nb, n, off);
   int *pos = buf(&s->scratch, &s->scratch_bytes, sizeof(int) * (size_t)(n > 0 ? n : 1));
   if (!pos)
     return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the bond incidence list");
@@ -522,12 +524,7 @@ int dem_bond_csr_appended(dem_sim *s, int nb0)
       memcpy(bd->out + 3 * (size_t)d, r->out, 3 * sizeof(double));
     }
   }
-  int *st = s->bstart;
-  memset(st, 0, sizeof(int) * (size_t)(n + 1));
-  for (int k = 0; k < nb; k++)
-    st[bd->i[k] + 1]++;
-  for (int i = 0; i < n; i++)
-    st[i + 1] += st[i];
+  key_offsets(bd->i, nb, n, s->bstart);
   /* (the merge tail is spent: bond_incidence reuses its scratch) */
   if ((rc = bond_incidence(s)))
     return rc;
