@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "doline/plot.h"
+#include "run_cracks.h"
 #include "run_growth_int.h"
 
 #ifndef M_PI
@@ -27,12 +28,6 @@ int growth_ref_find(const growth_state *st, int id, double *x0, double *y0)
   *x0 = st->ref_x[p - st->ref_id];
   *y0 = st->ref_y[p - st->ref_id];
   return 1;
-}
-
-static int cmp_ll(const void *a, const void *b)
-{
-  long long x = *(const long long *)a, y = *(const long long *)b;
-  return (x > y) - (x < y);
 }
 
 static int index_of(const int *ids, int n, int id)
@@ -200,39 +195,14 @@ int growth_picture_write(const run_model *m, const growth_state *st, const char 
   }
   if (rc)
     goto out;
-  /* broken bonds since from_break, each particle pair once (annealed mud re-forms and breaks
-   * the same bonds again and again), as segments between the two particles now */
+  /* broken bonds since from_break, as cracks (run_cracks.h); a pair with a deleted particle (the
+   * removal zone, now the cavity) is not drawn */
   int nbr = dem_breaks_count(sim);
-  const dem_break *br = dem_breaks(sim);
   if (nbr > from_break) {
-    size_t nk = (size_t)(nbr - from_break), ns = 0;
-    long long *key = malloc(sizeof(long long) * nk);
-    seg = malloc(sizeof(double) * 4 * nk);
-    if (!seg || !key) {
-      free(key);
-      rc = doline_error(DOLINE_ENOMEM, "growth picture: cannot allocate %d breaks", nbr);
-      goto out;
-    }
-    for (size_t k = 0; k < nk; k++) {
-      const dem_break *b = &br[from_break + (int64_t)k];
-      key[k] = ((long long)b->id_a << 32) | (unsigned)b->id_b;
-    }
-    qsort(key, nk, sizeof *key, cmp_ll);
-    size_t nu = 0;
-    for (size_t k = 0; k < nk; k++)
-      if (k == 0 || key[k] != key[k - 1])
-        key[nu++] = key[k];
-    for (size_t k = 0; k < nu; k++) {
-      int a = (int)(key[k] >> 32), b = (int)(key[k] & 0xffffffffLL);
-      int ia = index_of(ids, n, a), ib = index_of(ids, n, b);
-      double *q = seg + 4 * ns;
-      /* a pair with a deleted particle (the removal zone) is no crack: not drawn */
-      if (ia >= 0 && ib >= 0)
-        q[0] = x[ia], q[1] = y[ia], q[2] = x[ib], q[3] = y[ib], ns++;
-    }
-    free(key);
-    rc = plot_picture_add_segments(pic, seg, ns, 0xd62728, 1.5);
-    if (rc)
+    size_t ns = 0;
+    if ((rc = run_crack_segments(dem_breaks(sim) + from_break, (int)(nbr - from_break), ids, x, y, r, n, 0.0,
+                                 &seg, &ns)) ||
+        (rc = plot_picture_add_segments(pic, seg, ns, 0xd62728, 1.5)))
       goto out;
   }
   rc = plot_picture_write_png(pic, path);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "doline/plot.h"
+#include "run_cracks.h"
 #include "run_model.h"
 
 struct run_picture_ref {
@@ -152,31 +153,13 @@ int run_picture_write(const run_model *m, const run_picture_ref *ref, const char
   }
   if (rc)
     goto done;
-  /* bonds broken since the reference: a segment between the two centres, or a short cross at
-   * the bond centre when a particle has been deleted since */
+  /* bonds broken since the reference, as cracks (run_cracks.h) */
   int nb = dem_breaks_count(m->sim), b0 = ref ? ref->nbreaks : 0;
   if (nb > b0) {
-    const dem_break *br = dem_breaks(m->sim);
-    seg = malloc(8 * (size_t)(nb - b0) * sizeof *seg);
-    if (!seg) {
-      rc = doline_error(DOLINE_ENOMEM, "picture: no memory for %d broken bonds", nb - b0);
-      goto done;
-    }
     size_t ns = 0;
     double c = 0.15 * (s->nmat > 0 ? s->mat[0].rmax : 0.4);
-    for (int k = b0; k < nb; k++) {
-      int ia = br[k].id_a < max_id ? idx_of_id[br[k].id_a] : -1;
-      int ib = br[k].id_b < max_id ? idx_of_id[br[k].id_b] : -1;
-      if (ia >= 0 && ib >= 0) {
-        double q[4] = {x[ia], y[ia], x[ib], y[ib]};
-        memcpy(seg + 4 * ns++, q, sizeof q);
-      } else {
-        double q[8] = {br[k].x - c, br[k].y - c, br[k].x + c, br[k].y + c,
-                       br[k].x - c, br[k].y + c, br[k].x + c, br[k].y - c};
-        memcpy(seg + 4 * ns, q, sizeof q);
-        ns += 2;
-      }
-    }
+    if ((rc = run_crack_segments(dem_breaks(m->sim) + b0, nb - b0, ids, x, y, r, np, c, &seg, &ns)))
+      goto done;
     if ((rc = plot_picture_add_segments(pic, seg, ns, 0xd62728, 2.0)))
       goto done;
   }

@@ -49,7 +49,8 @@ endforeach()
 # callbacks, on a small bonded packing (strong: cavity sustained; weak: collapse detected).
 doline_add_test(test_run_growth SOURCES test_run_growth.c ${PROJECT_SOURCE_DIR}/apps/doline/run_growth.c
   ${PROJECT_SOURCE_DIR}/apps/doline/run_growth_state.c
-  ${PROJECT_SOURCE_DIR}/apps/doline/run_growth_picture.c ${PROJECT_SOURCE_DIR}/apps/doline/run_checkpoint.c
+  ${PROJECT_SOURCE_DIR}/apps/doline/run_growth_picture.c ${PROJECT_SOURCE_DIR}/apps/doline/run_cracks.c
+  ${PROJECT_SOURCE_DIR}/apps/doline/run_checkpoint.c
   ${PROJECT_SOURCE_DIR}/apps/doline/run_results.c
   LIBS doline::dem doline::io doline::plot doline::coupling LABELS verify
   ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-growth TIMEOUT 600)
@@ -93,10 +94,15 @@ add_dependencies(test_run_hybrid doline)
 set_property(TEST test_run_hybrid APPEND PROPERTY ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 # particle pictures of run_picture.c (any DEM-based driver): displacement by ID, broken bonds
 doline_add_test(test_run_picture SOURCES test_run_picture.c ${PROJECT_SOURCE_DIR}/apps/doline/run_picture.c
+  ${PROJECT_SOURCE_DIR}/apps/doline/run_cracks.c
   LIBS doline::io doline::dem doline::plot PkgConfig::CAIRO LABELS unit ARGS ${CMAKE_CURRENT_BINARY_DIR}/run-picture)
 target_include_directories(test_run_picture PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
 set_property(TEST test_run_picture APPEND PROPERTY ENVIRONMENT
   "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+# the crack marks of the broken bonds (run_cracks.c): place, length, orientation, torn-apart pairs
+doline_add_test(test_run_cracks SOURCES test_run_cracks.c ${PROJECT_SOURCE_DIR}/apps/doline/run_cracks.c
+  LIBS doline::dem LABELS unit)
+target_include_directories(test_run_cracks PRIVATE ${PROJECT_SOURCE_DIR}/apps/doline)
 # The frame test at several depths of a stored assembly (DESIGN.md section 8: moduli vary with
 # depth; bench/RESULTS.md "Full-DEM benchmark"): a program, not a test.
 add_executable(frame_depths frame_depths.c ${PROJECT_SOURCE_DIR}/apps/doline/run_void_elastic.c
