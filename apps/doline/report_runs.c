@@ -3,6 +3,7 @@
  * finished so far are kept, and the report of all parts is made from the rows. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <stddef.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -13,11 +14,50 @@
 #include "doline/io.h"
 #include "report.h"
 
-/* The columns, in order; the reader wants exactly this header. */
-static const char runs_header[] =
-  "path,setup,depth_m,seed,collapse,onset_volume_m3,td_crit,td_kind,removed_m3,dedi_100,dedi_160,dedi_220,"
-  "vsub_m2,band_breaks,band_strain,wall_s,doline_version,revision,case_hash";
-#define NCOL 19
+/* The columns of runs.csv, in order: name (the header), kind, the rrun field, what a row may hold
+ * (the reader's error message). Kinds: 't' non-empty text, 's' text, 'h' the 16-hex-digit case hash,
+ * 'd' number (%.17g, nan allowed), 'i' integer, 'b' 0 or 1 (an int field). */
+typedef struct {
+  const char *name;
+  char kind;
+  size_t off, size;
+  const char *allowed;
+} runs_column;
+
+#define COL(name, kind, field, allowed) {name, kind, offsetof(rrun, field), sizeof(((rrun *)0)->field), allowed}
+static const runs_column cols[] = {
+  COL("path", 't', path, "a non-empty text"),
+  COL("setup", 't', name, "a non-empty text"),
+  COL("depth_m", 'd', depth, "a finite number (m)"),
+  COL("seed", 'i', seed, "an integer"),
+  COL("collapse", 'b', collapse, "0 or 1"),
+  COL("onset_volume_m3", 'd', onset_volume, "a number or nan"),
+  COL("td_crit", 'd', td, "a number or nan"),
+  COL("td_kind", 'd', td_kind, "a number or nan"),
+  COL("removed_m3", 'd', removed, "a number or nan"),
+  COL("dedi_100", 'd', dedi[0], "a number or nan"),
+  COL("dedi_160", 'd', dedi[1], "a number or nan"),
+  COL("dedi_220", 'd', dedi[2], "a number or nan"),
+  COL("vsub_m2", 'd', vsub, "a number or nan"),
+  COL("band_breaks", 'i', band_breaks, "an integer (-1: not hybrid)"),
+  COL("band_strain", 'd', band_strain, "a number or nan"),
+  COL("wall_s", 'd', wall, "a number or nan"),
+  COL("doline_version", 's', version, "a text"),
+  COL("revision", 's', revision, "a text"),
+  COL("case_hash", 'h', case_hash, "16 lower-case hex digits"),
+};
+#undef COL
+#define NCOL ((int)(sizeof cols / sizeof cols[0]))
+
+/* The header line: the column names joined by commas (the reader wants exactly this). */
+static const char *runs_header(void)
+{
+  static char h[512];
+  if (!h[0])
+    for (int k = 0; k < NCOL; k++)
+      snprintf(h + strlen(h), sizeof h - strlen(h), "%s%s", k ? "," : "", cols[k].name);
+  return h;
+}
 
 void report_case_hash(const char *text, char out[17])
 {
@@ -74,13 +114,20 @@ int report_write_runs(const char *path, const runs *rs)
   FILE *f = fopen(tmp, "w");
   if (!f)
     return doline_error(DOLINE_EIO, "%s: cannot write: %s", tmp, strerror(errno));
-  fprintf(f, "%s\n", runs_header);
+  fprintf(f, "%s\n", runs_header());
   for (size_t i = 0; i < rs->n; i++) {
-    const rrun *r = &rs->r[i];
-    fprintf(f, "%s,%s,%.17g,%lld,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,%.17g,%.17g,%s,%s,%s\n", r->path,
-            r->name, r->depth, r->seed, r->collapse, r->onset_volume, r->td, r->td_kind, r->removed, r->dedi[0],
-            r->dedi[1], r->dedi[2], r->vsub, r->band_breaks, r->band_strain, r->wall, r->version, r->revision,
-            r->case_hash);
+    const char *r = (const char *)&rs->r[i];
+    for (int k = 0; k < NCOL; k++) {
+      const void *v = r + cols[k].off;
+      fputs(k ? "," : "", f);
+      switch (cols[k].kind) {
+      case 'd': fprintf(f, "%.17g", *(const double *)v); break;
+      case 'i': fprintf(f, "%lld", *(const long long *)v); break;
+      case 'b': fprintf(f, "%d", *(const int *)v); break;
+      default: fputs((const char *)v, f); break;
+      }
+    }
+    fputc('\n', f);
   }
   if (fclose(f) || rename(tmp, path)) {
     int e = errno;
@@ -118,46 +165,30 @@ static int text_field(const char *s, char *out, size_t size)
 /* Fills a run from the NCOL fields of a row; the 0-based column that is wrong, or -1. */
 static int parse_row(char **fld, rrun *r)
 {
-  static const char *const kind[NCOL] = {"t", "t", "d", "i", "i", "d", "d", "d", "d", "d",
-                                         "d", "d", "d", "i", "d", "d", "v", "r", "h"};
   memset(r, 0, sizeof *r);
-  double *dv[NCOL] = {NULL,      NULL,           &r->depth,      NULL,           NULL,          &r->onset_volume,
-                      &r->td,    &r->td_kind,    &r->removed,    &r->dedi[0],    &r->dedi[1],   &r->dedi[2],
-                      &r->vsub,  NULL,           &r->band_strain, &r->wall,      NULL,          NULL,
-                      NULL};
-  long long coll = 0;
   for (int k = 0; k < NCOL; k++) {
+    void *v = (char *)r + cols[k].off;
+    long long n = 0;
     int ok = 1;
-    switch (kind[k][0]) {
-    case 't':
-      ok = *fld[k] && text_field(fld[k], k == 0 ? r->path : r->name, k == 0 ? sizeof r->path : sizeof r->name);
-      break;
-    case 'd':
-      ok = number(fld[k], dv[k]);
-      break;
-    case 'i':
-      ok = integer(fld[k], k == 3 ? &r->seed : k == 4 ? &coll : &r->band_breaks);
-      break;
-    case 'v':
-      ok = text_field(fld[k], r->version, sizeof r->version);
-      break;
-    case 'r':
-      ok = text_field(fld[k], r->revision, sizeof r->revision);
-      break;
+    switch (cols[k].kind) {
+    case 't': ok = *fld[k] && text_field(fld[k], v, cols[k].size); break;
+    case 's': ok = text_field(fld[k], v, cols[k].size); break;
     case 'h':
-      ok = strlen(fld[k]) == 16 && strspn(fld[k], "0123456789abcdef") == 16;
-      if (ok)
-        memcpy(r->case_hash, fld[k], 17);
+      ok = strlen(fld[k]) == cols[k].size - 1 && strspn(fld[k], "0123456789abcdef") == cols[k].size - 1 &&
+           text_field(fld[k], v, cols[k].size);
+      break;
+    case 'd': ok = number(fld[k], v); break;
+    case 'i': ok = integer(fld[k], v); break;
+    case 'b':
+      ok = integer(fld[k], &n) && (n == 0 || n == 1);
+      *(int *)v = (int)n;
       break;
     }
+    if (ok && !strcmp(cols[k].name, "depth_m"))
+      ok = isfinite(r->depth);
     if (!ok)
       return k;
   }
-  if (coll != 0 && coll != 1)
-    return 4;
-  if (!isfinite(r->depth))
-    return 2;
-  r->collapse = (int)coll;
   r->recorded = 1;
   return -1;
 }
@@ -179,9 +210,9 @@ int report_read_runs(const char *path, runs *rs)
     while (len && (line[len - 1] == '\n' || line[len - 1] == '\r'))
       line[--len] = 0;
     if (lineno == 1) {
-      if (strcmp(line, runs_header))
+      if (strcmp(line, runs_header()))
         rc = doline_error(DOLINE_EPARSE, "%s:1: not a runs.csv of doline report: the header must be \"%s\"", path,
-                          runs_header);
+                          runs_header());
       continue;
     }
     if (!len)
@@ -197,23 +228,14 @@ int report_read_runs(const char *path, runs *rs)
       p = c + 1;
     }
     if (n != NCOL) {
-      rc = doline_error(DOLINE_EPARSE, "%s:%d: %d fields, a row has %d (%s)", path, lineno, n, NCOL, runs_header);
+      rc = doline_error(DOLINE_EPARSE, "%s:%d: %d fields, a row has %d (%s)", path, lineno, n, NCOL, runs_header());
       break;
     }
     rrun r;
     int bad = parse_row(fld, &r);
     if (bad >= 0) {
-      static const char *const col[NCOL] = {"path", "setup", "depth_m", "seed", "collapse", "onset_volume_m3",
-                                            "td_crit", "td_kind", "removed_m3", "dedi_100", "dedi_160", "dedi_220",
-                                            "vsub_m2", "band_breaks", "band_strain", "wall_s", "doline_version",
-                                            "revision", "case_hash"};
-      static const char *const allowed[NCOL] = {
-        "a non-empty text", "a non-empty text", "a finite number (m)", "an integer", "0 or 1", "a number or nan",
-        "a number or nan", "a number or nan", "a number or nan", "a number or nan", "a number or nan",
-        "a number or nan", "a number or nan", "an integer (-1: not hybrid)", "a number or nan",
-        "a number or nan", "a text", "a text", "16 lower-case hex digits"};
-      rc = doline_error(DOLINE_EPARSE, "%s:%d: column %s is \"%s\"; allowed: %s", path, lineno, col[bad],
-                        fld[bad], allowed[bad]);
+      rc = doline_error(DOLINE_EPARSE, "%s:%d: column %s is \"%s\"; allowed: %s", path, lineno, cols[bad].name,
+                        fld[bad], cols[bad].allowed);
       break;
     }
     rc = report_add_run(rs, &r);
