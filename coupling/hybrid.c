@@ -358,7 +358,10 @@ static void f0_resultants(cpl_hybrid *h)
   }
 }
 
-/* DEM surface particles: the highest particle top in each bin across the patch. */
+/* DEM surface particles: the highest particle top in each bin across the patch. Not
+ * dem_tracker_create_surface: this one drops a bin whose top particle sits in a hollow (below a
+ * neighbour bin's), and a tie goes to the first in storage order, not the lower ID; merging the
+ * two would change which particles every hybrid run so far has tracked. */
 static int pick_surface(cpl_hybrid *h, const int *ids, const double *xy, const double *r)
 {
   const bem_ground *gd = cpl_farfield_ground(h->ff);
