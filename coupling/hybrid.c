@@ -719,7 +719,9 @@ int cpl_hybrid_profile(cpl_hybrid *h, const double *x_out, size_t n_out, double 
   }
   /* A surface particle deleted since the reference (it fell into the growing zone) gives uy
    * from the deformed free surface: the ground height above its reference x now minus then
-   * (dem_surface_height). Its ux is unknown (NAN, skipped by the stitch). */
+   * (dem_surface_height). Its ux is unknown (NAN, skipped by the stitch), and so is its uy
+   * where no ground is left above its x; it still counts as a sample, so that the stitch
+   * reports a window too narrow only when it is. */
   size_t nd = 0;
   for (size_t k = 0; k < h->n_surf; k++) {
     dem_particle p;
@@ -736,7 +738,7 @@ int cpl_hybrid_profile(cpl_hybrid *h, const double *x_out, size_t n_out, double 
       }
       du[2 * nd] = NAN;
       du[2 * nd + 1] = top[k] - h->surf_top0[k];
-      nd += isfinite(du[2 * nd + 1]);
+      nd++;
       continue;
     }
     du[2 * nd] = p.x - h->surf_x0[2 * k];

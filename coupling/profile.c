@@ -6,9 +6,18 @@
 /* Local linear least-squares fit of the DEM samples within `w` of x0 (tent weights),
  * evaluated at x0, per component; the samples may be on one side only (at the patch edges). A
  * NAN component (the ux of a surface particle deleted since the reference, whose uy comes from
- * the deformed free surface) is left out of that component's fit only. */
+ * the deformed free surface) is left out of that component's fit only; a component with no
+ * finite sample in the window is NAN (over a sinkhole whose surface particles have all gone,
+ * ux is unknown). No sample at all in the window is an error: the window is narrower than the
+ * surface particles' spacing. */
 static int dem_at(const cpl_profile_input *in, double x0, double u[2])
 {
+  size_t any = 0;
+  for (size_t i = 0; i < in->n_dem; i++)
+    any += fabs(in->dem_x[i] - x0) <= in->window;
+  if (any == 0)
+    return doline_error(DOLINE_EINVAL, "cpl_profile_stitch: no DEM surface particle within %g m of x = %g m",
+                        in->window, x0);
   for (int k = 0; k < 2; k++) {
     double s0 = 0, s1 = 0, s2 = 0, t0 = 0, t1 = 0;
     size_t m = 0;
@@ -22,9 +31,10 @@ static int dem_at(const cpl_profile_input *in, double x0, double u[2])
       t1 += w * d * v;
       m++;
     }
-    if (m == 0)
-      return doline_error(DOLINE_EINVAL, "cpl_profile_stitch: no DEM surface particle within %g m of x = %g m",
-                          in->window, x0);
+    if (m == 0) {
+      u[k] = NAN;
+      continue;
+    }
     double det = s0 * s2 - s1 * s1;
     u[k] = (m >= 2 && det > 1e-12 * s0 * s2) ? (s2 * t0 - s1 * t1) / det : t0 / s0;
   }

@@ -531,8 +531,10 @@ static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t
   for (int k = 0; k < n; k++)
     if (fabs(st->prof_x[k] - g->xc) <= near) {
       double dx = u[2 * k] - st->prof_u[2 * k] - fx, dy = u[2 * k + 1] - st->prof_u[2 * k + 1] - fy;
-      if (isfinite(dx) && isfinite(dy))
-        smove = fmax(smove, hypot(dx, dy));
+      /* over a sinkhole whose surface particles have gone ux is unknown (NAN): uy still tells */
+      double mv = isfinite(dx) && isfinite(dy) ? hypot(dx, dy) : isfinite(dy) ? fabs(dy) : fabs(dx);
+      if (isfinite(mv))
+        smove = fmax(smove, mv);
     }
   double uax[2];
   if ((rc = m->surface(m, &g->xc, 1, uax))) {

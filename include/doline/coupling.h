@@ -63,6 +63,9 @@ void cpl_transfer_scatter_add(const cpl_transfer *t, const double *f_node, doubl
  * (irregular samples dem_x[i] with displacements dem_u[2i]), smoothed by a local linear fit
  * over a window of half-width `window` (m); outside it from the BEM surface nodes (bem_x
  * ascending, bem_u[2i]) by linear interpolation. Output on x_out[n_out] into u_out[2n].
+ * A NAN sample component is left out of that component's fit; a component without a finite
+ * sample in the window comes out NAN (a sinkhole whose surface particles have all gone);
+ * no DEM sample at all within the window of a point inside the patch is DOLINE_EINVAL.
  * edge_jump[2] (optional, may be NULL) receives, for the larger of the two patch edges, the
  * |DEM - BEM| difference of ux and uy at the edge (m), both evaluated at the edge itself. */
 typedef struct cpl_profile_input {

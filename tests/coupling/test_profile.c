@@ -57,6 +57,31 @@ int main(void)
     for (int i = 0; i < ND; i++)
       du[2 * i] = keep[i];
   }
+  /* Every sample within 5 m of x = 0 has lost its ux (a sinkhole whose surface particles have
+   * all gone): ux is NAN at x = 0 and uy still within the bound; with no sample at all within
+   * the window (the samples there removed from the list) x = 0 is an error. */
+  {
+    double keep[ND];
+    for (int i = 0; i < ND; i++) {
+      keep[i] = du[2 * i];
+      if (fabs(dx[i]) < 5.0)
+        du[2 * i] = NAN;
+    }
+    double x0 = 0.0, u0[2];
+    CHECK(cpl_profile_stitch(&in, &x0, 1, u0, NULL) == DOLINE_OK);
+    CHECK(isnan(u0[0]));
+    CHECK_NEAR(u0[1], trough_uy(0.0), 0.01 * 7.4e-5);
+    for (int i = 0; i < ND; i++)
+      du[2 * i] = keep[i];
+    double gx[ND], gu[2 * ND];
+    size_t ng = 0;
+    for (int i = 0; i < ND; i++)
+      if (fabs(dx[i]) >= 5.0)
+        gx[ng] = dx[i], gu[2 * ng] = du[2 * i], gu[2 * ng + 1] = du[2 * i + 1], ng++;
+    cpl_profile_input gap = {gx, gu, ng, bx, bu, NB, -50.0, 50.0, 3.0};
+    CHECK(cpl_profile_stitch(&gap, &x0, 1, u0, NULL) == DOLINE_EINVAL);
+    CHECK(strstr(doline_errmsg(), "no DEM surface particle within 3 m of x = 0 m") != NULL);
+  }
   /* A DEM offset of 1e-5 m (a discontinuity) shows up as the edge jump. */
   for (int i = 0; i < ND; i++) du[2 * i + 1] += 1e-5;
   CHECK(cpl_profile_stitch(&in, xo, NO, uo, jump) == DOLINE_OK);
