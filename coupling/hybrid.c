@@ -58,6 +58,8 @@ void cpl_hybrid_destroy(cpl_hybrid *h)
   free(h->surf_x0);
   free(h->surf_top0);
   free(h->uI_ref);
+  free(h->band_sorted);
+  free(h->esc_buf);
   free(h->extra_i);
   free(h->extra_j);
   free(h->extra_v);
@@ -159,6 +161,71 @@ int cpl_hybrid_apply_forces(cpl_hybrid *h)
   } else {
     h->strain_over = 0;
   }
+  return DOLINE_OK;
+}
+
+static int cmp_int(const void *a, const void *b)
+{
+  int x = *(const int *)a, y = *(const int *)b;
+  return (x > y) - (x < y);
+}
+
+/* Particles that have left the DEM patch: a centre more than half its radius below the
+ * patch's bottom or beyond its sides (a band particle, held by the far field, stays within
+ * millimetres of its place; a disk rolled off the surface at an edge, or one that slipped
+ * through a broken band, is out there). The far field is a continuum with no particles, so
+ * nothing holds such a disk: it falls for ever, and moving metres per step it forces a
+ * neighbour rebuild of the whole box every step (alluvium at 40 m: 516 disks km below the
+ * patch, the rebuild 81 % of the time). They are deleted and counted; band particles are the
+ * band guard's business and never deleted here. */
+#define CPL_ESCAPE_EVERY 1000 /* coupled steps between checks: a disk falls 0.2 m from rest in 1000 */
+static int remove_escaped(cpl_hybrid *h)
+{
+  const bem_ground *gd = cpl_farfield_ground(h->ff);
+  int n = dem_particle_count(h->sim);
+  if (n <= 0)
+    return DOLINE_OK;
+  if (!h->band_sorted) {
+    if (!(h->band_sorted = malloc((h->n_band + 1) * sizeof *h->band_sorted)))
+      return doline_error(DOLINE_ENOMEM, "hybrid: no memory for the band IDs");
+    memcpy(h->band_sorted, h->band_ids, h->n_band * sizeof *h->band_sorted);
+    qsort(h->band_sorted, h->n_band, sizeof *h->band_sorted, cmp_int);
+  }
+  if ((size_t)n > h->esc_cap) {
+    void *p = realloc(h->esc_buf, (size_t)n * (3 * sizeof(double) + sizeof(int)));
+    if (!p)
+      return doline_error(DOLINE_ENOMEM, "hybrid: no memory for the escape check of %d particles", n);
+    h->esc_buf = p;
+    h->esc_cap = (size_t)n;
+  }
+  double *x = h->esc_buf, *y = x + n, *r = y + n;
+  int *ids = (int *)(r + n);
+  int rc = dem_get_field(h->sim, DEM_X, n, NULL, x);
+  if (!rc)
+    rc = dem_get_field(h->sim, DEM_Y, n, NULL, y);
+  if (!rc)
+    rc = dem_get_field(h->sim, DEM_RADIUS, n, NULL, r);
+  if (!rc)
+    rc = dem_particle_ids(h->sim, ids);
+  if (rc)
+    return doline_error_prefix(rc, "hybrid: escape check: ");
+  int k = 0, below = 0;
+  for (int i = 0; i < n; i++) {
+    double m = 0.5 * r[i];
+    if ((y[i] < gd->patch_y0 - m || x[i] < gd->patch_x0 - m || x[i] > gd->patch_x1 + m) &&
+        !bsearch(&ids[i], h->band_sorted, h->n_band, sizeof *h->band_sorted, cmp_int)) {
+      below += y[i] < gd->patch_y0 - m;
+      ids[k++] = ids[i]; /* k <= i: the IDs to delete overwrite the ones already read */
+    }
+  }
+  if (k == 0)
+    return DOLINE_OK;
+  if ((rc = dem_particles_delete(h->sim, k, ids)))
+    return doline_error_prefix(rc, "hybrid: deleting the particles that left the patch: ");
+  h->n_escaped += k;
+  doline_log_warn("hybrid: %d particle(s) left the DEM patch by step %lld (%d below its bottom, %d beyond its "
+                  "sides) and were deleted, %d since the switch: the far field cannot hold them; the patch is too "
+                  "small for this case", k, (long long)h->steps, below, k - below, h->n_escaped);
   return DOLINE_OK;
 }
 
@@ -614,6 +681,8 @@ int cpl_hybrid_cycle(cpl_hybrid *h, int64_t nsteps)
     h->steps += chunk;
     if ((rc = check_breaks(h)))
       return rc;
+    if (h->steps / CPL_ESCAPE_EVERY != (h->steps - chunk) / CPL_ESCAPE_EVERY && (rc = remove_escaped(h)))
+      return rc;
   }
   return DOLINE_OK;
 }
@@ -678,6 +747,7 @@ int cpl_hybrid_get_info(const cpl_hybrid *h, cpl_hybrid_info *info)
   info->band_breaks = h->band_breaks;
   info->strain_events = h->strain_events;
   info->band_strain_max = h->strain_max;
+  info->n_escaped = h->n_escaped;
   info->t_force = h->t_force;
   info->t_dem = h->t_dem;
   info->max_interval = h->max_interval;

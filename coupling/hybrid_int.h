@@ -45,6 +45,10 @@ struct cpl_hybrid {
   double wall_force[3][2], f0_res[3][2], wall_mismatch;
   int64_t steps;
   int nbreak_seen, band_breaks, strain_events, strain_over;
+  int n_escaped;       /* particles deleted since the switch for having left the patch */
+  int *band_sorted;    /* n_band: band IDs ascending (escape check), built on first use */
+  void *esc_buf;       /* escape check scratch: ids, x, y, r of every particle */
+  size_t esc_cap;      /* particles it holds */
   double strain_max, t_force, t_dem;
   int max_interval;
   /* the far field on the band as the static solve's extra block (hybrid_static.c; built on

@@ -149,6 +149,7 @@ static void write_all(cursor *c, const cpl_hybrid *h)
   if (h->uI_ref)
     put(c, h->uI_ref, (size_t)h->n * sizeof(double));
   scalars(c, (cpl_hybrid *)h, 0);
+  put_i32(c, h->n_escaped); /* last: a state from before it (no such field) reads as 0 */
 }
 
 int cpl_hybrid_pack(const cpl_hybrid *h, void **blob, size_t *size)
@@ -243,11 +244,13 @@ int cpl_hybrid_restore(dem_sim *sim, cpl_farfield *ff, const void *blob, size_t 
     if (has_ref)
       get(&c, h->uI_ref, (size_t)n * sizeof(double));
     scalars(&c, h, 1);
+    if (!c.short_read && c.at < size)
+      h->n_escaped = get_i32(&c);
     if (c.short_read || c.at != size)
       rc = doline_error(DOLINE_ECORRUPT, "hybrid state: %zu bytes, the counts in it need %zu", size, c.at);
-    else if (!(h->dt > 0) || !isfinite(h->dt) || h->max_interval < 1 || h->steps < 0)
-      rc = doline_error(DOLINE_ECORRUPT, "hybrid state: time step %g s, interval %d, steps %lld out of range", h->dt,
-                        h->max_interval, (long long)h->steps);
+    else if (!(h->dt > 0) || !isfinite(h->dt) || h->max_interval < 1 || h->steps < 0 || h->n_escaped < 0)
+      rc = doline_error(DOLINE_ECORRUPT, "hybrid state: time step %g s, interval %d, steps %lld, escaped %d out of "
+                        "range", h->dt, h->max_interval, (long long)h->steps, h->n_escaped);
   }
   /* the coupled step was in force when the state was packed; the snapshot has it too, and
    * then it is left alone (setting it would mark the sim's lists for a rebuild) */

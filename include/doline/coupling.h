@@ -198,6 +198,9 @@ typedef struct cpl_hybrid_info {
   int band_breaks;                 /* bond breaks inside the band since the switch */
   int strain_events;               /* updates at which the band strain exceeded the limit */
   double band_strain_max;          /* -: largest band strain seen */
+  int n_escaped;                   /* particles deleted since the switch for having left the patch
+                                    * (below its bottom or beyond its sides: the far field cannot
+                                    * hold them); > 0 means the patch is too small for the case */
   double t_force;                  /* s, wall clock spent computing coupled forces */
   double t_dem;                    /* s, wall clock spent in dem_cycle */
   int max_interval;                /* largest stable update_interval, steps */
@@ -208,7 +211,11 @@ typedef struct cpl_hybrid_info {
 /* The switch (see above). sim must outlive h; ff must outlive h. */
 int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p, cpl_hybrid **out);
 void cpl_hybrid_destroy(cpl_hybrid *h);
-/* nsteps coupled DEM steps; dem_solve_ratio(sim) is then the ratio of the last one. */
+/* nsteps coupled DEM steps; dem_solve_ratio(sim) is then the ratio of the last one. Every
+ * 1000 coupled steps (counted from the switch) a particle other than a band particle whose
+ * centre lies more than half its radius below the patch's bottom or beyond its sides is
+ * deleted, counted (cpl_hybrid_info.n_escaped) and warned about: nothing holds it there, it
+ * would fall for ever. */
 int cpl_hybrid_cycle(cpl_hybrid *h, int64_t nsteps);
 /* Coupled steps until the engine's solve ratio (which includes the coupled forces, being
  * external forces) is <= target, checked every 10 steps; DOLINE_ENOCONV after max_steps. */
