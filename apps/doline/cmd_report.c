@@ -79,8 +79,10 @@ static double table_value(doline_h5 *h, const char *table, const char *col, size
 
 /* The subsidence area -int uy dx (m^3 per m of the 2-D section, trapezoids) of the last round's
  * surface profile (/profiles/rNNNN: ux, uy at /profiles/x); NAN when the file has none. Set
- * against the removed volume it is a volume balance: ~1 for a cover that neither compacts nor
- * dilates, above 1 when the cover compacts or the ground around moves in. */
+ * against the removed volume it is a volume balance. The removed volume is the particles' own
+ * area (DESIGN.md section 3), the subsidence a bulk volume, so a cover that neither compacts nor
+ * dilates gives 1/(1 - n), 1.22-1.25 at the packings' porosity n = 0.18-0.2; below that the
+ * cover bulks, above it compacts or the ground around moves in. */
 static double subsidence_area(doline_h5 *h)
 {
   size_t nc = 0, nr = 0;
@@ -538,8 +540,9 @@ int cmd_report(int argc, char **argv)
   else
     fprintf(fm, "not measurable (a run did not reach 220 m^3 or has no sinkhole there)\n");
   fprintf(fm, "\n## Runs\n\nV_sub: the subsidence area of the last round's surface profile (-integral of uy dx, m^3 "
-              "per m), over the removed volume: about 1 when the cover neither compacts nor dilates; above 1 the cover "
-              "compacts or the ground around moves in. Band: mode hybrid's interface band, its bond breaks and largest "
+              "per m), over the removed volume (the removed particles' own area): 1/(1 - n), about 1.22-1.25 at the "
+              "packings' porosity n = 0.18-0.2, when the cover neither compacts nor dilates; below that the cover "
+              "bulks, above it compacts or the ground around moves in. Band: mode hybrid's interface band, its bond breaks and largest "
               "strain (the guard's limit is [patch] band_strain_limit): damage there means the elastic far field "
               "no longer stands for the ground it replaces, and the run's numbers are the patch's, not the paper's "
               "full box's.\n\n| run | setup | depth (m) | seed | collapse | onset (m^3) | T/D | kind | removed (m^3) | "
