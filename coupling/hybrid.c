@@ -172,7 +172,7 @@ static int cmp_int(const void *a, const void *b)
 
 /* Particles that have left the DEM patch: a centre more than half its radius below the
  * patch's bottom or beyond its sides (a band particle, held by the far field, stays within
- * millimetres of its place; a disk rolled off the surface at an edge, or one that slipped
+ * centimetres of its place, less than half a radius even in the damaged mud band; a disk rolled off the surface at an edge, or one that slipped
  * through a broken band, is out there). The far field is a continuum with no particles, so
  * nothing holds such a disk: it falls for ever, and moving metres per step it forces a
  * neighbour rebuild of the whole box every step (alluvium at 40 m: 516 disks km below the
