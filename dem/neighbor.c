@@ -328,6 +328,18 @@ static void key_offsets(const int *key, int count, int n, int *off)
     off[i + 1] += off[i];
 }
 
+/* The items 0..count-1 grouped by key in increasing item order (a stable counting sort):
+ * key_offsets into off, then out[off[q]..off[q+1]-1] the items with key q; pos: n ints of
+ * scratch. */
+static void key_csr(const int *key, int count, int n, int *off, int *pos, int *out)
+{
+  key_offsets(key, count, n, off);
+  if (n > 0)
+    memcpy(pos, off, sizeof(int) * (size_t)n);
+  for (int k = 0; k < count; k++)
+    out[pos[key[k]]++] = k;
+}
+
 /* Pair incidence CSR: for every particle its pairs in increasing pair index. */
 static int build_csr(dem_sim *s)
 {
@@ -338,12 +350,7 @@ static int build_csr(dem_sim *s)
   s->inc_off = off;
   if ((rc = dem_grow((void **)&s->inc, sizeof(int), &s->inc_cap, np + 1)))
     return rc;
-  key_offsets(s->pr.j, np, n, off);
-  int *pos = s->perm; /* perm is free after sorting; n ints */
-  if (n > 0)
-    memcpy(pos, off, sizeof(int) * (size_t)n);
-  for (int k = 0; k < np; k++)
-    s->inc[pos[s->pr.j[k]]++] = k;
+  key_csr(s->pr.j, np, n, off, s->perm, s->inc); /* perm is free after sorting; n ints */
   return DOLINE_OK;
 }
 
@@ -354,14 +361,10 @@ static int bond_incidence(dem_sim *s)
   const dem_bonds *bd = &s->bd;
   const int n = s->p.n, nb = bd->n;
   int *off = s->binc_off;
-  key_offsets(bd->j, nb, n, off);
   int *pos = buf(&s->scratch, &s->scratch_bytes, sizeof(int) * (size_t)(n > 0 ? n : 1));
   if (!pos)
     return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the bond incidence list");
-  if (n > 0)
-    memcpy(pos, off, sizeof(int) * (size_t)n);
-  for (int k = 0; k < nb; k++)
-    s->binc[pos[bd->j[k]]++] = k;
+  key_csr(bd->j, nb, n, off, pos, s->binc);
   return DOLINE_OK;
 }
 
