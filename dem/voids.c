@@ -1,6 +1,6 @@
 #define _POSIX_C_SOURCE 200809L /* clock_gettime in strict C11 */
-/* dem/voids.c: zones, void creation by deletion (M1, M2) and radius reduction (M3, M4) (paper
- * B1), and the subrosion growth round (paper B5.1, eq. B9). */
+/* dem/voids.c: zones, void creation by deletion (M1; M2-M4 on the engine's own cycling through
+ * voids_driver.c) (paper B1), and the subrosion growth round (paper B5.1, eq. B9). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -8,6 +8,7 @@
 
 #include "dem_internal.h"
 #include "doline/dem_assembly.h"
+#include "doline/dem_voids.h"
 
 static double now(void)
 {
@@ -76,22 +77,6 @@ int dem_zone_contains_scaled(const dem_zone *z, double s, double x, double y)
   return dem_zone_contains(z, z->cx + (x - z->cx) / s, z->cy + (y - z->cy) / s);
 }
 
-static int zone_scaled_ids(const dem_sim *s, const dem_zone *z, double sc, int *ids, int *n,
-                           double *area)
-{
-  int c = 0;
-  double a = 0.0;
-  for (int i = 0; i < s->p.n; i++)
-    if (dem_zone_contains_scaled(z, sc, s->p.x[i], s->p.y[i])) {
-      ids[c++] = s->p.id[i];
-      a += M_PI * s->p.r[i] * s->p.r[i];
-    }
-  *n = c;
-  if (area)
-    *area = a;
-  return DOLINE_OK;
-}
-
 int dem_zone_particles(const dem_sim *s, const dem_zone *z, int *ids, int cap, int *n, double *area)
 {
   int rc = dem_zone_check(z);
@@ -125,33 +110,6 @@ void dem_void_params_default(dem_void_params *p)
   p->delete_reduced = 0;
 }
 
-static int check_vp(const dem_void_params *p)
-{
-  if (!p || p->increments < 1 || p->reductions < 0 || !(p->factor > 0.0 && p->factor <= 1.0) ||
-      !(p->ratio > 0.0) || p->max_steps < 0)
-    return doline_error(DOLINE_EINVAL, "dem: void parameters invalid (increments >= 1, reductions "
-                                       ">= 0, factor in (0, 1], ratio > 0, step cap >= 0)");
-  return DOLINE_OK;
-}
-
-/* Cycles to equilibrium, folding the outcome into the report (ENOCONV is remembered). */
-static int settle(dem_sim *s, const dem_void_params *p, dem_void_report *rep, int *noconv)
-{
-  int64_t s0 = dem_step(s);
-  double ratio = 0.0;
-  int rc = dem_cycle_to_equilibrium(s, p->ratio, p->max_steps, &ratio);
-  rep->steps += dem_step(s) - s0;
-  rep->rounds++;
-  rep->ratio = ratio;
-  if (rc == DOLINE_ENOCONV) {
-    *noconv = 1;
-    rep->converged = 0;
-    doline_error_clear();
-    return DOLINE_OK;
-  }
-  return rc;
-}
-
 int dem_void_delete(dem_sim *s, const dem_zone *z, dem_void_report *rep)
 {
   dem_void_report local;
@@ -167,47 +125,30 @@ int dem_void_delete(dem_sim *s, const dem_zone *z, dem_void_report *rep)
   if (!ids)
     return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the deletion list");
   int n = 0;
-  zone_scaled_ids(s, z, 1.0, ids, &n, &rep->area);
-  rc = dem_particles_delete(s, n, ids);
+  if (!(rc = dem_zone_particles(s, z, ids, s->p.n + 1, &n, &rep->area)))
+    rc = dem_particles_delete(s, n, ids);
   free(ids);
   rep->removed = rc ? 0 : n;
   rep->seconds = now() - t0;
   return rc;
 }
 
+/* M2-M4 on the plain engine: dem_void_install (voids_driver.c) with dem_cycle_to_equilibrium as
+ * its equilibrium, so the engine-cycled and the callback-driven installations are one code. */
+static int engine_equilibrate(void *ctx, double ratio, int64_t max_steps, double *ratio_out, int64_t *steps)
+{
+  dem_sim *s = ctx;
+  int64_t s0 = dem_step(s);
+  int rc = dem_cycle_to_equilibrium(s, ratio, max_steps, ratio_out);
+  *steps = dem_step(s) - s0;
+  return rc;
+}
+
 int dem_void_delete_incremental(dem_sim *s, const dem_zone *z, const dem_void_params *p,
                                 dem_void_report *rep)
 {
-  dem_void_report local;
-  if (!rep)
-    rep = &local;
-  memset(rep, 0, sizeof *rep);
-  rep->converged = 1;
-  double t0 = now();
-  int rc = dem_zone_check(z);
-  if (rc || (rc = check_vp(p)))
-    return rc;
-  int *ids = malloc(sizeof(int) * (size_t)(s->p.n + 1));
-  if (!ids)
-    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the deletion list");
-  int noconv = 0;
-  for (int k = 1; k <= p->increments && !rc; k++) {
-    int n = 0;
-    double a = 0.0;
-    /* the zone scaled to area fraction k / increments, about its centre */
-    zone_scaled_ids(s, z, sqrt((double)k / p->increments), ids, &n, &a);
-    if ((rc = dem_particles_delete(s, n, ids)))
-      break;
-    rep->removed += n;
-    rep->area += a;
-    rc = settle(s, p, rep, &noconv);
-  }
-  free(ids);
-  rep->seconds = now() - t0;
-  if (!rc && noconv)
-    return doline_error(DOLINE_ENOCONV, "dem: M2 equilibrium cycling hit its cap of %lld steps "
-                        "(last ratio %.3g)", (long long)p->max_steps, rep->ratio);
-  return rc;
+  const dem_void_driver d = {engine_equilibrate, NULL, NULL, s};
+  return dem_void_install(s, z, DEM_VOID_M2, p, &d, rep);
 }
 
 int dem_bonds_remove_of(dem_sim *s, int nids, const int *ids, int *nremoved)
@@ -247,86 +188,8 @@ int dem_bonds_remove_of(dem_sim *s, int nids, const int *ids, int *nremoved)
 
 int dem_void_reduce(dem_sim *s, const dem_zone *z, const dem_void_params *p, dem_void_report *rep)
 {
-  dem_void_report local;
-  if (!rep)
-    rep = &local;
-  memset(rep, 0, sizeof *rep);
-  rep->converged = 1;
-  double t0 = now();
-  int rc = dem_zone_check(z);
-  if (rc || (rc = check_vp(p)))
-    return rc;
-  int np = s->p.n;
-  int *all = malloc(sizeof(int) * (size_t)(np + 1)), *inc = malloc(sizeof(int) * (size_t)(np + 1));
-  double *r0 = malloc(sizeof(double) * (size_t)(np + 1)), *rr = malloc(sizeof(double) * (size_t)(np + 1));
-  unsigned char *done = calloc((size_t)(np + 1), 1);
-  if (!all || !inc || !r0 || !rr || !done) {
-    free(all), free(inc), free(r0), free(rr), free(done);
-    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the reduction lists");
-  }
-  int nall = 0, noconv = 0;
-  zone_scaled_ids(s, z, 1.0, all, &nall, NULL);
-  /* original radii by position in `all` */
-  if ((rc = dem_get_field(s, DEM_RADIUS, nall, all, r0)))
-    goto out;
-  for (int k = 1; k <= p->increments && !rc; k++) {
-    /* the particles of this increment: inside the zone scaled to sqrt(k / increments), not
-     * reduced before */
-    double sc = sqrt((double)k / p->increments);
-    int m = 0;
-    int *slot = malloc(sizeof(int) * (size_t)(nall + 1));
-    if (!slot) {
-      rc = doline_error(DOLINE_ENOMEM, "dem: cannot allocate the increment");
-      break;
-    }
-    for (int q = 0; q < nall; q++) {
-      dem_particle pp;
-      if (done[q] || dem_particle_get(s, all[q], &pp))
-        continue;
-      if (dem_zone_contains_scaled(z, sc, pp.x, pp.y) || k == p->increments) {
-        slot[m] = q;
-        inc[m++] = all[q];
-        done[q] = 1;
-      }
-    }
-    int nb = 0;
-    if ((rc = dem_bonds_remove_of(s, m, inc, &nb))) {
-      free(slot);
-      break;
-    }
-    rep->bonds_removed += nb;
-    rep->removed += m;
-    double f = 1.0;
-    for (int st = 0; st < p->reductions && !rc && m > 0; st++) {
-      f *= p->factor;
-      for (int q = 0; q < m; q++)
-        rr[q] = r0[slot[q]] * f;
-      if ((rc = dem_set_field(s, DEM_RADIUS, m, inc, rr)))
-        break;
-      rc = settle(s, p, rep, &noconv);
-    }
-    for (int q = 0; q < m; q++)
-      rep->area += M_PI * r0[slot[q]] * r0[slot[q]] * (1.0 - f * f);
-    free(slot);
-  }
-  if (!rc && p->delete_reduced && nall > 0) {
-    /* the remaining area goes too */
-    double rem = 0.0;
-    for (int q = 0; q < nall; q++)
-      if (done[q]) {
-        double f = pow(p->factor, p->reductions);
-        rem += M_PI * r0[q] * r0[q] * f * f;
-      }
-    if (!(rc = dem_particles_delete(s, nall, all)))
-      rep->area += rem;
-  }
-out:
-  free(all), free(inc), free(r0), free(rr), free(done);
-  rep->seconds = now() - t0;
-  if (!rc && noconv)
-    return doline_error(DOLINE_ENOCONV, "dem: radius-reduction equilibrium cycling hit its cap "
-                        "of %lld steps (last ratio %.3g)", (long long)p->max_steps, rep->ratio);
-  return rc;
+  const dem_void_driver d = {engine_equilibrate, NULL, NULL, s};
+  return dem_void_install(s, z, p && p->increments > 1 ? DEM_VOID_M4 : DEM_VOID_M3, p, &d, rep);
 }
 
 /* ---- subrosion growth ---- */

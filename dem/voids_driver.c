@@ -155,6 +155,26 @@ int dem_void_install(dem_sim *sim, const dem_zone *z, dem_void_method method, co
       rep->area += M_PI * r0[slot[q]] * r0[slot[q]] * (1.0 - f * f);
     free(slot);
   }
+  if (!rc && method >= DEM_VOID_M3 && p->delete_reduced) {
+    /* the reduced particles go too, with the area they kept */
+    const double f = pow(p->factor, p->reductions);
+    double rem = 0.0;
+    int n = 0;
+    for (int q = 0; q < nall; q++) {
+      dem_particle pp;
+      if (!done[q] || dem_particle_get(sim, all[q], &pp)) {
+        doline_error_clear();
+        continue;
+      }
+      ids[n++] = all[q];
+      rem += M_PI * r0[q] * r0[q] * f * f;
+    }
+    if (n && !(rc = dem_particles_delete(sim, n, ids))) {
+      rep->area += rem;
+      if (d->changed)
+        rc = d->changed(d->ctx);
+    }
+  }
 out:
   free(all);
   free(ids);

@@ -21,6 +21,19 @@ char *plt_strdup(const char *s, int *err)
   return d;
 }
 
+int plt_set_text(char **dst, const char *s, const char *fn)
+{
+  if (!plt_utf8_valid(s))
+    return doline_error(DOLINE_EINVAL, "%s: text is not valid UTF-8", fn);
+  int err = 0;
+  char *d = plt_strdup(s, &err);
+  if (err)
+    return doline_error(DOLINE_ENOMEM, "%s: out of memory", fn);
+  free(*dst);
+  *dst = d;
+  return DOLINE_OK;
+}
+
 void plt_apply_line(cairo_t *cr, plot_line line, double width)
 {
   cairo_set_line_width(cr, width);

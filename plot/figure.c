@@ -121,24 +121,11 @@ static int get_panel(const plot_figure *fig, int row, int col, const char *fn, p
 }
 
 /* Replaces *dst with a copy of s. */
-static int set_string(char **dst, const char *s, const char *fn)
-{
-  if (!plt_utf8_valid(s))
-    return doline_error(DOLINE_EINVAL, "%s: text is not valid UTF-8", fn);
-  int err = 0;
-  char *d = plt_strdup(s, &err);
-  if (err)
-    return doline_error(DOLINE_ENOMEM, "%s: out of memory", fn);
-  free(*dst);
-  *dst = d;
-  return DOLINE_OK;
-}
-
 int plot_figure_set_title(plot_figure *fig, const char *title)
 {
   if (!fig)
     return doline_error(DOLINE_EINVAL, "plot_figure_set_title: figure is NULL");
-  return set_string(&fig->title, title, "plot_figure_set_title");
+  return plt_set_text(&fig->title, title, "plot_figure_set_title");
 }
 
 int plot_figure_set_font_size(plot_figure *fig, double px)
@@ -158,9 +145,9 @@ int plot_panel_set_labels(plot_figure *fig, int row, int col, const char *title,
   int st = get_panel(fig, row, col, "plot_panel_set_labels", &p);
   if (st)
     return st;
-  if ((st = set_string(&p->title, title, "plot_panel_set_labels")) ||
-      (st = set_string(&p->xlabel, xlabel, "plot_panel_set_labels")) ||
-      (st = set_string(&p->ylabel, ylabel, "plot_panel_set_labels")))
+  if ((st = plt_set_text(&p->title, title, "plot_panel_set_labels")) ||
+      (st = plt_set_text(&p->xlabel, xlabel, "plot_panel_set_labels")) ||
+      (st = plt_set_text(&p->ylabel, ylabel, "plot_panel_set_labels")))
     return st;
   return DOLINE_OK;
 }

@@ -26,6 +26,9 @@ unsigned plt_pack_rgb(const double rgb[3]);
 char *plt_strdup(const char *s, int *err);
 /* Nonzero when s (may be NULL) is well-formed UTF-8; cairo refuses to draw anything else. */
 int plt_utf8_valid(const char *s);
+/* Replaces *dst (freed) by a copy of s (NULL when s is NULL or empty); s must be UTF-8. On an
+ * error *dst is kept; fn names the API function in the message. */
+int plt_set_text(char **dst, const char *s, const char *fn);
 
 /* ---- text with ^{sup} and _{sub} markup (text.c) ---- */
 typedef struct plt_font {

@@ -66,19 +66,6 @@ typedef struct pic_layout {
 
 /* ---- creation ---------------------------------------------------------------------------- */
 
-static int set_str(char **dst, const char *s, const char *fn)
-{
-  if (!plt_utf8_valid(s))
-    return doline_error(DOLINE_EINVAL, "%s: text is not valid UTF-8", fn);
-  int err = 0;
-  char *d = plt_strdup(s, &err);
-  if (err)
-    return doline_error(DOLINE_ENOMEM, "%s: out of memory", fn);
-  free(*dst);
-  *dst = d;
-  return DOLINE_OK;
-}
-
 plot_picture *plot_picture_create(int width_px, int height_px, double x0, double y0, double x1,
                                   double y1)
 {
@@ -106,8 +93,8 @@ plot_picture *plot_picture_create(int width_px, int height_px, double x0, double
   pic->x1 = x1;
   pic->y1 = y1;
   pic->axes = 1;
-  if (set_str(&pic->xlabel, "x (m)", "plot_picture_create") ||
-      set_str(&pic->ylabel, "y (m)", "plot_picture_create")) {
+  if (plt_set_text(&pic->xlabel, "x (m)", "plot_picture_create") ||
+      plt_set_text(&pic->ylabel, "y (m)", "plot_picture_create")) {
     plot_picture_destroy(pic);
     return NULL;
   }
@@ -143,7 +130,7 @@ int plot_picture_set_title(plot_picture *pic, const char *title)
 {
   if (!pic)
     return doline_error(DOLINE_EINVAL, "plot_picture_set_title: picture is NULL");
-  return set_str(&pic->title, title, "plot_picture_set_title");
+  return plt_set_text(&pic->title, title, "plot_picture_set_title");
 }
 
 int plot_picture_set_font_size(plot_picture *pic, double px)
@@ -162,7 +149,7 @@ int plot_picture_set_axes(plot_picture *pic, int on, const char *xlabel, const c
   if (!pic)
     return doline_error(DOLINE_EINVAL, "%s: picture is NULL", fn);
   int st;
-  if ((st = set_str(&pic->xlabel, xlabel, fn)) || (st = set_str(&pic->ylabel, ylabel, fn)))
+  if ((st = plt_set_text(&pic->xlabel, xlabel, fn)) || (st = plt_set_text(&pic->ylabel, ylabel, fn)))
     return st;
   pic->axes = on != 0;
   return DOLINE_OK;
@@ -286,7 +273,7 @@ int plot_picture_add_disks_scalar(plot_picture *pic, const double *x, const doub
     l->bin[i] = b >= CMAP_LEVELS ? CMAP_LEVELS - 1 : b;
   }
   if (!pic->has_bar) {
-    if ((st = set_str(&pic->bar_label, bar_label, fn))) {
+    if ((st = plt_set_text(&pic->bar_label, bar_label, fn))) {
       free_layer(l);
       return st;
     }

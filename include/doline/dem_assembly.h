@@ -232,13 +232,16 @@ typedef struct dem_void_report {
 /* M1: deletes the particles whose centre lies in the zone (no cycling). */
 int dem_void_delete(dem_sim *sim, const dem_zone *z, dem_void_report *rep);
 /* M2: deletes in p->increments steps (zone scaled by sqrt(k / increments), k = 1..), cycling to
- * p->ratio after each. Returns DOLINE_ENOCONV (after finishing all steps) if a cycling hit
- * its cap. */
+ * p->ratio after each (dem_cycle_to_equilibrium). Returns DOLINE_ENOCONV (after finishing all
+ * steps) if a cycling hit its cap. This and dem_void_reduce are dem_void_install
+ * (doline/dem_voids.h) with the engine's own cycling as the equilibrium: the candidates are the
+ * particles in the zone at the start, and the parameters are checked as there. */
 int dem_void_delete_incremental(dem_sim *sim, const dem_zone *z, const dem_void_params *p,
                                 dem_void_report *rep);
 /* M3 (increments = 1) / M4 (increments > 1): removes the parallel bonds of the particles in
  * the zone (or increment), then multiplies their radii by p->factor p->reductions times,
- * cycling to p->ratio after each reduction. Removed area = original - remaining area. */
+ * cycling to p->ratio after each reduction. Removed area = original - remaining area (all of
+ * it with p->delete_reduced). */
 int dem_void_reduce(dem_sim *sim, const dem_zone *z, const dem_void_params *p,
                     dem_void_report *rep);
 

@@ -11,7 +11,9 @@
  *   M4: M3 per increment of the scaled zone (particles not reduced before; the last increment
  *       takes every particle left in the zone).
  * Removed area: M1/M2 the deleted particles' pi R^2; M3/M4 pi R0^2 (1 - f^2) with f the
- * final radius multiplier (factor^reductions = 0.95^50 = 7.7 %). */
+ * final radius multiplier (factor^reductions = 0.95^50 = 7.7 %), or pi R0^2 when
+ * p->delete_reduced deletes the reduced particles at the end (then `changed` is called once
+ * more, with no equilibrium after it). */
 #ifndef DOLINE_DEM_VOIDS_H
 #define DOLINE_DEM_VOIDS_H
 
@@ -38,7 +40,8 @@ typedef struct dem_void_driver {
 } dem_void_driver;
 
 /* Installs the void; p->increments is used by M2 and M4 only, p->reductions and p->factor by
- * M3 and M4, p->ratio and p->max_steps for every equilibrium. rep gets the counts, area,
+ * M3 and M4 (reductions >= 1, factor in (0, 1)), p->ratio and p->max_steps for every
+ * equilibrium. rep gets the counts, area,
  * equilibria (rounds), steps, time, last ratio and converged = 0 when an equilibrium hit its
  * cap (then the return value is DOLINE_ENOCONV, after the whole installation). */
 int dem_void_install(dem_sim *sim, const dem_zone *z, dem_void_method method, const dem_void_params *p,

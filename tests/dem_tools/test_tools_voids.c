@@ -178,6 +178,35 @@ int main(void)
     dem_destroy(s);
   }
 
+  /* M3 with delete_reduced: the reduced particles go at the end, and with them all their area */
+  {
+    dem_sim *s = lattice(26, 22, &rmax);
+    dem_bonds_install(s, -1, NULL);
+    int n = 0, n0 = dem_particle_count(s);
+    double a0 = 0;
+    dem_zone_particles(s, &zones[0], NULL, 0, &n, &a0);
+    dem_void_params vp;
+    dem_void_params_default(&vp);
+    vp.increments = 1;
+    vp.reductions = 10;
+    vp.delete_reduced = 1;
+    dem_void_report rep;
+    CHECK(dem_void_reduce(s, &zones[0], &vp, &rep) == DOLINE_OK);
+    int left = 0;
+    dem_zone_particles(s, &zones[0], NULL, 0, &left, NULL);
+    printf("M3 + delete: %d of %d particles gone, area %.4f of %.4f m^2, %d cyclings\n", n0 - dem_particle_count(s), n,
+           rep.area, a0, rep.rounds);
+    CHECK(rep.removed == n && dem_particle_count(s) == n0 - n && left == 0);
+    CHECK(rep.rounds == 10);
+    CHECK_REL(rep.area, a0, 1e-12);
+    /* a reduction that is no reduction is refused, nothing changed */
+    vp.factor = 1.0;
+    CHECK(dem_void_reduce(s, &zones[1], &vp, &rep) == DOLINE_EINVAL);
+    CHECK(dem_particle_count(s) == n0 - n);
+    doline_error_clear();
+    dem_destroy(s);
+  }
+
   /* M4: three increments (zone scaled to sqrt(k/3)), each reduced in 50 steps */
   {
     dem_sim *s = lattice(26, 22, &rmax);
