@@ -14,24 +14,17 @@
 int main(void)
 {
   lattice_spec sp;
-  lattice_spec_default(&sp);
-  sp.x0 = -(2 * sp.R + (sp.nx - 1) * (2 + sp.gap_frac) * sp.R) / 2;
-  lattice L;
-  CHECK(lattice_build(&sp, &L) == 0);
-  CHECK(lattice_settle(&L, 1e-7, 1000000) == DOLINE_OK);
-  cpl_farfield *ff = NULL;
-  CHECK(lattice_farfield(&L, 2.0, &ff) == DOLINE_OK);
+  lattice_spec_centred(&sp);
   cpl_hybrid_params hp;
   cpl_hybrid_params_default(&hp);
   hp.band_width = 5.0 * sp.R;
-  memcpy(hp.walls, L.walls, sizeof hp.walls);
-  cpl_hybrid *hy = NULL;
-  int rc = ff ? cpl_hybrid_create(L.sim, ff, &hp, &hy) : DOLINE_EINVAL;
+  lattice L;
+  cpl_farfield *ff;
+  cpl_hybrid *hy;
+  int rc = lattice_hybrid(&sp, &L, 1e-7, 1000000, &hp, &ff, &hy);
   CHECK(rc == DOLINE_OK);
-  if (rc) {
-    printf("%s\n", doline_errmsg());
+  if (rc)
     return check_report("test_hybrid_escape");
-  }
   cpl_hybrid_info in0, in;
   cpl_hybrid_get_info(hy, &in0);
   CHECK(in0.steps == 0 && in0.n_escaped == 0);

@@ -22,29 +22,22 @@ static int in_cavity(const dem_particle *p, void *ctx)
 int main(void)
 {
   lattice_spec sp;
-  lattice_spec_default(&sp);
-  sp.x0 = -(2 * sp.R + (sp.nx - 1) * (2 + sp.gap_frac) * sp.R) / 2;
+  lattice_spec_centred(&sp);
   const double band = 5.0 * sp.R;
   sp.weak_band = band - sp.R; /* the weak disks lie well inside the band */
   sp.weak_strength = 1e15;    /* strong while settling */
-  lattice L;
-  CHECK(lattice_build(&sp, &L) == 0);
-  CHECK(lattice_settle(&L, 1e-7, 1000000) == DOLINE_OK);
-  cpl_farfield *ff = NULL;
-  CHECK(lattice_farfield(&L, 2.0, &ff) == DOLINE_OK);
   cpl_hybrid_params hp;
   cpl_hybrid_params_default(&hp);
   hp.band_width = band;
-  memcpy(hp.walls, L.walls, sizeof hp.walls);
   hp.stop_on_band_damage = 1;
   hp.band_strain_limit = 1.0; /* breaks first */
-  cpl_hybrid *hy = NULL;
-  int rc = ff ? cpl_hybrid_create(L.sim, ff, &hp, &hy) : DOLINE_EINVAL;
+  lattice L;
+  cpl_farfield *ff;
+  cpl_hybrid *hy;
+  int rc = lattice_hybrid(&sp, &L, 1e-7, 1000000, &hp, &ff, &hy);
   CHECK(rc == DOLINE_OK);
-  if (rc) {
-    printf("%s\n", doline_errmsg());
+  if (rc)
     return check_report("test_hybrid_guard");
-  }
   CHECK(cpl_hybrid_cycle(hy, 200) == DOLINE_OK); /* strong band: nothing fires */
   cpl_hybrid_info in;
   cpl_hybrid_get_info(hy, &in);

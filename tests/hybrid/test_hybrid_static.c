@@ -37,24 +37,17 @@ static void samples(const lattice *L, double *xs, int *n)
 int main(void)
 {
   lattice_spec sp;
-  lattice_spec_default(&sp);
-  sp.x0 = -(2 * sp.R + (sp.nx - 1) * (2 + sp.gap_frac) * sp.R) / 2;
-  lattice L;
-  CHECK(lattice_build(&sp, &L) == 0);
-  CHECK(lattice_settle(&L, 1e-8, 2000000) == DOLINE_OK);
-  cpl_farfield *ff = NULL;
-  CHECK(lattice_farfield(&L, 2.0, &ff) == DOLINE_OK);
+  lattice_spec_centred(&sp);
   cpl_hybrid_params hp;
   cpl_hybrid_params_default(&hp);
   hp.band_width = 5.0 * sp.R;
-  memcpy(hp.walls, L.walls, sizeof hp.walls);
-  cpl_hybrid *ha = NULL, *hb = NULL;
-  int rc = ff ? cpl_hybrid_create(L.sim, ff, &hp, &ha) : DOLINE_EINVAL;
+  lattice L;
+  cpl_farfield *ff;
+  cpl_hybrid *ha, *hb = NULL;
+  int rc = lattice_hybrid(&sp, &L, 1e-8, 2000000, &hp, &ff, &ha);
   CHECK(rc == DOLINE_OK);
-  if (rc) {
-    printf("%s\n", doline_errmsg());
+  if (rc)
     return check_report("test_hybrid_static");
-  }
   CHECK(cpl_hybrid_cycle_to_equilibrium(ha, 1e-9, 2000000, NULL) == DOLINE_OK);
 
   /* the second copy: the same state through a snapshot and the driver's blob */
