@@ -119,4 +119,36 @@ static inline char *h5_attr(const char *file, const char *name)
 /* Bitwise equality of two doubles (NaN equals NaN of the same bits). */
 static inline int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 
+/* Lines in s (its newlines). */
+static inline int text_lines(const char *s)
+{
+  int n = 0;
+  for (; *s; s++)
+    n += *s == '\n';
+  return n;
+}
+
+/* Writes `base` with its first `from` replaced by `to` (both may be NULL: base as it is) as
+ * WORK/NAME.ini. Returns 0, or -1 (with a message) when `from` is not in base or the file
+ * cannot be written. */
+static inline int write_case_variant(const char *work, const char *base, const char *name, const char *from,
+                                     const char *to)
+{
+  char path[4096];
+  snprintf(path, sizeof path, "%s/%s.ini", work, name);
+  const char *at = from ? strstr(base, from) : NULL;
+  if (from && !at) {
+    fprintf(stderr, "write_case %s: '%s' not in the base case\n", name, from);
+    return -1;
+  }
+  FILE *f = fopen(path, "w");
+  if (!f)
+    return -1;
+  if (at)
+    fprintf(f, "%.*s%s%s", (int)(at - base), base, to, at + strlen(from));
+  else
+    fputs(base, f);
+  return fclose(f) == 0 ? 0 : -1;
+}
+
 #endif

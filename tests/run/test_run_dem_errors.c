@@ -10,32 +10,7 @@ static int nbad = 0;
 
 static void write_case(const char *name, const char *from, const char *to)
 {
-  char path[4096], text[17000];
-  snprintf(path, sizeof path, "%s/%s.ini", work, name);
-  const char *at = from ? strstr(base, from) : NULL;
-  if (from && !at) {
-    fprintf(stderr, "write_case %s: '%s' not in the base case\n", name, from);
-    CHECK(0);
-    return;
-  }
-  if (at)
-    snprintf(text, sizeof text, "%.*s%s%s", (int)(at - base), base, to, at + strlen(from));
-  else
-    snprintf(text, sizeof text, "%s", base);
-  FILE *f = fopen(path, "w");
-  CHECK(f != NULL);
-  if (f) {
-    fputs(text, f);
-    fclose(f);
-  }
-}
-
-static int count_lines(const char *s)
-{
-  int n = 0;
-  for (; *s; s++)
-    n += *s == '\n';
-  return n;
+  CHECK(write_case_variant(work, base, name, from, to) == 0);
 }
 
 static void expect(const char *name, const char *args, const char *want1, const char *want2)
@@ -45,7 +20,7 @@ static void expect(const char *name, const char *args, const char *want1, const 
   snprintf(root, sizeof root, "%s/out-%s", work, name);
   int st = sh("'%s' run --quiet --output '%s' %s '%s/%s.ini'", bin, root, args, work, name);
   CHECK(st == 2);
-  CHECK(count_lines(out_buf) == 1);
+  CHECK(text_lines(out_buf) == 1);
   CHECK(strstr(out_buf, want1) != NULL);
   if (want2)
     CHECK(strstr(out_buf, want2) != NULL);

@@ -8,35 +8,9 @@ static char base[16384];
 static const char *bin, *work;
 static int nbad = 0;
 
-/* Writes base with `from` replaced by `to` (both may be NULL) as WORK/NAME.ini. */
 static void write_case(const char *name, const char *from, const char *to)
 {
-  char path[4096], text[17000];
-  snprintf(path, sizeof path, "%s/%s.ini", work, name);
-  const char *at = from ? strstr(base, from) : NULL;
-  if (from && !at) {
-    fprintf(stderr, "write_case %s: '%s' not in the base case\n", name, from);
-    CHECK(0);
-    return;
-  }
-  if (at)
-    snprintf(text, sizeof text, "%.*s%s%s", (int)(at - base), base, to, at + strlen(from));
-  else
-    snprintf(text, sizeof text, "%s", base);
-  FILE *f = fopen(path, "w");
-  CHECK(f != NULL);
-  if (f) {
-    fputs(text, f);
-    fclose(f);
-  }
-}
-
-static int count_lines(const char *s)
-{
-  int n = 0;
-  for (; *s; s++)
-    n += *s == '\n';
-  return n;
+  CHECK(write_case_variant(work, base, name, from, to) == 0);
 }
 
 /* Runs case NAME with extra arguments; expects status, one line with every substring, and
@@ -48,7 +22,7 @@ static void expect(int status, const char *name, const char *args, const char *w
   snprintf(root, sizeof root, "%s/out-%s", work, name);
   int st = sh("'%s' run --quiet --output '%s' %s '%s/%s.ini'", bin, root, args, work, name);
   CHECK(st == status);
-  CHECK(count_lines(out_buf) == 1);
+  CHECK(text_lines(out_buf) == 1);
   CHECK(strstr(out_buf, want1) != NULL);
   if (want2)
     CHECK(strstr(out_buf, want2) != NULL);
@@ -104,13 +78,13 @@ int main(int argc, char **argv)
   /* Unwritable output: /proc takes no new directories, even for root. */
   int st = sh("'%s' run --quiet --output /proc/doline-run-test '%s/good.ini'", bin, work);
   CHECK(st == 1);
-  CHECK(count_lines(out_buf) == 1);
+  CHECK(text_lines(out_buf) == 1);
   CHECK(strstr(out_buf, "doline run: cannot create the output directory /proc/doline-run-test") != NULL);
   /* The run directory's name is taken by a file. */
   CHECK(sh("mkdir -p '%s/blocked' && touch '%s/blocked/benchmark-cavity-bem'", work, work) == 0);
   st = sh("'%s' run --quiet --output '%s/blocked' '%s/good.ini'", bin, work, work);
   CHECK(st == 1);
-  CHECK(count_lines(out_buf) == 1);
+  CHECK(text_lines(out_buf) == 1);
   CHECK(strstr(out_buf, "blocked/benchmark-cavity-bem: exists and is not a directory") != NULL);
   /* The run file cannot be created (a directory is in its place): status 1, a clean message. */
   CHECK(sh("mkdir -p '%s/h5dir/benchmark-cavity-bem/run.h5'", work) == 0);
