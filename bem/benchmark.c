@@ -69,26 +69,6 @@ static int check_params(const bem_benchmark_params *p, bem_mode mode)
   return DOLINE_OK;
 }
 
-/* Number of graded elements so that sizes grow from h0 by factor q per element over length L
- * from the fine end (one side); returns ne and the overall grade. */
-static void grade_for(double L, double h0, double hmax, size_t *ne, double *grade)
-{
-  const double q = 1.15;
-  double acc = 0.0, h = h0;
-  size_t n = 0;
-  while (acc < L && n < 1000) {
-    acc += h;
-    n++;
-    if (h * q <= hmax)
-      h *= q;
-  }
-  *ne = n < 1 ? 1 : n;
-  double g = 1.0;
-  for (size_t i = 1; i < n; i++)
-    if (g * q * h0 <= hmax) g *= q;
-  *grade = g;
-}
-
 int bem_benchmark_model(const bem_benchmark_params *p, bem_mode mode, bem_loading loading,
                         bem_model **out, int *surface_part)
 {
@@ -129,8 +109,8 @@ int bem_benchmark_model(const bem_benchmark_params *p, bem_mode mode, bem_loadin
     double hside = fmax(p->h_far > 0.0 ? p->h_far : H / 8.0, 2.0 * h0);
     size_t nh, nside, nbot;
     double gsurf, gside;
-    grade_for(hw, h0, hmax, &nh, &gsurf);
-    grade_for(H, 2.0 * h0, hside, &nside, &gside);
+    bem_segment_grading(hw, h0, hmax, &nh, &gsurf);
+    bem_segment_grading(H, 2.0 * h0, hside, &nside, &gside);
     nbot = (size_t)ceil(2.0 * hw / (p->h_far > 0.0 ? p->h_far : fmax(H / 8.0, hw / 8.0)));
     if (nbot < 8) nbot = 8;
     if (nbot > 4096) {

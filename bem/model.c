@@ -262,6 +262,25 @@ static void grading(size_t ne, bem_fine fine, double grade, double *s)
   s[ne] = 1.0;
 }
 
+void bem_segment_grading(double L, double h0, double hmax, size_t *ne, double *grade)
+{
+  const double q = 1.15;
+  double acc = 0.0, h = h0;
+  size_t n = 0;
+  while (acc < L && n < 1000) {
+    acc += h;
+    n++;
+    if (h * q <= hmax)
+      h *= q;
+  }
+  *ne = n < 1 ? 1 : n;
+  double g = 1.0;
+  for (size_t i = 1; i < n; i++)
+    if (g * q * h0 <= hmax)
+      g *= q;
+  *grade = g;
+}
+
 int bem_model_add_segment(bem_model *m, bem_bc bc, double x0, double y0, double x1, double y1,
                           size_t ne, bem_fine fine, double grade, int *id)
 {

@@ -168,27 +168,6 @@ void run_released_free(run_released *rl)
   rl->theta = NULL;
 }
 
-/* Number of graded elements so that sizes grow from h0 by 1.15 per element up to hmax over L
- * (bem/benchmark.c's grading, so the rows share the benchmark's mesh). */
-static void grade_for(double L, double h0, double hmax, size_t *ne, double *grade)
-{
-  const double q = 1.15;
-  double acc = 0.0, h = h0;
-  size_t n = 0;
-  while (acc < L && n < 1000) {
-    acc += h;
-    n++;
-    if (h * q <= hmax)
-      h *= q;
-  }
-  *ne = n < 1 ? 1 : n;
-  double g = 1.0;
-  for (size_t i = 1; i < n; i++)
-    if (g * q * h0 <= hmax)
-      g *= q;
-  *grade = g;
-}
-
 int run_void_bem_box(const bem_benchmark_params *p, int bottom_roller, const run_released *rl, double r_cav,
                      const double *x, size_t n, double *ux, double *uy, bem_info *info)
 {
@@ -248,8 +227,8 @@ int run_void_bem_box(const bem_benchmark_params *p, int bottom_roller, const run
     double h0 = fmin(p->radius / 3.0, p->depth / 10.0), hmax = fmax(hw / 10.0, h0);
     size_t nh, nside, nbot;
     double gsurf, gside;
-    grade_for(hw, h0, hmax, &nh, &gsurf);
-    grade_for(H, 2.0 * h0, fmax(H / 8.0, 2.0 * h0), &nside, &gside);
+    bem_segment_grading(hw, h0, hmax, &nh, &gsurf);
+    bem_segment_grading(H, 2.0 * h0, fmax(H / 8.0, 2.0 * h0), &nside, &gside);
     nbot = (size_t)ceil(2.0 * hw / fmax(H / 8.0, hw / 8.0));
     if (nbot < 8)
       nbot = 8;

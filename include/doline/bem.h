@@ -104,6 +104,11 @@ typedef enum bem_fine { BEM_FINE_NONE = 0, BEM_FINE_START, BEM_FINE_END, BEM_FIN
 int bem_model_add_segment(bem_model *m, bem_bc bc, double x0, double y0, double x1, double y1,
                           size_t ne, bem_fine fine, double grade, int *id);
 
+/* A graded segment of length L (m) from elements of h0 growing by 1.15 per element up to hmax
+ * (m): its element count *ne (>= 1) and overall grade *grade for bem_model_add_segment (the
+ * benchmark's meshes; callers that mesh alike share it). */
+void bem_segment_grading(double L, double h0, double hmax, size_t *ne, double *grade);
+
 /* Circle / ellipse (semi-axes a along x, b along y), m, closed, ne elements of equal angle;
  * orient +1 counter-clockwise (outer boundary of a region inside it), -1 clockwise (a hole).
  * Points and normals are exact on the curve. */

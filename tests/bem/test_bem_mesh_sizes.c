@@ -7,7 +7,9 @@
  *  2. the layered ground box (bem_ground_model, the same ground, one layer): h_far 10 m against
  *     the default width/20 = 20 m: more unknowns, the same surface to 0.1 % of the peak;
  *  3. sizes the mesh cannot hold are refused (h_far that puts > 4096 elements on the bottom,
- *     negative sizes), nothing built.
+ *     negative sizes), nothing built;
+ *  4. bem_segment_grading (the benchmark's graded segments) covers its length with its last
+ *     element, its grade being its largest size over the first.
  * The tolerance: measured changes are 0.006-0.025 % of the peak (printed); 0.1 % keeps a
  * margin of 4 while a size that did not reach the mesh (no change at all) or a broken grading
  * (a change of the order of the discretisation error, ~1 %) fails. */
@@ -113,5 +115,26 @@ int main(void)
   size_t nn = 0;
   CHECK(box(0, 0.05, ux, uy, &nn) == DOLINE_ERANGE);
   CHECK(box(-1, 0, ux, uy, &nn) == DOLINE_ERANGE);
+
+  /* 4. bem_segment_grading: sizes h0 q^k (q = 1.15) capped at hmax cover L with the last
+   * element; the grade is the largest size over h0 */
+  const double cases[3][3] = {{100.0, 1.0, 10.0}, {50.0, 2.0, 2.0}, {0.5, 1.0, 4.0}};
+  for (int c = 0; c < 3; c++) {
+    const double L = cases[c][0], h0 = cases[c][1], hmax = cases[c][2];
+    size_t ne = 0;
+    double grade = 0.0, sum = 0.0, last = 0.0, h = h0;
+    bem_segment_grading(L, h0, hmax, &ne, &grade);
+    for (size_t k = 0; k < ne; k++) {
+      last = h;
+      sum += h;
+      if (h * 1.15 <= hmax)
+        h *= 1.15;
+    }
+    printf("grading L %g h0 %g hmax %g: %zu elements covering %.4g m, grade %.6g (largest %.6g m)\n", L, h0, hmax, ne,
+           sum, grade, last);
+    CHECK(ne >= 1 && sum >= L && sum - last < L);
+    CHECK_REL(grade, last / h0, 1e-12);
+    CHECK(grade * h0 <= hmax * (1 + 1e-12));
+  }
   return check_report("test_bem_mesh_sizes");
 }
