@@ -59,6 +59,7 @@ void cpl_hybrid_destroy(cpl_hybrid *h)
   free(h->surf_top0);
   free(h->uI_ref);
   free(h->band_sorted);
+  free(h->band_gone);
   free(h->esc_buf);
   free(h->extra_i);
   free(h->extra_j);
@@ -78,9 +79,21 @@ static double iface_dist(const bem_ground *gd, double x, double y)
 /* du_I in polyline and operator order from the current band positions. */
 static int interface_disp(cpl_hybrid *h)
 {
-  int rc = dem_get_field(h->sim, DEM_X, (int)h->n_band, h->band_ids, h->tx);
-  if (!rc)
-    rc = dem_get_field(h->sim, DEM_Y, (int)h->n_band, h->band_ids, h->ty);
+  int rc = DOLINE_OK;
+  if (h->n_band_gone == 0) {
+    rc = dem_get_field(h->sim, DEM_X, (int)h->n_band, h->band_ids, h->tx);
+    if (!rc)
+      rc = dem_get_field(h->sim, DEM_Y, (int)h->n_band, h->band_ids, h->ty);
+  } else {
+    /* a band particle that left the patch is gone: it moves no interface node (u = 0) */
+    for (size_t b = 0; b < h->n_band && !rc; b++) {
+      dem_particle p = {0};
+      if (!h->band_gone[b])
+        rc = dem_particle_get(h->sim, h->band_ids[b], &p);
+      h->tx[b] = h->band_gone[b] ? h->band_x0[2 * b] : p.x;
+      h->ty[b] = h->band_gone[b] ? h->band_x0[2 * b + 1] : p.y;
+    }
+  }
   if (rc)
     return doline_error_prefix(rc, "hybrid: band particles: ");
   for (size_t b = 0; b < h->n_band; b++) {
@@ -140,7 +153,8 @@ int cpl_hybrid_apply_forces(cpl_hybrid *h)
   cpl_hybrid_farfield_forces(h);
   for (size_t b = 0; b < h->n_band && !rc; b++) {
     const double *f = h->fbuf + 2 * h->band[b], *w = h->fw + 3 * b;
-    rc = dem_particle_apply(h->sim, h->band_ids[b], w[0] + f[0], w[1] + f[1], w[2]);
+    if (!h->band_gone[b])
+      rc = dem_particle_apply(h->sim, h->band_ids[b], w[0] + f[0], w[1] + f[1], w[2]);
   }
   h->t_force += now() - t0;
   if (rc)
@@ -164,21 +178,26 @@ int cpl_hybrid_apply_forces(cpl_hybrid *h)
   return DOLINE_OK;
 }
 
-static int cmp_int(const void *a, const void *b)
+/* Particles that have left the DEM patch: a centre more than half its radius below the
+ * patch's bottom or beyond its sides (a disk rolled off the surface at an edge, or one that
+ * slipped through a broken band). The far field is a continuum with no particles, so nothing
+ * holds such a disk: it falls for ever, and moving metres per step it forces a neighbour
+ * rebuild of the whole box every step (alluvium at 40 m: 516 disks km below the patch, the
+ * rebuild 81 % of the time). They are deleted and counted.
+ * Band particles too: the transfer's linear fit extrapolates to the interface, so its weight
+ * changes sign about 1 m into the band, and a band particle near there is held by next to
+ * nothing (its P^T K P diagonal is ~1e-3 of a first-row particle's). Alluvium at 40 m: 65 band
+ * particles down to y = -373 m, pulled down by up to 4 x their weight (the node forces of the
+ * other band particles through their tiny weights), their displacements fed into the
+ * interface nodes. A deleted band particle is marked gone: it moves no node (u = 0) and gets
+ * no force. */
+#define CPL_ESCAPE_EVERY 1000 /* coupled steps between checks: a disk falls 0.2 m from rest in 1000 */
+static int cmp_first_int(const void *a, const void *b)
 {
   int x = *(const int *)a, y = *(const int *)b;
   return (x > y) - (x < y);
 }
 
-/* Particles that have left the DEM patch: a centre more than half its radius below the
- * patch's bottom or beyond its sides (a band particle, held by the far field, stays within
- * centimetres of its place, less than half a radius even in the damaged mud band; a disk rolled off the surface at an edge, or one that slipped
- * through a broken band, is out there). The far field is a continuum with no particles, so
- * nothing holds such a disk: it falls for ever, and moving metres per step it forces a
- * neighbour rebuild of the whole box every step (alluvium at 40 m: 516 disks km below the
- * patch, the rebuild 81 % of the time). They are deleted and counted; band particles are the
- * band guard's business and never deleted here. */
-#define CPL_ESCAPE_EVERY 1000 /* coupled steps between checks: a disk falls 0.2 m from rest in 1000 */
 static int remove_escaped(cpl_hybrid *h)
 {
   const bem_ground *gd = cpl_farfield_ground(h->ff);
@@ -186,10 +205,13 @@ static int remove_escaped(cpl_hybrid *h)
   if (n <= 0)
     return DOLINE_OK;
   if (!h->band_sorted) {
-    if (!(h->band_sorted = malloc((h->n_band + 1) * sizeof *h->band_sorted)))
+    if (!(h->band_sorted = malloc((2 * h->n_band + 1) * sizeof *h->band_sorted)))
       return doline_error(DOLINE_ENOMEM, "hybrid: no memory for the band IDs");
-    memcpy(h->band_sorted, h->band_ids, h->n_band * sizeof *h->band_sorted);
-    qsort(h->band_sorted, h->n_band, sizeof *h->band_sorted, cmp_int);
+    for (size_t b = 0; b < h->n_band; b++) {
+      h->band_sorted[2 * b] = h->band_ids[b];
+      h->band_sorted[2 * b + 1] = (int)b;
+    }
+    qsort(h->band_sorted, h->n_band, 2 * sizeof *h->band_sorted, cmp_first_int);
   }
   if ((size_t)n > h->esc_cap) {
     void *p = realloc(h->esc_buf, (size_t)n * (3 * sizeof(double) + sizeof(int)));
@@ -209,11 +231,15 @@ static int remove_escaped(cpl_hybrid *h)
     rc = dem_particle_ids(h->sim, ids);
   if (rc)
     return doline_error_prefix(rc, "hybrid: escape check: ");
-  int k = 0, below = 0;
+  int k = 0, below = 0, band = 0;
   for (int i = 0; i < n; i++) {
     double m = 0.5 * r[i];
-    if ((y[i] < gd->patch_y0 - m || x[i] < gd->patch_x0 - m || x[i] > gd->patch_x1 + m) &&
-        !bsearch(&ids[i], h->band_sorted, h->n_band, sizeof *h->band_sorted, cmp_int)) {
+    if (y[i] < gd->patch_y0 - m || x[i] < gd->patch_x0 - m || x[i] > gd->patch_x1 + m) {
+      const int *e = bsearch(&ids[i], h->band_sorted, h->n_band, 2 * sizeof *h->band_sorted, cmp_first_int);
+      if (e) {
+        h->band_gone[e[1]] = 1;
+        band++;
+      }
       below += y[i] < gd->patch_y0 - m;
       ids[k++] = ids[i]; /* k <= i: the IDs to delete overwrite the ones already read */
     }
@@ -223,9 +249,11 @@ static int remove_escaped(cpl_hybrid *h)
   if ((rc = dem_particles_delete(h->sim, k, ids)))
     return doline_error_prefix(rc, "hybrid: deleting the particles that left the patch: ");
   h->n_escaped += k;
+  h->n_band_gone += band;
   doline_log_warn("hybrid: %d particle(s) left the DEM patch by step %lld (%d below its bottom, %d beyond its "
-                  "sides) and were deleted, %d since the switch: the far field cannot hold them; the patch is too "
-                  "small for this case", k, (long long)h->steps, below, k - below, h->n_escaped);
+                  "sides; %d of the interface band) and were deleted, %d since the switch (%d of the band): the far "
+                  "field cannot hold them; the patch is too small for this case",
+                  k, (long long)h->steps, below, k - below, band, h->n_escaped, h->n_band_gone);
   return DOLINE_OK;
 }
 
@@ -571,8 +599,9 @@ int cpl_hybrid_setup_band(cpl_hybrid *h)
   h->fop = calloc(m2, sizeof(double));
   h->tx = malloc(nb * sizeof(double));
   h->ty = malloc(nb * sizeof(double));
+  h->band_gone = calloc(nb, 1);
   if (!h->band_ids || !h->band_x0 || !h->band_mass || !h->fw || !h->fw_tan || !h->ubuf || !h->fbuf || !h->upoly ||
-      !h->fpoly || !h->uop || !h->fop || !h->tx || !h->ty)
+      !h->fpoly || !h->uop || !h->fop || !h->tx || !h->ty || !h->band_gone)
     return doline_error(DOLINE_ENOMEM, "hybrid: no memory for %zu band particles", h->n_band);
   for (size_t b = 0; b < h->n_band; b++) {
     size_t i = h->band[b];
@@ -581,6 +610,21 @@ int cpl_hybrid_setup_band(cpl_hybrid *h)
     h->band_x0[2 * b + 1] = h->cand_xy[2 * i + 1];
   }
   rc = dem_get_field(h->sim, DEM_MASS, (int)h->n_band, h->band_ids, h->band_mass);
+  if (rc == DOLINE_EINVAL && h->restoring) {
+    /* a restored state whose band particles partly left the patch: their masses are NAN
+     * (never used: gone), the others one by one; the state's gone list must name exactly them */
+    doline_error_clear();
+    rc = DOLINE_OK;
+    for (size_t b = 0; b < h->n_band && !rc; b++) {
+      double m = NAN;
+      dem_particle p;
+      if (dem_particle_get(h->sim, h->band_ids[b], &p) == DOLINE_OK)
+        rc = dem_get_field(h->sim, DEM_MASS, 1, &h->band_ids[b], &m);
+      else
+        doline_error_clear();
+      h->band_mass[b] = m;
+    }
+  }
   return rc ? doline_error_prefix(rc, "hybrid: band particles: ") : DOLINE_OK;
 }
 
@@ -748,6 +792,7 @@ int cpl_hybrid_get_info(const cpl_hybrid *h, cpl_hybrid_info *info)
   info->strain_events = h->strain_events;
   info->band_strain_max = h->strain_max;
   info->n_escaped = h->n_escaped;
+  info->n_band_lost = h->n_band_gone;
   info->t_force = h->t_force;
   info->t_dem = h->t_dem;
   info->max_interval = h->max_interval;

@@ -46,7 +46,10 @@ struct cpl_hybrid {
   int64_t steps;
   int nbreak_seen, band_breaks, strain_events, strain_over;
   int n_escaped;       /* particles deleted since the switch for having left the patch */
-  int *band_sorted;    /* n_band: band IDs ascending (escape check), built on first use */
+  int *band_sorted;    /* 2 n_band: (ID, band index) pairs by ID (escape check), built on first use */
+  unsigned char *band_gone; /* n_band: 1 for a band particle deleted for having left the patch */
+  int n_band_gone;     /* how many (counted in n_escaped too) */
+  int restoring;       /* set by cpl_hybrid_restore while it rebuilds the band */
   void *esc_buf;       /* escape check scratch: ids, x, y, r of every particle */
   size_t esc_cap;      /* particles it holds */
   double strain_max, t_force, t_dem;

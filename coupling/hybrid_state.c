@@ -150,6 +150,11 @@ static void write_all(cursor *c, const cpl_hybrid *h)
     put(c, h->uI_ref, (size_t)h->n * sizeof(double));
   scalars(c, (cpl_hybrid *)h, 0);
   put_i32(c, h->n_escaped); /* last: a state from before it (no such field) reads as 0 */
+  /* after it, the band particles gone (count, band indices): a state without them has none */
+  put_i32(c, h->n_band_gone);
+  for (size_t b = 0; b < h->n_band; b++)
+    if (h->band_gone[b])
+      put_i32(c, (int32_t)b);
 }
 
 int cpl_hybrid_pack(const cpl_hybrid *h, void **blob, size_t *size)
@@ -217,6 +222,7 @@ int cpl_hybrid_restore(dem_sim *sim, cpl_farfield *ff, const void *blob, size_t 
     get_ids(&c, h->cand_ids, h->n_all);
     get(&c, h->cand_xy, 2 * h->n_all * sizeof(double));
     /* P and the band again from the switch-time positions: the band must come out the same */
+    h->restoring = 1;
     rc = cpl_hybrid_setup_band(h);
     if (rc == DOLINE_OK && h->n_band != n_band)
       rc = doline_error(DOLINE_ECORRUPT, "hybrid state: the switch-time positions give %zu band particles, the state "
@@ -246,6 +252,26 @@ int cpl_hybrid_restore(dem_sim *sim, cpl_farfield *ff, const void *blob, size_t 
     scalars(&c, h, 1);
     if (!c.short_read && c.at < size)
       h->n_escaped = get_i32(&c);
+    if (!c.short_read && c.at < size) {
+      int ng = get_i32(&c);
+      if (ng < 0 || (size_t)ng > h->n_band || ng > h->n_escaped || size - c.at < 4 * (size_t)ng)
+        rc = doline_error(DOLINE_ECORRUPT, "hybrid state: %d band particles gone (of %zu, %d escaped) out of range",
+                          ng, h->n_band, h->n_escaped);
+      for (int g = 0; g < ng && !rc; g++) {
+        int b = get_i32(&c);
+        if (b < 0 || (size_t)b >= h->n_band || h->band_gone[b])
+          rc = doline_error(DOLINE_ECORRUPT, "hybrid state: gone band particle %d out of range or twice", b);
+        else
+          h->band_gone[b] = 1;
+      }
+      h->n_band_gone = rc ? 0 : ng;
+    }
+    /* the band particles missing from the sim are exactly the gone ones */
+    for (size_t b = 0; b < h->n_band && !rc; b++)
+      if ((isnan(h->band_mass[b]) != 0) != (h->band_gone[b] != 0))
+        rc = doline_error(DOLINE_ECORRUPT, "hybrid state: band particle %d is %s in the sim but %s in the state",
+                          h->band_ids[b], h->band_gone[b] ? "present" : "missing", h->band_gone[b] ? "gone" : "not gone");
+    h->restoring = 0;
     if (c.short_read || c.at != size)
       rc = doline_error(DOLINE_ECORRUPT, "hybrid state: %zu bytes, the counts in it need %zu", size, c.at);
     else if (!(h->dt > 0) || !isfinite(h->dt) || h->max_interval < 1 || h->steps < 0 || h->n_escaped < 0)

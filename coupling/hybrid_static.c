@@ -21,7 +21,8 @@
 
 /* E column by column: a unit displacement of one band dof through P, K and P^T (as
  * compute_kff in hybrid.c does for the time step). Entries below 1e-12 of the largest
- * diagonal entry are round-off of the far-field operator and are left out. */
+ * diagonal entry are round-off of the far-field operator and are left out, and so are the
+ * rows and columns of band particles gone for having left the patch. */
 static int build_block(cpl_hybrid *h)
 {
   size_t nd = 2 * h->n_band;
@@ -47,7 +48,11 @@ static int build_block(cpl_hybrid *h)
       col[2 * q + 1] = -h->fbuf[2 * h->band[q] + 1];
     }
     dmax = fmax(dmax, fabs(col[j]));
+    if (h->band_gone[j / 2])
+      continue; /* a band particle that left the patch has no dof here */
     for (size_t i = 0; i < nd; i++) {
+      if (h->band_gone[i / 2])
+        continue;
       h->extra_i[ne] = DEM_STATIC_DOF(h->band_ids[i / 2], (int)(i % 2));
       h->extra_j[ne] = DEM_STATIC_DOF(h->band_ids[j / 2], (int)(j % 2));
       h->extra_v[ne] = col[i];

@@ -88,6 +88,8 @@ static int write_info(const run_model *m, hybrid_ctx *c)
   if (!rc)
     rc = set_num(h, "escaped_particles", "%.0f", (double)in.n_escaped);
   if (!rc)
+    rc = set_num(h, "escaped_band_particles", "%.0f", (double)in.n_band_lost);
+  if (!rc)
     rc = set_num(h, "band_strain_limit", "%.4g", m->s->band_strain_limit);
   if (!rc)
     rc = set_num(h, "edge_jump_ux", "%.4g", c->edge_jump[0]);
@@ -112,15 +114,17 @@ static int write_info(const run_model *m, hybrid_ctx *c)
                             "the check); switch_force_imbalance_x, _y, patch_weight: N (per m; total force of the walls on "
                             "the patch at the switch plus its weight, zero in equilibrium); dt_dem, dt_coupled, farfield_build_time, time_*: s; wall_force_mismatch: N "
                             "(per m); static_steps ([case] solver static or static+dynamic: CHOLMOD steps with the far field on the band): 1; band_strain_*: 1; escaped_particles: 1 (deleted for "
-                            "leaving the patch through its bottom or sides); edge_jump_ux, edge_jump_uy: m (|DEM - BEM| at the patch "
+                            "leaving the patch through its bottom or sides); escaped_band_particles: 1 (of them, interface-band "
+                            "particles, gone from the coupling); edge_jump_ux, edge_jump_uy: m (|DEM - BEM| at the patch "
                             "edge of the last profile); edge_jump_rel: edge_jump_uy / peak |uy| of that profile");
   if (!rc && (in.band_breaks > 0 || in.strain_events > 0 || in.n_escaped > 0)) {
     char buf[512];
     snprintf(buf, sizeof buf,
              "WARNING: %d bond break(s) inside the interface band, %d band-strain event(s) (largest band strain "
-             "%.3g, limit %.3g), %d particle(s) deleted for leaving the patch: the far field is linear elastic and "
-             "holds no particles, the DEM patch may be too small",
-             in.band_breaks, in.strain_events, in.band_strain_max, m->s->band_strain_limit, in.n_escaped);
+             "%.3g, limit %.3g), %d particle(s) deleted for leaving the patch (%d of the band): the far field is "
+             "linear elastic and holds no particles, the DEM patch may be too small",
+             in.band_breaks, in.strain_events, in.band_strain_max, m->s->band_strain_limit, in.n_escaped,
+             in.n_band_lost);
     rc = doline_h5_set_attr(h, "/hybrid", "guard", buf);
     if (!rc && !c->warned) {
       rc = doline_h5_set_attr(h, "/", "warning", buf);

@@ -201,6 +201,7 @@ typedef struct cpl_hybrid_info {
   int n_escaped;                   /* particles deleted since the switch for having left the patch
                                     * (below its bottom or beyond its sides: the far field cannot
                                     * hold them); > 0 means the patch is too small for the case */
+  int n_band_lost;                 /* of them, interface-band particles (then gone from the coupling) */
   double t_force;                  /* s, wall clock spent computing coupled forces */
   double t_dem;                    /* s, wall clock spent in dem_cycle */
   int max_interval;                /* largest stable update_interval, steps */
