@@ -186,7 +186,8 @@ int cpl_hybrid_apply_forces(cpl_hybrid *h)
  * rebuild 81 % of the time). They are deleted and counted.
  * Band particles too: the transfer's linear fit extrapolates to the interface, so its weight
  * changes sign about 1 m into the band, and a band particle near there is held by next to
- * nothing (its P^T K P diagonal is ~1e-3 of a first-row particle's). Alluvium at 40 m: 65 band
+ * nothing (a hexagonal band: sum_i P_ij 0.70, 0.15, -0.10 for the rows at 0.32, 0.87 and 1.43 m;
+ * bench/RESULTS.md, session 13). Alluvium at 40 m: 65 band
  * particles down to y = -373 m, pulled down by up to 4 x their weight (the node forces of the
  * other band particles through their tiny weights), their displacements fed into the
  * interface nodes. A deleted band particle is marked gone: it moves no node (u = 0) and gets
