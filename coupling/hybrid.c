@@ -186,12 +186,11 @@ int cpl_hybrid_apply_forces(cpl_hybrid *h)
  * rebuild 81 % of the time). They are deleted and counted.
  * Band particles too: the transfer's linear fit extrapolates to the interface, so its weight
  * changes sign about 1 m into the band, and a band particle near there is held by next to
- * nothing (a hexagonal band: sum_i P_ij 0.70, 0.15, -0.10 for the rows at 0.32, 0.87 and 1.43 m;
- * bench/RESULTS.md, session 13). Alluvium at 40 m: 65 band
- * particles down to y = -373 m, pulled down by up to 4 x their weight (the node forces of the
- * other band particles through their tiny weights), their displacements fed into the
- * interface nodes. A deleted band particle is marked gone: it moves no node (u = 0) and gets
- * no force. */
+ * nothing (a hexagonal band: sum_i P_ij 0.70, 0.15, -0.10 for the rows at 0.32, 0.87 and
+ * 1.43 m; bench/RESULTS.md, session 13). Alluvium at 40 m: 65 band particles down to y = -373 m,
+ * pulled down by up to 4 x their weight (the node forces of the other band particles through
+ * their tiny weights), their displacements fed into the interface nodes. A deleted band
+ * particle is marked gone: it moves no node (u = 0) and gets no force. */
 #define CPL_ESCAPE_EVERY 1000 /* coupled steps between checks: a disk falls 0.2 m from rest in 1000 */
 static int cmp_first_int(const void *a, const void *b)
 {
@@ -236,11 +235,7 @@ static int remove_escaped(cpl_hybrid *h)
   for (int i = 0; i < n; i++) {
     double m = 0.5 * r[i];
     if (y[i] < gd->patch_y0 - m || x[i] < gd->patch_x0 - m || x[i] > gd->patch_x1 + m) {
-      const int *e = bsearch(&ids[i], h->band_sorted, h->n_band, 2 * sizeof *h->band_sorted, cmp_first_int);
-      if (e) {
-        h->band_gone[e[1]] = 1;
-        band++;
-      }
+      band += bsearch(&ids[i], h->band_sorted, h->n_band, 2 * sizeof *h->band_sorted, cmp_first_int) != NULL;
       below += y[i] < gd->patch_y0 - m;
       ids[k++] = ids[i]; /* k <= i: the IDs to delete overwrite the ones already read */
     }
@@ -249,6 +244,11 @@ static int remove_escaped(cpl_hybrid *h)
     return DOLINE_OK;
   if ((rc = dem_particles_delete(h->sim, k, ids)))
     return doline_error_prefix(rc, "hybrid: deleting the particles that left the patch: ");
+  for (int i = 0; i < k && band; i++) { /* deleted: the band ones are gone */
+    const int *e = bsearch(&ids[i], h->band_sorted, h->n_band, 2 * sizeof *h->band_sorted, cmp_first_int);
+    if (e)
+      h->band_gone[e[1]] = 1;
+  }
   h->n_escaped += k;
   h->n_band_gone += band;
   doline_log_warn("hybrid: %d particle(s) left the DEM patch by step %lld (%d below its bottom, %d beyond its "
