@@ -260,14 +260,15 @@ int cpl_hybrid_static_solve(cpl_hybrid *h, const dem_static_opts *opts, int max_
 
 /* The driver's whole state as a blob (malloc'ed, *size bytes; free() it), for a checkpoint
  * taken together with a snapshot of sim: the switch-time particle positions P is built from,
- * the band, the frozen wall forces F_w, the profile reference, the time steps, the guard's
- * counts and the parameters. Portable between runs of the same build (native byte order). */
+ * the band (and which of its particles left the patch), the frozen wall forces F_w, the profile
+ * reference, the time steps, the guard's counts and the parameters. Portable between runs of the same build (native byte order). */
 int cpl_hybrid_pack(const cpl_hybrid *h, void **blob, size_t *size);
 /* The driver of a blob of cpl_hybrid_pack, on sim restored from the snapshot taken with it
  * (the walls already gone: no switch is done) and ff built from the same ground as the
  * packed driver's: coupled cycling from here reproduces the packed run bit for bit. A blob
  * that is not one, or that does not fit ff or sim (sizes, the band P finds, particles
- * missing): DOLINE_ECORRUPT with what does not fit; nothing is changed. */
+ * missing other than the band particles it lists as gone): DOLINE_ECORRUPT with what does not
+ * fit; nothing is changed. */
 int cpl_hybrid_restore(dem_sim *sim, cpl_farfield *ff, const void *blob, size_t size, cpl_hybrid **out);
 
 #ifdef __cplusplus
