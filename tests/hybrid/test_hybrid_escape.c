@@ -10,7 +10,8 @@
  * before the check at step 3000: it moves the interface nodes (by > 1 mm) until it is deleted
  * at step 3000 (n_escaped 3, n_band_lost 1); then the nodes are back (within 5 % of that motion
  * from before it moved: what is left is the kick its one step gave the others; measured 1.3 %), the cycling goes on without it, and a packed state keeps it gone (the restored
- * hybrid's interface displacement is the same, bit for bit, and it cycles). */
+ * hybrid's interface displacement is the same, bit for bit, and it cycles); a state without the
+ * list, or with a band index out of range, is refused on that sim. */
 #define _POSIX_C_SOURCE 200809L
 #include "check.h"
 #include "doline/dem_assembly.h"
@@ -127,6 +128,13 @@ int main(void)
       same &= memcmp(&u2[k], &u4[k], sizeof u2[k]) == 0;
     CHECK(same);
     CHECK(cpl_hybrid_cycle(h4, 10) == DOLINE_OK);
+  }
+  /* a state without its gone list (its last 8 bytes) does not fit a sim that lacks the particle */
+  if (blob && nb >= 8) {
+    cpl_hybrid *h6 = NULL;
+    CHECK(cpl_hybrid_restore(L.sim, ff, blob, nb - 8, &h6) == DOLINE_ECORRUPT && h6 == NULL);
+    printf("without the gone list: %s\n", doline_errmsg());
+    doline_error_clear();
   }
   /* a damaged gone list is refused: a band index out of range */
   if (blob && nb >= 4) {
