@@ -8,8 +8,9 @@
  * before the count existed (the same bytes without its last 8) restores with 0.
  * A band particle (row 1, middle), its bonds removed, is moved 3 m below the bottom one step
  * before the check at step 3000: it moves the interface nodes (by > 1 mm) until it is deleted
- * at step 3000 (n_escaped 3, n_band_lost 1); then the nodes are back (within 5 % of that motion
- * from before it moved: what is left is the kick its one step gave the others; measured 1.3 %), the cycling goes on without it, and a packed state keeps it gone (the restored
+ * at step 3000 (n_escaped 3, n_band_lost 1); then the nodes are back (within 5 % of that
+ * motion from before it moved: what is left is the kick its one step gave the others; measured
+ * 1.3 %), the cycling goes on without it, and a packed state keeps it gone (the restored
  * hybrid's interface displacement is the same, bit for bit, and it cycles); a state without the
  * list, or with a band index out of range, is refused on that sim. */
 #define _POSIX_C_SOURCE 200809L
