@@ -578,7 +578,7 @@ cpl_hybrid *cpl_hybrid_alloc(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_pa
   return h;
 }
 
-int cpl_hybrid_setup_band(cpl_hybrid *h)
+int cpl_hybrid_setup_band(cpl_hybrid *h, int allow_missing)
 {
   cpl_transfer_params tp = {h->par.band_width, h->par.support_radius};
   int rc = cpl_transfer_create(h->poly, h->m, h->cand_xy, h->n_all, &tp, &h->tr);
@@ -611,7 +611,7 @@ int cpl_hybrid_setup_band(cpl_hybrid *h)
     h->band_x0[2 * b + 1] = h->cand_xy[2 * i + 1];
   }
   rc = dem_get_field(h->sim, DEM_MASS, (int)h->n_band, h->band_ids, h->band_mass);
-  if (rc == DOLINE_EINVAL && h->restoring) {
+  if (rc == DOLINE_EINVAL && allow_missing) {
     /* a restored state whose band particles partly left the patch: their masses are NAN
      * (never used: gone), the others one by one; the state's gone list must name exactly them */
     doline_error_clear();
@@ -664,7 +664,7 @@ int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p
     goto done;
   for (int i = 0; i < np; i++)
     h->cand_xy[2 * i + 1] = tmp[i];
-  if ((rc = cpl_hybrid_setup_band(h)))
+  if ((rc = cpl_hybrid_setup_band(h, 0)))
     goto done;
   int max_id = 0;
   for (int i = 0; i < np; i++)

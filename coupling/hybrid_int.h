@@ -49,7 +49,6 @@ struct cpl_hybrid {
   int *band_sorted;    /* 2 n_band: (ID, band index) pairs by ID (escape check), built on first use */
   unsigned char *band_gone; /* n_band: 1 for a band particle deleted for having left the patch */
   int n_band_gone;     /* how many (counted in n_escaped too) */
-  int restoring;       /* set by cpl_hybrid_restore while it rebuilds the band */
   void *esc_buf;       /* escape check scratch: ids, x, y, r of every particle */
   size_t esc_cap;      /* particles it holds */
   double strain_max, t_force, t_dem;
@@ -66,8 +65,10 @@ struct cpl_hybrid {
  * K, sizes and polyline taken from ff). NULL when out of memory (the error is set). */
 cpl_hybrid *cpl_hybrid_alloc(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p);
 /* From h->cand_ids / cand_xy (n_all of them): the transfer P, the band, its IDs, switch
- * positions and masses, and every buffer sized by them; fw and fw_tan zeroed. */
-int cpl_hybrid_setup_band(cpl_hybrid *h);
+ * positions and masses, and every buffer sized by them; fw and fw_tan zeroed. allow_missing
+ * (cpl_hybrid_restore): a band particle no longer in the sim gets mass NAN instead of an
+ * error (the restore then checks it is one the state lists as gone). */
+int cpl_hybrid_setup_band(cpl_hybrid *h, int allow_missing);
 
 /* fbuf's band entries = -P^T K (upoly in operator order): the far-field force of the
  * interface displacement in h->upoly (polyline order). */

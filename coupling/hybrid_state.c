@@ -223,8 +223,7 @@ int cpl_hybrid_restore(dem_sim *sim, cpl_farfield *ff, const void *blob, size_t 
     get_ids(&c, h->cand_ids, h->n_all);
     get(&c, h->cand_xy, 2 * h->n_all * sizeof(double));
     /* P and the band again from the switch-time positions: the band must come out the same */
-    h->restoring = 1;
-    rc = cpl_hybrid_setup_band(h);
+    rc = cpl_hybrid_setup_band(h, 1);
     if (rc == DOLINE_OK && h->n_band != n_band)
       rc = doline_error(DOLINE_ECORRUPT, "hybrid state: the switch-time positions give %zu band particles, the state "
                         "%llu", h->n_band, (unsigned long long)n_band);
@@ -272,7 +271,6 @@ int cpl_hybrid_restore(dem_sim *sim, cpl_farfield *ff, const void *blob, size_t 
       if ((isnan(h->band_mass[b]) != 0) != (h->band_gone[b] != 0))
         rc = doline_error(DOLINE_ECORRUPT, "hybrid state: band particle %d is %s in the sim but %s in the state",
                           h->band_ids[b], h->band_gone[b] ? "present" : "missing", h->band_gone[b] ? "gone" : "not gone");
-    h->restoring = 0;
     if (c.short_read || c.at != size)
       rc = doline_error(DOLINE_ECORRUPT, "hybrid state: %zu bytes, the counts in it need %zu", size, c.at);
     else if (!(h->dt > 0) || !isfinite(h->dt) || h->max_interval < 1 || h->steps < 0 || h->n_escaped < 0)
