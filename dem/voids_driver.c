@@ -156,8 +156,7 @@ int dem_void_install(dem_sim *sim, const dem_zone *z, dem_void_method method, co
     free(slot);
   }
   if (!rc && method >= DEM_VOID_M3 && p->delete_reduced) {
-    /* the reduced particles go too, with the area they kept */
-    const double f = pow(p->factor, p->reductions);
+    /* the reduced particles go too, with the area they kept (their radii now, as M1/M2) */
     double rem = 0.0;
     int n = 0;
     for (int q = 0; q < nall; q++) {
@@ -167,9 +166,11 @@ int dem_void_install(dem_sim *sim, const dem_zone *z, dem_void_method method, co
         continue;
       }
       ids[n++] = all[q];
-      rem += M_PI * r0[q] * r0[q] * f * f;
     }
-    if (n && !(rc = dem_particles_delete(sim, n, ids))) {
+    if (n && (rc = dem_get_field(sim, DEM_RADIUS, n, ids, rr)) == DOLINE_OK)
+      for (int q = 0; q < n; q++)
+        rem += M_PI * rr[q] * rr[q];
+    if (n && !rc && !(rc = dem_particles_delete(sim, n, ids))) {
       rep->area += rem;
       if (d->changed)
         rc = d->changed(d->ctx);
