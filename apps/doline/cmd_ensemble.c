@@ -23,8 +23,10 @@ static void usage(FILE *f)
           "  seeds = 1..3              ; optional: override [case] seed (lists and ranges)\n"
           "  directory = out           ; optional: where task directories and the summary go\n"
           "  name = NAME               ; optional\n"
-          "Each task runs like `doline run --set void.depth=D --set case.seed=S CASE` into\n"
-          "DIRECTORY/STEM[-dDm][-sS]. Under mpirun rank 0 hands tasks to the other ranks as they\n"
+          "  set = patch.depth = 70 m  ; optional: SECTION.KEY = VALUE for every task (commas\n"
+          "                            ; between items; not void.depth or case.seed)\n"
+          "Each task runs like `doline run [--set ITEM...] --set void.depth=D --set case.seed=S CASE`\n"
+          "into DIRECTORY/STEM[-dDm][-sS]. Under mpirun rank 0 hands tasks to the other ranks as they\n"
           "become free (N ranks: N - 1 run tasks); without it (or with --no-mpi) the tasks run one\n"
           "after another. Tasks whose run.h5 says status \"ok\" for the same case text are not run\n"
           "again. Summary: DIRECTORY/summary.h5, summary.csv, summary-stats.csv.\n"
@@ -133,7 +135,10 @@ int cmd_ensemble(int argc, char **argv)
       else
         printf("%zu %s to do\n", t, s->tasks[t].dir);
     }
-    printf("%zu tasks, %zu to do\n", s->ntasks, npending);
+    printf("%zu tasks, %zu to do", s->ntasks, npending);
+    for (size_t i = 0; i < s->nsets; i++)
+      printf("%s%s.%s = %s", i ? ", " : "; every task with ", s->sets[i].section, s->sets[i].key, s->sets[i].value);
+    printf("\n");
     free(out);
     free(pending);
     ens_suite_destroy(s);

@@ -9,6 +9,8 @@
  *   depths = 20 m, 30 m, 40 m    ; optional: override [void] depth (units as in case files)
  *   seeds = 1, 2, 3              ; optional: override [case] seed; "1..5" is a range
  *   directory = out              ; optional (default "out"), relative to the suite file
+ *   set = patch.depth = 70 m     ; optional: SECTION.KEY = VALUE overrides for every task,
+ *                                ; separated by commas (not void.depth or case.seed)
  * Task directories: DIRECTORY/STEM[-dDEPTHm][-sSEED] (STEM: the case file name without .ini;
  * the parts only for overridden values). */
 #ifndef DOLINE_APP_ENSEMBLE_H
@@ -37,6 +39,10 @@ typedef struct ens_suite {
   char **depth_raw;        /* tokens */
   double *depths;          /* m */
   long long *seeds;
+  size_t nsets;            /* `set` overrides, applied before depth and seed */
+  run_override *sets;      /* pointing into set_text */
+  char **set_text;
+  int set_line;
   size_t ntasks;
   ens_task *tasks;
 } ens_suite;
@@ -46,8 +52,9 @@ typedef struct ens_suite {
 int ens_suite_load(const char *path, ens_suite **out);
 void ens_suite_destroy(ens_suite *s);
 
-/* The request that runs task t (the same path as `doline run` with --set). */
-void ens_task_request(const ens_task *t, run_request *rq);
+/* The request that runs task t of s (the same path as `doline run` with --set: the suite's
+ * `set` items, then the depth and the seed). */
+void ens_task_request(const ens_suite *s, const ens_task *t, run_request *rq);
 
 /* ens_outcome.status of a task not handed out because DIRECTORY/STOP appeared. */
 #define ENS_NOT_RUN (-1)

@@ -49,14 +49,14 @@ static int resumable_req(const ens_task *k, const run_request *rq, char *what, s
 int ens_task_resumable(const ens_suite *s, size_t t, char *what, size_t nwhat)
 {
   run_request rq;
-  ens_task_request(&s->tasks[t], &rq);
+  ens_task_request(s, &s->tasks[t], &rq);
   return resumable_req(&s->tasks[t], &rq, what, nwhat);
 }
 
 void ens_run_task(const ens_suite *s, size_t t, int rank, ens_outcome *o)
 {
   run_request rq;
-  ens_task_request(&s->tasks[t], &rq);
+  ens_task_request(s, &s->tasks[t], &rq);
   char what[96] = "";
   int resume = resumable_req(&s->tasks[t], &rq, what, sizeof what);
   if (resume)
@@ -91,7 +91,7 @@ int ens_task_done(const ens_suite *s, size_t t, ens_outcome *o)
     return 0;
   fclose(f);
   run_request rq;
-  ens_task_request(k, &rq);
+  ens_task_request(s, k, &rq);
   char *want = NULL, *status = NULL, *have = NULL, *msg = NULL;
   double wall = NAN;
   run_results res = {0};

@@ -12,8 +12,9 @@
 
 #include "ensemble.h"
 
-static const char *const suite_keys[] = {"name", "cases", "depths", "seeds", "directory"};
-#define NKEYS 5
+static const char *const suite_keys[] = {"name", "cases", "depths", "seeds", "directory", "set"};
+#define NKEYS 6
+#define ALLOWED_KEYS "name, cases, depths, seeds, directory, set"
 
 static char *dupn(const char *s, size_t n)
 {
@@ -53,6 +54,10 @@ void ens_suite_destroy(ens_suite *s)
   free(s->depth_raw);
   free(s->depths);
   free(s->seeds);
+  for (size_t i = 0; i < s->nsets; i++)
+    free(s->set_text[i]);
+  free(s->set_text);
+  free(s->sets);
   free(s->tasks);
   free(s->path);
   free(s->text);
@@ -144,6 +149,85 @@ static int parse_ll(const char *a, const char *b, long long *v)
     return 0;
   *v = x;
   return 1;
+}
+
+/* `set`: overrides for every task, each SECTION.KEY = VALUE as with `doline run --set`
+ * (blanks around the parts allowed); the items are separated by commas, so a value cannot
+ * hold one. void.depth and case.seed belong to `depths` and `seeds`. */
+static int parse_sets(ens_suite *s, const char *path, int line, const char *v)
+{
+  s->set_line = line;
+  int e = split_list(v, &s->set_text, &s->nsets);
+  if (e == 1)
+    return sfail(path, line, "set", "empty item in '%s'; allowed: SECTION.KEY = VALUE items separated by commas", v);
+  if (e)
+    return doline_error(DOLINE_ENOMEM, "out of memory");
+  if (s->nsets > RUN_MAX_OVERRIDES - 2)
+    return sfail(path, line, "set", "%zu items; allowed: at most %d", s->nsets, RUN_MAX_OVERRIDES - 2);
+  if (!(s->sets = calloc(s->nsets, sizeof *s->sets)))
+    return doline_error(DOLINE_ENOMEM, "out of memory");
+  for (size_t i = 0; i < s->nsets; i++) {
+    char *it = s->set_text[i], *eq = strchr(it, '='), *dot = eq ? memchr(it, '.', (size_t)(eq - it)) : NULL;
+    char copy[200];
+    snprintf(copy, sizeof copy, "%s", it);
+    if (!eq || !dot)
+      return sfail(path, line, "set", "'%s' is not SECTION.KEY = VALUE (e.g. patch.depth = 70 m)", copy);
+    /* the last dot before '=' ends the section ("material.mud.density") */
+    for (char *q = dot; q < eq; q++)
+      if (*q == '.')
+        dot = q;
+    char *se = dot, *ks = dot + 1, *ke = eq, *vs = eq + 1;
+    while (se > it && isspace((unsigned char)se[-1]))
+      se--;
+    while (ks < ke && isspace((unsigned char)*ks))
+      ks++;
+    while (ke > ks && isspace((unsigned char)ke[-1]))
+      ke--;
+    while (*vs && isspace((unsigned char)*vs))
+      vs++;
+    if (se == it || ke == ks || !*vs)
+      return sfail(path, line, "set", "'%s' is not SECTION.KEY = VALUE (e.g. patch.depth = 70 m)", copy);
+    *se = '\0';
+    *ke = '\0';
+    s->sets[i] = (run_override){it, ks, vs};
+    if ((!strcmp(it, "void") && !strcmp(ks, "depth")) || (!strcmp(it, "case") && !strcmp(ks, "seed")))
+      return sfail(path, line, "set", "'%s' is set by the suite's %s; allowed: other keys", copy,
+                   ks[0] == 'd' ? "depths" : "seeds");
+    for (size_t j = 0; j < i; j++)
+      if (!strcmp(s->sets[j].section, it) && !strcmp(s->sets[j].key, ks))
+        return sfail(path, line, "set", "%s.%s is set twice; allowed: one value per key", it, ks);
+  }
+  return DOLINE_OK;
+}
+
+/* Every case must take the suite's overrides: parsed here, so a bad key or value is an error
+ * of the suite file before any task runs, not of each task. */
+static int check_sets(const ens_suite *s, const char *path)
+{
+  if (!s->nsets)
+    return DOLINE_OK;
+  int rc = DOLINE_OK;
+  for (size_t c = 0; c < s->ncases && !rc; c++) {
+    run_request rq;
+    memset(&rq, 0, sizeof rq);
+    rq.case_path = s->cases[c];
+    for (size_t i = 0; i < s->nsets; i++)
+      rq.overrides[rq.noverrides++] = s->sets[i];
+    char *text = NULL, *dir = NULL;
+    doline_case *cs = NULL;
+    rc = run_case_text(&rq, &text, &dir);
+    if (!rc)
+      rc = doline_case_parse_string_at(text, s->cases[c], dir, &cs);
+    if (rc) {
+      char msg[900];
+      snprintf(msg, sizeof msg, "%s", doline_errmsg());
+      rc = sfail(path, s->set_line, "set", "%s does not take it: %s", s->cases[c], msg);
+    }
+    doline_case_destroy(cs);
+    free(text);
+    free(dir);
+  }
+  return rc;
 }
 
 int ens_suite_load(const char *path, ens_suite **out)
@@ -246,7 +330,7 @@ int ens_suite_load(const char *path, ens_suite **out)
     while (k < NKEYS && ((size_t)(ke - a) != strlen(keys[k]) || strncmp(a, keys[k], (size_t)(ke - a))))
       k++;
     if (k == NKEYS) {
-      rc = doline_error(DOLINE_EPARSE, "%s:%d: [suite] %.*s: unknown key; allowed: name, cases, depths, seeds, directory",
+      rc = doline_error(DOLINE_EPARSE, "%s:%d: [suite] %.*s: unknown key; allowed: " ALLOWED_KEYS,
                         path, line, (int)(ke - a > 60 ? 60 : ke - a), a);
       break;
     }
@@ -383,9 +467,13 @@ int ens_suite_load(const char *path, ens_suite **out)
     if (items)
       free_list(items, n);
   }
+  if (!rc && val[5]) /* set: SECTION.KEY = VALUE, ... */
+    rc = parse_sets(s, path, vline[5], val[5]);
   for (int k = 0; k < NKEYS; k++)
     free(val[k]);
   free(dir);
+  if (!rc)
+    rc = check_sets(s, path);
   if (rc)
     goto fail;
 
@@ -435,12 +523,14 @@ fail:
   return rc;
 }
 
-void ens_task_request(const ens_task *t, run_request *rq)
+void ens_task_request(const ens_suite *s, const ens_task *t, run_request *rq)
 {
   memset(rq, 0, sizeof *rq);
   rq->case_path = t->case_path;
   rq->task_dir = t->dir;
   rq->quiet = 1;
+  for (size_t i = 0; i < s->nsets; i++)
+    rq->overrides[rq->noverrides++] = s->sets[i];
   if (t->has_depth)
     rq->overrides[rq->noverrides++] = (run_override){"void", "depth", t->depth_raw};
   if (t->has_seed)

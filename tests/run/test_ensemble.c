@@ -262,6 +262,31 @@ static void part2(void)
   CHECK(ensemble(suite, "2") == 0);
   CHECK(strstr(out_buf, "3 tasks: 3 ok, 0 failed; 3 run now, 0 done before") != NULL);
 
+  /* `set`: the original case with void.radius = 4 m in the suite gives bitwise the edited
+   * copy's results, and --list names the override. */
+  char setsuite[4200];
+  snprintf(setsuite, sizeof setsuite, "%s/set.ini", work);
+  snprintf(text, sizeof text,
+           "[suite]\ncases = %s/cases/benchmark-cavity-bem.ini\ndepths = 30 m, 35 m, 40 m\nseeds = 1\n"
+           "directory = ensset\nset = void.radius = 4 m ; as the copy\n",
+           src);
+  write_file(setsuite, text);
+  CHECK(sh("'%s' ensemble --list '%s'", bin, setsuite) == 0);
+  CHECK(strstr(out_buf, "3 tasks, 3 to do; every task with void.radius = 4 m") != NULL);
+  CHECK(ensemble(setsuite, "2") == 0);
+  CHECK(strstr(out_buf, "3 tasks: 3 ok, 0 failed; 3 run now, 0 done before") != NULL);
+  {
+    char sdir[4100];
+    snprintf(sdir, sizeof sdir, "%s/ensset", work);
+    size_t a = 0, b = 0;
+    double *u_copy = col(dir, "uy_axis", &a), *u_set = col(sdir, "uy_axis", &b);
+    CHECK(u_copy && u_set && a == 3 && b == 3);
+    for (size_t t = 0; u_copy && u_set && t < a && t < b; t++)
+      CHECK(same_bits(u_copy[t], u_set[t]) && u_set[t] < 0);
+    free(u_copy);
+    free(u_set);
+  }
+
   /* DIRECTORY/STOP: with tasks to do the ensemble refuses to start (status 2, nothing run);
    * removed, it runs them. */
   CHECK(sh("sed 's/^radius = 5 m/radius = 4.5 m/' '%s/cases/benchmark-cavity-bem.ini' > '%s'", src, copy) == 0);
@@ -279,7 +304,26 @@ static void part2(void)
   CHECK(strstr(out_buf, "fail.ini:3: [suite] depths: 'deep' is not a length") != NULL);
   write_file(suite, "[suite]\ncase = a.ini\n");
   CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
-  CHECK(strstr(out_buf, "fail.ini:2: [suite] case: unknown key; allowed: name, cases, depths, seeds, directory") != NULL);
+  CHECK(strstr(out_buf, "fail.ini:2: [suite] case: unknown key; allowed: name, cases, depths, seeds, directory, set") != NULL);
+  /* bad `set` items: errors of the suite file, nothing run */
+  snprintf(text, sizeof text, "[suite]\ncases = %s\ndirectory = ensbad\nset = void.radius = 4 m, void.radus = 3 m\n", copy);
+  write_file(suite, text);
+  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
+  CHECK(strstr(out_buf, "fail.ini:4: [suite] set: ") && strstr(out_buf, "benchmark-cavity-bem.ini does not take it: ") &&
+        strstr(out_buf, "[void] radus: unknown key (did you mean 'radius'?)"));
+  snprintf(text, sizeof text, "[suite]\ncases = %s\ndirectory = ensbad\nset = void.radius = -4 m\n", copy);
+  write_file(suite, text);
+  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
+  CHECK(strstr(out_buf, "fail.ini:4: [suite] set: ") && strstr(out_buf, "[void] radius: -4 m is out of range"));
+  snprintf(text, sizeof text, "[suite]\ncases = %s\ndirectory = ensbad\nset = case.seed = 4\n", copy);
+  write_file(suite, text);
+  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
+  CHECK(strstr(out_buf, "fail.ini:4: [suite] set: 'case.seed = 4' is set by the suite's seeds; allowed: other keys"));
+  snprintf(text, sizeof text, "[suite]\ncases = %s\ndirectory = ensbad\nset = void radius = 4 m\n", copy);
+  write_file(suite, text);
+  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
+  CHECK(strstr(out_buf, "fail.ini:4: [suite] set: 'void radius = 4 m' is not SECTION.KEY = VALUE") != NULL);
+  CHECK(!path_exists("%s/ensbad", work));
 }
 
 /* 3. DEM tasks, where the seed matters: a small bonded box (mode dem, ~150 disks, R 0.6-1.0 m,
