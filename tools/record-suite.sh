@@ -10,7 +10,7 @@ bin=${1:-build/apps/doline}
 shift || true
 res=cases/deadsea/results
 args=("$@")
-for d in cases/deadsea/out-middle cases/deadsea/out; do
+for d in cases/deadsea/out-middle cases/deadsea/out-deep cases/deadsea/out; do
   [ -d "$d" ] && args+=("$d")
 done
 [ -f "$res/runs.csv" ] && args+=("$res/runs.csv")

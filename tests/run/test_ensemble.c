@@ -12,7 +12,9 @@
  *    the suite the rerun runs only the fixed task; a run file left "running" (a killed run)
  *    is rerun alone; a DIRECTORY/STOP file keeps it from starting tasks.
  * 3. 6 mode-dem tasks (a small bonded box, 2 depths x 3 seeds): bitwise the single runs, and
- *    the seeds give different results (spread > 0). */
+ *    the seeds give different results (spread > 0).
+ * 0. (without "mpi") The shipped Dead Sea suite files hold the issue's 28 tasks (5 at 20 m,
+ *    5 at 40 m in their own patch, 6 x 3 seeds at 30 m) in 28 distinct directories. */
 #include "run_test.h"
 
 static const char *bin, *work, *src;
@@ -403,6 +405,45 @@ static void part3(void)
   free(sd);
 }
 
+static void part0(void)
+{
+  static const struct {
+    const char *file, *depth;
+    size_t ntasks;
+    const char *set;
+  } suites[3] = {{"suite.ini", "-d20m-", 5, NULL},
+                 {"suite-deep.ini", "-d40m-", 5, "; every task with patch.depth = 70 m, patch.width = 100 m"},
+                 {"suite-middle.ini", "-d30m-", 18, NULL}};
+  char dirs[28][600];
+  size_t nd = 0;
+  for (int k = 0; k < 3; k++) {
+    CHECK(sh("'%s' ensemble --list '%s/cases/deadsea/%s'", bin, src, suites[k].file) == 0);
+    char want[160];
+    snprintf(want, sizeof want, "%zu tasks, ", suites[k].ntasks);
+    CHECK(strstr(out_buf, want) != NULL);
+    CHECK(suites[k].set ? strstr(out_buf, suites[k].set) != NULL : strstr(out_buf, "every task with") == NULL);
+    size_t here = 0;
+    for (const char *p = out_buf; *p;) {
+      const char *e = strchr(p, '\n');
+      size_t len = e ? (size_t)(e - p) : strlen(p);
+      char line[700], dir[600];
+      snprintf(line, sizeof line, "%.*s", (int)(len < 699 ? len : 699), p);
+      unsigned t;
+      if (sscanf(line, "%u %599s", &t, dir) == 2 && strstr(dir, "/cases/deadsea/")) {
+        CHECK(strstr(dir, suites[k].depth) != NULL);
+        for (size_t j = 0; j < nd; j++)
+          CHECK(strcmp(dirs[j], dir) != 0);
+        if (nd < 28)
+          snprintf(dirs[nd++], sizeof dirs[0], "%s", dir);
+        here++;
+      }
+      p += len + (e != NULL);
+    }
+    CHECK(here == suites[k].ntasks);
+  }
+  CHECK(nd == 28);
+}
+
 int main(int argc, char **argv)
 {
   if (argc < 3)
@@ -427,6 +468,8 @@ int main(int argc, char **argv)
   CHECK(sh("rm -rf '%s' && mkdir -p '%s'", work, work) == 0);
   if (chdir(work) != 0)
     return 2;
+  if (!mpi)
+    part0();
   part1();
   part2();
   part3();
