@@ -1,25 +1,17 @@
-#define _POSIX_C_SOURCE 200809L /* clock_gettime in strict C11 */
 /* dem/rocktest.c: simulated biaxial compression and direct tension tests (paper 2.4.2, Fig. 4b)
  * on a settled sample, and the small-strain stiffness of a bonded sample. The procedure is
  * described in doline/dem_rocktest.h. Walls: 0 bottom platen, 1 top platen, 2 left, 3 right. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "dem_internal.h"
 #include "doline/dem_assembly.h"
 #include "doline/dem_measure.h"
 #include "doline/dem_rocktest.h"
+#include "clock.h"
 
 enum { W_BOT = 0, W_TOP = 1, W_LEFT = 2, W_RIGHT = 3 };
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void dem_rocktest_params_default(dem_rocktest_params *p)
 {
@@ -118,7 +110,7 @@ int dem_rocktest_sample_generate(const dem_material *m, const dem_rocktest_param
   int rc = check_params(p);
   if (rc)
     return rc;
-  double t0 = now();
+  double t0 = dem_clock_seconds();
   dem_sim *s = NULL;
   if ((rc = dem_create(&s)))
     return rc;
@@ -180,7 +172,7 @@ out:
   if (rc)
     dem_rocktest_sample_free(out);
   else
-    out->seconds = now() - t0;
+    out->seconds = dem_clock_seconds() - t0;
   return rc;
 }
 
@@ -800,7 +792,7 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
                         "(compression negative)", pressure);
   if (kind == DEM_TEST_TENSION)
     pressure = 0.0;
-  const double t_start = now();
+  const double t_start = dem_clock_seconds();
   rt t;
   if ((rc = rt_build(&t, m, smp, p)))
     goto out;
@@ -969,7 +961,7 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
   rc = rt_analyse(p, out);
 out:
   rt_free(&t);
-  out->seconds = now() - t_start;
+  out->seconds = dem_clock_seconds() - t_start;
   if (rc) {
     doline_error_prefix(rc, "rocktest (%s, p = %g MPa): ",
                         kind == DEM_TEST_TENSION ? "tension" : "biaxial", pressure / 1e6);

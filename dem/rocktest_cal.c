@@ -1,4 +1,3 @@
-#define _POSIX_C_SOURCE 200809L /* clock_gettime in strict C11 */
 /* dem/rocktest_cal.c: calibration of one material (paper 2.4.2, Table 4): samples of several
  * seeds, biaxial tests at every confining stress and a direct tension test per sample, the
  * Mohr-Coulomb fit of each sample's compression peaks, the Hoek-Brown fit of its compression
@@ -7,18 +6,11 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include <gsl/gsl_statistics_double.h>
 
 #include "doline/dem_rocktest.h"
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "clock.h"
 
 void dem_calibration_free(dem_calibration *c)
 {
@@ -85,7 +77,7 @@ int dem_calibrate(const dem_material *m, const dem_calibration_params *p, dem_ca
     if (!(p->rate_pressures[k] <= 0.0))
       return doline_error(DOLINE_ERANGE, "calibrate: rate-check confining stress %g Pa must be "
                           "<= 0 (compression negative)", p->rate_pressures[k]);
-  const double t0 = now();
+  const double t0 = dem_clock_seconds();
   const int na = p->nassemblies, np = p->npressures, nt = np + (p->tension ? 1 : 0);
   out->nassemblies = na;
   out->npressures = np;
@@ -246,6 +238,6 @@ int dem_calibrate(const dem_material *m, const dem_calibration_params *p, dem_ca
 #undef STAT
   free(ok);
   free(buf);
-  out->seconds = now() - t0;
+  out->seconds = dem_clock_seconds() - t0;
   return DOLINE_OK;
 }

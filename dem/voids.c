@@ -1,21 +1,13 @@
-#define _POSIX_C_SOURCE 200809L /* clock_gettime in strict C11 */
 /* dem/voids.c: zones, void creation by deletion (M1; M2-M4 on the engine's own cycling through
  * voids_driver.c) (paper B1), and the subrosion growth round (paper B5.1, eq. B9). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "dem_internal.h"
 #include "doline/dem_assembly.h"
 #include "doline/dem_voids.h"
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "clock.h"
 
 int dem_zone_check(const dem_zone *z)
 {
@@ -117,7 +109,7 @@ int dem_void_delete(dem_sim *s, const dem_zone *z, dem_void_report *rep)
     rep = &local;
   memset(rep, 0, sizeof *rep);
   rep->converged = 1;
-  double t0 = now();
+  double t0 = dem_clock_seconds();
   int rc = dem_zone_check(z);
   if (rc)
     return rc;
@@ -129,7 +121,7 @@ int dem_void_delete(dem_sim *s, const dem_zone *z, dem_void_report *rep)
     rc = dem_particles_delete(s, n, ids);
   free(ids);
   rep->removed = rc ? 0 : n;
-  rep->seconds = now() - t0;
+  rep->seconds = dem_clock_seconds() - t0;
   return rc;
 }
 

@@ -1,23 +1,15 @@
-#define _POSIX_C_SOURCE 200809L /* clock_gettime in strict C11 */
 /* dem/voids_driver.c: M1-M4 (paper B1) through caller-supplied equilibrium callbacks
  * (doline/dem_voids.h); the zone tests and bond removal are dem/voids.c's. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "doline/dem_voids.h"
+#include "clock.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct drv {
   dem_sim *sim;
@@ -74,7 +66,7 @@ int dem_void_install(dem_sim *sim, const dem_zone *z, dem_void_method method, co
     rep = &local;
   memset(rep, 0, sizeof *rep);
   rep->converged = 1;
-  double t0 = now();
+  double t0 = dem_clock_seconds();
   int rc = dem_zone_check(z);
   if (rc)
     return rc;
@@ -182,7 +174,7 @@ out:
   free(r0);
   free(rr);
   free(done);
-  rep->seconds = now() - t0;
+  rep->seconds = dem_clock_seconds() - t0;
   if (!rc && v.noconv)
     return doline_error(DOLINE_ENOCONV, "dem: M%d: an equilibrium hit its cap of %lld steps (last ratio %.3g)", (int)method,
                         (long long)p->max_steps, rep->ratio);
