@@ -235,7 +235,6 @@ static int remove_escaped(cpl_hybrid *h)
   for (int i = 0; i < n; i++) {
     double m = 0.5 * r[i];
     if (y[i] < gd->patch_y0 - m || x[i] < gd->patch_x0 - m || x[i] > gd->patch_x1 + m) {
-      band += bsearch(&ids[i], h->band_sorted, h->n_band, 2 * sizeof *h->band_sorted, cmp_first_int) != NULL;
       below += y[i] < gd->patch_y0 - m;
       ids[k++] = ids[i]; /* k <= i: the IDs to delete overwrite the ones already read */
     }
@@ -244,10 +243,12 @@ static int remove_escaped(cpl_hybrid *h)
     return DOLINE_OK;
   if ((rc = dem_particles_delete(h->sim, k, ids)))
     return doline_error_prefix(rc, "hybrid: deleting the particles that left the patch: ");
-  for (int i = 0; i < k && band; i++) { /* deleted: the band ones are gone */
+  for (int i = 0; i < k; i++) { /* deleted: the band ones are gone */
     const int *e = bsearch(&ids[i], h->band_sorted, h->n_band, 2 * sizeof *h->band_sorted, cmp_first_int);
-    if (e)
+    if (e) {
       h->band_gone[e[1]] = 1;
+      band++;
+    }
   }
   h->n_escaped += k;
   h->n_band_gone += band;

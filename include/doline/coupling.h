@@ -261,7 +261,8 @@ int cpl_hybrid_static_solve(cpl_hybrid *h, const dem_static_opts *opts, int max_
 /* The driver's whole state as a blob (malloc'ed, *size bytes; free() it), for a checkpoint
  * taken together with a snapshot of sim: the switch-time particle positions P is built from,
  * the band (and which of its particles left the patch), the frozen wall forces F_w, the profile
- * reference, the time steps, the guard's counts and the parameters. Portable between runs of the same build (native byte order). */
+ * reference, the time steps, the guard's counts and the parameters. Portable between runs of
+ * the same build (native byte order). */
 int cpl_hybrid_pack(const cpl_hybrid *h, void **blob, size_t *size);
 /* The driver of a blob of cpl_hybrid_pack, on sim restored from the snapshot taken with it
  * (the walls already gone: no switch is done) and ff built from the same ground as the
