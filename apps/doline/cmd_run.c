@@ -36,27 +36,10 @@ static void usage(FILE *f)
           run_default_case_name);
 }
 
-/* "material.mud.density=2 GPa" -> section "material.mud", key "density", value "2 GPa". */
-static int parse_set(char *arg, run_override *o)
-{
-  char *eq = strchr(arg, '=');
-  if (!eq)
-    return 0;
-  *eq = '\0';
-  char *dot = strrchr(arg, '.');
-  if (!dot || dot == arg || !dot[1])
-    return 0;
-  *dot = '\0';
-  o->section = arg;
-  o->key = dot + 1;
-  o->value = eq + 1;
-  return 1;
-}
-
 int cmd_run(int argc, char **argv)
 {
   run_request rq = {0};
-  /* parse_set cuts its text in pieces: a copy, so the command line (ps, pkill -f) stays as typed */
+  /* run_override_parse cuts its text in pieces: a copy, so the command line (ps, pkill -f) stays as typed */
   static char sets[RUN_MAX_OVERRIDES][1024];
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -91,7 +74,7 @@ int cmd_run(int argc, char **argv)
           return 2;
         }
         snprintf(cp, sizeof sets[0], "%s", v);
-        if (!parse_set(cp, &rq.overrides[rq.noverrides])) {
+        if (!run_override_parse(cp, &rq.overrides[rq.noverrides])) {
           fprintf(stderr, "doline run: --set '%s': expected SECTION.KEY=VALUE, e.g. void.depth=30m\n", v);
           return 2;
         }

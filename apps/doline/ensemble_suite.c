@@ -167,29 +167,11 @@ static int parse_sets(ens_suite *s, const char *path, int line, const char *v)
   if (!(s->sets = calloc(s->nsets, sizeof *s->sets)))
     return doline_error(DOLINE_ENOMEM, "out of memory");
   for (size_t i = 0; i < s->nsets; i++) {
-    char *it = s->set_text[i], *eq = strchr(it, '='), *dot = eq ? memchr(it, '.', (size_t)(eq - it)) : NULL;
     char copy[200];
-    snprintf(copy, sizeof copy, "%s", it);
-    if (!eq || !dot)
+    snprintf(copy, sizeof copy, "%s", s->set_text[i]);
+    if (!run_override_parse(s->set_text[i], &s->sets[i]))
       return sfail(path, line, "set", "'%s' is not SECTION.KEY = VALUE (e.g. patch.depth = 70 m)", copy);
-    /* the last dot before '=' ends the section ("material.mud.density") */
-    for (char *q = dot; q < eq; q++)
-      if (*q == '.')
-        dot = q;
-    char *se = dot, *ks = dot + 1, *ke = eq, *vs = eq + 1;
-    while (se > it && isspace((unsigned char)se[-1]))
-      se--;
-    while (ks < ke && isspace((unsigned char)*ks))
-      ks++;
-    while (ke > ks && isspace((unsigned char)ke[-1]))
-      ke--;
-    while (*vs && isspace((unsigned char)*vs))
-      vs++;
-    if (se == it || ke == ks || !*vs)
-      return sfail(path, line, "set", "'%s' is not SECTION.KEY = VALUE (e.g. patch.depth = 70 m)", copy);
-    *se = '\0';
-    *ke = '\0';
-    s->sets[i] = (run_override){it, ks, vs};
+    const char *it = s->sets[i].section, *ks = s->sets[i].key;
     if ((!strcmp(it, "void") && !strcmp(ks, "depth")) || (!strcmp(it, "case") && !strcmp(ks, "seed")))
       return sfail(path, line, "set", "'%s' is set by the suite's %s; allowed: other keys", copy,
                    ks[0] == 'd' ? "depths" : "seeds");

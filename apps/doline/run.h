@@ -95,6 +95,10 @@ int run_execute(const run_request *rq, run_report *rep);
  * malloc'ed, and the directory relative paths refer to (malloc'ed). DOLINE_EIO / DOLINE_EPARSE
  * with a message when the file cannot be read. */
 int run_case_text(const run_request *rq, char **text, char **dir);
+/* Splits ITEM, "SECTION.KEY=VALUE", in place into *o (the last dot before '=' ends the
+ * section: "material.mud.density=2000"); blanks around the three parts are dropped, as a case
+ * file drops them around `KEY = VALUE`. 0 when a part is missing. */
+int run_override_parse(char *item, run_override *o);
 
 /* The output directory a request writes into, given its loaded case (malloc'ed). */
 int run_output_dir(const run_request *rq, const doline_case *c, char **dir);

@@ -1,6 +1,7 @@
 /* The run framework (run.h): case loading with overrides, output directory, log file, HDF5
  * run file with status, progress line, dispatch on [case] mode. */
 #define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -108,6 +109,34 @@ static char *dup_s(const char *s)
   if (d)
     memcpy(d, s, n);
   return d;
+}
+
+static char *trim(char *b, char *e)
+{
+  while (b < e && isspace((unsigned char)*b))
+    b++;
+  while (e > b && isspace((unsigned char)e[-1]))
+    e--;
+  *e = '\0';
+  return b;
+}
+
+int run_override_parse(char *item, run_override *o)
+{
+  char *eq = strchr(item, '=');
+  if (!eq)
+    return 0;
+  char *dot = NULL;
+  for (char *q = item; q < eq; q++)
+    if (*q == '.')
+      dot = q;
+  if (!dot)
+    return 0;
+  char *end = item + strlen(item);
+  o->value = trim(eq + 1, end);
+  o->key = trim(dot + 1, eq);
+  o->section = trim(item, dot);
+  return o->section[0] && o->key[0] && o->value[0];
 }
 
 int run_case_text(const run_request *rq, char **text, char **dir)

@@ -62,6 +62,10 @@ int main(int argc, char **argv)
   write_case("good", NULL, NULL);
   expect(2, "good", "--set void.depth=3m", "[void] radius: a circle of 5 m at 3 m depth cuts the surface", "allowed: radius < depth");
   expect(2, "good", "--set void.depth", "--set 'void.depth': expected SECTION.KEY=VALUE", NULL);
+  /* blanks around the parts are dropped, as in a case file: the value reaches the case */
+  expect(2, "good", "--set ' void . depth = 3 m '", "[void] radius: a circle of 5 m at 3 m depth cuts the surface", NULL);
+  expect(2, "good", "--set ' .depth=3m'", "--set ' .depth=3m': expected SECTION.KEY=VALUE", NULL);
+  expect(2, "good", "--set 'void.depth= '", "--set 'void.depth= ': expected SECTION.KEY=VALUE", NULL);
   expect(2, "good", "--set domain.width=500km", "[domain] width: 500000 m is out of range", NULL);
   expect(2, "missing", "", "missing.ini: cannot open the case file: No such file or directory", NULL);
   write_case("layers", "[layer.all]\nmaterial = benchmark\ntop = 0 m\nbottom = 400 m\n",
