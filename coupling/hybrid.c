@@ -265,11 +265,13 @@ static int check_breaks(cpl_hybrid *h)
   int nb = dem_breaks_count(h->sim);
   if (nb <= h->nbreak_seen)
     return DOLINE_OK;
-  const dem_break *br = dem_breaks(h->sim);
+  /* a driver may have let records go (dem_breaks_forget) only after a cycle, which checks */
+  int from = h->nbreak_seen > dem_breaks_first(h->sim) ? h->nbreak_seen : dem_breaks_first(h->sim), nnew = 0;
+  const dem_break *br = dem_breaks_since(h->sim, from, &nnew);
   const bem_ground *gd = cpl_farfield_ground(h->ff);
   int fresh = 0;
   double bx = 0, by = 0;
-  for (int k = h->nbreak_seen; k < nb; k++)
+  for (int k = 0; k < nnew; k++)
     if (iface_dist(gd, br[k].x, br[k].y) <= h->par.band_width) {
       if (!fresh) {
         bx = br[k].x;

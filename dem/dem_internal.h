@@ -159,7 +159,8 @@ struct dem_sim {
   int blk_cap;
   double e_body, e_damp, e_wall, e_kin_sync;
 
-  int nbreak, break_cap;
+  int nbreak, break_cap;      /* break records held (breaks[0] is break number break_first) */
+  int break_first;            /* breaks numbered below it were forgotten (dem_breaks_forget) */
   dem_break *breaks;
   int any_break, any_anneal;
   int anneal_full_csr; /* tests: annealing redoes the bond lists in full (dem_bond_csr), the

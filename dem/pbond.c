@@ -3,6 +3,7 @@
  * (inlined into the force loop of contact.c). */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "dem_internal.h"
 
@@ -183,8 +184,42 @@ int dem_bonds_get(const dem_sim *s, dem_bond_info *out, int cap, int *n)
   return DOLINE_OK;
 }
 
-int dem_breaks_count(const dem_sim *s) { return s->nbreak; }
+int dem_breaks_count(const dem_sim *s) { return s->break_first + s->nbreak; }
+int dem_breaks_first(const dem_sim *s) { return s->break_first; }
 const dem_break *dem_breaks(const dem_sim *s) { return s->breaks; }
+
+const dem_break *dem_breaks_since(const dem_sim *s, int from, int *n)
+{
+  int total = s->break_first + s->nbreak;
+  if (from < s->break_first || from > total) {
+    *n = 0;
+    return NULL;
+  }
+  *n = total - from;
+  return s->breaks + (from - s->break_first);
+}
+
+int dem_breaks_forget(dem_sim *s, int before)
+{
+  int total = s->break_first + s->nbreak;
+  if (before < s->break_first || before > total)
+    return doline_error(DOLINE_EINVAL, "dem: cannot forget the breaks before number %d: breaks %d to %d are held",
+                        before, s->break_first, total);
+  int drop = before - s->break_first;
+  if (drop == 0)
+    return DOLINE_OK;
+  s->nbreak -= drop;
+  memmove(s->breaks, s->breaks + drop, sizeof *s->breaks * (size_t)s->nbreak);
+  s->break_first = before;
+  /* give the memory back: an annealing material breaks millions of bonds in a long run */
+  if (s->break_cap > 4096 && s->nbreak < s->break_cap / 4) {
+    int cap = s->nbreak > 1024 ? 2 * s->nbreak : 1024;
+    dem_break *nb = realloc(s->breaks, sizeof *nb * (size_t)cap);
+    if (nb)
+      s->breaks = nb, s->break_cap = cap;
+  }
+  return DOLINE_OK;
+}
 
 int dem_contacts_get(dem_sim *s, dem_contact_info *out, int cap, int *n)
 {

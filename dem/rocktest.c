@@ -515,13 +515,13 @@ static int rt_circle_strain(rt *t, double *exx, double *eyy)
  * mud's annealing makes ~10^4 of them per test; recounting all at every row was O(rows x breaks)). */
 static void count_breaks(rt *t)
 {
-  const dem_break *b = dem_breaks(t->s);
-  const int n = dem_breaks_count(t->s);
-  for (int k = t->brk_seen; k < n; k++) {
+  int nn = 0;
+  const dem_break *b = dem_breaks_since(t->s, t->brk_seen, &nn);
+  for (int k = 0; k < nn; k++) {
     t->brk_t += b[k].mode == DEM_BREAK_TENSION;
     t->brk_s += b[k].mode == DEM_BREAK_SHEAR;
   }
-  t->brk_seen = n;
+  t->brk_seen = dem_breaks_count(t->s);
 }
 
 /* Appends a curve row. */

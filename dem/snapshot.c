@@ -7,7 +7,8 @@
  * per-pair stiffnesses) are rebuilt by dem_relink without re-sorting, so a restarted run
  * follows the same rebuild schedule and summation order as the uninterrupted one: the states
  * agree bitwise on the same build and thread count (the thread count never matters here).
- * Layout: "DOLDEM01", counts, scalars, arrays, CRC-32 of all preceding bytes. Written
+ * Layout: "DOLDEM02", counts, scalars, arrays, CRC-32 of all preceding bytes ("DOLDEM01", the
+ * layout before the first break number, is read too: its records start at break 0). Written
  * atomically (doline_atomic_*), or to memory (the same bytes, e.g. a section of a checkpoint,
  * doline/io.h). The format is for restart on the same build, not archival. */
 #include <stdio.h>
@@ -20,9 +21,10 @@
 int dem_relink(dem_sim *s);                                     /* neighbor.c */
 int dem_lists_reserve(dem_sim *s, int npair, int nbond, int nwc); /* neighbor.c */
 
-static const char MAGIC[8] = {'D', 'O', 'L', 'D', 'E', 'M', '0', '1'};
+static const char MAGIC[8] = {'D', 'O', 'L', 'D', 'E', 'M', '0', '2'}; /* 02: break_first */
+static const char MAGIC_V1[8] = {'D', 'O', 'L', 'D', 'E', 'M', '0', '1'};
 
-enum { NI = 17, ND = 13 };
+enum { NI = 18, ND = 13 };
 
 /* The bytes go to an atomic file (a != NULL) or to a growing memory buffer: one encoder
  * (emit) serves dem_snapshot_write and dem_snapshot_write_mem. */
@@ -88,7 +90,7 @@ static void emit(const dem_sim *s, writer *w)
   int n = p->n;
   int64_t iv[NI] = {s->skin_set, s->density_scaling, s->track_energy, s->par_min, s->dirty,
                     s->rebuilds, s->bonds_dirty, s->any_applied, s->next_id, n, s->pr.n,
-                    s->bd.n, s->wc.n, s->nmat, s->nwall, s->nbreak, s->step};
+                    s->bd.n, s->wc.n, s->nmat, s->nwall, s->nbreak, s->step, s->break_first};
   double dv[ND] = {s->grav[0], s->grav[1], s->alpha, s->dt_user, s->safety, s->gs, s->skin,
                    s->time, s->dt, s->ratio, s->e_body, s->e_damp, s->e_wall};
   put(w, MAGIC, sizeof MAGIC);
@@ -171,14 +173,22 @@ static int load(dem_sim *s, reader *r, const char *path)
   int64_t iv[NI];
   double dv[ND];
   get(r, magic, sizeof magic);
-  get(r, iv, sizeof iv);
-  get(r, dv, sizeof dv);
-  if (r->bad || memcmp(magic, MAGIC, sizeof MAGIC))
+  /* "DOLDEM01" (before break_first) holds one count fewer: its records start at break 0 */
+  int v1 = !r->bad && !memcmp(magic, MAGIC_V1, sizeof MAGIC_V1);
+  if (r->bad || (!v1 && memcmp(magic, MAGIC, sizeof MAGIC)))
     return doline_error(DOLINE_ECORRUPT, "dem: %s is not a doline DEM snapshot", path);
+  get(r, iv, sizeof(int64_t) * (v1 ? NI - 1 : NI));
+  if (v1)
+    iv[NI - 1] = 0;
+  get(r, dv, sizeof dv);
+  if (r->bad)
+    return doline_error(DOLINE_ECORRUPT, "dem: snapshot %s is truncated", path);
   for (int k = 8; k < 16; k++)
     if (iv[k] < 0 || iv[k] > INT32_MAX)
       return doline_error(DOLINE_ECORRUPT, "dem: snapshot %s: bad count %lld", path,
                           (long long)iv[k]);
+  if (iv[17] < 0 || iv[17] > INT32_MAX - iv[15])
+    return doline_error(DOLINE_ECORRUPT, "dem: snapshot %s: bad break number %lld", path, (long long)iv[17]);
   s->skin_set = (int)iv[0];
   s->density_scaling = (int)iv[1];
   s->track_energy = (int)iv[2];
@@ -189,6 +199,7 @@ static int load(dem_sim *s, reader *r, const char *path)
   int next_id = (int)iv[8], n = (int)iv[9], np = (int)iv[10], nb = (int)iv[11];
   int nw = (int)iv[12], nmat = (int)iv[13], nwall = (int)iv[14], nbreak = (int)iv[15];
   s->step = iv[16];
+  s->break_first = (int)iv[17];
   /* The counts must be consistent and their arrays must fit in the bytes that are left, so a
    * damaged or hostile file can never make the loader allocate more than the file holds (the
    * mixed-material table grows as nmat^2, hence its own bound). */

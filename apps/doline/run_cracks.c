@@ -1,6 +1,7 @@
 /* Broken bonds as crack marks (run_cracks.h). */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "run_cracks.h"
 
@@ -80,5 +81,56 @@ int run_crack_segments(const dem_break *br, int nbr, const int *ids, const doubl
   free(key), free(at);
   *seg = s;
   *nseg = ns;
+  return DOLINE_OK;
+}
+
+static long long pair_of(const dem_break *e)
+{
+  unsigned a = (unsigned)e->id_a, b = (unsigned)e->id_b;
+  return a < b ? ((long long)a << 32) | b : ((long long)b << 32) | a;
+}
+
+int run_cracks_merge(dem_break **set, int *n, int *cap, const dem_break *br, int nbr)
+{
+  if (nbr <= 0)
+    return DOLINE_OK;
+  crack_key *key = malloc(sizeof *key * (size_t)nbr);
+  if (!key)
+    return doline_error(DOLINE_ENOMEM, "cracks: no memory for %d broken bonds", nbr);
+  for (int k = 0; k < nbr; k++)
+    key[k].pair = pair_of(&br[k]), key[k].k = k;
+  qsort(key, (size_t)nbr, sizeof *key, cmp_key);
+  int nu = 0; /* the new pairs' first breaks, in pair order */
+  for (int j = 0; j < nbr; j++)
+    if (j == 0 || key[j].pair != key[j - 1].pair)
+      key[nu++] = key[j];
+  if (*n + nu > *cap) {
+    int c = *n + nu > 2 * *cap ? *n + nu : 2 * *cap;
+    dem_break *ns = realloc(*set, sizeof *ns * (size_t)c);
+    if (!ns) {
+      free(key);
+      return doline_error(DOLINE_ENOMEM, "cracks: no memory for %d broken pairs", c);
+    }
+    *set = ns, *cap = c;
+  }
+  /* merge from the back: the pairs already held keep their (earlier) break */
+  dem_break *s = *set;
+  int i = *n - 1, j = nu - 1, w = *n + nu - 1;
+  while (j >= 0) {
+    long long pi = i >= 0 ? pair_of(&s[i]) : -1;
+    if (pi > key[j].pair) {
+      s[w--] = s[i--];
+    } else if (pi == key[j].pair) {
+      j--; /* already broken before */
+    } else {
+      s[w--] = br[key[j--].k];
+    }
+  }
+  /* w + 1 slots at the front are free when some pairs were held already: close the gap */
+  int gap = w - i;
+  if (gap > 0)
+    memmove(s + i + 1, s + w + 1, sizeof *s * (size_t)(*n + nu - 1 - w));
+  *n = *n + nu - gap;
+  free(key);
   return DOLINE_OK;
 }

@@ -18,4 +18,10 @@
 int run_crack_segments(const dem_break *br, int nbr, const int *ids, const double *x, const double *y,
                        const double *r, int n, double cross, double **seg, size_t *nseg);
 
+/* Adds the breaks br[0 .. nbr-1] to *set, a list of *n records (*cap allocated) sorted by
+ * particle pair that keeps each pair's earliest break: what run_crack_segments draws from all
+ * the breaks, in as many records as pairs ever broken (an annealed mud breaks the same bonds
+ * again and again). */
+int run_cracks_merge(dem_break **set, int *n, int *cap, const dem_break *br, int nbr);
+
 #endif

@@ -50,6 +50,7 @@
 #include "doline/dem_output.h"
 #include "doline/dem_sinkhole.h"
 #include "doline/plot.h"
+#include "run_cracks.h"
 #include "run_growth_int.h"
 
 #ifndef M_PI
@@ -89,7 +90,6 @@ typedef struct growth_ctx {
   double T_cover;          /* m: cover thickness above the zone's layer (0: uniform) */
   double win[4];           /* picture window x0, x1, y0, y1 */
   double t0;               /* wall clock at the start */
-  int64_t break0;          /* breaks before the first round */
   growth_state st;
 } growth_ctx;
 
@@ -438,7 +438,7 @@ static int pictures(growth_ctx *g, int round, int all)
     snprintf(title, sizeof title, "%s: round %d, ΔV = %.1f m^3 (%s)", sl ? sl + 1 : name ? name : "growth",
              round, g->st.removed, cols[k]);
     if ((rc = growth_picture_write(g->m, &g->st, cols[k], 4.0, g->win[0], g->win[1], g->win[2], g->win[3],
-                                   g->break0, path, title)))
+                                   path, title)))
       return rc;
   }
   doline_log_debug("growth: pictures of round %d in %.2f s", round, run_now() - t0);
@@ -590,18 +590,24 @@ static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t
   row[GR_SURF_MOVE] = smove;
   row[GR_SUB_MOVE] = sub;
   row[GR_COLLAPSE] = smove > s->collapse_threshold && sub > s->collapse_threshold;
-  /* breaks by mode */
-  int nb = dem_breaks_count(m->sim);
-  const dem_break *br = dem_breaks(m->sim);
-  int bt = 0, bs = 0, at = 0, as = 0;
-  for (int k = (int)g->break0; k < nb; k++) {
+  /* breaks by mode: the round's (the records since the last round) and all since the first round
+   * (the last row's plus the round's); each pair's first break is kept for the pictures */
+  int nb = 0, bt = 0, bs = 0;
+  const dem_break *br = dem_breaks_since(m->sim, (int)st->breaks_seen, &nb);
+  if (!br && dem_breaks_count(m->sim) > st->breaks_seen)
+    return doline_error(DOLINE_EINVAL, "growth: the break records after number %lld were forgotten before round %d read them",
+                        (long long)st->breaks_seen, i);
+  for (int k = 0; k < nb; k++) {
     int t = br[k].mode == DEM_BREAK_TENSION;
-    at += t, as += !t;
-    if (k >= st->breaks_seen)
-      bt += t, bs += !t;
+    bt += t, bs += !t;
   }
-  st->breaks_seen = nb;
-  row[GR_BREAK_T] = bt, row[GR_BREAK_S] = bs, row[GR_BREAK_T_ALL] = at, row[GR_BREAK_S_ALL] = as;
+  const double *last = st->nrows ? st->rows + (size_t)(st->nrows - 1) * GR_NCOL : NULL;
+  row[GR_BREAK_T] = bt, row[GR_BREAK_S] = bs;
+  row[GR_BREAK_T_ALL] = (last ? last[GR_BREAK_T_ALL] : 0) + bt;
+  row[GR_BREAK_S_ALL] = (last ? last[GR_BREAK_S_ALL] : 0) + bs;
+  if ((rc = run_cracks_merge(&st->cracks, &st->ncracks, &st->capcracks, br, nb)))
+    return rc;
+  st->breaks_seen += nb;
   row[GR_BONDS] = dem_bond_count(m->sim);
   /* cavity */
   dem_cavity_params cp = {0};
@@ -804,7 +810,7 @@ static int finish(growth_ctx *g, run_results *res)
 }
 
 /* What a resumed run takes from its growth checkpoint: the surface reference, the round
- * loop's state; the profile abscissae are rebuilt from the setup, break0 from the last row. */
+ * loop's state; the profile abscissae are rebuilt from the setup. */
 static int resume_state(growth_ctx *g, run_checkpoint *ck)
 {
   run_model *m = g->m;
@@ -830,8 +836,6 @@ static int resume_state(growth_ctx *g, run_checkpoint *ck)
   st->prof_u = u;
   if (rc)
     return rc;
-  const double *last = st->nrows ? st->rows + (size_t)(st->nrows - 1) * GR_NCOL : NULL;
-  g->break0 = st->breaks_seen - (last ? (int64_t)(last[GR_BREAK_T_ALL] + last[GR_BREAK_S_ALL]) : 0);
   return DOLINE_OK;
 }
 
@@ -905,7 +909,10 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
       goto out;
     if ((rc = take_reference(&g)) || (rc = profile_init(&g)))
       goto out;
-    g.break0 = g.st.breaks_seen = dem_breaks_count(m->sim);
+    g.st.breaks_seen = dem_breaks_count(m->sim);
+    /* the breaks of the assembly and the switch are no round's: only counts from here on */
+    if ((rc = dem_breaks_forget(m->sim, (int)g.st.breaks_seen)))
+      goto out;
   }
   /* the first zone's crown: the half-ellipse of A0 at packing fraction ~0.8 */
   if (!resume) {
@@ -1026,6 +1033,10 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
       break;
     st->steps += steps;
     if ((rc = measure(&g, i, &sr, steps, ratio, capped, row)))
+      break;
+    /* the round's break records are counted and their cracks kept: an annealing material
+     * breaks ~10^5-10^6 bonds a round, which would otherwise pile up in memory and checkpoints */
+    if ((rc = dem_breaks_forget(m->sim, (int)st->breaks_seen)))
       break;
     st->round = i;
     if (row[GR_COLLAPSE] > 0 && st->onset == 0) {

@@ -54,6 +54,10 @@ typedef struct growth_state {
   int nmark;
   int *mark_id;
   double *mark_u;
+  /* the bonds broken since the first round: each pair's first break, sorted by pair
+   * (run_cracks_merge), for the pictures; the engine's records are let go every round */
+  int ncracks, capcracks;
+  dem_break *cracks;
 } growth_state;
 
 /* ---- the state as checkpoint sections (run_growth_state.c) ----
@@ -61,12 +65,13 @@ typedef struct growth_state {
  * scalars first ("growth.scalars": a growth_scalars), then the arrays. Restart = restore the
  * DEM sim from its snapshot, this state from the sections, and go on with round + 1 (the
  * resumed run writes a new run file: its /rounds and /profiles come from rows and profs). */
-#define GROWTH_NSECTIONS 11
+#define GROWTH_NSECTIONS 12
 
 typedef struct growth_scalars {
-  int32_t version;         /* 1 */
+  int32_t version;         /* 2 */
   int32_t round, onset, td_kind, nrows, nref, nprof, nmark;
-  int32_t ncol, pad;       /* GR_NCOL when written */
+  int32_t ncol;            /* GR_NCOL when written */
+  int32_t ncracks;
   double removed, onset_volume, td_crit, T, D;
   int64_t breaks_seen, steps;
 } growth_scalars;
@@ -88,10 +93,10 @@ int growth_ref_find(const growth_state *st, int id, double *x0, double *y0);
 /* A PNG of the DEM box now: colour "material" (materials with passive marker layers every
  * marker m of reference depth below y_surface, Fig. 8), "displacement" (|u| since the reference,
  * m) or "shear" (each particle's largest shear stress (s3 - s1)/2 of its contact and bond
- * forces, MPa, Fig. 9); bonds broken since break index from_break marked in red. The window
- * is [x0, x1] x [y0, y1] (m). */
+ * forces, MPa, Fig. 9); the bonds broken since the first round (st->cracks) marked in red. The
+ * window is [x0, x1] x [y0, y1] (m). */
 int growth_picture_write(const run_model *m, const growth_state *st, const char *colour,
                          double marker, double x0, double x1, double y0, double y1,
-                         int64_t from_break, const char *path, const char *title);
+                         const char *path, const char *title);
 
 #endif

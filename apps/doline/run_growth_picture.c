@@ -127,7 +127,7 @@ static double visible_quantile(const double *v, const double *x, const double *y
 
 int growth_picture_write(const run_model *m, const growth_state *st, const char *colour,
                          double marker, double x0, double x1, double y0, double y1,
-                         int64_t from_break, const char *path, const char *title)
+                         const char *path, const char *title)
 {
   dem_sim *sim = m->sim;
   int n = dem_particle_count(sim), rc = DOLINE_OK;
@@ -195,13 +195,11 @@ int growth_picture_write(const run_model *m, const growth_state *st, const char 
   }
   if (rc)
     goto out;
-  /* broken bonds since from_break, as cracks (run_cracks.h); a pair with a deleted particle (the
-   * removal zone, now the cavity) is not drawn */
-  int nbr = dem_breaks_count(sim);
-  if (nbr > from_break) {
+  /* the bonds broken since the first round, as cracks (run_cracks.h); a pair with a deleted
+   * particle (the removal zone, now the cavity) is not drawn */
+  if (st->ncracks > 0) {
     size_t ns = 0;
-    if ((rc = run_crack_segments(dem_breaks(sim) + from_break, (int)(nbr - from_break), ids, x, y, r, n, 0.0,
-                                 &seg, &ns)) ||
+    if ((rc = run_crack_segments(st->cracks, st->ncracks, ids, x, y, r, n, 0.0, &seg, &ns)) ||
         (rc = plot_picture_add_segments(pic, seg, ns, 0xd62728, 1.5)))
       goto out;
   }

@@ -6,15 +6,17 @@
 
 static const char *const sec_name[GROWTH_NSECTIONS] = {
   "growth.scalars", "growth.rows", "growth.ref_id", "growth.ref_x", "growth.ref_y",
-  "growth.prof", "growth.mark_id", "growth.mark_u", "growth.prev_x", "growth.prev_y", "growth.profiles"};
+  "growth.prof", "growth.mark_id", "growth.mark_u", "growth.prev_x", "growth.prev_y", "growth.profiles",
+  "growth.cracks"};
 
 void growth_state_sections(const growth_state *st, growth_scalars *sc, const char *names[GROWTH_NSECTIONS],
                            const void *data[GROWTH_NSECTIONS], size_t sizes[GROWTH_NSECTIONS])
 {
   memset(sc, 0, sizeof *sc);
-  sc->version = 1;
+  sc->version = 2;
   sc->round = st->round, sc->onset = st->onset, sc->td_kind = st->td_kind, sc->nrows = st->nrows;
   sc->nref = st->nref, sc->nprof = st->nprof, sc->nmark = st->nmark, sc->ncol = GR_NCOL;
+  sc->ncracks = st->ncracks;
   sc->removed = st->removed, sc->onset_volume = st->onset_volume, sc->td_crit = st->td_crit;
   sc->T = st->T, sc->D = st->D, sc->breaks_seen = st->breaks_seen, sc->steps = st->steps;
   for (int k = 0; k < GROWTH_NSECTIONS; k++)
@@ -30,13 +32,14 @@ void growth_state_sections(const growth_state *st, growth_scalars *sc, const cha
   data[8] = st->prev_x, sizes[8] = sizeof(double) * (size_t)st->nref;
   data[9] = st->prev_y, sizes[9] = sizeof(double) * (size_t)st->nref;
   data[10] = st->profs, sizes[10] = sizeof(double) * 2 * (size_t)st->nprof * (size_t)st->nrows;
+  data[11] = st->cracks, sizes[11] = sizeof(dem_break) * (size_t)st->ncracks;
 }
 
 void growth_state_free(growth_state *st)
 {
   free(st->rows), free(st->ref_id), free(st->ref_x), free(st->ref_y);
   free(st->prof_x), free(st->prof_u), free(st->mark_id), free(st->mark_u);
-  free(st->prev_x), free(st->prev_y), free(st->profs);
+  free(st->prev_x), free(st->prev_y), free(st->profs), free(st->cracks);
   memset(st, 0, sizeof *st);
 }
 
@@ -76,13 +79,14 @@ int growth_state_restore(growth_state *st,
     return doline_error(DOLINE_ECORRUPT, "growth state: section '%s' holds %zu bytes, expected %zu", sec_name[0],
                         n, sizeof sc);
   memcpy(&sc, d, sizeof sc);
-  if (sc.version != 1 || sc.ncol != GR_NCOL || sc.nrows < 0 || sc.nref < 0 || sc.nprof < 0 || sc.nmark < 0 ||
-      sc.round < 0 || sc.nrows > sc.round)
+  if (sc.version != 2 || sc.ncol != GR_NCOL || sc.nrows < 0 || sc.nref < 0 || sc.nprof < 0 || sc.nmark < 0 ||
+      sc.round < 0 || sc.nrows > sc.round || sc.ncracks < 0)
     return doline_error(DOLINE_ECORRUPT,
-                        "growth state: version %d, %d columns (this build: 1, %d), %d rows of %d rounds",
+                        "growth state: version %d, %d columns (this build: 2, %d), %d rows of %d rounds",
                         (int)sc.version, (int)sc.ncol, GR_NCOL, (int)sc.nrows, (int)sc.round);
   st->round = sc.round, st->onset = sc.onset, st->td_kind = sc.td_kind, st->nrows = st->caprows = sc.nrows;
   st->nref = sc.nref, st->nprof = sc.nprof, st->nmark = sc.nmark;
+  st->ncracks = st->capcracks = sc.ncracks;
   st->removed = sc.removed, st->onset_volume = sc.onset_volume, st->td_crit = sc.td_crit;
   st->T = sc.T, st->D = sc.D, st->breaks_seen = sc.breaks_seen, st->steps = sc.steps;
   void *p[GROWTH_NSECTIONS] = {0};
@@ -96,12 +100,14 @@ int growth_state_restore(growth_state *st,
                                    sizeof(double) * 2 * (size_t)sc.nmark,
                                    sizeof(double) * (size_t)sc.nref,
                                    sizeof(double) * (size_t)sc.nref,
-                                   sizeof(double) * 2 * (size_t)sc.nprof * (size_t)sc.nrows};
+                                   sizeof(double) * 2 * (size_t)sc.nprof * (size_t)sc.nrows,
+                                   sizeof(dem_break) * (size_t)sc.ncracks};
   for (int k = 1; k < GROWTH_NSECTIONS && !rc; k++)
     rc = take(get, ctx, k, want[k], &p[k]);
   st->rows = p[1], st->ref_id = p[2], st->ref_x = p[3], st->ref_y = p[4];
   st->prof_u = p[5], st->mark_id = p[6], st->mark_u = p[7], st->prev_x = p[8], st->prev_y = p[9];
   st->profs = p[10];
+  st->cracks = p[11];
   if (rc) {
     growth_state_free(st);
     return rc;

@@ -154,11 +154,12 @@ int run_picture_write(const run_model *m, const run_picture_ref *ref, const char
   if (rc)
     goto done;
   /* bonds broken since the reference, as cracks (run_cracks.h) */
-  int nb = dem_breaks_count(m->sim), b0 = ref ? ref->nbreaks : 0;
-  if (nb > b0) {
+  int b0 = ref ? ref->nbreaks : 0, nb = 0;
+  const dem_break *br = dem_breaks_since(m->sim, b0, &nb);
+  if (nb > 0) {
     size_t ns = 0;
     double c = 0.15 * (s->nmat > 0 ? s->mat[0].rmax : 0.4);
-    if ((rc = run_crack_segments(dem_breaks(m->sim) + b0, nb - b0, ids, x, y, r, np, c, &seg, &ns)))
+    if ((rc = run_crack_segments(br, nb, ids, x, y, r, np, c, &seg, &ns)))
       goto done;
     if ((rc = plot_picture_add_segments(pic, seg, ns, 0xd62728, 2.0)))
       goto done;

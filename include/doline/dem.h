@@ -203,8 +203,19 @@ int dem_bonds_install(dem_sim *sim, double gap, int *n);
 int dem_bond_add(dem_sim *sim, int id_a, int id_b); /* one bond, zero force */
 int dem_bond_count(const dem_sim *sim);             /* intact bonds */
 int dem_bonds_get(const dem_sim *sim, dem_bond_info *out, int cap, int *n);
+/* Break records: every bond break gets the next number, from 0. dem_breaks_count is the number
+ * of breaks so far; dem_breaks the records held, the first being number dem_breaks_first (0
+ * unless dem_breaks_forget dropped older ones); valid until the next cycle or forget. */
 int dem_breaks_count(const dem_sim *sim);
-const dem_break *dem_breaks(const dem_sim *sim);    /* valid until the next cycle */
+int dem_breaks_first(const dem_sim *sim);
+const dem_break *dem_breaks(const dem_sim *sim);
+/* The records from number `from` on (*n of them); NULL and *n = 0 when `from` was forgotten
+ * or lies beyond the count. */
+const dem_break *dem_breaks_since(const dem_sim *sim, int from, int *n);
+/* Drops the records numbered below `before` (the count goes on): a long run of an annealing
+ * material breaks bonds by the million, so a driver that has read them may let them go.
+ * DOLINE_EINVAL when `before` lies outside [dem_breaks_first, dem_breaks_count]. */
+int dem_breaks_forget(dem_sim *sim, int before);
 int dem_contacts_get(dem_sim *sim, dem_contact_info *out, int cap, int *n);
 
 /* ---- snapshot and restart ---- */

@@ -9,6 +9,7 @@
 
 #include "check.h"
 #include "doline/dem.h"
+#include "doline/io.h"
 
 #define NX 30
 #define NY 20
@@ -111,6 +112,76 @@ int main(void)
   CHECK(dem_snapshot_read(&c, path) == DOLINE_ECORRUPT);
   CHECK(c == NULL);
   remove(path);
+
+  /* Forgetting break records (dem_breaks_forget) keeps the count and the numbering, survives a
+   * snapshot, and changes nothing of the motion: run d forgets all but the last record at step
+   * N, is written and read back, and at step 2N equals run a, which forgot nothing. */
+  dem_sim *d = setup();
+  CHECK(dem_cycle(d, NSTEP) == DOLINE_OK);
+  int n1 = dem_breaks_count(d), got = 0;
+  CHECK(n1 > 1);
+  dem_break last;
+  memcpy(&last, dem_breaks_since(d, n1 - 1, &got), sizeof last);
+  CHECK(got == 1);
+  CHECK(dem_breaks_forget(d, n1 + 1) == DOLINE_EINVAL); /* beyond the count */
+  CHECK(dem_breaks_forget(d, n1 - 1) == DOLINE_OK);
+  CHECK(dem_breaks_count(d) == n1 && dem_breaks_first(d) == n1 - 1);
+  CHECK(dem_breaks_forget(d, 0) == DOLINE_EINVAL); /* already gone */
+  CHECK(dem_breaks_since(d, 0, &got) == NULL && got == 0);
+  const dem_break *held = dem_breaks_since(d, n1 - 1, &got);
+  CHECK(held && got == 1 && memcmp(held, &last, sizeof last) == 0);
+  CHECK(dem_snapshot_write(d, path) == DOLINE_OK);
+  dem_destroy(d);
+  d = NULL;
+  CHECK(dem_snapshot_read(&d, path) == DOLINE_OK);
+  remove(path);
+  if (d) {
+    CHECK(dem_breaks_count(d) == n1 && dem_breaks_first(d) == n1 - 1);
+    held = dem_breaks_since(d, n1 - 1, &got);
+    CHECK(held && got == 1 && memcmp(held, &last, sizeof last) == 0);
+    CHECK(dem_cycle(d, NSTEP) == DOLINE_OK);
+    static double sd[9 * NX * NY];
+    int nd;
+    state(d, sd, &nd);
+    CHECK(nd == na && memcmp(sa, sd, sizeof(double) * (size_t)na) == 0);
+    CHECK(dem_breaks_count(d) == dem_breaks_count(a));
+    /* the records after the forget are those of run a */
+    int nda = 0, ndd = 0;
+    const dem_break *ra = dem_breaks_since(a, n1, &nda), *rd = dem_breaks_since(d, n1, &ndd);
+    CHECK(nda == ndd && (nda == 0 || memcmp(ra, rd, sizeof *ra * (size_t)nda) == 0));
+    printf("forgot %d of %d break records at step %d: %d breaks at step %lld, motion bitwise %s\n", n1 - 1, n1,
+           NSTEP + 1000, dem_breaks_count(d), (long long)dem_step(d),
+           memcmp(sa, sd, sizeof(double) * (size_t)na) ? "DIFFERS" : "identical");
+    dem_destroy(d);
+  }
+  /* A "DOLDEM01" snapshot (the layout before the first break number: one count fewer) is still
+   * read, its records numbered from 0: run a's snapshot rewritten in that layout gives run a. */
+  {
+    void *buf = NULL;
+    size_t size = 0;
+    CHECK(dem_snapshot_write_mem(a, &buf, &size) == DOLINE_OK);
+    const size_t at = 8 + 17 * sizeof(int64_t); /* magic, 17 counts, then the break number */
+    if (buf && size > at + 12) {
+      unsigned char *v1 = malloc(size - 8);
+      memcpy(v1, buf, at);
+      memcpy(v1 + at, (unsigned char *)buf + at + 8, size - at - 8 - 4);
+      v1[7] = '1';
+      uint32_t crc = doline_crc32(0, v1, size - 12);
+      memcpy(v1 + size - 12, &crc, sizeof crc);
+      dem_sim *e = NULL;
+      CHECK(dem_snapshot_read_mem(&e, v1, size - 8, "v1") == DOLINE_OK);
+      if (e) {
+        static double se[9 * NX * NY];
+        int ne;
+        state(e, se, &ne);
+        CHECK(ne == na && memcmp(sa, se, sizeof(double) * (size_t)na) == 0);
+        CHECK(dem_breaks_first(e) == 0 && dem_breaks_count(e) == dem_breaks_count(a));
+        dem_destroy(e);
+      }
+      free(v1);
+    }
+    free(buf);
+  }
   free(ba);
   free(bb);
   dem_destroy(a);

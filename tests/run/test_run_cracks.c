@@ -84,5 +84,35 @@ int main(void)
   /* no breaks: nothing, no allocation */
   CHECK(run_crack_segments(br, 0, ids, x, y, r, 2, 0.1, &seg, &ns) == DOLINE_OK);
   CHECK(ns == 0 && seg == NULL);
+  /* run_cracks_merge: batches merged into one list sorted by pair that keeps each pair's first
+   * break; drawing from it gives the segments of drawing from all the breaks */
+  {
+    dem_break all[7] = {brk(7, 3, 1, 0), brk(5, 2, 2, 0), brk(3, 7, 3, 0), brk(9, 1, 4, 0),
+                        brk(2, 5, 5, 0), brk(7, 99, 6, 0), brk(1, 9, 7, 0)};
+    dem_break *set = NULL;
+    int nset = 0, cap = 0;
+    CHECK(run_cracks_merge(&set, &nset, &cap, all, 3) == DOLINE_OK); /* (3,7) twice, (2,5) */
+    CHECK(nset == 2);
+    CHECK(run_cracks_merge(&set, &nset, &cap, all + 3, 4) == DOLINE_OK); /* (1,9) twice, (2,5), (7,99) */
+    CHECK(nset == 4);
+    /* sorted by pair: (1,9) (2,5) (3,7) (7,99), each with its first break's x */
+    const int a[4] = {1, 2, 3, 7}, b[4] = {9, 5, 7, 99};
+    const double x0[4] = {4, 2, 1, 6};
+    for (int k = 0; k < 4 && k < nset; k++) {
+      int lo = set[k].id_a < set[k].id_b ? set[k].id_a : set[k].id_b;
+      int hi = set[k].id_a < set[k].id_b ? set[k].id_b : set[k].id_a;
+      CHECK(lo == a[k] && hi == b[k]);
+      CHECK(set[k].x == x0[k]);
+    }
+    CHECK(run_cracks_merge(&set, &nset, &cap, all, 0) == DOLINE_OK && nset == 4);
+    int id9[6] = {1, 2, 3, 5, 7, 9}; /* 99 is gone: the (7, 99) pair is drawn as a cross */
+    double xs[6] = {0, 1, 2, 3, 4, 5}, ys[6] = {0}, rs[6] = {0.4, 0.4, 0.4, 0.4, 0.4, 0.4};
+    double *s1 = NULL, *s2 = NULL;
+    size_t n1 = 0, n2 = 0;
+    CHECK(run_crack_segments(all, 7, id9, xs, ys, rs, 6, 0.1, &s1, &n1) == DOLINE_OK);
+    CHECK(run_crack_segments(set, nset, id9, xs, ys, rs, 6, 0.1, &s2, &n2) == DOLINE_OK);
+    CHECK(n1 == n2 && n1 > 0 && memcmp(s1, s2, sizeof(double) * 4 * n1) == 0);
+    free(s1), free(s2), free(set);
+  }
   return check_report("test_run_cracks");
 }

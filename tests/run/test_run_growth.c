@@ -248,7 +248,9 @@ static void run_case(const char *root, const char *name, double strength, double
   if (rc)
     fprintf(stderr, "run_growth_execute: %s\n", doline_errmsg());
   CHECK(rc == DOLINE_OK);
-  printf("%s: %.1f s\n", name, run_now() - t0);
+  printf("%s: %.1f s, %d breaks\n", name, run_now() - t0, dem_breaks_count(sim));
+  /* every round's break records are counted, then let go (run_growth.c): none is held */
+  CHECK(dem_breaks_first(sim) == dem_breaks_count(sim));
 
   memset(o, 0, sizeof *o);
   double *vol = NULL, *area = NULL, *target = NULL, *sus = NULL, *col = NULL, *hgt = NULL, *bb = NULL;
