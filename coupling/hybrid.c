@@ -696,7 +696,7 @@ int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p
     rc = cpl_hybrid_update_timestep(h);
   if (!rc)
     rc = check_interval(h, 0);
-  h->nbreak_seen = dem_breaks_count(sim);
+  h->nbreak_seen = h->nbreak_switch = dem_breaks_count(sim);
 done:
   free(tmp);
   free(rad);
@@ -793,6 +793,7 @@ int cpl_hybrid_get_info(const cpl_hybrid *h, cpl_hybrid_info *info)
   memcpy(info->f0_resultant, h->f0_res, sizeof h->f0_res);
   info->steps = h->steps;
   info->band_breaks = h->band_breaks;
+  info->patch_breaks = dem_breaks_count(h->sim) - h->nbreak_switch;
   info->strain_events = h->strain_events;
   info->band_strain_max = h->strain_max;
   info->n_escaped = h->n_escaped;

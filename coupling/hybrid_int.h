@@ -45,6 +45,7 @@ struct cpl_hybrid {
   double wall_force[3][2], f0_res[3][2], wall_mismatch;
   int64_t steps;
   int nbreak_seen, band_breaks, strain_events, strain_over;
+  int nbreak_switch;   /* dem_breaks_count at the switch: the patch's breaks since are counted */
   int n_escaped;       /* particles deleted since the switch for having left the patch */
   int *band_sorted;    /* 2 n_band: (ID, band index) pairs by ID (escape check), built on first use */
   unsigned char *band_gone; /* n_band: 1 for a band particle deleted for having left the patch */

@@ -17,7 +17,7 @@
 #include "doline/io.h"
 #include "hybrid_int.h"
 
-static const char TAG[8] = {'D', 'L', 'H', 'Y', 'B', '0', '0', '1'};
+static const char TAG[8] = {'D', 'L', 'H', 'Y', 'B', '0', '0', '2'}; /* 002: nbreak_switch */
 
 typedef struct cursor {
   unsigned char *p;       /* write: the blob (NULL: only count) */
@@ -116,7 +116,8 @@ static void scalars(cursor *c, cpl_hybrid *h, int rd)
 {
   double *d[] = {&h->dt_dem, &h->dt, &h->kff_max, &h->kdiag_max, &h->wall_mismatch, &h->strain_max, &h->t_force,
                  &h->t_dem};
-  int *iv[] = {&h->nbreak_seen, &h->band_breaks, &h->strain_events, &h->strain_over, &h->max_interval};
+  int *iv[] = {&h->nbreak_seen, &h->band_breaks, &h->strain_events, &h->strain_over, &h->max_interval,
+               &h->nbreak_switch};
   for (size_t k = 0; k < sizeof d / sizeof d[0]; k++)
     rd ? get(c, d[k], sizeof(double)) : put(c, d[k], sizeof(double));
   rd ? get(c, h->wall_force, sizeof h->wall_force) : put(c, h->wall_force, sizeof h->wall_force);

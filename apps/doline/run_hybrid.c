@@ -32,7 +32,7 @@ typedef struct hybrid_ctx {
   double edge_jump[2];    /* m: |DEM - BEM| at the patch edge of the last profile (ux, uy) */
   double edge_rel;        /* edge jump of uy / peak |uy| of the last profile (-) */
   int warned;             /* the guard's warning has been written to /hybrid */
-  char warning[512];      /* the text of the run file's root "warning" attribute, once written */
+  char warning[768];      /* the text of the run file's root "warning" attribute, once written */
   double static_steps;    /* [case] solver static, static+dynamic: static steps taken so far */
   double static_time;     /* s, wall clock of those steps */
   /* what the switch did (/hybrid switch_* attributes; kept for a resumed run's new run file) */
@@ -82,6 +82,8 @@ static int write_info(const run_model *m, hybrid_ctx *c)
   if (!rc)
     rc = set_num(h, "band_breaks", "%.0f", (double)in.band_breaks);
   if (!rc)
+    rc = set_num(h, "patch_breaks", "%.0f", (double)in.patch_breaks);
+  if (!rc)
     rc = set_num(h, "strain_events", "%.0f", (double)in.strain_events);
   if (!rc)
     rc = set_num(h, "band_strain_max", "%.4g", in.band_strain_max);
@@ -113,17 +115,22 @@ static int write_info(const run_model *m, hybrid_ctx *c)
                             "target in the walls before the switch, reached in switch_settle_steps steps; before and after "
                             "the check); switch_force_imbalance_x, _y, patch_weight: N (per m; total force of the walls on "
                             "the patch at the switch plus its weight, zero in equilibrium); dt_dem, dt_coupled, farfield_build_time, time_*: s; wall_force_mismatch: N "
-                            "(per m); static_steps ([case] solver static or static+dynamic: CHOLMOD steps with the far field on the band): 1; band_strain_*: 1; escaped_particles: 1 (deleted for "
+                            "(per m); static_steps ([case] solver static or static+dynamic: CHOLMOD steps with the far field on the band): 1; band_breaks, patch_breaks: 1 "
+                            "(bond breaks since the switch in the band and in the whole patch); band_strain_*: 1; escaped_particles: 1 (deleted for "
                             "leaving the patch through its bottom or sides); escaped_band_particles: 1 (of them, interface-band "
                             "particles, gone from the coupling); edge_jump_ux, edge_jump_uy: m (|DEM - BEM| at the patch "
                             "edge of the last profile); edge_jump_rel: edge_jump_uy / peak |uy| of that profile");
   if (!rc && (in.band_breaks > 0 || in.strain_events > 0 || in.n_escaped > 0)) {
-    char buf[512];
+    char buf[768], share[160] = "";
+    int np = dem_particle_count(m->sim);
+    if (in.band_breaks > 0 && in.patch_breaks > 0 && np > 0)
+      snprintf(share, sizeof share, " (%.2g %% of the patch's %d since the switch; the band holds %.2g %% of its particles)",
+               100.0 * in.band_breaks / in.patch_breaks, in.patch_breaks, 100.0 * (double)in.n_band / np);
     snprintf(buf, sizeof buf,
-             "WARNING: %d bond break(s) inside the interface band, %d band-strain event(s) (largest band strain "
+             "WARNING: %d bond break(s) inside the interface band%s, %d band-strain event(s) (largest band strain "
              "%.3g, limit %.3g), %d particle(s) deleted for leaving the patch (%d of the band): the far field is "
              "linear elastic and holds no particles, the DEM patch may be too small",
-             in.band_breaks, in.strain_events, in.band_strain_max, m->s->band_strain_limit, in.n_escaped,
+             in.band_breaks, share, in.strain_events, in.band_strain_max, m->s->band_strain_limit, in.n_escaped,
              in.n_band_lost);
     rc = doline_h5_set_attr(h, "/hybrid", "guard", buf);
     if (!rc && !c->warned) {
@@ -289,8 +296,9 @@ static int write_switch(hybrid_ctx *c)
 /* The checkpoint blob of the rounds (run_model.h pack_reference): this file's own state (the
  * last profile's edge jump, the guard's warning, the switch record), then the coupling's
  * (cpl_hybrid_pack: the profile reference and everything the coupled forces depend on). */
-static const char CTX_TAG[8] = {'D', 'L', 'H', 'Y', 'C', 'T', 'X', '2'};
-enum { CTX_NUM = 11, CTX_SIZE = 8 + CTX_NUM * 8 + 2 * 4 + 8 + 512 };
+static const char CTX_TAG[8] = {'D', 'L', 'H', 'Y', 'C', 'T', 'X', '3'}; /* 3: the warning's 768 bytes */
+enum { CTX_WARN = 768, CTX_NUM = 11, CTX_SIZE = 8 + CTX_NUM * 8 + 2 * 4 + 8 + CTX_WARN };
+_Static_assert(sizeof(((hybrid_ctx *)0)->warning) == CTX_WARN, "the blob holds the whole warning");
 
 /* The ctx's numbers in the blob's order. */
 static void ctx_numbers(hybrid_ctx *c, double **d)
@@ -325,7 +333,7 @@ static int hy_pack_ref(run_model *m, void **blob, size_t *size)
     memcpy(q, d[k], 8), q += 8;
   memcpy(q, iv, sizeof iv), q += sizeof iv;
   memcpy(q, &steps, 8), q += 8;
-  memcpy(q, c->warning, 512), q += 512;
+  memcpy(q, c->warning, CTX_WARN), q += CTX_WARN;
   memcpy(q, hb, nh);
   free(hb);
   *blob = p;
@@ -356,8 +364,8 @@ static int hy_restore_ref(run_model *m, const void *blob, size_t size)
   int64_t steps;
   memcpy(iv, q, sizeof iv), q += sizeof iv;
   memcpy(&steps, q, 8), q += 8;
-  memcpy(c->warning, q, 512);
-  c->warning[511] = '\0';
+  memcpy(c->warning, q, CTX_WARN);
+  c->warning[CTX_WARN - 1] = '\0';
   c->warned = iv[0] != 0;
   c->sw.settle_steps = steps;
   rc = write_info(m, c); /* creates /hybrid */

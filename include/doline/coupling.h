@@ -196,6 +196,9 @@ typedef struct cpl_hybrid_info {
   double f0_resultant[3][2];       /* N: resultant of the far field's geostatic load f0 on each side (left, bottom, right) */
   int64_t steps;                   /* coupled steps done */
   int band_breaks;                 /* bond breaks inside the band since the switch */
+  int patch_breaks;                /* bond breaks in the whole patch since the switch (an
+                                    * annealing mud breaks its bonds wherever it flows: the
+                                    * band's share of them tells more than its count) */
   int strain_events;               /* updates at which the band strain exceeded the limit */
   double band_strain_max;          /* -: largest band strain seen */
   int n_escaped;                   /* particles deleted since the switch for having left the patch

@@ -38,6 +38,7 @@ int main(void)
   CHECK(rc == DOLINE_OK);
   if (rc)
     return check_report("test_hybrid_guard");
+  const int nsw = dem_breaks_count(L.sim); /* at the switch */
   CHECK(cpl_hybrid_cycle(hy, 200) == DOLINE_OK); /* strong band: nothing fires */
   cpl_hybrid_info in;
   cpl_hybrid_get_info(hy, &in);
@@ -72,6 +73,8 @@ int main(void)
          in.band_breaks);
   CHECK(dmax <= band);
   CHECK(in.band_breaks == nb1 - nb0);
+  /* the patch's count holds every break since the switch, the band's among them */
+  CHECK(in.patch_breaks == nb1 - nsw && in.patch_breaks >= in.band_breaks);
 
   /* without the stop the run goes on and keeps counting */
   CHECK(cpl_hybrid_set_guard(hy, 1.0, 0) == DOLINE_OK);
@@ -108,7 +111,7 @@ int main(void)
     cpl_hybrid_get_info(hy, &i1);
     if (hy2)
       cpl_hybrid_get_info(hy2, &i2);
-    CHECK(same && hy2 && i1.steps == i2.steps && i1.band_breaks == i2.band_breaks && i1.dt == i2.dt &&
+    CHECK(same && hy2 && i1.steps == i2.steps && i1.band_breaks == i2.band_breaks && i1.patch_breaks == i2.patch_breaks && i1.dt == i2.dt &&
           i1.band_strain_max == i2.band_strain_max && i1.n_band == i2.n_band && i1.n_surface == i2.n_surface);
     printf("  restored driver: %d particles bitwise equal after 1000 more coupled steps (%d band breaks, %lld steps "
            "in both); the state is %zu bytes\n", np, i1.band_breaks, (long long)i1.steps, nh);

@@ -210,6 +210,9 @@ int main(int argc, char **argv)
   CHECK(warn && strstr(warn, "WARNING") && strstr(warn, "interface band"));
   CHECK(g && strstr(g, "WARNING"));
   CHECK(hy_num(file, "band_breaks") + hy_num(file, "strain_events") >= 1);
+  CHECK(hy_num(file, "patch_breaks") >= hy_num(file, "band_breaks"));
+  if (hy_num(file, "band_breaks") > 0)
+    CHECK(g && strstr(g, "% of the patch's"));
   free(st);
   free(msg);
   free(warn);
