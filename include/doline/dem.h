@@ -220,7 +220,8 @@ int dem_contacts_get(dem_sim *sim, dem_contact_info *out, int cap, int *n);
 
 /* ---- snapshot and restart ---- */
 /* Writes the complete state (particles, contacts with shear history, bonds with forces and
- * moments, walls, break events, step, time) to a binary file, atomically, with a CRC-32.
+ * moments, walls, the break count and the records held, step, time) to a binary file, atomically,
+ * with a CRC-32.
  * Restart on the same build gives the bitwise-identical continuation. */
 int dem_snapshot_write(const dem_sim *sim, const char *path);
 /* Creates a simulation from a snapshot (DOLINE_ECORRUPT for a damaged file). */
