@@ -1,6 +1,7 @@
 /* dem/pbond.c: parallel-bond bookkeeping: break events, installation within the surface
  * gap, annealing (re-bonding), accessors. The bond force law itself is in pbond_law.h
  * (inlined into the force loop of contact.c). */
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +18,8 @@ int dem_bond_events(dem_sim *s)
   for (int k = 0; k < b->n; k++) {
     if (!b->brk[k])
       continue;
+    if (s->break_first + s->nbreak == INT_MAX) /* the numbers are ints: stop, not overflow */
+      return doline_error(DOLINE_ERANGE, "dem: %d bond breaks, the most this build counts", INT_MAX);
     int rc = dem_grow((void **)&s->breaks, sizeof *s->breaks, &s->break_cap, s->nbreak + 1);
     if (rc)
       return rc;

@@ -182,6 +182,34 @@ int main(void)
     }
     free(buf);
   }
+  /* The break numbers are ints: a run whose count reaches INT_MAX stops with DOLINE_ERANGE
+   * rather than overflow. A fresh setup's snapshot (no break yet) with the first number set to
+   * INT_MAX breaks bonds in the next cycles (as run a did). */
+  {
+    dem_sim *f0 = setup();
+    void *buf = NULL;
+    size_t size = 0;
+    CHECK(dem_breaks_count(f0) == 0 && dem_snapshot_write_mem(f0, &buf, &size) == DOLINE_OK);
+    dem_destroy(f0);
+    const size_t at = 8 + 17 * sizeof(int64_t);
+    if (buf && size > at + 12) {
+      int64_t big = INT32_MAX;
+      memcpy((unsigned char *)buf + at, &big, sizeof big);
+      uint32_t crc = doline_crc32(0, buf, size - 4);
+      memcpy((unsigned char *)buf + size - 4, &crc, sizeof crc);
+      dem_sim *lim = NULL;
+      CHECK(dem_snapshot_read_mem(&lim, buf, size, "near the limit") == DOLINE_OK);
+      if (lim) {
+        CHECK(dem_breaks_count(lim) == INT32_MAX);
+        int rc = dem_cycle(lim, 2 * NSTEP);
+        CHECK(rc == DOLINE_ERANGE && strstr(doline_errmsg(), "bond breaks"));
+        CHECK(dem_breaks_count(lim) == INT32_MAX);
+        printf("at the break-count limit: %s\n", doline_errmsg());
+        dem_destroy(lim);
+      }
+    }
+    free(buf);
+  }
   free(ba);
   free(bb);
   dem_destroy(a);
