@@ -27,6 +27,7 @@ int dem_bond_events(dem_sim *s)
     double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i], d = sqrt(dx * dx + dy * dy);
     double li = p->r[i] + 0.5 * (d - p->r[i] - p->r[j]);
     dem_break *e = &s->breaks[s->nbreak++];
+    memset(e, 0, sizeof *e); /* the padding too: snapshots and checkpoints copy the records' bytes */
     e->time = s->time;
     e->step = s->step;
     e->x = p->x[i] + li * dx / d;
