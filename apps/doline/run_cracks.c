@@ -18,6 +18,29 @@ static int cmp_key(const void *pa, const void *pb)
   return (a->k > b->k) - (a->k < b->k);
 }
 
+static long long pair_of(const dem_break *e)
+{
+  unsigned a = (unsigned)e->id_a, b = (unsigned)e->id_b;
+  return a < b ? ((long long)a << 32) | b : ((long long)b << 32) | a;
+}
+
+/* The earliest break of each pair in br[0 .. nbr-1], as keys in pair order (*nu of them,
+ * malloc'ed; NULL when out of memory). */
+static crack_key *first_per_pair(const dem_break *br, int nbr, int *nu)
+{
+  crack_key *key = malloc(sizeof *key * (size_t)(nbr > 0 ? nbr : 1));
+  *nu = 0;
+  if (!key)
+    return NULL;
+  for (int k = 0; k < nbr; k++)
+    key[k].pair = pair_of(&br[k]), key[k].k = k;
+  qsort(key, (size_t)nbr, sizeof *key, cmp_key);
+  for (int j = 0; j < nbr; j++)
+    if (j == 0 || key[j].pair != key[j - 1].pair)
+      key[(*nu)++] = key[j];
+  return key;
+}
+
 /* a mark 2 h long through (cx, cy) along the unit vector (tx, ty) */
 static void mark(double *q, double cx, double cy, double tx, double ty, double h)
 {
@@ -34,7 +57,8 @@ int run_crack_segments(const dem_break *br, int nbr, const int *ids, const doubl
   int max_id = 0;
   for (int i = 0; i < n; i++)
     max_id = ids[i] + 1 > max_id ? ids[i] + 1 : max_id;
-  crack_key *key = malloc(sizeof *key * (size_t)nbr);
+  int nu = 0;
+  crack_key *key = first_per_pair(br, nbr, &nu);
   int *at = malloc(sizeof *at * (size_t)(max_id ? max_id : 1));
   double *s = malloc(sizeof *s * 8 * (size_t)nbr); /* at most 2 segments per break */
   if (!key || !at || !s) {
@@ -45,16 +69,8 @@ int run_crack_segments(const dem_break *br, int nbr, const int *ids, const doubl
     at[i] = -1;
   for (int i = 0; i < n; i++)
     at[ids[i]] = i;
-  for (int k = 0; k < nbr; k++) {
-    unsigned a = (unsigned)br[k].id_a, b = (unsigned)br[k].id_b;
-    key[k].pair = a < b ? ((long long)a << 32) | b : ((long long)b << 32) | a;
-    key[k].k = k;
-  }
-  qsort(key, (size_t)nbr, sizeof *key, cmp_key);
   size_t ns = 0;
-  for (int j = 0; j < nbr; j++) {
-    if (j > 0 && key[j].pair == key[j - 1].pair)
-      continue;
+  for (int j = 0; j < nu; j++) {
     const dem_break *e = &br[key[j].k];
     int ia = e->id_a >= 0 && e->id_a < max_id ? at[e->id_a] : -1;
     int ib = e->id_b >= 0 && e->id_b < max_id ? at[e->id_b] : -1;
@@ -84,26 +100,14 @@ int run_crack_segments(const dem_break *br, int nbr, const int *ids, const doubl
   return DOLINE_OK;
 }
 
-static long long pair_of(const dem_break *e)
-{
-  unsigned a = (unsigned)e->id_a, b = (unsigned)e->id_b;
-  return a < b ? ((long long)a << 32) | b : ((long long)b << 32) | a;
-}
-
 int run_cracks_merge(dem_break **set, int *n, int *cap, const dem_break *br, int nbr)
 {
   if (nbr <= 0)
     return DOLINE_OK;
-  crack_key *key = malloc(sizeof *key * (size_t)nbr);
+  int nu = 0; /* the new pairs' first breaks, in pair order */
+  crack_key *key = first_per_pair(br, nbr, &nu);
   if (!key)
     return doline_error(DOLINE_ENOMEM, "cracks: no memory for %d broken bonds", nbr);
-  for (int k = 0; k < nbr; k++)
-    key[k].pair = pair_of(&br[k]), key[k].k = k;
-  qsort(key, (size_t)nbr, sizeof *key, cmp_key);
-  int nu = 0; /* the new pairs' first breaks, in pair order */
-  for (int j = 0; j < nbr; j++)
-    if (j == 0 || key[j].pair != key[j - 1].pair)
-      key[nu++] = key[j];
   if (*n + nu > *cap) {
     int c = *n + nu > 2 * *cap ? *n + nu : 2 * *cap;
     dem_break *ns = realloc(*set, sizeof *ns * (size_t)c);

@@ -93,6 +93,12 @@ typedef struct growth_ctx {
   growth_state st;
 } growth_ctx;
 
+/* The last round's row (NULL before the first round). */
+static const double *last_row(const growth_state *st)
+{
+  return st->nrows > 0 ? st->rows + (size_t)(st->nrows - 1) * GR_NCOL : NULL;
+}
+
 static void ctx_free(growth_ctx *g)
 {
   for (int k = 0; k < GR_NCOL; k++)
@@ -601,7 +607,7 @@ static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t
     int t = br[k].mode == DEM_BREAK_TENSION;
     bt += t, bs += !t;
   }
-  const double *last = st->nrows ? st->rows + (size_t)(st->nrows - 1) * GR_NCOL : NULL;
+  const double *last = last_row(st);
   row[GR_BREAK_T] = bt, row[GR_BREAK_S] = bs;
   row[GR_BREAK_T_ALL] = (last ? last[GR_BREAK_T_ALL] : 0) + bt;
   row[GR_BREAK_S_ALL] = (last ? last[GR_BREAK_S_ALL] : 0) + bs;
@@ -772,8 +778,8 @@ static int finish(growth_ctx *g, run_results *res)
   if ((rc = stage_profiles_png(g, rounds, labels, nr)))
     return rc;
   /* results */
-  if (st->nrows > 0) {
-    const double *last = st->rows + (size_t)(st->nrows - 1) * GR_NCOL;
+  const double *last = last_row(st);
+  if (last) {
     res->uy_axis = last[GR_UY_AXIS];
     res->peak_subsidence = last[GR_SUBSIDENCE];
     double px = NAN, pu = 0, pup = 0, pux = 0;
@@ -793,7 +799,7 @@ static int finish(growth_ctx *g, run_results *res)
     res->di = last[GR_DI];
   }
   res->depth = g->s->void_depth;
-  res->radius = st->nrows ? st->rows[(size_t)(st->nrows - 1) * GR_NCOL + GR_A] : NAN;
+  res->radius = last ? last[GR_A] : NAN;
   res->removed_volume = st->removed;
   res->collapse = st->onset > 0;
   res->collapse_volume = st->onset > 0 ? st->onset_volume : NAN;
@@ -1045,7 +1051,7 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
       /* uniform cover: the round before, when its cavity was sustained, holds the cavity whose
        * roof fell in this round (salt, alluvium: paper 2.3 takes T/D of that cavity, its roof
        * over its width); the layered models keep T = the cover over the destabilised width */
-      const double *prev = st->nrows > 0 && g.T_cover <= 0 ? st->rows + (size_t)(st->nrows - 1) * GR_NCOL : NULL;
+      const double *prev = g.T_cover <= 0 ? last_row(st) : NULL;
       if (row[GR_SUSTAINED] > 0 && isfinite(row[GR_TD_CAV])) {
         st->td_kind = 1, st->td_crit = row[GR_TD_CAV];
         st->T = row[GR_CAV_ROOF], st->D = row[GR_CAV_WIDTH];

@@ -50,6 +50,13 @@ static dem_sim *setup(void)
   return s;
 }
 
+/* A snapshot's bytes edited in place: its trailing CRC-32 made right again. */
+static void set_crc(unsigned char *buf, size_t size)
+{
+  uint32_t crc = doline_crc32(0, buf, size - 4);
+  memcpy(buf + size - 4, &crc, sizeof crc);
+}
+
 static void state(dem_sim *s, double *out, int *n)
 {
   int np = dem_particle_count(s);
@@ -166,8 +173,7 @@ int main(void)
       memcpy(v1, buf, at);
       memcpy(v1 + at, (unsigned char *)buf + at + 8, size - at - 8 - 4);
       v1[7] = '1';
-      uint32_t crc = doline_crc32(0, v1, size - 12);
-      memcpy(v1 + size - 12, &crc, sizeof crc);
+      set_crc(v1, size - 8);
       dem_sim *e = NULL;
       CHECK(dem_snapshot_read_mem(&e, v1, size - 8, "v1") == DOLINE_OK);
       if (e) {
@@ -195,8 +201,7 @@ int main(void)
     if (buf && size > at + 12) {
       int64_t big = INT32_MAX;
       memcpy((unsigned char *)buf + at, &big, sizeof big);
-      uint32_t crc = doline_crc32(0, buf, size - 4);
-      memcpy((unsigned char *)buf + size - 4, &crc, sizeof crc);
+      set_crc(buf, size);
       dem_sim *lim = NULL;
       CHECK(dem_snapshot_read_mem(&lim, buf, size, "near the limit") == DOLINE_OK);
       if (lim) {
