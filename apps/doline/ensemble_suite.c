@@ -66,6 +66,15 @@ void ens_suite_destroy(ens_suite *s)
   free(s);
 }
 
+/* Narrows [*a, *b) to its non-blank part. */
+static void trim_span(const char **a, const char **b)
+{
+  while (*a < *b && isspace((unsigned char)**a))
+    (*a)++;
+  while (*b > *a && isspace((unsigned char)(*b)[-1]))
+    (*b)--;
+}
+
 /* Splits a list at commas into trimmed, non-empty items (malloc'ed). */
 static int split_list(const char *v, char ***items, size_t *n)
 {
@@ -78,10 +87,7 @@ static int split_list(const char *v, char ***items, size_t *n)
     if (!e)
       e = p + strlen(p);
     const char *a = p, *b = e;
-    while (a < b && isspace((unsigned char)*a))
-      a++;
-    while (b > a && isspace((unsigned char)b[-1]))
-      b--;
+    trim_span(&a, &b);
     if (b == a)
       return 1; /* empty item */
     if (*n == cap) {
@@ -265,10 +271,7 @@ int ens_suite_load(const char *path, ens_suite **out)
         b = q;
         break;
       }
-    while (a < b && isspace((unsigned char)*a))
-      a++;
-    while (b > a && isspace((unsigned char)b[-1]))
-      b--;
+    trim_span(&a, &b);
     p = next;
     if (a == b)
       continue;
@@ -278,10 +281,7 @@ int ens_suite_load(const char *path, ens_suite **out)
         break;
       }
       const char *x = a + 1, *y = b - 1;
-      while (x < y && isspace((unsigned char)*x))
-        x++;
-      while (y > x && isspace((unsigned char)y[-1]))
-        y--;
+      trim_span(&x, &y);
       if ((size_t)(y - x) != 5 || strncmp(x, "suite", 5)) {
         rc = doline_error(DOLINE_EPARSE, "%s:%d: [%.*s]: unknown section; allowed: [suite]", path, line,
                           (int)(y - x > 60 ? 60 : y - x), x);
@@ -303,28 +303,26 @@ int ens_suite_load(const char *path, ens_suite **out)
       rc = doline_error(DOLINE_EPARSE, "%s:%d: key outside any section; allowed: after [suite]", path, line);
       break;
     }
-    const char *ke = eq, *vs = eq + 1;
-    while (ke > a && isspace((unsigned char)ke[-1]))
-      ke--;
-    while (vs < b && isspace((unsigned char)*vs))
-      vs++;
+    const char *ka = a, *ke = eq, *vs = eq + 1, *ve = b;
+    trim_span(&ka, &ke);
+    trim_span(&vs, &ve);
     int k = 0;
-    while (k < NKEYS && ((size_t)(ke - a) != strlen(keys[k]) || strncmp(a, keys[k], (size_t)(ke - a))))
+    while (k < NKEYS && ((size_t)(ke - ka) != strlen(keys[k]) || strncmp(ka, keys[k], (size_t)(ke - ka))))
       k++;
     if (k == NKEYS) {
       rc = doline_error(DOLINE_EPARSE, "%s:%d: [suite] %.*s: unknown key; allowed: " ALLOWED_KEYS,
-                        path, line, (int)(ke - a > 60 ? 60 : ke - a), a);
+                        path, line, (int)(ke - ka > 60 ? 60 : ke - ka), ka);
       break;
     }
     if (val[k]) {
       rc = sfail(path, line, keys[k], "duplicate key (first set on line %d)", vline[k]);
       break;
     }
-    if (vs == b) {
+    if (vs == ve) {
       rc = sfail(path, line, keys[k], "missing value");
       break;
     }
-    if (!(val[k] = dupn(vs, (size_t)(b - vs))))
+    if (!(val[k] = dupn(vs, (size_t)(ve - vs))))
       rc = doline_error(DOLINE_ENOMEM, "out of memory");
     vline[k] = line;
   }

@@ -307,6 +307,16 @@ static void part2(void)
   write_file(suite, "[suite]\ncase = a.ini\n");
   CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
   CHECK(strstr(out_buf, "fail.ini:2: [suite] case: unknown key; allowed: name, cases, depths, seeds, directory, set") != NULL);
+  /* blanks inside the header and around the key and value are not part of them */
+  write_file(suite, "  [ suite ]  \n\t case \t =  a.ini  ; why\n");
+  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
+  CHECK(strstr(out_buf, "fail.ini:2: [suite] case: unknown key; allowed: name") != NULL);
+  write_file(suite, "[suite]\nname =  \t \n");
+  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
+  CHECK(strstr(out_buf, "fail.ini:2: [suite] name: missing value") != NULL);
+  write_file(suite, "[ suites ]\n");
+  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
+  CHECK(strstr(out_buf, "fail.ini:1: [suites]: unknown section; allowed: [suite]") != NULL);
   /* bad `set` items: errors of the suite file, nothing run */
   snprintf(text, sizeof text, "[suite]\ncases = %s\ndirectory = ensbad\nset = void.radius = 4 m, void.radus = 3 m\n", copy);
   write_file(suite, text);
