@@ -85,7 +85,7 @@ static void scatter(bem_system *s, int row, int tsgn, size_t node, const double 
 int bem_system_build(const bem_model *m, const unsigned char *active, bem_iface_mode mode,
                      int extra_rows, bem_system *s)
 {
-  double t0 = bem_wtime();
+  double t0 = doline_clock_seconds();
   memset(s, 0, sizeof *s);
   size_t nn = bem_model_total_nodes(m);
   s->nnodes = nn;
@@ -229,7 +229,7 @@ int bem_system_build(const bem_model *m, const unsigned char *active, bem_iface_
     }
     free(el);
   }
-  s->t_assemble = bem_wtime() - t0;
+  s->t_assemble = doline_clock_seconds() - t0;
   return DOLINE_OK;
 }
 
@@ -371,13 +371,13 @@ int bem_solve(const bem_model *m, bem_solution **out)
     bem_system_free(&sys);
     return rc;
   }
-  return bem_system_solve_finish(m, &sys, bem_wtime(), out);
+  return bem_system_solve_finish(m, &sys, doline_clock_seconds(), out);
 }
 
 int bem_system_solve_finish(const bem_model *m, bem_system *sys, double t1, bem_solution **out)
 {
   int rc = bem_lu_solve(sys->nunk, sys->A, 1, sys->b, sys->nrow);
-  double t2 = bem_wtime();
+  double t2 = doline_clock_seconds();
   bem_solution *sol = NULL;
   if (!rc)
     rc = bem_solution_alloc(m, &sol);

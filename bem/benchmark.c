@@ -142,7 +142,7 @@ int bem_benchmark_surface(const bem_benchmark_params *p, bem_mode mode, bem_load
 {
   if (!x || !ux || !uy)
     return doline_error(DOLINE_EINVAL, "bem_benchmark_surface: NULL argument");
-  double t0 = bem_wtime();
+  double t0 = doline_clock_seconds();
   bem_model *m = NULL;
   int surf = -1;
   int rc = bem_benchmark_model(p, mode, loading, &m, &surf);
@@ -186,7 +186,7 @@ int bem_benchmark_surface(const bem_benchmark_params *p, bem_mode mode, bem_load
     }
   if (!rc && info) {
     bem_solution_info(sol, info);
-    info->t_solve = bem_wtime() - t0 - info->t_assemble; /* solve + evaluation */
+    info->t_solve = doline_clock_seconds() - t0 - info->t_assemble; /* solve + evaluation */
   }
   free(xy);
   free(u);

@@ -15,13 +15,11 @@
  *    each, 26 levels), which integrates ln r and the bounded T N_k products to ~1e-12;
  *    the strongly singular T block of the source node itself is left to the rigid-body
  *    identity (assemble.c). */
-#define _POSIX_C_SOURCE 200809L
 #include "bem_internal.h"
 
 #include <gsl/gsl_integration.h>
 #include <math.h>
 #include <string.h>
-#include <time.h>
 
 void bem_quad_init(bem_quad *q)
 {
@@ -38,13 +36,6 @@ void bem_quad_init(bem_quad *q)
     }
     gsl_integration_glfixed_table_free(tab);
   }
-}
-
-double bem_wtime(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 void bem_elem_geom(const bem_elem *e, double xi, double *x, double *y, double *dx, double *dy)

@@ -116,7 +116,7 @@ int bem_operator_create_set(const bem_model *m, size_t nreg, const int *regions,
 {
   if (!m || !out)
     return doline_error(DOLINE_EINVAL, "bem_operator_create: NULL argument");
-  double t0 = bem_wtime();
+  double t0 = doline_clock_seconds();
   unsigned char *set = NULL;
   int rc = make_set(m, nreg, regions, &set);
   if (rc)
@@ -297,7 +297,7 @@ int bem_operator_create_set(const bem_model *m, size_t nreg, const int *regions,
   op->asym = den > 0.0 ? sqrt(num / den) : 0.0;
   free(S);
   free(t0v);
-  op->time = bem_wtime() - t0;
+  op->time = doline_clock_seconds() - t0;
   *out = op;
   return DOLINE_OK;
 }
@@ -347,7 +347,7 @@ int bem_solve_condensed_set(const bem_model *m, size_t nreg, const int *regions,
   free(active);
   if (rc)
     return rc;
-  double t1 = bem_wtime();
+  double t1 = doline_clock_seconds();
   size_t ld = (size_t)sys.nrow, n = op->n;
   const double *K = symmetric ? op->K : op->Kraw;
   /* rows: (M t_far - K u_I) / E = -f0p / E, t_far = sign_far * t_stored. Scaling by the

@@ -1,13 +1,12 @@
 /* The far field of the hybrid: the BEM box minus the DEM patch, its interface operator K,
  * the interface polyline for the transfer, and the far-field surface for a given u_I
  * (doline/coupling.h, "The hybrid driver"). */
-#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "doline/coupling.h"
+#include "doline/io.h"
 
 struct cpl_farfield {
   bem_ground gd;
@@ -23,13 +22,6 @@ struct cpl_farfield {
   double *vbuf;        /* scratch: values of one part */
   double t_build;
 };
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void cpl_farfield_destroy(cpl_farfield *ff)
 {
@@ -81,7 +73,7 @@ int cpl_farfield_create(const bem_ground *gd, cpl_farfield **out)
   if (!gd->has_patch || gd->mesh_patch || gd->has_cavity)
     return doline_error(DOLINE_EINVAL, "cpl_farfield_create: the ground needs has_patch = 1, mesh_patch = 0 and "
                         "no cavity (the cavity is in the DEM patch)");
-  double t0 = now();
+  double t0 = doline_clock_seconds();
   cpl_farfield *ff = calloc(1, sizeof *ff);
   if (!ff)
     return doline_error(DOLINE_ENOMEM, "cpl_farfield_create: no memory");
@@ -147,7 +139,7 @@ int cpl_farfield_create(const bem_ground *gd, cpl_farfield **out)
     cpl_farfield_destroy(ff);
     return rc;
   }
-  ff->t_build = now() - t0;
+  ff->t_build = doline_clock_seconds() - t0;
   *out = ff;
   return DOLINE_OK;
 }

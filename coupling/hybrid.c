@@ -1,23 +1,14 @@
 /* The hybrid driver: the switch from walls to the far field, coupled cycling, the time step
  * with the far-field stiffness, the validity guard and the stitched profile
  * (doline/coupling.h, "The hybrid driver"; DESIGN.md section 5). */
-#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "doline/coupling.h"
 #include "doline/dem_measure.h"
 #include "doline/io.h"
 #include "hybrid_int.h"
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void cpl_hybrid_params_default(cpl_hybrid_params *p)
 {
@@ -146,7 +137,7 @@ static double band_strain(const cpl_hybrid *h)
 /* Applies F_w - P^T K P du to every band particle; checks the band strain. */
 int cpl_hybrid_apply_forces(cpl_hybrid *h)
 {
-  double t0 = now();
+  double t0 = doline_clock_seconds();
   int rc = interface_disp(h);
   if (rc)
     return rc;
@@ -156,7 +147,7 @@ int cpl_hybrid_apply_forces(cpl_hybrid *h)
     if (!h->band_gone[b])
       rc = dem_particle_apply(h->sim, h->band_ids[b], w[0] + f[0], w[1] + f[1], w[2]);
   }
-  h->t_force += now() - t0;
+  h->t_force += doline_clock_seconds() - t0;
   if (rc)
     return rc;
   double e = band_strain(h);
@@ -719,10 +710,10 @@ int cpl_hybrid_cycle(cpl_hybrid *h, int64_t nsteps)
     int rc = cpl_hybrid_apply_forces(h);
     if (rc)
       return rc;
-    double t0 = now();
+    double t0 = doline_clock_seconds();
     /* the solve ratio is that of the call's last step: the chunks before it skip its sums */
     rc = done + chunk < nsteps ? dem_cycle_no_ratio(h->sim, chunk) : dem_cycle(h->sim, chunk);
-    h->t_dem += now() - t0;
+    h->t_dem += doline_clock_seconds() - t0;
     if (rc)
       return rc;
     done += chunk;

@@ -8,11 +8,9 @@
  * while P and K do not, so it is built once per driver. Each static step applies the coupled
  * forces at the current positions first (dem_static_assemble then sees them as applied loads
  * in the out-of-balance force), and takes one linearised step with K_dem + E. */
-#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "doline/coupling.h"
 #include "doline/dem_static.h"
@@ -80,11 +78,9 @@ int cpl_hybrid_static_block(cpl_hybrid *h, int *n, const int64_t **i, const int6
   if (!h || !n || !i || !j || !v)
     return doline_error(DOLINE_EINVAL, "cpl_hybrid_static_block: NULL argument");
   if (!h->extra_v) {
-    struct timespec t0, t1;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
+    double t0 = doline_clock_seconds();
     int rc = build_block(h);
-    clock_gettime(CLOCK_MONOTONIC, &t1);
-    h->t_extra = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    h->t_extra = doline_clock_seconds() - t0;
     if (rc)
       return rc;
   }

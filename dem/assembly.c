@@ -13,7 +13,7 @@
 #include "doline/dem_assembly.h"
 #include "doline/dem_measure.h"
 #include "doline/dem_static.h"
-#include "clock.h"
+#include "doline/io.h"
 
 /* dem/assembly_deposit.c */
 int dem_assembly_deposit_(gsl_rng *rng, double x0, double y0, double width, int n, const double *r,
@@ -353,12 +353,12 @@ static int assign_all(dem_sim *s, const dem_assembly_params *p, double y_ref)
 
 static int cycle_phase(dem_sim *s, double target, int64_t cap, dem_phase_report *ph)
 {
-  double t0 = dem_clock_seconds();
+  double t0 = doline_clock_seconds();
   int64_t s0 = dem_step(s);
   double ratio = 0.0;
   int rc = dem_cycle_to_equilibrium(s, target, cap, &ratio);
   ph->steps = dem_step(s) - s0;
-  ph->seconds = dem_clock_seconds() - t0;
+  ph->seconds = doline_clock_seconds() - t0;
   ph->ratio = ratio;
   ph->converged = rc == DOLINE_OK;
   return rc;
@@ -386,7 +386,7 @@ static int restore_materials(dem_sim *s, const dem_material *saved, int anneal, 
 static int settle_finish(dem_sim *s, const dem_assembly_params *p, const dem_material *saved,
                          dem_assembly_report *rep)
 {
-  const double t_start = dem_clock_seconds() - rep->seconds, t_settle = dem_clock_seconds() - rep->settle.seconds;
+  const double t_start = doline_clock_seconds() - rep->seconds, t_settle = doline_clock_seconds() - rep->settle.seconds;
   const int64_t s0 = dem_step(s) - rep->settle.steps;
   const int64_t hs = p->settle_hook ? p->settle_hook_steps : 0;
   int rc, restore = 1;
@@ -399,10 +399,10 @@ static int settle_finish(dem_sim *s, const dem_assembly_params *p, const dem_mat
     rc = dem_cycle_to_equilibrium(s, p->settle_ratio, chunk > 0 ? chunk : 0, &ratio);
     rep->settle.steps = dem_step(s) - s0;
     rep->settle.ratio = ratio;
-    rep->settle.seconds = dem_clock_seconds() - t_settle;
+    rep->settle.seconds = doline_clock_seconds() - t_settle;
     if (rc != DOLINE_ENOCONV || chunk >= left)
       break;
-    rep->seconds = dem_clock_seconds() - t_start;
+    rep->seconds = doline_clock_seconds() - t_start;
     if ((rc = p->settle_hook(p->settle_hook_ctx, s, rep)))
       break;
   }
@@ -435,7 +435,7 @@ static int settle_finish(dem_sim *s, const dem_assembly_params *p, const dem_mat
   }
 
   /* 4. final layers, friction restored (above), bonds, bonded equilibrium */
-  double t0 = dem_clock_seconds();
+  double t0 = doline_clock_seconds();
   if ((rc = assign_all(s, p, rep->y_top)))
     goto out;
   if (p->bond) {
@@ -448,7 +448,7 @@ static int settle_finish(dem_sim *s, const dem_assembly_params *p, const dem_mat
         goto out;
   }
   rc = cycle_phase(s, p->bonded_ratio, p->bonded_steps, &rep->bonded);
-  rep->bonded.seconds = dem_clock_seconds() - t0;
+  rep->bonded.seconds = doline_clock_seconds() - t0;
   rep->bonds_intact = dem_bond_count(s);
   if (p->density_scaling)
     dem_set_density_scaling(s, 0);
@@ -456,7 +456,7 @@ out:
   /* the caller's materials as given (annealing too), also after an early exit */
   if (restore)
     rc = restore_materials(s, saved, 1, rc);
-  rep->seconds = dem_clock_seconds() - t_start;
+  rep->seconds = doline_clock_seconds() - t_start;
   return rc;
 }
 
@@ -469,7 +469,7 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
   int rc = check_params(s, p);
   if (rc)
     return rc;
-  double t_start = dem_clock_seconds(), t0 = t_start;
+  double t_start = doline_clock_seconds(), t0 = t_start;
   int restore = 0; /* 1 while the sim's materials are the settling copies */
 
   /* 1. radii to the target solid area, reduced-radius placement */
@@ -508,19 +508,19 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
     goto out;
   rep->particles = n;
   rep->porosity_placed = 1.0 - area / (p->width * p->height);
-  rep->place.seconds = dem_clock_seconds() - t0;
+  rep->place.seconds = doline_clock_seconds() - t0;
   rep->place.converged = 1;
 
   /* 2. radius expansion (private closed box) */
-  t0 = dem_clock_seconds();
+  t0 = doline_clock_seconds();
   if (sc < 1.0 && (rc = relax_private(s, p, n, r, sc, x, y, &rep->relax)))
     goto out;
   if (sc >= 1.0)
     rep->relax.converged = 1;
-  rep->relax.seconds = dem_clock_seconds() - t0;
+  rep->relax.seconds = doline_clock_seconds() - t0;
 
   /* 3. the caller's sim: walls, particles, layers, settling at low friction */
-  t0 = dem_clock_seconds();
+  t0 = doline_clock_seconds();
   if ((rc = dem_set_gap(s, p->gap)) || (rc = dem_set_damping(s, p->damping)) ||
       (rc = dem_set_timestep_safety(s, p->timestep_safety)) ||
       (rc = dem_set_gravity(s, 0.0, -p->gravity)) || (rc = add_box_walls(s, p, 0, rep->walls)))
@@ -562,7 +562,7 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
   if (p->settle_static) {
     /* the elastic compression under gravity in a few sparse solves; what the linearisation
      * cannot follow (contacts that open or start to slide) is left to the dynamics below */
-    double tp = dem_clock_seconds();
+    double tp = doline_clock_seconds();
     dem_static_opts so;
     dem_static_opts_default(&so);
     dem_static_report sr;
@@ -571,17 +571,17 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
     rep->predict.steps = sr.iterations;
     rep->predict.ratio = sr.ratio_after;
     rep->predict.converged = sr.ratio_after <= p->settle_ratio;
-    rep->predict.seconds = dem_clock_seconds() - tp;
+    rep->predict.seconds = doline_clock_seconds() - tp;
   }
-  rep->settle.seconds = dem_clock_seconds() - t0 - rep->predict.seconds; /* the setting up of step 3 */
-  rep->seconds = dem_clock_seconds() - t_start;
+  rep->settle.seconds = doline_clock_seconds() - t0 - rep->predict.seconds; /* the setting up of step 3 */
+  rep->seconds = doline_clock_seconds() - t_start;
   restore = 0; /* settle_finish restores the materials whatever happens */
   rc = settle_finish(s, p, saved, rep);
 out:
   /* the caller's materials as given (annealing too), also after an early exit */
   if (restore)
     rc = restore_materials(s, saved, 1, rc);
-  rep->seconds = dem_clock_seconds() - t_start;
+  rep->seconds = doline_clock_seconds() - t_start;
   gsl_rng_free(rng);
   free(r), free(x), free(y), free(saved);
   return rc;

@@ -9,7 +9,7 @@
 #include "doline/dem_assembly.h"
 #include "doline/dem_measure.h"
 #include "doline/dem_rocktest.h"
-#include "clock.h"
+#include "doline/io.h"
 
 enum { W_BOT = 0, W_TOP = 1, W_LEFT = 2, W_RIGHT = 3 };
 
@@ -110,7 +110,7 @@ int dem_rocktest_sample_generate(const dem_material *m, const dem_rocktest_param
   int rc = check_params(p);
   if (rc)
     return rc;
-  double t0 = dem_clock_seconds();
+  double t0 = doline_clock_seconds();
   dem_sim *s = NULL;
   if ((rc = dem_create(&s)))
     return rc;
@@ -172,7 +172,7 @@ out:
   if (rc)
     dem_rocktest_sample_free(out);
   else
-    out->seconds = dem_clock_seconds() - t0;
+    out->seconds = doline_clock_seconds() - t0;
   return rc;
 }
 
@@ -792,7 +792,7 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
                         "(compression negative)", pressure);
   if (kind == DEM_TEST_TENSION)
     pressure = 0.0;
-  const double t_start = dem_clock_seconds();
+  const double t_start = doline_clock_seconds();
   rt t;
   if ((rc = rt_build(&t, m, smp, p)))
     goto out;
@@ -961,7 +961,7 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
   rc = rt_analyse(p, out);
 out:
   rt_free(&t);
-  out->seconds = dem_clock_seconds() - t_start;
+  out->seconds = doline_clock_seconds() - t_start;
   if (rc) {
     doline_error_prefix(rc, "rocktest (%s, p = %g MPa): ",
                         kind == DEM_TEST_TENSION ? "tension" : "biaxial", pressure / 1e6);

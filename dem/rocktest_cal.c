@@ -10,7 +10,7 @@
 #include <gsl/gsl_statistics_double.h>
 
 #include "doline/dem_rocktest.h"
-#include "clock.h"
+#include "doline/io.h"
 
 void dem_calibration_free(dem_calibration *c)
 {
@@ -77,7 +77,7 @@ int dem_calibrate(const dem_material *m, const dem_calibration_params *p, dem_ca
     if (!(p->rate_pressures[k] <= 0.0))
       return doline_error(DOLINE_ERANGE, "calibrate: rate-check confining stress %g Pa must be "
                           "<= 0 (compression negative)", p->rate_pressures[k]);
-  const double t0 = dem_clock_seconds();
+  const double t0 = doline_clock_seconds();
   const int na = p->nassemblies, np = p->npressures, nt = np + (p->tension ? 1 : 0);
   out->nassemblies = na;
   out->npressures = np;
@@ -238,6 +238,6 @@ int dem_calibrate(const dem_material *m, const dem_calibration_params *p, dem_ca
 #undef STAT
   free(ok);
   free(buf);
-  out->seconds = dem_clock_seconds() - t0;
+  out->seconds = doline_clock_seconds() - t0;
   return DOLINE_OK;
 }

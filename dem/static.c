@@ -12,7 +12,6 @@
 #include "dem_internal.h"
 #include "doline/dem_static.h"
 #include "doline/io.h"
-#include "clock.h"
 
 enum { EL_BOND, EL_CONTACT, EL_WALL };
 
@@ -570,7 +569,7 @@ static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts
       (opts->nextra > 0 && (!opts->extra_i || !opts->extra_j || !opts->extra_v)))
     return doline_error(DOLINE_EINVAL, "dem static: regularisation %g must be >= 0, extra block "
                         "of %d entries needs its arrays", opts->reg, opts->nextra);
-  const double t0 = dem_clock_seconds();
+  const double t0 = doline_clock_seconds();
   release(st);
   memset(&st->rep, 0, sizeof st->rep);
   int rc = prepare(s);
@@ -910,7 +909,7 @@ done:
   free(ncont);
   free(xr);
   free(xc);
-  st->rep.t_assemble = dem_clock_seconds() - t0;
+  st->rep.t_assemble = doline_clock_seconds() - t0;
   if (rc)
     release(st);
   return rc;
@@ -965,7 +964,7 @@ int dem_static_factorize(dem_static *st)
 {
   if (!st->A)
     return doline_error(DOLINE_EINVAL, "dem static: factorize before assemble");
-  double t0 = dem_clock_seconds();
+  double t0 = doline_clock_seconds();
   if (!st->L) {
     /* fill-reducing ordering on the particle graph (9 times fewer entries than the dof
      * graph), each particle's 3 dofs kept together: METIS nested dissection by default
@@ -1008,8 +1007,8 @@ int dem_static_factorize(dem_static *st)
                           "dem static: CHOLMOD analysis failed (status %d) for %d dofs",
                           st->cc.status, st->n);
   }
-  st->rep.t_analyze = dem_clock_seconds() - t0;
-  t0 = dem_clock_seconds();
+  st->rep.t_analyze = doline_clock_seconds() - t0;
+  t0 = doline_clock_seconds();
   /* rule 3: a failed factorisation, or a pivot below piv_tol of its diagonal entry (an
    * exact mechanism leaves a pivot of round-off size, ~1e-16 of the diagonal; regularised
    * modes have ~reg = 1e-8), holds the particle and the numeric factorisation is redone */
@@ -1068,7 +1067,7 @@ int dem_static_factorize(dem_static *st)
                     "du = 0 (IDs %s)", st->rep.nmechanism, b);
   }
   st->rep.nnz_factor = st->L->is_super ? (int64_t)st->L->xsize : (int64_t)st->L->nzmax;
-  st->rep.t_factorize = dem_clock_seconds() - t0;
+  st->rep.t_factorize = doline_clock_seconds() - t0;
   return DOLINE_OK;
 }
 
@@ -1076,7 +1075,7 @@ int dem_static_solve_rhs(dem_static *st, const double *rhs, double *du)
 {
   if (!st->L)
     return doline_error(DOLINE_EINVAL, "dem static: solve before factorize");
-  double t0 = dem_clock_seconds();
+  double t0 = doline_clock_seconds();
   const double *f = rhs ? rhs : st->rhs;
   cholmod_dense *B = cholmod_l_allocate_dense((size_t)st->n, 1, (size_t)st->n, CHOLMOD_REAL, &st->cc);
   if (!B)
@@ -1095,7 +1094,7 @@ int dem_static_solve_rhs(dem_static *st, const double *rhs, double *du)
     if (!isfinite(du[d]))
       return doline_error(DOLINE_ENUMERIC, "dem static: solution not finite at dof %d (ID %d)", d,
                           st->ids[d / 3]);
-  st->rep.t_solve = dem_clock_seconds() - t0;
+  st->rep.t_solve = doline_clock_seconds() - t0;
   if (!rhs) { /* residual of the linear solve */
     double *y = malloc(sizeof(double) * (size_t)st->n);
     if (y) {
@@ -1118,7 +1117,7 @@ int dem_static_solve_rhs(dem_static *st, const double *rhs, double *du)
 /* Applies du (in the sim's current particle order, as st->el) with held flags held[]. */
 static int apply_impl(dem_static *st, dem_sim *s, const double *du, const unsigned char *held)
 {
-  double t0 = dem_clock_seconds();
+  double t0 = doline_clock_seconds();
   dem_particles *p = &s->p;
   for (int q = 0; q < st->nel; q++) {
     const st_el *e = &st->el[q];
@@ -1237,7 +1236,7 @@ static int apply_impl(dem_static *st, dem_sim *s, const double *du, const unsign
   st->fvalid = 1;
   st->f_rebuilds = s->rebuilds;
   st->f_step = s->step;
-  st->rep.t_apply = dem_clock_seconds() - t0;
+  st->rep.t_apply = doline_clock_seconds() - t0;
   return DOLINE_OK;
 }
 
@@ -1397,7 +1396,7 @@ static void aa_mix(st_aa *a, double *g)
 
 static int restep(dem_static *st, dem_sim *s, const dem_static_opts *opts, double *acc, st_aa *aa)
 {
-  double t0 = dem_clock_seconds();
+  double t0 = doline_clock_seconds();
   int rc = prepare(s);
   if (rc)
     return rc;
@@ -1456,10 +1455,10 @@ static int restep(dem_static *st, dem_sim *s, const dem_static_opts *opts, doubl
     }
     free(oldk);
   }
-  double ta = dem_clock_seconds() - t0;
+  double ta = doline_clock_seconds() - t0;
   if ((rc = dem_static_solve_rhs(st, b, du)))
     goto out;
-  t0 = dem_clock_seconds();
+  t0 = doline_clock_seconds();
   if (aa)
     aa_mix(aa, du);
   for (int k = 0; k < np; k++)
@@ -1470,7 +1469,7 @@ static int restep(dem_static *st, dem_sim *s, const dem_static_opts *opts, doubl
     }
   if ((rc = collect_elements(st, s, opts->stick_all)))
     goto out;
-  st->rep.t_assemble = ta + (dem_clock_seconds() - t0);
+  st->rep.t_assemble = ta + (doline_clock_seconds() - t0);
   rc = apply_impl(st, s, duc, hc);
 out:
   free(cur);

@@ -7,7 +7,7 @@
 #include "dem_internal.h"
 #include "doline/dem_assembly.h"
 #include "doline/dem_voids.h"
-#include "clock.h"
+#include "doline/io.h"
 
 int dem_zone_check(const dem_zone *z)
 {
@@ -109,7 +109,7 @@ int dem_void_delete(dem_sim *s, const dem_zone *z, dem_void_report *rep)
     rep = &local;
   memset(rep, 0, sizeof *rep);
   rep->converged = 1;
-  double t0 = dem_clock_seconds();
+  double t0 = doline_clock_seconds();
   int rc = dem_zone_check(z);
   if (rc)
     return rc;
@@ -121,7 +121,7 @@ int dem_void_delete(dem_sim *s, const dem_zone *z, dem_void_report *rep)
     rc = dem_particles_delete(s, n, ids);
   free(ids);
   rep->removed = rc ? 0 : n;
-  rep->seconds = dem_clock_seconds() - t0;
+  rep->seconds = doline_clock_seconds() - t0;
   return rc;
 }
 

@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "doline/dem_voids.h"
-#include "clock.h"
+#include "doline/io.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -66,7 +66,7 @@ int dem_void_install(dem_sim *sim, const dem_zone *z, dem_void_method method, co
     rep = &local;
   memset(rep, 0, sizeof *rep);
   rep->converged = 1;
-  double t0 = dem_clock_seconds();
+  double t0 = doline_clock_seconds();
   int rc = dem_zone_check(z);
   if (rc)
     return rc;
@@ -174,7 +174,7 @@ out:
   free(r0);
   free(rr);
   free(done);
-  rep->seconds = dem_clock_seconds() - t0;
+  rep->seconds = doline_clock_seconds() - t0;
   if (!rc && v.noconv)
     return doline_error(DOLINE_ENOCONV, "dem: M%d: an equilibrium hit its cap of %lld steps (last ratio %.3g)", (int)method,
                         (long long)p->max_steps, rep->ratio);

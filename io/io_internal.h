@@ -15,6 +15,5 @@ void doline__log_set_open_line(FILE *stream);
 FILE *doline__log_open_line(void);
 
 /* Monotonic seconds since an arbitrary origin. */
-double doline__now(void);
 
 #endif

@@ -55,7 +55,7 @@ void doline__log_set_open_line(FILE *stream) { open_line = stream; }
 
 FILE *doline__log_open_line(void) { return open_line; }
 
-double doline__now(void)
+double doline_clock_seconds(void)
 {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);

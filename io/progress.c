@@ -34,7 +34,7 @@ struct doline_progress {
 static double real_now(void *ctx)
 {
   (void)ctx;
-  return doline__now();
+  return doline_clock_seconds();
 }
 
 static FILE *stream_of(const doline_progress *p) { return p->stream ? p->stream : doline__log_stream(); }

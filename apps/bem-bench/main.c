@@ -1,4 +1,3 @@
-#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 /* bem-bench: the standalone BEM benchmark of the paper's Fig. 5. The excavation-induced
  * surface displacements of the BEM (box, half plane or full plane; gravity or uniform
  * initial stress) beside the Kirsch full-plane and the Mindlin / Verruijt-Booker half-plane
@@ -7,20 +6,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "doline/bem.h"
 #include "doline/bem_analytic.h"
 #include "doline/error.h"
+#include "doline/io.h"
 #include "options.h"
 #include "report.h"
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static void free_profiles(bench_profiles *pr)
 {
@@ -53,7 +45,7 @@ static int compute(const bench_options *o, bench_profiles *pr, bem_info *info, d
   }
   if (!rc) {
     bem_profile_split(pts, ux, uy, n, o->dx, pr->u[MODEL_BEM], pr->du[MODEL_BEM]);
-    double t0 = now();
+    double t0 = doline_clock_seconds();
     bem_analytic_params ap;
     bem_analytic_params_from_benchmark(&o->p, &ap);
     rc = bem_analytic_kirsch_surface(&ap, np, pts, ux, uy);
@@ -67,7 +59,7 @@ static int compute(const bench_options *o, bench_profiles *pr, bem_info *info, d
     if (!rc)
       bem_profile_split(pts, ux, uy, n, o->dx, pr->u[MODEL_MINDLIN], pr->du[MODEL_MINDLIN]);
     bem_analytic_mindlin_destroy(md);
-    *t_analytic = now() - t0;
+    *t_analytic = doline_clock_seconds() - t0;
   }
   free(pts);
   free(ux);
@@ -97,7 +89,7 @@ int main(int argc, char **argv)
     return st == 1 ? 0 : 2;
   if (check_writable(o.csv) || check_writable(o.png))
     return 2;
-  double t0 = now(), t_an = 0;
+  double t0 = doline_clock_seconds(), t_an = 0;
   bench_profiles pr = {0};
   bem_info info = {0};
   int rc = compute(&o, &pr, &info, &t_an);
@@ -117,7 +109,7 @@ int main(int argc, char **argv)
          o.load == BEM_LOAD_GRAVITY ? "gravity" : "uniform", o.p.elements, info.nunknowns, o.p.dh * o.p.depth);
   bench_print_summary(stdout, &o, &pr);
   printf("time: BEM assembly %.3f s, solve %.3f s, analytical %.3f s, total %.3f s\n", info.t_assemble,
-         info.t_solve, t_an, now() - t0);
+         info.t_solve, t_an, doline_clock_seconds() - t0);
   if (o.csv)
     printf("wrote %s\n", o.csv);
   if (o.png)

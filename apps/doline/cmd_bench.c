@@ -14,24 +14,17 @@
  * time of the timed steps and particle_steps_per_cpu_s (all threads' CPU time: on a machine
  * shared with other jobs the wall clock measures the load as much as the code). bonded also
  * prints the peak resident memory per particle. */
-#define _POSIX_C_SOURCE 200809L
+#define _POSIX_C_SOURCE 200809L /* getrusage */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <time.h>
 
 #include "doline/dem.h"
+#include "doline/io.h"
 
 const char cmd_bench_summary[] = "DEM throughput benchmarks (contacts, bonded)";
-
-static double now(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* CPU time of the process (user + system, all threads), s: on a shared machine the CPU
  * time the run got is a second, load-independent view of its cost. */
@@ -95,10 +88,10 @@ static int contacts(int nx, int ny, long steps, int threads)
   if (dem_cycle(s, 200))
     return fail(s, "warm-up");
   int rb0 = dem_neighbor_rebuilds(s);
-  double t0 = now(), c0 = cpu();
+  double t0 = doline_clock_seconds(), c0 = cpu();
   if (dem_cycle(s, steps))
     return fail(s, "cycle");
-  double t = now() - t0, c = cpu() - c0;
+  double t = doline_clock_seconds() - t0, c = cpu() - c0;
   printf("time %.3f s, cpu %.3f s, neighbour rebuilds %d\n", t, c, dem_neighbor_rebuilds(s) - rb0);
   printf("particle_steps_per_cpu_s %.0f\n", (double)n * (double)steps / c);
   printf("particle_steps_per_s %.0f\n", (double)n * (double)steps / t);
@@ -144,10 +137,10 @@ static int bonded(int nx, int ny, long steps, int threads)
   if (dem_cycle(s, 200))
     return fail(s, "warm-up");
   int rb0 = dem_neighbor_rebuilds(s);
-  double t0 = now(), c0 = cpu();
+  double t0 = doline_clock_seconds(), c0 = cpu();
   if (dem_cycle(s, steps))
     return fail(s, "cycle");
-  double t = now() - t0, c = cpu() - c0;
+  double t = doline_clock_seconds() - t0, c = cpu() - c0;
   printf("cpu %.3f s, particle_steps_per_cpu_s %.0f\n", c, (double)n * (double)steps / c);
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);

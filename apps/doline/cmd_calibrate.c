@@ -11,14 +11,13 @@
  *   fig7.png               peak envelope with the Mohr-Coulomb and Hoek-Brown fits, E and nu vs p
  *   calibrate.log          the log
  * Stresses are compression negative as in the paper; the figures plot magnitudes. */
-#define _POSIX_C_SOURCE 200809L
+#define _POSIX_C_SOURCE 200809L /* mkdir */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "doline/case.h"
@@ -39,13 +38,6 @@ static void usage(FILE *f)
              "                        [--no-tension] [--no-rate-check] [--output DIR] [--quiet]\n"
              "  CASE: a case file with one [material.NAME] and a [calibration] section\n"
              "  (see cases/calibration-mud.ini); pressures in MPa, compression negative.\n");
-}
-
-static double wall_now(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 static int mkdirs(const char *path)
@@ -771,7 +763,7 @@ int cmd_calibrate(int argc, char **argv)
   }
   u.cp.progress = on_test;
   u.cp.ctx = &pr;
-  double t0 = wall_now();
+  double t0 = doline_clock_seconds();
   if (dem_calibrate(&u.mat, &u.cp, &cal)) {
     doline_log_error("calibrate failed: %s", doline_errmsg());
     status = 1;
@@ -785,7 +777,7 @@ int cmd_calibrate(int argc, char **argv)
     status = 1;
     goto done;
   }
-  const double t_all = wall_now() - t0;
+  const double t_all = doline_clock_seconds() - t0;
   cal.seconds = t_all;
   doline_log_info("tests %.1f s (%d, with %d of the rate check)", t_all, total, u.cp.nrate);
   doline_log_info("E2D %.4g GPa (+- %.2g), nu2D %.3f; MC UCS %.4g MPa, T %.4g MPa, c %.4g MPa, phi %.1f deg;"

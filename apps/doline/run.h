@@ -114,7 +114,6 @@ int run_mkdirs(const char *path);
 
 /* The ISO 8601 UTC time now ("2026-12-12T21:01:10Z"). */
 void run_utc_now(char buf[32]);
-double run_now(void); /* s, monotonic */
 
 /* Sets the BLAS (OpenBLAS) thread count of the process (n <= 0: 1); returns 0 when the
  * BLAS in use has no such control (run_threads.c). */

@@ -311,7 +311,7 @@ int run_bem_compute(run_bem *b, doline_progress *pg)
 
   doline_progress_field(pg, "stage", "Kirsch, Mindlin");
   doline_progress_update(pg, 2);
-  double t0 = run_now();
+  double t0 = doline_clock_seconds();
   bem_analytic_params ap;
   bem_analytic_params_from_benchmark(&b->p, &ap);
   /* Both are translation invariant along x: evaluate relative to the cavity axis. */
@@ -330,7 +330,7 @@ int run_bem_compute(run_bem *b, doline_progress *pg)
   bem_analytic_mindlin_destroy(md);
   if (rc)
     doline_error_prefix(rc, "analytical solutions: ");
-  b->t_analytic = run_now() - t0;
+  b->t_analytic = doline_clock_seconds() - t0;
 done:
   free(pts);
   free(ux);

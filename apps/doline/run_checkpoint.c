@@ -12,7 +12,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "run_model.h"
@@ -369,19 +368,11 @@ int run_model_restore(const run_setup *s, run_model *m, run_checkpoint *ck)
   return DOLINE_OK;
 }
 
-/* The clock of run_now() (run_exec.c), here so this file stands alone in its unit test. */
-static double mono_now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 int run_checkpoint_due(const run_setup *s, long long round, double *last)
 {
   if (s->checkpoint_rounds <= 0)
     return 0;
-  double interval = 0.0, now = mono_now();
+  double interval = 0.0, now = doline_clock_seconds();
   doline_case_get_double(s->c, "output", "checkpoint_interval", &interval);
   int due = round > 0 && round % s->checkpoint_rounds == 0;
   if (!due && interval > 0.0 && last && now - *last >= interval)

@@ -277,13 +277,13 @@ static int checkpoint_assembly(const run_model *m, const char *dir)
     return DOLINE_OK;
   void *blob = NULL;
   size_t n = 0;
-  double t0 = run_now();
+  double t0 = doline_clock_seconds();
   int rc = run_model_pack(m, &blob, &n);
   if (!rc)
     rc = run_checkpoint_write(dir, "assembly", 0, m->sim, blob, n, NULL, 0);
   free(blob);
   if (!rc)
-    doline_log_info("checkpoint %s/%s (stage assembly) in %.2f s", dir, RUN_CHECKPOINT, run_now() - t0);
+    doline_log_info("checkpoint %s/%s (stage assembly) in %.2f s", dir, RUN_CHECKPOINT, doline_clock_seconds() - t0);
   return rc;
 }
 

@@ -15,13 +15,6 @@
 #include "run.h"
 #include "run_model.h"
 
-double run_now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 void run_utc_now(char buf[32])
 {
   time_t t = time(NULL);
@@ -331,7 +324,7 @@ static int session_open(const doline_case *c, const char *dir, const char *mode,
     return rep->status;
   }
   doline_log_set_copy(ss->logf);
-  ss->t0 = run_now();
+  ss->t0 = doline_clock_seconds();
   run_utc_now(t_start);
   const char *name = "";
   doline_case_get_string(c, "case", "name", &name);
@@ -421,7 +414,7 @@ static void session_close(run_session *ss, int rc, const char *dir, run_report *
     set_msg(rep, RUN_FAILED, doline_errmsg());
   else
     rep->have_results = 1;
-  rep->wall = run_now() - ss->t0;
+  rep->wall = doline_clock_seconds() - ss->t0;
   run_utc_now(t_end);
   char wall[64];
   snprintf(wall, sizeof wall, "%.6f", rep->wall);
@@ -524,7 +517,7 @@ static int load_checkpoint_case(const char *rdir, run_checkpoint *ck, doline_cas
 int run_execute(const run_request *rq, run_report *rep)
 {
   memset(rep, 0, sizeof *rep);
-  double t0 = run_now();
+  double t0 = doline_clock_seconds();
   doline_log_level level0 = doline_log_get_level(); /* [case] log_level holds for this run only */
   doline_case *c = NULL;
   run_bem *b = NULL;
@@ -617,7 +610,7 @@ int run_execute(const run_request *rq, run_report *rep)
 out:
   doline_log_set_level(level0);
   if (!rep->wall)
-    rep->wall = run_now() - t0;
+    rep->wall = doline_clock_seconds() - t0;
   free(dir);
   run_bem_destroy(b);
   free(setup);

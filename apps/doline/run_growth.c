@@ -398,7 +398,7 @@ static int write_row(growth_ctx *g, const double *row)
  * coupling state) and the round loop's state. Only for models with pack_reference. */
 static int checkpoint_round(growth_ctx *g)
 {
-  double t0 = run_now();
+  double t0 = doline_clock_seconds();
   void *blob = NULL, *ref = NULL;
   size_t nb = 0, nr = 0;
   int rc = run_model_pack(g->m, &blob, &nb);
@@ -420,7 +420,7 @@ static int checkpoint_round(growth_ctx *g)
   free(blob);
   free(ref);
   if (!rc)
-    doline_log_info("growth: checkpoint after round %d in %.2f s", g->st.round, run_now() - t0);
+    doline_log_info("growth: checkpoint after round %d in %.2f s", g->st.round, doline_clock_seconds() - t0);
   return rc;
 }
 
@@ -435,7 +435,7 @@ static int pictures(growth_ctx *g, int round, int all)
   if (rc)
     return rc;
   static const char *const cols[3] = {"material", "displacement", "shear"};
-  double t0 = run_now();
+  double t0 = doline_clock_seconds();
   for (int k = 0; k < 3; k++) {
     if (!all && strcmp(cols[k], g->s->picture_colour ? g->s->picture_colour : "displacement"))
       continue;
@@ -447,7 +447,7 @@ static int pictures(growth_ctx *g, int round, int all)
                                    path, title)))
       return rc;
   }
-  doline_log_debug("growth: pictures of round %d in %.2f s", round, run_now() - t0);
+  doline_log_debug("growth: pictures of round %d in %.2f s", round, doline_clock_seconds() - t0);
   return DOLINE_OK;
 }
 
@@ -650,7 +650,7 @@ static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t
   }
   row[GR_STEPS] = (double)steps, row[GR_RATIO] = ratio, row[GR_CAPPED] = capped;
   row[GR_TIME] = dem_time(m->sim);
-  row[GR_WALL] = run_now() - g->t0;
+  row[GR_WALL] = doline_clock_seconds() - g->t0;
   return DOLINE_OK;
 }
 
@@ -893,7 +893,7 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
   growth_ctx g;
   memset(&g, 0, sizeof g);
   g.m = m, g.s = s, g.h5 = h5, g.dir = dir;
-  g.t0 = run_now();
+  g.t0 = doline_clock_seconds();
   g.xc = s->void_x;
   g.yf = m->y_surface - s->void_depth;
   g.rmin = INFINITY;
@@ -970,7 +970,7 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
     if (s->snapshot_rounds >= 0 && (rc = snapshot(&g, 0)))
       goto out;
   }
-  double last_ck = run_now();
+  double last_ck = doline_clock_seconds();
   if (!m->pack_reference && s->checkpoint_rounds > 0)
     doline_log_info("growth: mode %s writes no checkpoints in the rounds; a resumed run starts again from the assembly",
                     s->hybrid ? "hybrid" : "dem");
@@ -1091,7 +1091,7 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
   if (rc)
     goto out;
   doline_log_info("growth: stopped after %d rounds (%s), %.1f m^3 removed, %lld steps, %.1f s", st->round, why,
-                  st->removed, (long long)st->steps, run_now() - g.t0);
+                  st->removed, (long long)st->steps, doline_clock_seconds() - g.t0);
   doline_h5_set_attr(h5, "/rounds", "stopped", why);
   int last_snap = s->snapshot_rounds > 0 && st->round % s->snapshot_rounds == 0;
   if (st->round > 0 && !last_snap && (rc = snapshot(&g, st->round)))

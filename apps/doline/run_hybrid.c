@@ -186,9 +186,9 @@ static int hy_equilibrate(run_model *m, double target, int64_t max_steps, double
   if (!rc && solver != DEM_SOLVER_DYNAMIC) {
     /* the static predictor with the far field on the band (coupling.h cpl_hybrid_static_solve) */
     dem_static_report sr;
-    double t0 = run_now();
+    double t0 = doline_clock_seconds();
     rc = cpl_hybrid_static_solve(c->hy, NULL, HYBRID_STATIC_STEPS, target, &sr);
-    c->static_time += run_now() - t0;
+    c->static_time += doline_clock_seconds() - t0;
     if (!rc) {
       c->static_steps += sr.iterations;
       r = sr.ratio_after;

@@ -220,8 +220,8 @@ int run_checkpoint_write_sections(const char *dir, const char *stage, long long 
 
 /* Whether a driver should checkpoint at the end of round `round` (1-based): every [output]
  * checkpoint_rounds rounds, or once [output] checkpoint_interval seconds of wall time passed
- * since *last (run_now() seconds: set it when the rounds start; it is reset to now whenever
- * this returns 1). Always 0 when checkpoint_rounds = 0 (no checkpoints). */
+ * since *last (doline_clock_seconds(): set it when the rounds start; it is reset to now
+ * whenever this returns 1). Always 0 when checkpoint_rounds = 0 (no checkpoints). */
 int run_checkpoint_due(const run_setup *s, long long round, double *last);
 
 /* A checkpoint read back; the caller owns sim, model and driver (run_checkpoint_free). */

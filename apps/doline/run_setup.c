@@ -362,7 +362,7 @@ typedef struct settle_ck {
 static int settle_hook(void *ctx, const dem_sim *sim, const dem_assembly_report *rep)
 {
   settle_ck *k = ctx;
-  double now = run_now();
+  double now = doline_clock_seconds();
   if (now - k->last < k->interval)
     return DOLINE_OK;
   (void)sim; /* it is k->m->sim */
@@ -377,8 +377,8 @@ static int settle_hook(void *ctx, const dem_sim *sim, const dem_assembly_report 
   if (rc)
     return doline_error_prefix(rc, "the settling checkpoint: ");
   doline_log_info("checkpoint %s/%s (stage settling, %lld steps, ratio %.3g) in %.2f s", k->dir, RUN_CHECKPOINT,
-                  (long long)rep->settle.steps, rep->settle.ratio, run_now() - now);
-  k->last = run_now();
+                  (long long)rep->settle.steps, rep->settle.ratio, doline_clock_seconds() - now);
+  k->last = doline_clock_seconds();
   return DOLINE_OK;
 }
 
@@ -391,7 +391,7 @@ static dem_assembly_params with_hook(const run_setup *s, settle_ck *k, run_model
     doline_case_get_double(s->c, "output", "checkpoint_interval", &iv);
     k->m = m;
     k->dir = dir;
-    k->last = run_now();
+    k->last = doline_clock_seconds();
     k->interval = iv > 0.0 ? iv : RUN_SETTLE_CHECKPOINT_S;
     ap.settle_hook = settle_hook;
     ap.settle_hook_ctx = k;

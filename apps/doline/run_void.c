@@ -202,7 +202,7 @@ static int measure_stiffness(run_model *m, double yc, bulk *b)
   tp.nthreads = 1;
   b->pressure = 0.5 * (b->sxx + b->syy);
   b->strain = RUN_STIFFNESS_STRAIN;
-  double t0 = run_now();
+  double t0 = doline_clock_seconds();
   dem_rocktest_sample smp;
   memset(&smp, 0, sizeof smp);
   int rc = dem_rocktest_sample_generate(&rm->mat, &tp, (unsigned long)s->seed, &smp);
@@ -211,7 +211,7 @@ static int measure_stiffness(run_model *m, double yc, bulk *b)
     rc = dem_rocktest_stiffness(&rm->mat, &smp, &tp, b->pressure, b->strain, &st);
   b->sample_particles = smp.n;
   dem_rocktest_sample_free(&smp);
-  b->t_stiffness = run_now() - t0;
+  b->t_stiffness = doline_clock_seconds() - t0;
   if (rc)
     return doline_error_prefix(rc, "the stiffness test of [material.%s]: ", rm->name);
   b->s_ratio = st.converged ? st.ratio : NAN;
@@ -246,7 +246,7 @@ static int measure_stiffness(run_model *m, double yc, bulk *b)
 static int measure_oedometer(run_model *m, const char *dir, bulk *b)
 {
   const run_setup *s = m->s;
-  double t0 = run_now();
+  double t0 = doline_clock_seconds();
   char path[4200];
   snprintf(path, sizeof path, "%s/.oedometer.snap", dir);
   dem_sim *c = NULL;
@@ -343,7 +343,7 @@ static int measure_oedometer(run_model *m, const char *dir, bulk *b)
     b->oed_E_ps = b->M * (1 + nu) * (1 - 2 * nu) / (1 - nu);
     b->oed_nu2d = nu / (1 - nu);
     b->oed_E2d = b->oed_E_ps / (1 - nu * nu);
-    b->t_oed = run_now() - t0;
+    b->t_oed = doline_clock_seconds() - t0;
     doline_log_info("oedometric step of the assembly (q = %.4g kPa on %d surface particles): eps_yy %.4g, eps_xx %.3g over %d particles, dsyy %.4g kPa, dsxx %.4g kPa: M %.4g GPa, plane strain E %.4g GPa, nu %.4f; 2-D E2D %.4g GPa, nu2D %.4f (%.1f s)",
                     b->q / 1e3, nb, b->eps_yy, b->eps_xx, k, b->dsyy / 1e3, b->dsxx / 1e3, b->M / 1e9, b->oed_E_ps / 1e9,
                     b->oed_nu_ps, b->oed_E2d / 1e9, b->oed_nu2d, b->t_oed);
@@ -688,9 +688,9 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   if (!rc && !use_bem_constants) {
     /* the whole plane tensor where the cavity will be and at the two circles (run_void_int.h) */
     doline_progress_field(pg, "stage", "frame test");
-    double fx[3] = {s->void_x, b.cx[0], b.cx[1]}, fy[3] = {yc, yc, yc}, t0 = run_now();
+    double fx[3] = {s->void_x, b.cx[0], b.cx[1]}, fy[3] = {yc, yc, yc}, t0 = doline_clock_seconds();
     rc = run_void_frame_test(m->sim, s->solver, s->round_ratio, s->round_max_steps, 3, fx, fy, b.rc, s->ap.rmax, 1e-5, &ft);
-    ft.seconds = run_now() - t0;
+    ft.seconds = doline_clock_seconds() - t0;
     if (rc == DOLINE_ERANGE) {
       /* a diagnostic only: a box too small for its circles runs without it (no /frame) */
       doline_log_warn("%s; the frame test is left out", doline_errmsg());
@@ -714,9 +714,9 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
         fs.nloc = 0;
         break;
       }
-      double t1 = run_now();
+      double t1 = doline_clock_seconds();
       rc = run_void_frame_test(m->sim, s->solver, s->round_ratio, s->round_max_steps, 3, fx, fy, b.rc, s->ap.rmax, eps, &fs);
-      fs.seconds = run_now() - t1;
+      fs.seconds = doline_clock_seconds() - t1;
       if (!rc)
         doline_log_info("frame test at the cavity's wall strain %.3g (Kirsch, sigma_v %.4g kPa, K0 %.3f, with the %s constants): C11 %.4g, C22 %.4g, C12 %.4g, C66 %.4g GPa: plane strain E %.4g GPa, nu %.4f (%.1f s)",
                         eps, sv / 1e3, b.k0, it ? "secant" : "small-strain", fs.C11 / 1e9, fs.C22 / 1e9, fs.C12 / 1e9,

@@ -71,6 +71,10 @@ void doline_log(doline_log_level level, const char *fmt, ...) DOLINE_PRINTF(2, 3
 #define doline_log_info(...) doline_log(DOLINE_LOG_INFO, __VA_ARGS__)
 #define doline_log_debug(...) doline_log(DOLINE_LOG_DEBUG, __VA_ARGS__)
 
+/* Seconds on the monotonic clock (CLOCK_MONOTONIC): differences are elapsed wall time, immune to
+ * changes of the system time; the origin is arbitrary. The one clock of every module's timings. */
+double doline_clock_seconds(void);
+
 /* ---------------------------------------------------------------- progress
  * A progress reporter for long loops (DEM steps, growth rounds, BEM assembly).
  * On a terminal (isatty of the stream) it rewrites one line with '\r':

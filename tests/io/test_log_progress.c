@@ -1,8 +1,9 @@
 /* Log levels and format, and the progress reporter's line, throttling and modes, driven by
- * a fake clock so the test is deterministic. */
+ * a fake clock so the test is deterministic; and the real clock, doline_clock_seconds. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "check.h"
 #include "doline/io.h"
@@ -153,6 +154,14 @@ int main(void)
   doline_progress_destroy(p);
   doline_progress_destroy(NULL);
   fclose(out);
+
+  /* The shared clock: it never goes back, and a 20 ms sleep advances it by at least that
+   * (monotonic time counts the sleep; a loaded machine may only add to it). */
+  double c0 = doline_clock_seconds();
+  const struct timespec nap = {0, 20000000};
+  CHECK(nanosleep(&nap, NULL) == 0);
+  double c1 = doline_clock_seconds(), c2 = doline_clock_seconds();
+  CHECK(c1 - c0 >= 0.020 && c2 >= c1 && c1 - c0 < 60.0);
 
   doline_log_set_stream(NULL);
   fclose(log);

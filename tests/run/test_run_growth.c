@@ -17,7 +17,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 
 #include "check.h"
 #include "doline/dem_measure.h"
@@ -30,13 +29,6 @@
 #define R 0.3
 #define W 24.0
 #define H 12.0
-
-double run_now(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
 
 typedef struct tctx {
   dem_tracker *surf; /* the particles of the top two rows, by reference x ascending */
@@ -243,12 +235,12 @@ static void run_case(const char *root, const char *name, double strength, double
   CHECK(doline_h5_create(path, &h5) == DOLINE_OK);
   run_results res;
   memset(&res, 0, sizeof res);
-  double t0 = run_now();
+  double t0 = doline_clock_seconds();
   int rc = run_growth_execute(&m, h5, dir, NULL, NULL, &res);
   if (rc)
     fprintf(stderr, "run_growth_execute: %s\n", doline_errmsg());
   CHECK(rc == DOLINE_OK);
-  printf("%s: %.1f s, %d breaks\n", name, run_now() - t0, dem_breaks_count(sim));
+  printf("%s: %.1f s, %d breaks\n", name, doline_clock_seconds() - t0, dem_breaks_count(sim));
   /* every round's break records are counted, then let go (run_growth.c): none is held */
   CHECK(dem_breaks_first(sim) == dem_breaks_count(sim));
 
