@@ -137,7 +137,6 @@ int bem_region_elements(const bem_model *m, int region, bem_elem **out, size_t *
 /* Sign of the traction stored for part p as seen from region r. */
 int bem_part_tsign(const bem_part *p, int region);
 
-
 /* Dense LU solve (column-major A n x n, B n x nrhs); returns a doline status. */
 int bem_lu_solve(int n, double *A, int nrhs, double *B, int ldb);
 
@@ -169,6 +168,6 @@ void bem_system_free(bem_system *sys);
 void bem_system_extract(const bem_system *sys, const double *x, double *u, double *t);
 int bem_solution_alloc(const bem_model *m, bem_solution **out);
 /* Solves the assembled system by LU, extracts the boundary solution into a new bem_solution
- * and frees the system, whatever the outcome; t1 is the wall clock (doline_clock_seconds) at which the
- * solve phase began, for the reported solve time. */
+ * and frees the system, whatever the outcome; t1 is the clock (doline_clock_seconds) at which
+ * the solve phase began, for the reported solve time. */
 int bem_system_solve_finish(const bem_model *m, bem_system *sys, double t1, bem_solution **out);
