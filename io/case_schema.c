@@ -58,7 +58,7 @@ static const doline_key_spec keys[] = {
   DBL("domain", "height", "m", 1, 1e5, 0, "400 m", "box height H (paper B2: 400 m)"),
   DBL("domain", "gravity", "m/s^2", 0, 100, 0, "9.81 m/s^2", "gravitational acceleration g (Table B1)"),
   ENUM("domain", "placement", "expand|deposit", "expand",
-       "modes dem/hybrid: how the DEM box is filled before settling (paper A2): expand = random placement at reduced radii, then radius expansion; deposit = disks dropped one by one onto the pile (dem_assembly.h DEM_PLACE_DEPOSIT, ~3.5 x less CPU to settle)"),
+       "modes dem/hybrid and doline calibrate's samples: how the DEM box is filled before settling (paper A2): expand = random placement at reduced radii, then radius expansion; deposit = disks dropped one by one onto the pile (dem_assembly.h DEM_PLACE_DEPOSIT, ~3.5 x less CPU to settle)"),
   DBL("domain", "thickness", "m", 0, 1e3, MINO, "1 m",
       "out-of-plane thickness t: forces, masses and volumes are per t (DESIGN 3)"),
 

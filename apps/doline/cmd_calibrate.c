@@ -22,6 +22,7 @@
 
 #include "doline/case.h"
 #include "doline/dem.h"
+#include "doline/dem_assembly.h"
 #include "doline/dem_rocktest.h"
 #include "doline/io.h"
 #include "doline/plot.h"
@@ -162,6 +163,9 @@ static int read_setup(const doline_case *c, setup *u)
   GETD("domain", "width", tp->width);
   GETD("domain", "height", tp->height);
   GETD("domain", "gravity", tp->settle_gravity);
+  const char *place = "expand";
+  doline_case_get_string(c, "domain", "placement", &place);
+  tp->placement = !strcmp(place, "deposit") ? DEM_PLACE_DEPOSIT : DEM_PLACE_EXPAND;
   const char *cal = "calibration";
   GETD(cal, "strain_rate", tp->strain_rate);
   GETD(cal, "strain_limit", tp->strain_limit);

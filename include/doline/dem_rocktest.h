@@ -126,6 +126,8 @@ typedef struct dem_rocktest_params {
   double width, height;     /* generation box W x H, m (paper: 10 x 8) */
   double rmin, rmax;        /* radius range, m (0.24, 0.40) */
   double porosity;          /* initial (placement) porosity (-), 0.2 */
+  int placement;            /* the sample's dem_assembly_params.placement: DEM_PLACE_EXPAND (0,
+                             * the default: radius expansion) or DEM_PLACE_DEPOSIT (1) */
   double gap_frac;          /* surface gap gs / rmin (-), 0.021 (Table B1) */
   double wall_emod;         /* wall contact modulus E_w, Pa (Table 3: 5 GPa) */
   double wall_friction;     /* wall friction (-), 0.01 */
