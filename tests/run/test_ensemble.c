@@ -40,6 +40,14 @@ static int ensemble(const char *suite, const char *np)
   return sh("'%s' ensemble '%s'", bin, suite);
 }
 
+/* Writes the suite file and runs it: 1 when it was refused as bad input (status 2) with `want`
+ * in its output. */
+static int refused(const char *suite, const char *text, const char *want)
+{
+  write_file(suite, text);
+  return sh("'%s' ensemble '%s'", bin, suite) == 2 && strstr(out_buf, want) != NULL;
+}
+
 /* Column of the summary's /tasks table. */
 static double *col(const char *dir, const char *name, size_t *n)
 {
@@ -301,40 +309,24 @@ static void part2(void)
 
   /* A bad suite: status 2, one line. */
   snprintf(text, sizeof text, "[suite]\ncases = %s\ndepths = 30 m, deep\n", copy);
-  write_file(suite, text);
-  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
-  CHECK(strstr(out_buf, "fail.ini:3: [suite] depths: 'deep' is not a length") != NULL);
-  write_file(suite, "[suite]\ncase = a.ini\n");
-  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
-  CHECK(strstr(out_buf, "fail.ini:2: [suite] case: unknown key; allowed: name, cases, depths, seeds, directory, set") != NULL);
+  CHECK(refused(suite, text, "fail.ini:3: [suite] depths: 'deep' is not a length"));
+  CHECK(refused(suite, "[suite]\ncase = a.ini\n",
+                "fail.ini:2: [suite] case: unknown key; allowed: name, cases, depths, seeds, directory, set"));
   /* blanks inside the header and around the key and value are not part of them */
-  write_file(suite, "  [ suite ]  \n\t case \t =  a.ini  ; why\n");
-  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
-  CHECK(strstr(out_buf, "fail.ini:2: [suite] case: unknown key; allowed: name") != NULL);
-  write_file(suite, "[suite]\nname =  \t \n");
-  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
-  CHECK(strstr(out_buf, "fail.ini:2: [suite] name: missing value") != NULL);
-  write_file(suite, "[ suites ]\n");
-  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
-  CHECK(strstr(out_buf, "fail.ini:1: [suites]: unknown section; allowed: [suite]") != NULL);
+  CHECK(refused(suite, "  [ suite ]  \n\t case \t =  a.ini  ; why\n",
+                "fail.ini:2: [suite] case: unknown key; allowed: name"));
+  CHECK(refused(suite, "[suite]\nname =  \t \n", "fail.ini:2: [suite] name: missing value"));
+  CHECK(refused(suite, "[ suites ]\n", "fail.ini:1: [suites]: unknown section; allowed: [suite]"));
   /* bad `set` items: errors of the suite file, nothing run */
   snprintf(text, sizeof text, "[suite]\ncases = %s\ndirectory = ensbad\nset = void.radius = 4 m, void.radus = 3 m\n", copy);
-  write_file(suite, text);
-  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
-  CHECK(strstr(out_buf, "fail.ini:4: [suite] set: ") && strstr(out_buf, "benchmark-cavity-bem.ini does not take it: ") &&
+  CHECK(refused(suite, text, "fail.ini:4: [suite] set: ") && strstr(out_buf, "benchmark-cavity-bem.ini does not take it: ") &&
         strstr(out_buf, "[void] radus: unknown key (did you mean 'radius'?)"));
   snprintf(text, sizeof text, "[suite]\ncases = %s\ndirectory = ensbad\nset = void.radius = -4 m\n", copy);
-  write_file(suite, text);
-  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
-  CHECK(strstr(out_buf, "fail.ini:4: [suite] set: ") && strstr(out_buf, "[void] radius: -4 m is out of range"));
+  CHECK(refused(suite, text, "fail.ini:4: [suite] set: ") && strstr(out_buf, "[void] radius: -4 m is out of range"));
   snprintf(text, sizeof text, "[suite]\ncases = %s\ndirectory = ensbad\nset = case.seed = 4\n", copy);
-  write_file(suite, text);
-  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
-  CHECK(strstr(out_buf, "fail.ini:4: [suite] set: 'case.seed = 4' is set by the suite's seeds; allowed: other keys"));
+  CHECK(refused(suite, text, "fail.ini:4: [suite] set: 'case.seed = 4' is set by the suite's seeds; allowed: other keys"));
   snprintf(text, sizeof text, "[suite]\ncases = %s\ndirectory = ensbad\nset = void radius = 4 m\n", copy);
-  write_file(suite, text);
-  CHECK(sh("'%s' ensemble '%s'", bin, suite) == 2);
-  CHECK(strstr(out_buf, "fail.ini:4: [suite] set: 'void radius = 4 m' is not SECTION.KEY = VALUE") != NULL);
+  CHECK(refused(suite, text, "fail.ini:4: [suite] set: 'void radius = 4 m' is not SECTION.KEY = VALUE"));
   CHECK(!path_exists("%s/ensbad", work));
 }
 
