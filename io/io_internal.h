@@ -14,6 +14,4 @@ void doline__log_set_open_line(FILE *stream);
 /* The stream with a terminal line showing (NULL: none, or a log message cleared it). */
 FILE *doline__log_open_line(void);
 
-/* Monotonic seconds since an arbitrary origin. */
-
 #endif
