@@ -26,6 +26,7 @@
 #include "doline/dem_rocktest.h"
 #include "doline/io.h"
 #include "doline/plot.h"
+#include "run_model.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -163,9 +164,7 @@ static int read_setup(const doline_case *c, setup *u)
   GETD("domain", "width", tp->width);
   GETD("domain", "height", tp->height);
   GETD("domain", "gravity", tp->settle_gravity);
-  const char *place = "expand";
-  doline_case_get_string(c, "domain", "placement", &place);
-  tp->placement = !strcmp(place, "deposit") ? DEM_PLACE_DEPOSIT : DEM_PLACE_EXPAND;
+  tp->placement = run_placement_read(c);
   const char *cal = "calibration";
   GETD(cal, "strain_rate", tp->strain_rate);
   GETD(cal, "strain_limit", tp->strain_limit);

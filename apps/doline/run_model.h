@@ -53,6 +53,9 @@ typedef struct run_material {
 /* Reads one [material.NAME] section (section = "material.NAME"). */
 int run_material_read(const doline_case *c, const char *section, run_material *m);
 
+/* [domain] placement as dem_assembly_params.placement (DEM_PLACE_EXPAND or DEM_PLACE_DEPOSIT). */
+int run_placement_read(const doline_case *c);
+
 typedef struct run_setup {
   const doline_case *c;
   int hybrid;                        /* 1: mode hybrid, 0: mode dem */

@@ -92,6 +92,13 @@ static int cmp_lay(const void *a, const void *b)
   return (x->top > y->top) - (x->top < y->top);
 }
 
+int run_placement_read(const doline_case *c)
+{
+  const char *place = "expand";
+  doline_case_get_string(c, "domain", "placement", &place);
+  return !strcmp(place, "deposit") ? DEM_PLACE_DEPOSIT : DEM_PLACE_EXPAND;
+}
+
 int run_setup_read(const doline_case *c, run_setup *s)
 {
   memset(s, 0, sizeof *s);
@@ -341,9 +348,7 @@ int run_setup_read(const doline_case *c, run_setup *s)
   ap->bonded_steps = s->round_max_steps;
   ap->density_scaling = s->density_scaling;
   ap->nthreads = s->threads;
-  const char *place = "expand";
-  doline_case_get_string(c, "domain", "placement", &place);
-  ap->placement = !strcmp(place, "deposit") ? DEM_PLACE_DEPOSIT : DEM_PLACE_EXPAND;
+  ap->placement = run_placement_read(c);
   return DOLINE_OK;
 }
 
