@@ -85,9 +85,6 @@ static int check_params(const dem_rocktest_params *p)
   if (!(p->unconfined_seat < 0 && p->unconfined_seat >= -1e5))
     return doline_error(DOLINE_ERANGE, "rocktest: the unconfined test's bonding stress %g Pa must "
                         "be in [-100 kPa, 0) (compression negative)", p->unconfined_seat);
-  if (p->placement != DEM_PLACE_EXPAND && p->placement != DEM_PLACE_DEPOSIT)
-    return doline_error(DOLINE_EINVAL, "rocktest: placement %d unknown; allowed: DEM_PLACE_EXPAND (%d), "
-                        "DEM_PLACE_DEPOSIT (%d)", p->placement, DEM_PLACE_EXPAND, DEM_PLACE_DEPOSIT);
   if (!(p->grip_frac > 0 && p->grip_frac < 0.4) || !(p->circle_frac > 0 && p->circle_frac <= 0.5))
     return doline_error(DOLINE_ERANGE, "rocktest: grip fraction %g must be in (0, 0.4), circle "
                         "fraction %g in (0, 0.5]", p->grip_frac, p->circle_frac);
