@@ -32,6 +32,7 @@ void cpl_hybrid_destroy(cpl_hybrid *h)
   cpl_transfer_destroy(h->tr);
   free(h->cand_ids);
   free(h->cand_xy);
+  free(h->cand_forced);
   free(h->band_ids);
   free(h->band_x0);
   free(h->band_mass);
@@ -358,16 +359,17 @@ int cpl_hybrid_update_timestep(cpl_hybrid *h)
   return rc;
 }
 
-/* Per-particle wall forces at the switch from the wall contacts. */
-static int record_wall_forces(cpl_hybrid *h, const int *idx_of_id, int max_id)
+/* Every contact of the sim in *out (malloc'ed; *n of them). */
+static int get_contacts(cpl_hybrid *h, dem_contact_info **out, int *n)
 {
-  int cap = 8 * (int)h->n_all + 64, nc = 0, rc;
+  int cap = 8 * (int)h->n_all + 64, rc;
   dem_contact_info *ci = NULL;
+  *out = NULL;
   for (;;) {
     ci = malloc((size_t)cap * sizeof *ci);
     if (!ci)
       return doline_error(DOLINE_ENOMEM, "hybrid: no memory for %d contacts", cap);
-    rc = dem_contacts_get(h->sim, ci, cap, &nc);
+    rc = dem_contacts_get(h->sim, ci, cap, n);
     if (rc != DOLINE_ERANGE)
       break;
     free(ci);
@@ -377,20 +379,48 @@ static int record_wall_forces(cpl_hybrid *h, const int *idx_of_id, int max_id)
     free(ci);
     return rc;
   }
+  *out = ci;
+  return DOLINE_OK;
+}
+
+/* The interface side (0 left, 1 bottom, 2 right) of contact ci, -1 if it is not with an
+ * interface wall. */
+static int interface_side(const cpl_hybrid *h, const dem_contact_info *ci)
+{
+  if (ci->id_b >= 0)
+    return -1;
+  for (int s = 0; s < 3; s++)
+    if (h->par.walls[s] == -1 - ci->id_b)
+      return s;
+  return -1;
+}
+
+/* h->cand_forced: the candidates touching an interface wall (idx_of_id: ID -> candidate). */
+static int flag_wall_touching(cpl_hybrid *h, const dem_contact_info *ci, int nc, const int *idx_of_id, int max_id)
+{
+  h->cand_forced = calloc(h->n_all ? h->n_all : 1, 1);
+  if (!h->cand_forced)
+    return doline_error(DOLINE_ENOMEM, "hybrid: no memory for %zu flags", h->n_all);
+  for (int k = 0; k < nc; k++) {
+    int id = ci[k].id_a, i = id >= 0 && id < max_id ? idx_of_id[id] : -1;
+    if (interface_side(h, &ci[k]) >= 0 && i >= 0)
+      h->cand_forced[i] = 1;
+  }
+  return DOLINE_OK;
+}
+
+/* Per-particle wall forces at the switch from the wall contacts ci (idx_of_id: ID -> band index). */
+static int record_wall_forces(cpl_hybrid *h, const dem_contact_info *ci, int nc, const int *idx_of_id, int max_id)
+{
+  int rc = DOLINE_OK;
   double tot[3][2] = {{0}};
   for (int k = 0; k < nc && !rc; k++) {
-    int w = -1 - ci[k].id_b, side = -1;
-    if (ci[k].id_b >= 0)
-      continue;
-    for (int s = 0; s < 3; s++)
-      if (h->par.walls[s] == w)
-        side = s;
+    int side = interface_side(h, &ci[k]), w = -1 - ci[k].id_b;
     if (side < 0)
       continue;
     int id = ci[k].id_a, bi = id >= 0 && id < max_id ? idx_of_id[id] : -1;
-    if (bi < 0) {
-      rc = doline_error(DOLINE_EINVAL, "hybrid: particle %d touches interface wall %d but lies outside the band "
-                        "(band width %g m): widen the band", id, w, h->par.band_width);
+    if (bi < 0) { /* flag_wall_touching put every one in the band */
+      rc = doline_error(DOLINE_EINVAL, "hybrid: particle %d touches interface wall %d but is not in the band", id, w);
       break;
     }
     double nx = ci[k].nx, ny = ci[k].ny, tx = -ny, ty = nx;
@@ -416,7 +446,6 @@ static int record_wall_forces(cpl_hybrid *h, const int *idx_of_id, int max_id)
     tot[side][0] += -(ci[k].fn * nx + ci[k].fs * tx);
     tot[side][1] += -(ci[k].fn * ny + ci[k].fs * ty);
   }
-  free(ci);
   if (rc)
     return rc;
   h->wall_mismatch = 0.0;
@@ -574,7 +603,7 @@ cpl_hybrid *cpl_hybrid_alloc(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_pa
 
 int cpl_hybrid_setup_band(cpl_hybrid *h, int allow_missing)
 {
-  cpl_transfer_params tp = {h->par.band_width, h->par.support_radius};
+  cpl_transfer_params tp = {h->par.band_width, h->par.support_radius, h->cand_forced};
   int rc = cpl_transfer_create(h->poly, h->m, h->cand_xy, h->n_all, &tp, &h->tr);
   if (rc)
     return rc;
@@ -645,7 +674,8 @@ int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p
   h->cand_ids = malloc(n1 * sizeof *h->cand_ids);
   h->cand_xy = malloc(2 * n1 * sizeof *h->cand_xy);
   double *tmp = malloc(n1 * sizeof *tmp), *rad = malloc(n1 * sizeof *rad);
-  int *idx_of_id = NULL;
+  int *idx_of_id = NULL, nc = 0;
+  dem_contact_info *ci = NULL;
   if (!h->cand_ids || !h->cand_xy || !tmp || !rad) {
     rc = doline_error(DOLINE_ENOMEM, "cpl_hybrid_create: no memory");
     goto done;
@@ -658,8 +688,6 @@ int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p
     goto done;
   for (int i = 0; i < np; i++)
     h->cand_xy[2 * i + 1] = tmp[i];
-  if ((rc = cpl_hybrid_setup_band(h, 0)))
-    goto done;
   int max_id = 0;
   for (int i = 0; i < np; i++)
     max_id = h->cand_ids[i] + 1 > max_id ? h->cand_ids[i] + 1 : max_id;
@@ -670,9 +698,16 @@ int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p
   }
   for (int i = 0; i < max_id; i++)
     idx_of_id[i] = -1;
+  for (int i = 0; i < np; i++)
+    idx_of_id[h->cand_ids[i]] = i;
+  if ((rc = get_contacts(h, &ci, &nc)) || (rc = flag_wall_touching(h, ci, nc, idx_of_id, max_id)) ||
+      (rc = cpl_hybrid_setup_band(h, 0)))
+    goto done;
+  for (int i = 0; i < max_id; i++)
+    idx_of_id[i] = -1;
   for (size_t b = 0; b < h->n_band; b++)
     idx_of_id[h->band_ids[b]] = (int)b;
-  if ((rc = record_wall_forces(h, idx_of_id, max_id)))
+  if ((rc = record_wall_forces(h, ci, nc, idx_of_id, max_id)))
     goto done;
   f0_resultants(h);
   if ((rc = pick_surface(h, h->cand_ids, h->cand_xy, rad)))
@@ -692,6 +727,7 @@ done:
   free(tmp);
   free(rad);
   free(idx_of_id);
+  free(ci);
   if (rc) {
     cpl_hybrid_destroy(h);
     return rc;
@@ -769,6 +805,7 @@ int cpl_hybrid_get_info(const cpl_hybrid *h, cpl_hybrid_info *info)
     return doline_error(DOLINE_EINVAL, "cpl_hybrid_get_info: NULL argument");
   memset(info, 0, sizeof *info);
   info->n_band = h->n_band;
+  info->n_band_forced = h->tr ? cpl_transfer_forced_count(h->tr) : 0;
   info->n_nodes = h->m;
   info->n_dofs = (size_t)h->n;
   info->n_surface = h->n_surf;

@@ -24,6 +24,8 @@ struct cpl_hybrid {
   size_t n_all;      /* particles at the switch (the transfer's candidate array) */
   int *cand_ids;     /* n_all: their IDs */
   double *cand_xy;   /* 2 n_all: their positions at the switch (P is built from them) */
+  unsigned char *cand_forced; /* n_all or NULL: 1 for a particle that touched an interface wall
+                               * at the switch (in the band whatever its distance) */
   cpl_transfer *tr;
   size_t n_band;
   const size_t *band;  /* band -> candidate index */
@@ -65,7 +67,7 @@ struct cpl_hybrid {
 /* A driver on sim and ff with parameters p and nothing else set (calloc'ed; the operator's
  * K, sizes and polyline taken from ff). NULL when out of memory (the error is set). */
 cpl_hybrid *cpl_hybrid_alloc(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p);
-/* From h->cand_ids / cand_xy (n_all of them): the transfer P, the band, its IDs, switch
+/* From h->cand_ids / cand_xy / cand_forced (n_all of them): the transfer P, the band, its IDs, switch
  * positions and masses, and every buffer sized by them; fw and fw_tan zeroed. allow_missing
  * (cpl_hybrid_restore): a band particle no longer in the sim gets mass NAN instead of an
  * error (the restore then checks it is one the state lists as gone). */

@@ -3,7 +3,8 @@
  *
  * Layout (native byte order, no padding): the 8-byte tag, then the counts (int32 n, uint64
  * m, n_all, n_band, n_surf, int32 has_uI_ref), the parameters field by field, the switch-time
- * candidates (n_all int32 IDs, 2 n_all positions), fw and fw_tan (3 n_band each), the surface
+ * candidates (n_all int32 IDs, 2 n_all positions; then, from tag 003 on, the wall-touching ones:
+ * int32 count, that many int32 candidate indices; a 002 state has none), fw and fw_tan (3 n_band each), the surface
  * particles (n_surf int32 IDs, 2 n_surf positions, n_surf ground heights), uI_ref (n, if any),
  * the scalars, then int32 n_escaped and the band particles gone (int32 count, that many int32
  * band indices); a state packed before either ends earlier and reads as none. What follows
@@ -17,7 +18,9 @@
 #include "doline/io.h"
 #include "hybrid_int.h"
 
-static const char TAG[8] = {'D', 'L', 'H', 'Y', 'B', '0', '0', '2'}; /* 002: nbreak_switch */
+/* 002: nbreak_switch; 003: the wall-touching candidates (002 still read: it has none) */
+static const char TAG[8] = {'D', 'L', 'H', 'Y', 'B', '0', '0', '3'};
+static const char TAG_002[8] = {'D', 'L', 'H', 'Y', 'B', '0', '0', '2'};
 
 typedef struct cursor {
   unsigned char *p;       /* write: the blob (NULL: only count) */
@@ -111,6 +114,24 @@ static void get_ids(cursor *c, int *ids, size_t n)
     ids[i] = get_i32(c);
 }
 
+/* The wall-touching candidates (a count, then their indices) into h->cand_forced. */
+static int get_forced(cursor *c, cpl_hybrid *h)
+{
+  int nf = get_i32(c);
+  if (c->short_read || nf < 0 || (size_t)nf > h->n_all || (size_t)nf > (c->size - c->at) / 4)
+    return doline_error(DOLINE_ECORRUPT, "hybrid state: %d wall-touching particles (of %zu) out of range", nf, h->n_all);
+  h->cand_forced = calloc(h->n_all ? h->n_all : 1, 1);
+  if (!h->cand_forced)
+    return doline_error(DOLINE_ENOMEM, "hybrid state: no memory");
+  for (int k = 0; k < nf; k++) {
+    int i = get_i32(c);
+    if (i < 0 || (size_t)i >= h->n_all || h->cand_forced[i])
+      return doline_error(DOLINE_ECORRUPT, "hybrid state: wall-touching particle %d out of range or twice", i);
+    h->cand_forced[i] = 1;
+  }
+  return DOLINE_OK;
+}
+
 /* The scalars, in one place for both directions (rd: 1 reads into h, 0 writes from it). */
 static void scalars(cursor *c, cpl_hybrid *h, int rd)
 {
@@ -143,6 +164,13 @@ static void write_all(cursor *c, const cpl_hybrid *h)
   put_params(c, &h->par);
   put_ids(c, h->cand_ids, h->n_all);
   put(c, h->cand_xy, 2 * h->n_all * sizeof(double));
+  int nf = 0;
+  for (size_t i = 0; h->cand_forced && i < h->n_all; i++)
+    nf += h->cand_forced[i] != 0;
+  put_i32(c, nf);
+  for (size_t i = 0; h->cand_forced && i < h->n_all; i++)
+    if (h->cand_forced[i])
+      put_i32(c, (int)i);
   put(c, h->fw, 3 * h->n_band * sizeof(double));
   put(c, h->fw_tan, 3 * h->n_band * sizeof(double));
   put_ids(c, h->surf_ids, h->n_surf);
@@ -193,7 +221,8 @@ int cpl_hybrid_restore(dem_sim *sim, cpl_farfield *ff, const void *blob, size_t 
   cursor c = {.q = blob, .size = size};
   char tag[sizeof TAG];
   get(&c, tag, sizeof tag);
-  if (c.short_read || memcmp(tag, TAG, sizeof TAG))
+  const int v002 = !c.short_read && !memcmp(tag, TAG_002, sizeof tag);
+  if (c.short_read || (memcmp(tag, TAG, sizeof TAG) && !v002))
     return doline_error(DOLINE_ECORRUPT, "hybrid state: %zu bytes that are not a hybrid driver's state", size);
   int n = get_i32(&c);
   uint64_t m = get_u64(&c), n_all = get_u64(&c), n_band = get_u64(&c), n_surf = get_u64(&c);
@@ -223,6 +252,9 @@ int cpl_hybrid_restore(dem_sim *sim, cpl_farfield *ff, const void *blob, size_t 
   if (!rc) {
     get_ids(&c, h->cand_ids, h->n_all);
     get(&c, h->cand_xy, 2 * h->n_all * sizeof(double));
+    rc = v002 ? DOLINE_OK : get_forced(&c, h);
+  }
+  if (!rc) {
     /* P and the band again from the switch-time positions: the band must come out the same */
     rc = cpl_hybrid_setup_band(h, 1);
     if (rc == DOLINE_OK && h->n_band != n_band)

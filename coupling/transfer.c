@@ -10,6 +10,7 @@ struct cpl_transfer {
   size_t *row_ptr;  /* CSR of P: rows = nodes, columns = band particles */
   size_t *col;
   double *val;
+  size_t n_forced;      /* band particles there only by their forced flag */
   size_t n_enlarged;    /* nodes whose automatic support had to grow */
   double max_growth;    /* largest growth factor of an automatic support */
 };
@@ -41,9 +42,9 @@ void cpl_transfer_destroy(cpl_transfer *t)
   free(t);
 }
 
-/* Selects the particles within band_width of the polyline. */
+/* Selects the particles within band_width of the polyline, and the forced ones. */
 static int select_band(cpl_transfer *t, const double *node_xy, size_t n_nodes,
-                       const double *part_xy, size_t n_part, double band)
+                       const double *part_xy, size_t n_part, double band, const unsigned char *forced)
 {
   double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
   for (size_t n = 0; n < n_nodes; n++)
@@ -56,13 +57,13 @@ static int select_band(cpl_transfer *t, const double *node_xy, size_t n_nodes,
     return doline_error(DOLINE_ENOMEM, "cpl_transfer_create: no memory for %zu particles", n_part);
   for (size_t p = 0; p < n_part; p++) {
     double px = part_xy[2 * p], py = part_xy[2 * p + 1];
-    if (px < lo[0] || px > hi[0] || py < lo[1] || py > hi[1])
-      continue;
-    for (size_t s = 0; s + 1 < n_nodes; s++)
-      if (seg_dist(node_xy + 2 * s, node_xy + 2 * s + 2, px, py) <= band) {
-        t->band[t->n_band++] = p;
-        break;
-      }
+    int near = 0;
+    if (px >= lo[0] && px <= hi[0] && py >= lo[1] && py <= hi[1])
+      for (size_t s = 0; s + 1 < n_nodes && !near; s++)
+        near = seg_dist(node_xy + 2 * s, node_xy + 2 * s + 2, px, py) <= band;
+    if (near || (forced && forced[p]))
+      t->band[t->n_band++] = p;
+    t->n_forced += !near && forced && forced[p];
   }
   return DOLINE_OK;
 }
@@ -145,7 +146,7 @@ int cpl_transfer_create(const double *node_xy, size_t n_nodes, const double *par
   if (!t)
     return doline_error(DOLINE_ENOMEM, "cpl_transfer_create: no memory");
   t->n_nodes = n_nodes;
-  int rc = select_band(t, node_xy, n_nodes, part_xy, n_part, params->band_width);
+  int rc = select_band(t, node_xy, n_nodes, part_xy, n_part, params->band_width, params->forced);
   size_t cap = 16 * n_nodes, nnz = 0;
   t->row_ptr = malloc((n_nodes + 1) * sizeof *t->row_ptr);
   t->col = malloc(cap * sizeof *t->col);
@@ -193,6 +194,7 @@ int cpl_transfer_create(const double *node_xy, size_t n_nodes, const double *par
 
 size_t cpl_transfer_node_count(const cpl_transfer *t) { return t->n_nodes; }
 size_t cpl_transfer_band_count(const cpl_transfer *t) { return t->n_band; }
+size_t cpl_transfer_forced_count(const cpl_transfer *t) { return t->n_forced; }
 const size_t *cpl_transfer_band_indices(const cpl_transfer *t) { return t->band; }
 size_t cpl_transfer_nnz(const cpl_transfer *t) { return t->row_ptr[t->n_nodes]; }
 

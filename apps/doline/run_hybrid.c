@@ -66,6 +66,8 @@ static int write_info(const run_model *m, hybrid_ctx *c)
   if (!rc)
     rc = set_num(h, "surface_particles", "%.0f", (double)in.n_surface);
   if (!rc)
+    rc = set_num(h, "band_forced", "%.0f", (double)in.n_band_forced);
+  if (!rc)
     rc = set_num(h, "support_grown_nodes", "%.0f", (double)in.n_support_grown);
   if (!rc)
     rc = set_num(h, "support_growth_max", "%.4g", in.support_growth_max);
@@ -565,6 +567,10 @@ int run_hybrid_attach(run_model *m, doline_h5 *h5)
                   in.n_band, s->band_width, in.n_surface, in.dt_dem, in.dt, in.wall_force_mismatch,
                   in.wall_force[0][0], in.wall_force[0][1], in.wall_force[2][0], in.wall_force[2][1],
                   in.wall_force[1][0], in.wall_force[1][1], imb[0], imb[1], weight);
+  if (in.n_band_forced)
+    doline_log_info("hybrid: %zu band particle%s beyond the band width (%g m) touched an interface wall (a rough "
+                    "top against a side wall): in the band to carry the wall's force", in.n_band_forced,
+                    in.n_band_forced > 1 ? "s" : "", s->band_width);
   if (in.n_support_grown)
     doline_log_info("hybrid: %zu interface node%s had too few band particles within the automatic MLS support, "
                     "which grew there up to %.3g x (usually the top ends of the sides: the patch's mean settled "

@@ -29,6 +29,8 @@ typedef struct cpl_transfer_params {
                             distance of the interface polyline (a few particle diameters) */
   double support_radius; /* m: MLS support radius around each node; 0 = automatic
                             (1.5 x max(largest adjacent segment, band width)) */
+  const unsigned char *forced; /* n_part flags or NULL: a flagged particle belongs to the band
+                                  whatever its distance (the hybrid's wall-touching particles) */
 } cpl_transfer_params;
 
 /* Builds P for the open polyline of n_nodes interface nodes node_xy[2n] (x, y) and the n_part
@@ -45,6 +47,8 @@ size_t cpl_transfer_node_count(const cpl_transfer *t);
 /* Number of band particles and their indices into the part_xy array given at creation. */
 size_t cpl_transfer_band_count(const cpl_transfer *t);
 const size_t *cpl_transfer_band_indices(const cpl_transfer *t);
+/* Of them, the particles there only by their forced flag (their centres beyond band_width). */
+size_t cpl_transfer_forced_count(const cpl_transfer *t);
 /* Number of stored non-zeros of P (per displacement component). */
 size_t cpl_transfer_nnz(const cpl_transfer *t);
 /* Number of nodes whose automatic support had to grow, and the largest factor (1: none). */
@@ -108,8 +112,11 @@ int cpl_depression_measure(const double *x, const double *uy, size_t n, double t
  *
  * Coupling (cpl_hybrid_create performs the switch). The DEM patch has been settled under
  * gravity inside walls standing on the interface (left, bottom, right). At the switch:
- *   - the band: particles whose centres lie within band_width of the interface; P by MLS
- *     (cpl_transfer) from band-particle displacements to the interface nodes;
+ *   - the band: particles whose centres lie within band_width of the interface, and every
+ *     particle touching an interface wall (a rough deposited top can stand one against a side
+ *     wall above the far field's ground, farther than band_width from the top node: its wall
+ *     force must be carried too); P by MLS (cpl_transfer) from band-particle displacements to
+ *     the interface nodes;
  *   - F_w,p: each particle's wall-contact force and moment at the switch (dem_contacts_get,
  *     id_b = -1 - wall), u0: the band positions at the switch;
  *   - the walls are taken out of play: the engine has no wall removal, so each interface wall
@@ -186,6 +193,8 @@ void cpl_hybrid_params_default(cpl_hybrid_params *p);
 typedef struct cpl_hybrid_info {
   size_t n_band, n_nodes, n_dofs;  /* band particles, interface nodes, dofs 2 m */
   size_t n_surface;                /* DEM surface particles of the profile */
+  size_t n_band_forced;            /* of the band, particles whose centres lie beyond band_width but that
+                                    * touched an interface wall at the switch (a rough deposited top) */
   size_t n_support_grown;          /* interface nodes whose MLS support had to grow (cpl_transfer_create) */
   double support_growth_max;       /* -: the largest growth factor (1: none) */
   double dt_dem, dt;               /* s: engine step with walls, coupled step in force */

@@ -1,6 +1,8 @@
 /* The band transfer P: exact for linear fields, work-consistent, and P^T conserves the
  * resultant force and moment (consequences of the linear reproduction, see coupling.h); the
- * automatic support grows where the band is sparse (a settled surface below the ground). */
+ * automatic support grows where the band is sparse (a settled surface below the ground); forced
+ * particles join the band whatever their distance and enter the fit where a support holds them. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -42,6 +44,25 @@ static size_t make_interface(double ds, double **xy)
   return n;
 }
 
+/* The linear displacement field u = c + A x (amplitudes ~1e-3 m) of the particles xy gathered
+ * by t to the nn nodes: the largest error against the field at the nodes, m. */
+static const double A[2][2] = {{1.3e-5, -2.1e-5}, {0.7e-5, 3.9e-5}}, c[2] = {1e-3, -2e-3};
+
+static double linear_error(const cpl_transfer *t, const double *xy, size_t np, const double *node, size_t nn)
+{
+  double *u = malloc(2 * np * sizeof *u), *un = malloc(2 * nn * sizeof *un), err = 0;
+  for (size_t p = 0; p < np; p++)
+    for (int k = 0; k < 2; k++)
+      u[2 * p + k] = c[k] + A[k][0] * xy[2 * p] + A[k][1] * xy[2 * p + 1];
+  cpl_transfer_gather(t, u, un);
+  for (size_t n = 0; n < nn; n++)
+    for (int k = 0; k < 2; k++)
+      err = fmax(err, fabs(un[2 * n + k] - (c[k] + A[k][0] * node[2 * n] + A[k][1] * node[2 * n + 1])));
+  free(u);
+  free(un);
+  return err;
+}
+
 int main(void)
 {
   double *part, *node;
@@ -61,19 +82,10 @@ int main(void)
   double gmax = 0;
   CHECK(cpl_transfer_support_growth(t, &gmax) == 0 && gmax == 1.0);
 
-  /* 1. A linear displacement field u = c + A x (amplitudes ~1e-3 m) is transferred exactly;
+  /* 1. A linear displacement field (linear_error) is transferred exactly;
    * round-off of the 3x3 fit over ~100 weights stays far below 1e-12 m. */
-  const double A[2][2] = {{1.3e-5, -2.1e-5}, {0.7e-5, 3.9e-5}}, c[2] = {1e-3, -2e-3};
+  CHECK_NEAR(linear_error(t, part, np, node, nn), 0.0, 1e-12);
   double *u = malloc(2 * np * sizeof *u), *un = malloc(2 * nn * sizeof *un);
-  for (size_t p = 0; p < np; p++)
-    for (int k = 0; k < 2; k++)
-      u[2 * p + k] = c[k] + A[k][0] * part[2 * p] + A[k][1] * part[2 * p + 1];
-  cpl_transfer_gather(t, u, un);
-  double err = 0;
-  for (size_t n = 0; n < nn; n++)
-    for (int k = 0; k < 2; k++)
-      err = fmax(err, fabs(un[2 * n + k] - (c[k] + A[k][0] * node[2 * n] + A[k][1] * node[2 * n + 1])));
-  CHECK_NEAR(err, 0.0, 1e-12);
 
   /* 2. No spurious work: f_I . (P u) = (P^T f_I) . u. */
   double *f = malloc(2 * nn * sizeof *f), *fp = calloc(2 * np, sizeof *fp);
@@ -116,6 +128,49 @@ int main(void)
   for (size_t p = 0; p < np; p++)
     if (!in[p] && (fp[2 * p] != 0 || fp[2 * p + 1] != 0)) outside_zero = 0;
   CHECK(outside_zero);
+
+  /* 7. Forced particles join the band whatever their distance (the hybrid's wall-touching
+   * disks): one 30 m from every node (in no support: P unchanged), one 2-2.5 m from the left
+   * side below the top node (in the support of the nodes there: the fit takes it, and a linear
+   * field is still transferred exactly), and a band particle (already in: not counted). */
+  {
+    unsigned char *forced = calloc(np, 1);
+    size_t far = 0, near = 0;
+    double dfar = INFINITY, dnear = INFINITY;
+    for (size_t p = 0; p < np; p++) {
+      double d1 = hypot(part[2 * p], part[2 * p + 1] + 30), d2 = hypot(part[2 * p] + 47.7, part[2 * p + 1] + 1.0);
+      if (d1 < dfar) dfar = d1, far = p;
+      if (d2 < dnear) dnear = d2, near = p;
+    }
+    printf("near one at (%g, %g) m\n", part[2 * near], part[2 * near + 1]);
+    /* outside the 2 m band, within the 3 m support of the node at (-50, 0) or (-50, -2) */
+    CHECK(part[2 * near] + 50 > 2.0 && fmin(hypot(part[2 * near] + 50, part[2 * near + 1]),
+                                             hypot(part[2 * near] + 50, part[2 * near + 1] + 2)) < 2.9);
+    forced[far] = forced[near] = forced[bi[0]] = 1;
+    cpl_transfer_params pf = prm;
+    pf.forced = forced;
+    cpl_transfer *tf = NULL;
+    CHECK(cpl_transfer_create(node, nn, part, np, &pf, &tf) == DOLINE_OK);
+    if (tf) {
+      size_t nbf = cpl_transfer_band_count(tf);
+      const size_t *bf = cpl_transfer_band_indices(tf);
+      int has_far = 0, has_near = 0;
+      for (size_t b = 0; b < nbf; b++)
+        has_far |= bf[b] == far, has_near |= bf[b] == near;
+      printf("forced: band %zu -> %zu (%zu forced), nnz %zu -> %zu\n", nb, nbf, cpl_transfer_forced_count(tf),
+             cpl_transfer_nnz(t), cpl_transfer_nnz(tf));
+      CHECK(nbf == nb + 2 && cpl_transfer_forced_count(tf) == 2 && has_far && has_near);
+      CHECK(cpl_transfer_nnz(tf) > cpl_transfer_nnz(t)); /* the near one is in a support */
+      CHECK_NEAR(linear_error(tf, part, np, node, nn), 0.0, 1e-12);
+      /* the far one gets no force from any node */
+      double *ff = calloc(2 * np, sizeof *ff);
+      cpl_transfer_scatter_add(tf, f, ff);
+      CHECK(ff[2 * far] == 0 && ff[2 * far + 1] == 0 && (ff[2 * near] != 0 || ff[2 * near + 1] != 0));
+      free(ff);
+      cpl_transfer_destroy(tf);
+    }
+    free(forced);
+  }
   cpl_transfer_destroy(t);
 
   /* 5. A band thinner than one particle row cannot determine a linear fit: clear error. */
@@ -140,17 +195,7 @@ int main(void)
     printf("surface at -2.4 m: %zu nodes grew their support, up to %.3g x\n", ng, gmax);
     CHECK(ng >= 2 && ng <= 6); /* the top one or two nodes of each side */
     CHECK(gmax > 1.0 && gmax <= 3.06);
-    double *ul = malloc(2 * nl * sizeof *ul);
-    for (size_t p = 0; p < nl; p++)
-      for (int k = 0; k < 2; k++)
-        ul[2 * p + k] = c[k] + A[k][0] * low[2 * p] + A[k][1] * low[2 * p + 1];
-    cpl_transfer_gather(t, ul, un);
-    err = 0;
-    for (size_t n = 0; n < nn; n++)
-      for (int k = 0; k < 2; k++)
-        err = fmax(err, fabs(un[2 * n + k] - (c[k] + A[k][0] * node[2 * n] + A[k][1] * node[2 * n + 1])));
-    CHECK_NEAR(err, 0.0, 1e-12);
-    free(ul);
+    CHECK_NEAR(linear_error(t, low, nl, node, nn), 0.0, 1e-12);
     cpl_transfer_destroy(t);
   }
   prm.support_radius = 3.0;

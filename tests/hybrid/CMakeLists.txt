@@ -7,6 +7,8 @@ doline_add_test(test_hybrid_static SOURCES test_hybrid_static.c LIBS doline::cou
 doline_add_test(test_hybrid_guard SOURCES test_hybrid_guard.c LIBS doline::coupling LABELS verify TIMEOUT 600)
 # particles that leave the patch are deleted and counted (the far field holds none)
 doline_add_test(test_hybrid_escape SOURCES test_hybrid_escape.c LIBS doline::coupling LABELS verify TIMEOUT 600)
+# a disk touching an interface wall beyond the band width joins the band (its wall force carried)
+doline_add_test(test_hybrid_forced_band SOURCES test_hybrid_forced_band.c LIBS doline::coupling LABELS unit)
 # R = 0.5 m lattice, 80 m x 52 m patch (4770 disks): ~30 s
 doline_add_test(test_hybrid_cavity SOURCES test_hybrid_cavity.c LIBS doline::coupling LABELS verify
                 ARGS 0.5 80 60 1e-7 5 TIMEOUT 900)
