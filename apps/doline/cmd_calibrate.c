@@ -121,46 +121,23 @@ static int read_setup(const doline_case *c, setup *u)
     return doline_error(DOLINE_EINVAL, "the case has no [material.NAME] section");
   const char *sec = doline_case_section_name(c, "material.", 0);
   snprintf(u->matname, sizeof u->matname, "%s", sec + strlen("material."));
-  dem_material *m = &u->mat;
-  dem_material_default(m);
-  double phi, gapf, rmin, rmax, por, ew, wf, damp;
-  int anneal;
-  GETD(sec, "density", m->density);
-  GETD(sec, "contact_modulus", m->emod);
-  GETD(sec, "stiffness_ratio", m->kratio);
-  GETD(sec, "friction", m->friction);
-  GETD(sec, "normal_damping", m->damp_n);
-  GETD(sec, "shear_damping", m->damp_s);
-  GETD(sec, "bond_modulus", m->pb_emod);
-  GETD(sec, "bond_stiffness_ratio", m->pb_kratio);
-  GETD(sec, "tensile_strength", m->pb_ten);
-  GETD(sec, "cohesion", m->pb_coh);
-  GETD(sec, "friction_angle", phi);
-  GETD(sec, "moment_factor", m->pb_mcf);
-  GETD(sec, "radius_multiplier", m->pb_rmul);
-  if ((rc = doline_case_get_bool(c, sec, "annealing", &anneal)))
+  /* the same reader as doline run: the same keys, ranges and defaults */
+  run_material rm;
+  if ((rc = run_material_read(c, sec, &rm)))
     return rc;
-  m->pb_phi = phi * M_PI / 180.0;
-  m->anneal = anneal;
-  GETD(sec, "surface_gap", gapf);
-  GETD(sec, "radius_min", rmin);
-  GETD(sec, "radius_max", rmax);
-  GETD(sec, "porosity", por);
-  GETD(sec, "wall_modulus", ew);
-  GETD(sec, "wall_friction", wf);
-  GETD(sec, "local_damping", damp);
+  u->mat = rm.mat;
 
   dem_calibration_params *cp = &u->cp;
   memset(cp, 0, sizeof *cp);
   dem_rocktest_params *tp = &cp->test;
   dem_rocktest_params_default(tp);
-  tp->rmin = rmin;
-  tp->rmax = rmax;
-  tp->porosity = por;
-  tp->gap_frac = gapf;
-  tp->wall_emod = ew;
-  tp->wall_friction = wf;
-  tp->damping = damp;
+  tp->rmin = rm.rmin;
+  tp->rmax = rm.rmax;
+  tp->porosity = rm.porosity;
+  tp->gap_frac = rm.surface_gap;
+  tp->wall_emod = rm.wall_emod;
+  tp->wall_friction = rm.wall_friction;
+  tp->damping = rm.damping;
   GETD("domain", "width", tp->width);
   GETD("domain", "height", tp->height);
   GETD("domain", "gravity", tp->settle_gravity);

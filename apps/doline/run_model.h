@@ -40,6 +40,7 @@ typedef struct run_material {
   dem_material mat;       /* micro-properties, SI, pb_phi in rad */
   double rmin, rmax;      /* m */
   double porosity;        /* placement porosity (-) */
+  double surface_gap;     /* surface_gap: gs / radius_min (-) */
   double gap;             /* surface gap gs, m (surface_gap x radius_min) */
   double wall_emod;       /* Pa */
   double wall_friction;   /* (-) */

@@ -70,6 +70,7 @@ int run_material_read(const doline_case *c, const char *section, run_material *m
     return rc;
   d->pb_phi = phi * M_PI / 180.0;
   d->anneal = anneal;
+  m->surface_gap = gapf;
   m->gap = gapf * m->rmin;
   m->has_bem = doline_case_has(c, section, "bem_modulus") && doline_case_has(c, section, "bem_poisson");
   m->bem_E = m->bem_nu = NAN;
