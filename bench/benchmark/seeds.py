@@ -11,7 +11,13 @@ directory with one such run below it (--output DIR of doline run). For each grou
     2-D pair; bemsec = the secant constants at the cavity's strain, runs of 0e4eb36 on), or of --bem (a bem-bench CSV: x, ux_bem, uy_bem) for the hybrid group;
   - the largest standard error of the mean profile (s / sqrt(n)) over the near field, in the
     same percentages: below it a difference of the mean is not resolved by n seeds;
-  - Uy above the cavity (x = 0), mean and sample standard deviation.
+  - Uy above the cavity (x = 0), mean and sample standard deviation;
+  - the gains g = sum(dem bem) / sum(bem^2) of Uy and Ux over the near field (the least-squares
+    factor by which the DEM profile is the BEM's: 1 for a DEM that answers as the continuum), per
+    run against its own BEM columns, their mean +- standard error over the runs, the gains of the
+    mean profile against the mean BEM, and what is left of the mean profile once the
+    BEM is scaled by its gain (max |mean - g bem|): a misfit of amplitude (a modulus, a hole that
+    closes more) leaves little, one of shape much.
 With both groups: the hybrid mean profile against the full-DEM mean (issue 7 item 3), over
 the near field and over every common sample, as percentages of the full-DEM runs' BEM peak
 |Uy| (bemps) and of the full-DEM mean's own peak |Uy|, with the standard error of the
@@ -58,6 +64,16 @@ def worst(a, b, xs):
     return max(abs(a[x] - b[x]) for x in xs if math.isfinite(a[x] - b[x]))
 
 
+def gain(dem, bem, xs):
+    den = sum(bem[x] ** 2 for x in xs)
+    return sum(dem[x] * bem[x] for x in xs) / den if den > 0 else float("nan")
+
+
+def mean_se(v):
+    m = sum(v) / len(v)
+    return m, (math.sqrt(sum((u - m) ** 2 for u in v) / (len(v) - 1) / len(v)) if len(v) > 1 else 0.0)
+
+
 def group(name, runs, near, pair, bem_csv, sites=False):
     loaded = [load(r, sites) for r in runs]
     profiles = [p for _, p in loaded]
@@ -78,12 +94,18 @@ def group(name, runs, near, pair, bem_csv, sites=False):
     px = max(abs(bux[x]) for x in nf)
     print("%s: %d runs, near field |x| <= %g m, BEM %s: peak |Uy| %.4f mm, peak |Ux| %.4f mm"
           % (name, len(runs), near, label, 1e3 * py, 1e3 * px))
+    gys, gxs = [], []
     for f, p in loaded:
         uy = {x: p[x]["uy_dem"] for x in xs}
         ux = {x: p[x]["ux_dem"] for x in xs}
-        print("  %-60s |dUy| %5.1f %%  |dUx| %5.1f %%  Uy(0) %.4f mm"
+        # each run's gain against its own BEM columns (its own measured constants), or --bem
+        oby = buy if bem_csv else {x: p[x]["uy_" + pair] for x in xs}
+        obx = bux if bem_csv else {x: p[x]["ux_" + pair] for x in xs}
+        gys.append(gain(uy, oby, nf))
+        gxs.append(gain(ux, obx, nf))
+        print("  %-60s |dUy| %5.1f %%  |dUx| %5.1f %%  Uy(0) %.4f mm  gain Uy %.3f Ux %.3f"
               % (os.path.dirname(f)[-60:], 100 * worst(uy, buy, nf) / py, 100 * worst(ux, bux, nf) / px,
-                 1e3 * p[0.0]["uy_dem"] if 0.0 in p else float("nan")))
+                 1e3 * p[0.0]["uy_dem"] if 0.0 in p else float("nan"), gys[-1], gxs[-1]))
     my, mx = mean_of(profiles, xs, "uy_dem"), mean_of(profiles, xs, "ux_dem")
     sy, sx = se_of(profiles, xs, "uy_dem", my), se_of(profiles, xs, "ux_dem", mx)
     u0 = [p[0.0]["uy_dem"] for p in profiles if 0.0 in p]
@@ -93,6 +115,12 @@ def group(name, runs, near, pair, bem_csv, sites=False):
           "Uy(0) %.4f +- %.4f mm (sd)"
           % (100 * worst(my, buy, nf) / py, 100 * worst(mx, bux, nf) / px, 100 * max(sy[x] for x in nf) / py,
              100 * max(sx[x] for x in nf) / px, 1e3 * m0, 1e3 * sd0))
+    (gy, ey), (gx, ex) = mean_se(gys), mean_se(gxs)
+    gmy, gmx = gain(my, buy, nf), gain(mx, bux, nf)
+    print("  gains over the runs: Uy %.3f +- %.3f, Ux %.3f +- %.3f (s.e.); of the mean profile Uy %.3f, Ux %.3f, "
+          "leaving max |mean - g bem| %.1f %% / %.1f %% of the BEM peaks"
+          % (gy, ey, gx, ex, gmy, gmx, 100 * worst(my, {x: gmy * buy[x] for x in xs}, nf) / py,
+             100 * worst(mx, {x: gmx * bux[x] for x in xs}, nf) / px))
     return {"xs": xs, "my": my, "mx": mx, "sy": sy, "sx": sx, "py": py, "px": px}
 
 
