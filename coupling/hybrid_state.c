@@ -7,9 +7,9 @@
  * int32 count, that many int32 candidate indices; a 002 state has none), fw and fw_tan (3 n_band
  * each), the surface particles (n_surf int32 IDs, 2 n_surf positions, n_surf ground heights),
  * uI_ref (n, if any), the scalars, then int32 n_escaped and the band particles gone (int32
- * count, that many int32 band indices); a state packed before either ends earlier and reads as none. What follows
- * from these (P, the band, the buffers) is rebuilt by cpl_hybrid_setup_band exactly as at the
- * switch; the masses come from the sim (a gone band particle has none). */
+ * count, that many int32 band indices); a state packed before either ends earlier and reads as
+ * none. What follows from these (P, the band, the buffers) is rebuilt by cpl_hybrid_setup_band
+ * exactly as at the switch; the masses come from the sim (a gone band particle has none). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
