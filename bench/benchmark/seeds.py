@@ -69,9 +69,10 @@ def gain(dem, bem, xs):
     return sum(dem[x] * bem[x] for x in xs) / den if den > 0 else float("nan")
 
 
-def mean_se(v):
+def mean_sd(v):
+    """Mean and sample standard deviation (0 for a single value)."""
     m = sum(v) / len(v)
-    return m, (math.sqrt(sum((u - m) ** 2 for u in v) / (len(v) - 1) / len(v)) if len(v) > 1 else 0.0)
+    return m, (math.sqrt(sum((u - m) ** 2 for u in v) / (len(v) - 1)) if len(v) > 1 else 0.0)
 
 
 def group(name, runs, near, pair, bem_csv, sites=False):
@@ -108,14 +109,13 @@ def group(name, runs, near, pair, bem_csv, sites=False):
                  1e3 * p[0.0]["uy_dem"] if 0.0 in p else float("nan"), gys[-1], gxs[-1]))
     my, mx = mean_of(profiles, xs, "uy_dem"), mean_of(profiles, xs, "ux_dem")
     sy, sx = se_of(profiles, xs, "uy_dem", my), se_of(profiles, xs, "ux_dem", mx)
-    u0 = [p[0.0]["uy_dem"] for p in profiles if 0.0 in p]
-    m0 = sum(u0) / len(u0)
-    sd0 = math.sqrt(sum((u - m0) ** 2 for u in u0) / (len(u0) - 1)) if len(u0) > 1 else 0.0
+    m0, sd0 = mean_sd([p[0.0]["uy_dem"] for p in profiles if 0.0 in p])
     print("  mean profile: |dUy| %.1f %%, |dUx| %.1f %% (largest standard error %.1f %% / %.1f %%); "
           "Uy(0) %.4f +- %.4f mm (sd)"
           % (100 * worst(my, buy, nf) / py, 100 * worst(mx, bux, nf) / px, 100 * max(sy[x] for x in nf) / py,
              100 * max(sx[x] for x in nf) / px, 1e3 * m0, 1e3 * sd0))
-    (gy, ey), (gx, ex) = mean_se(gys), mean_se(gxs)
+    (gy, ey), (gx, ex) = mean_sd(gys), mean_sd(gxs)
+    ey, ex = ey / math.sqrt(len(gys)), ex / math.sqrt(len(gxs))  # standard errors
     gmy, gmx = gain(my, buy, nf), gain(mx, bux, nf)
     print("  gains over the runs: Uy %.3f +- %.3f, Ux %.3f +- %.3f (s.e.); of the mean profile Uy %.3f, Ux %.3f, "
           "leaving max |mean - g bem| %.1f %% / %.1f %% of the BEM peaks"
