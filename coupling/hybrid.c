@@ -53,9 +53,8 @@ void cpl_hybrid_destroy(cpl_hybrid *h)
   free(h->band_sorted);
   free(h->band_gone);
   free(h->esc_buf);
-  free(h->extra_i);
-  free(h->extra_j);
-  free(h->extra_v);
+  free(h->extra_dofs);
+  free(h->extra_dense);
   free(h);
 }
 

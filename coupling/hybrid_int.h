@@ -57,11 +57,12 @@ struct cpl_hybrid {
   double strain_max, t_force, t_dem;
   int max_interval;
   /* the far field on the band as the static solve's extra block (hybrid_static.c; built on
-   * first use): E = P^T K P, triplets over the band particles' ux, uy dofs */
-  int n_extra;
+   * first use): E = P^T K P, dense over the ux, uy dofs of the band particles still in */
+  size_t n_extra_dofs;
+  int64_t n_extra;     /* its nonzero entries */
   double t_extra;      /* s, wall clock of building it */
-  int64_t *extra_i, *extra_j;
-  double *extra_v;
+  int64_t *extra_dofs; /* n_extra_dofs, DEM_STATIC_DOF */
+  double *extra_dense; /* n_extra_dofs^2, column-major */
 };
 
 /* A driver on sim and ff with parameters p and nothing else set (calloc'ed; the operator's

@@ -4,10 +4,12 @@
  *
  * The coupled force on a band particle is F_w - P^T K P (u - u0) (coupling.h), linear in the
  * band displacements, so its stiffness is exactly E, on the ux, uy dofs of the band particles
- * (no rotations: P takes centre displacements). E is dense over the band and does not change
- * while P and K do not, so it is built once per driver. Each static step applies the coupled
+ * (no rotations: P takes centre displacements). E is dense over the band (its rank is at most
+ * the interface's dofs) and does not change while P and K do not, so it is built once per
+ * driver and handed to the solve as a dense block. Each static step applies the coupled
  * forces at the current positions first (dem_static_assemble then sees them as applied loads
  * in the out-of-balance force), and takes one linearised step with K_dem + E. */
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,76 +20,89 @@
 #include "hybrid_int.h"
 
 /* E column by column: a unit displacement of one band dof through P, K and P^T (as
- * compute_kff in hybrid.c does for the time step). Entries below 1e-12 of the largest
- * diagonal entry are round-off of the far-field operator and are left out, and so are the
- * rows and columns of band particles gone for having left the patch. */
+ * compute_kff in hybrid.c does for the time step), stored dense (E is dense over the band:
+ * as triplets it took three times the memory). Entries below 1e-12 of the largest diagonal
+ * entry are round-off of the far-field operator and are set to zero (dem_static ignores
+ * them); band particles gone for having left the patch have no dof in it. */
 static int build_block(cpl_hybrid *h)
 {
-  size_t nd = 2 * h->n_band;
-  double *col = malloc((nd ? nd : 1) * sizeof *col);
-  int64_t cap = (int64_t)nd * (int64_t)nd;
-  h->extra_i = malloc((size_t)(cap ? cap : 1) * sizeof *h->extra_i);
-  h->extra_j = malloc((size_t)(cap ? cap : 1) * sizeof *h->extra_j);
-  h->extra_v = malloc((size_t)(cap ? cap : 1) * sizeof *h->extra_v);
-  if (!col || !h->extra_i || !h->extra_j || !h->extra_v) {
+  size_t nk = 0;
+  for (size_t q = 0; q < h->n_band; q++)
+    nk += !h->band_gone[q];
+  const size_t nd = 2 * nk;
+  double *col = malloc(2 * (h->n_band ? h->n_band : 1) * sizeof *col);
+  size_t *kept = malloc((h->n_band ? h->n_band : 1) * sizeof *kept); /* band particle -> dense particle */
+  h->extra_dofs = malloc((nd ? nd : 1) * sizeof *h->extra_dofs);
+  h->extra_dense = malloc((nd ? nd * nd : 1) * sizeof *h->extra_dense);
+  if (!col || !kept || !h->extra_dofs || !h->extra_dense) {
     free(col);
+    free(kept);
+    free(h->extra_dofs);
+    free(h->extra_dense);
+    h->extra_dofs = NULL;
+    h->extra_dense = NULL;
     return doline_error(DOLINE_ENOMEM, "hybrid static: no memory for the far-field block of %zu band dofs "
-                        "(%lld entries)", nd, (long long)cap);
+                        "(%zu x %zu dense)", nd, nd, nd);
   }
+  for (size_t q = 0, k = 0; q < h->n_band; q++)
+    if (!h->band_gone[q]) {
+      kept[q] = k;
+      h->extra_dofs[2 * k] = DEM_STATIC_DOF(h->band_ids[q], 0);
+      h->extra_dofs[2 * k + 1] = DEM_STATIC_DOF(h->band_ids[q], 1);
+      k++;
+    }
   /* every column once; the drop tolerance needs the largest diagonal entry, so the entries
    * are filtered after all columns are in */
   double dmax = 0.0;
-  int64_t ne = 0;
   memset(h->ubuf, 0, 2 * h->n_all * sizeof *h->ubuf);
-  for (size_t j = 0; j < nd; j++) {
-    cpl_hybrid_unit_response(h, j / 2, (int)(j % 2)); /* fbuf = -E e_j */
-    for (size_t q = 0; q < h->n_band; q++) {
-      col[2 * q] = -h->fbuf[2 * h->band[q]];
-      col[2 * q + 1] = -h->fbuf[2 * h->band[q] + 1];
-    }
-    dmax = fmax(dmax, fabs(col[j]));
-    if (h->band_gone[j / 2])
-      continue; /* a band particle that left the patch has no dof here */
-    for (size_t i = 0; i < nd; i++) {
-      if (h->band_gone[i / 2])
-        continue;
-      h->extra_i[ne] = DEM_STATIC_DOF(h->band_ids[i / 2], (int)(i % 2));
-      h->extra_j[ne] = DEM_STATIC_DOF(h->band_ids[j / 2], (int)(j % 2));
-      h->extra_v[ne] = col[i];
-      ne++;
+  for (size_t jb = 0; jb < h->n_band; jb++) {
+    if (h->band_gone[jb])
+      continue;
+    for (int a = 0; a < 2; a++) {
+      cpl_hybrid_unit_response(h, jb, a); /* fbuf = -E e_j */
+      for (size_t q = 0; q < h->n_band; q++) {
+        col[2 * q] = -h->fbuf[2 * h->band[q]];
+        col[2 * q + 1] = -h->fbuf[2 * h->band[q] + 1];
+      }
+      dmax = fmax(dmax, fabs(col[2 * jb + a]));
+      double *dst = h->extra_dense + (2 * kept[jb] + a) * nd;
+      for (size_t q = 0; q < h->n_band; q++)
+        if (!h->band_gone[q]) {
+          dst[2 * kept[q]] = col[2 * q];
+          dst[2 * kept[q] + 1] = col[2 * q + 1];
+        }
     }
   }
-  int64_t kept = 0;
-  for (int64_t e = 0; e < ne; e++)
-    if (fabs(h->extra_v[e]) > 1e-12 * dmax) {
-      h->extra_i[kept] = h->extra_i[e];
-      h->extra_j[kept] = h->extra_j[e];
-      h->extra_v[kept] = h->extra_v[e];
-      kept++;
-    }
-  h->n_extra = (int)kept;
+  int64_t nz = 0;
+  for (size_t e = 0; e < nd * nd; e++) {
+    if (fabs(h->extra_dense[e]) <= 1e-12 * dmax)
+      h->extra_dense[e] = 0.0;
+    nz += h->extra_dense[e] != 0.0;
+  }
+  h->n_extra_dofs = nd;
+  h->n_extra = nz;
   free(col);
+  free(kept);
   if (!(dmax > 0))
     return doline_error(DOLINE_ERANGE, "hybrid static: the far field has no stiffness on the band (%zu band "
                         "particles)", h->n_band);
   return DOLINE_OK;
 }
 
-int cpl_hybrid_static_block(cpl_hybrid *h, int *n, const int64_t **i, const int64_t **j, const double **v)
+int cpl_hybrid_static_block(cpl_hybrid *h, size_t *m, const int64_t **dofs, const double **E)
 {
-  if (!h || !n || !i || !j || !v)
+  if (!h || !m || !dofs || !E)
     return doline_error(DOLINE_EINVAL, "cpl_hybrid_static_block: NULL argument");
-  if (!h->extra_v) {
+  if (!h->extra_dense) {
     double t0 = doline_clock_seconds();
     int rc = build_block(h);
     h->t_extra = doline_clock_seconds() - t0;
     if (rc)
       return rc;
   }
-  *n = h->n_extra;
-  *i = h->extra_i;
-  *j = h->extra_j;
-  *v = h->extra_v;
+  *m = h->n_extra_dofs;
+  *dofs = h->extra_dofs;
+  *E = h->extra_dense;
   return DOLINE_OK;
 }
 
@@ -102,9 +117,14 @@ int cpl_hybrid_static_solve(cpl_hybrid *h, const dem_static_opts *opts, int max_
     o = *opts;
   else
     dem_static_opts_default(&o);
-  int rc = cpl_hybrid_static_block(h, &o.nextra, &o.extra_i, &o.extra_j, &o.extra_v);
+  size_t m = 0;
+  int rc = cpl_hybrid_static_block(h, &m, &o.dense_dofs, &o.dense_v);
   if (rc)
     return rc;
+  if (m > INT_MAX)
+    return doline_error(DOLINE_ERANGE, "hybrid static: %zu band dofs exceed the solver's int count", m);
+  o.ndense = (int)m;
+  o.nextra = 0;
   /* one linearised step per solve: after it the coupled forces move with the band and are
    * applied again before the next (the engine's own static iterations would see stale ones) */
   o.iterations = 1;

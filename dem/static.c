@@ -12,6 +12,7 @@
 #include "dem_internal.h"
 #include "doline/dem_static.h"
 #include "doline/io.h"
+#include "static_extra.h"
 
 enum { EL_BOND, EL_CONTACT, EL_WALL };
 
@@ -46,6 +47,7 @@ struct dem_static {
   int nel, el_cap;
   int64_t *bcol;          /* column block hi: row blocks brow[bcol[hi]..bcol[hi+1]-1] */
   int *brow;
+  st_extra ex;            /* the extra block mapped to the system dofs of the assembly */
   dem_static_report rep;
 };
 
@@ -318,6 +320,7 @@ static void release(dem_static *st)
   st->np = st->n = 0;
   st->sim = NULL;
   st->fvalid = 0;
+  st_extra_free(&st->ex);
 }
 
 void dem_static_destroy(dem_static *st)
@@ -474,15 +477,6 @@ static int cmp_int(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
-/* (lo, hi) keys of the extra-block symmetry check */
-static int cmp_key2(const void *a, const void *b)
-{
-  const double *x = a, *y = b;
-  if (x[0] != y[0])
-    return (x[0] > y[0]) - (x[0] < y[0]);
-  return (x[1] > y[1]) - (x[1] < y[1]);
-}
-
 static int cmp_dbl(const void *a, const void *b)
 {
   double x = *(const double *)a, y = *(const double *)b;
@@ -565,10 +559,8 @@ static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts
     dem_static_opts_default(&dflt);
     opts = &dflt;
   }
-  if (!(opts->reg >= 0.0) || opts->nextra < 0 ||
-      (opts->nextra > 0 && (!opts->extra_i || !opts->extra_j || !opts->extra_v)))
-    return doline_error(DOLINE_EINVAL, "dem static: regularisation %g must be >= 0, extra block "
-                        "of %d entries needs its arrays", opts->reg, opts->nextra);
+  if (!(opts->reg >= 0.0))
+    return doline_error(DOLINE_EINVAL, "dem static: regularisation %g must be >= 0", opts->reg);
   const double t0 = doline_clock_seconds();
   release(st);
   memset(&st->rep, 0, sizeof st->rep);
@@ -592,7 +584,6 @@ static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts
   int *cnt = calloc((size_t)np + 1, sizeof(int));
   unsigned char *ground = calloc((size_t)np, 1), *preg = calloc((size_t)np, 1);
   int *nbond = calloc((size_t)np, sizeof(int)), *ncont = calloc((size_t)np, sizeof(int));
-  int64_t *xr = NULL, *xc = NULL;
   if (!st->ids || !st->rhs || !st->held || !st->noload || !uf || !cnt || !ground || !preg || !nbond || !ncont) {
     rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the system of %d dofs", n);
     goto done;
@@ -602,66 +593,21 @@ static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts
     goto done;
   st->rep.ratio_before = forces(s, st->rhs);
 
-  /* extra block: map the global dofs to system dofs, check symmetry */
-  if (opts->nextra > 0) {
-    xr = malloc(sizeof(int64_t) * (size_t)opts->nextra);
-    xc = malloc(sizeof(int64_t) * (size_t)opts->nextra);
-    if (!xr || !xc) {
-      rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the extra block");
-      goto done;
-    }
-    for (int q = 0; q < opts->nextra; q++) {
-      int64_t g[2] = {opts->extra_i[q], opts->extra_j[q]}, m[2];
-      for (int a = 0; a < 2; a++) {
-        int64_t id = g[a] >= 0 ? g[a] / 3 : -1;
-        if (id < 0 || id >= s->next_id || s->idx[id] < 0 || !isfinite(opts->extra_v[q])) {
-          rc = doline_error(DOLINE_EINVAL, "dem static: extra entry %d (dof %lld, %lld, value %g) "
-                            "names no particle or is not finite", q, (long long)opts->extra_i[q],
-                            (long long)opts->extra_j[q], opts->extra_v[q]);
-          goto done;
-        }
-        m[a] = 3 * (int64_t)s->idx[id] + g[a] % 3;
-      }
-      xr[q] = m[0];
-      xc[q] = m[1];
-      if (acc)
-        st->rhs[m[0]] -= opts->extra_v[q] * acc[g[1]];
-      if (m[0] == m[1])
-        ground[m[0] / 3] = 1;
-    }
-    /* symmetry: sum of E_ij - E_ji over sorted keys */
-    double *sv = malloc(sizeof(double) * 3 * (size_t)opts->nextra);
-    if (!sv) {
-      rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the extra block");
-      goto done;
-    }
-    double vmax = 0.0;
-    for (int q = 0; q < opts->nextra; q++) {
-      int64_t lo = xr[q] < xc[q] ? xr[q] : xc[q], hi = xr[q] < xc[q] ? xc[q] : xr[q];
-      sv[3 * q] = (double)lo;
-      sv[3 * q + 1] = (double)hi;
-      sv[3 * q + 2] = xr[q] <= xc[q] ? opts->extra_v[q] : -opts->extra_v[q];
-      if (xr[q] == xc[q])
-        sv[3 * q + 2] = 0.0;
-      vmax = fmax(vmax, fabs(opts->extra_v[q]));
-    }
-    qsort(sv, (size_t)opts->nextra, 3 * sizeof(double), cmp_key2);
-    double worst = 0.0;
-    for (int q = 0; q < opts->nextra;) {
-      int e = q;
-      double sum = 0.0;
-      while (e < opts->nextra && sv[3 * e] == sv[3 * q] && sv[3 * e + 1] == sv[3 * q + 1])
-        sum += sv[3 * e++ + 2];
-      worst = fmax(worst, fabs(sum));
-      q = e;
-    }
-    free(sv);
-    if (worst > 1e-9 * vmax) {
-      rc = doline_error(DOLINE_EINVAL, "dem static: the extra block is not symmetric "
-                        "(|E_ij - E_ji| up to %g, largest entry %g); give both (i, j) and (j, i)",
-                        worst, vmax);
-      goto done;
-    }
+  /* extra block: checked, mapped to the system dofs; its force on the accumulated
+   * displacement joins the right-hand side; a diagonal entry is support */
+  if ((rc = st_extra_map(&st->ex, opts, s)))
+    goto done;
+  const st_extra *ex = &st->ex;
+  const int64_t nex = st_extra_count(ex);
+  for (int64_t q = 0; q < nex; q++) {
+    int64_t r, c, g;
+    const double v = st_extra_get(ex, q, &r, &c, &g);
+    if (v == 0.0)
+      continue;
+    if (acc)
+      st->rhs[r] -= v * acc[g];
+    if (r == c)
+      ground[r / 3] = 1;
   }
 
   /* rule 1: connected components over bonds and contacts, supported or floating */
@@ -688,8 +634,11 @@ static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts
     if (ra != rb)
       uf[ra > rb ? ra : rb] = ra < rb ? ra : rb;
   }
-  for (int q = 0; q < opts->nextra; q++) {
-    int ra = find_root(uf, (int)(xr[q] / 3)), rb = find_root(uf, (int)(xc[q] / 3));
+  for (int64_t q = 0; q < nex; q++) {
+    int64_t r, c, g;
+    if (st_extra_get(ex, q, &r, &c, &g) == 0.0 || r / 3 == c / 3)
+      continue;
+    int ra = find_root(uf, (int)(r / 3)), rb = find_root(uf, (int)(c / 3));
     if (ra != rb)
       uf[ra > rb ? ra : rb] = ra < rb ? ra : rb;
   }
@@ -717,10 +666,11 @@ static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts
     if (e->kind != EL_WALL)
       cnt[(e->a > e->b ? e->a : e->b) + 1]++;
   }
-  for (int q = 0; q < opts->nextra; q++) {
-    int a = (int)(xr[q] / 3), b = (int)(xc[q] / 3);
-    if (a != b)
-      cnt[(a > b ? a : b) + 1]++;
+  /* the extra block's blocks from its upper entries (the block is symmetric) */
+  for (int64_t q = 0; q < nex; q++) {
+    int64_t r, c, g;
+    if (st_extra_get(ex, q, &r, &c, &g) != 0.0 && r / 3 < c / 3)
+      cnt[c / 3 + 1]++;
   }
   st->bcol = malloc(sizeof(int64_t) * ((size_t)np + 1));
   if (!st->bcol) {
@@ -743,12 +693,10 @@ static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts
     int lo = e->a < e->b ? e->a : e->b, hi = e->a < e->b ? e->b : e->a;
     st->brow[st->bcol[hi] + cnt[hi]++] = lo;
   }
-  for (int q = 0; q < opts->nextra; q++) {
-    int a = (int)(xr[q] / 3), b = (int)(xc[q] / 3);
-    if (a == b)
-      continue;
-    int lo = a < b ? a : b, hi = a < b ? b : a;
-    st->brow[st->bcol[hi] + cnt[hi]++] = lo;
+  for (int64_t q = 0; q < nex; q++) {
+    int64_t r, c, g;
+    if (st_extra_get(ex, q, &r, &c, &g) != 0.0 && r / 3 < c / 3)
+      st->brow[st->bcol[c / 3] + cnt[c / 3]++] = (int)(r / 3);
   }
   { /* sort and deduplicate each column block's rows, compacting brow in place */
     int64_t w = 0;
@@ -818,10 +766,11 @@ static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts
             v[entry(st, d[a], d[b])] += k;
         }
     }
-    for (int q = 0; q < opts->nextra; q++) {
-      if (xr[q] > xc[q])
-        continue;
-      v[entry(st, (int)xr[q], (int)xc[q])] += opts->extra_v[q];
+    for (int64_t q = 0; q < nex; q++) {
+      int64_t r, c, g;
+      const double e = st_extra_get(ex, q, &r, &c, &g);
+      if (e != 0.0 && r <= c)
+        v[entry(st, (int)r, (int)c)] += e;
     }
   }
 
@@ -907,8 +856,6 @@ done:
   free(preg);
   free(nbond);
   free(ncont);
-  free(xr);
-  free(xc);
   st->rep.t_assemble = doline_clock_seconds() - t0;
   if (rc)
     release(st);
@@ -1438,22 +1385,15 @@ static int restep(dem_static *st, dem_sim *s, const dem_static_opts *opts, doubl
       b[d] = (st->held[d] || st->noload[d]) ? 0.0 : f[3 * cur[k] + c];
       hc[3 * cur[k] + c] = st->held[d];
     }
-  if (acc && opts->nextra > 0) {
-    /* -E acc in the first step's order: global dof -> system dof through the current index */
-    int *oldk = malloc(sizeof(int) * (size_t)np);
-    if (!oldk) {
-      rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate a static step");
-      goto out;
+  if (acc) {
+    /* -E acc: the block was mapped to the system (the first step's order) at the assembly */
+    const int64_t nex = st_extra_count(&st->ex);
+    for (int64_t q = 0; q < nex; q++) {
+      int64_t r, c, g;
+      const double v = st_extra_get(&st->ex, q, &r, &c, &g);
+      if (v != 0.0 && !st->held[r] && !st->noload[r])
+        b[r] -= v * acc[g];
     }
-    for (int k = 0; k < np; k++)
-      oldk[cur[k]] = k;
-    for (int q = 0; q < opts->nextra; q++) {
-      const int64_t gi = opts->extra_i[q], gj = opts->extra_j[q];
-      const int d = 3 * oldk[s->idx[gi / 3]] + (int)(gi % 3);
-      if (!st->held[d] && !st->noload[d])
-        b[d] -= opts->extra_v[q] * acc[gj];
-    }
-    free(oldk);
   }
   double ta = doline_clock_seconds() - t0;
   if ((rc = dem_static_solve_rhs(st, b, du)))
@@ -1526,7 +1466,7 @@ int dem_static_solve(dem_sim *s, const dem_static_opts *opts, dem_static_report 
   memset(&aa, 0, sizeof aa);
   dem_static_report tot;
   memset(&tot, 0, sizeof tot);
-  if (opts->nextra > 0 && iters > 1) {
+  if ((opts->nextra > 0 || opts->ndense > 0) && iters > 1) {
     acc = calloc(3 * (size_t)(s->next_id > 0 ? s->next_id : 1), sizeof(double));
     if (!acc) {
       rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the accumulated displacement");

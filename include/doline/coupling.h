@@ -217,7 +217,8 @@ typedef struct cpl_hybrid_info {
   double t_force;                  /* s, wall clock spent computing coupled forces */
   double t_dem;                    /* s, wall clock spent in dem_cycle */
   int max_interval;                /* largest stable update_interval, steps */
-  int n_static_block;              /* entries of the static solve's far-field block (0: not built) */
+  int64_t n_static_block;          /* nonzero entries of the static solve's far-field block
+                                    * (0: not built) */
   double t_static_block;           /* s, wall clock spent building it */
 } cpl_hybrid_info;
 
@@ -254,11 +255,12 @@ int cpl_hybrid_profile_reset(cpl_hybrid *h);
 
 /* ---- the static solve of a hybrid (issue 10) ---- */
 
-/* The far field's stiffness on the band, E = P^T K P (N/m), as triplets for the extra block
- * of dem_static_opts: the full symmetric matrix over the ux, uy dofs (DEM_STATIC_DOF) of the
- * band particles, entries below 1e-12 of the largest diagonal one dropped. Built on the first
- * call (2 n_band far-field products) and kept by h; the arrays live as long as h. */
-int cpl_hybrid_static_block(cpl_hybrid *h, int *n, const int64_t **i, const int64_t **j, const double **v);
+/* The far field's stiffness on the band, E = P^T K P (N/m), as the dense extra block of
+ * dem_static_opts: *m dofs (*dofs: DEM_STATIC_DOF ux, uy of the band particles still in the
+ * patch) and the symmetric m x m matrix *E, column-major, entries below 1e-12 of the largest
+ * diagonal one set to zero. Built on the first call (2 n_band far-field products) and kept by
+ * h; the arrays live as long as h. */
+int cpl_hybrid_static_block(cpl_hybrid *h, size_t *m, const int64_t **dofs, const double **E);
 /* Static steps of the patch with the far field (dem_static_solve with E as its extra block,
  * one linearised step per call, the coupled forces applied again at the new positions before
  * each): at most max_steps, stopping once the solve ratio of a state is <= ratio or a step

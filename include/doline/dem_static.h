@@ -67,13 +67,20 @@ struct dem_static_report;
 typedef struct dem_static_opts {
   double reg;     /* regularisation spring, fraction of the median diagonal stiffness (-);
                    * 0 = 1e-8 (the default) */
-  /* Extra symmetric block E added to K (for the hybrid: P^T K P of the far field). The
-   * triplets (dof_i, dof_j, value) list the entries of the FULL matrix E (both (i, j) and
-   * (j, i) off the diagonal; duplicates are summed); dofs are DEM_STATIC_DOF(id, c).
-   * Units N/m, N/rad, N m/rad. Entries on held dofs are dropped. */
+  /* Extra symmetric block E added to K (for the hybrid: P^T K P of the far field), in
+   * either form or both (summed). Triplets (dof_i, dof_j, value) list the entries of the
+   * FULL matrix (both (i, j) and (j, i) off the diagonal; duplicates are summed). A dense
+   * block: ndense distinct dofs dense_dofs[] and the ndense^2 values dense_v[a + b ndense] =
+   * E(dense_dofs[a], dense_dofs[b]) (column-major, symmetric; for a dense matrix it takes a
+   * third of the triplets' memory and no sort). Dofs are DEM_STATIC_DOF(id, c); units N/m,
+   * N/rad, N m/rad. Each form must be symmetric to 1e-9 of its largest entry. Entries that
+   * are exactly zero are ignored (no pattern, no support); entries on held dofs are dropped. */
   int nextra;
   const int64_t *extra_i, *extra_j;
   const double *extra_v;
+  int ndense;
+  const int64_t *dense_dofs;
+  const double *dense_v;
   int iterations; /* static steps at most (the dropped initial-stress terms leave a
                    * residual of relative size ~ rotation after one step); 0 = default 4 */
   double ratio;   /* stop the static steps once the solve ratio is <= ratio (-); 0 = 1e-9 */

@@ -3,7 +3,8 @@
  *     side on a wall, under gravity: the CHOLMOD solution equals a dense LAPACK Cholesky
  *     solve (dposv) of the same matrix to 1e-10 relative (both backward stable: the
  *     difference is ~ cond(K) eps, with cond(K) ~ 1e5 here); again with a dense symmetric
- *     extra block on 24 dofs of 8 scattered particles (the hybrid's P^T K P hook).
+ *     extra block on 24 dofs of 8 scattered particles (the hybrid's P^T K P hook), given as
+ *     triplets and in dense form; a dense block naming a dof twice or asymmetric is refused.
  *  b) The clamped bonded chain of tests/dem/test_dem_chain.c under a tip load: the static
  *     tip deflection equals the closed form N P / Ks + P d^2 N (4 N^2 - 1) / (12 Kb) of the
  *     linear system to 1e-9 (exact but for round-off); the engine's solve ratio after the
@@ -47,7 +48,9 @@ static dem_sim *lattice200(int *ids)
 
 /* with_extra: a dense symmetric positive semi-definite block E = M M^T (1e9 N/m scale) on
  * the 24 dofs of 8 particles spread over the lattice (the hybrid's P^T K P), given as the
- * full list of 576 triplets */
+ * full list of 576 triplets (1) or as the dense form of dem_static_opts (2; the same system,
+ * so the same solution to round-off, and the same pattern). A dense block naming a dof
+ * twice, or not symmetric, is refused (2). */
 static void cholmod_vs_dense(int with_extra)
 {
   int ids[200];
@@ -56,8 +59,8 @@ static void cholmod_vs_dense(int with_extra)
   dem_static_create(&st);
   dem_static_opts o;
   dem_static_opts_default(&o);
-  int64_t ei[576], ej[576];
-  double ev[576], M[24][24];
+  int64_t ei[576], ej[576], dd[24];
+  double ev[576], M[24][24], dv[576];
   if (with_extra) {
     static const int pick[8] = {25, 47, 63, 88, 120, 141, 177, 199};
     for (int a = 0; a < 24; a++)
@@ -71,11 +74,31 @@ static void cholmod_vs_dense(int with_extra)
         ei[24 * a + b] = DEM_STATIC_DOF(ids[pick[a / 3]], a % 3);
         ej[24 * a + b] = DEM_STATIC_DOF(ids[pick[b / 3]], b % 3);
         ev[24 * a + b] = 1e8 * v;
+        dd[a] = ei[24 * a];
+        dv[a + 24 * b] = 1e8 * v;
       }
-    o.nextra = 576;
-    o.extra_i = ei;
-    o.extra_j = ej;
-    o.extra_v = ev;
+    if (with_extra == 1) {
+      o.nextra = 576;
+      o.extra_i = ei;
+      o.extra_j = ej;
+      o.extra_v = ev;
+    } else {
+      o.ndense = 24;
+      o.dense_dofs = dd;
+      o.dense_v = dv;
+      /* refused: a dof twice, an asymmetric entry */
+      int64_t keep = dd[5];
+      dd[5] = dd[4];
+      int rc = dem_static_assemble(st, s, &o);
+      printf("dense block naming a dof twice: rc %d (%s)\n", rc, doline_errmsg());
+      CHECK(rc == DOLINE_EINVAL);
+      dd[5] = keep;
+      dv[3 + 24 * 7] *= 1.001;
+      rc = dem_static_assemble(st, s, &o);
+      printf("asymmetric dense block: rc %d (%s)\n", rc, doline_errmsg());
+      CHECK(rc == DOLINE_EINVAL);
+      dv[3 + 24 * 7] = dv[7 + 24 * 3];
+    }
   }
   CHECK(dem_static_assemble(st, s, &o) == DOLINE_OK);
   CHECK(dem_static_factorize(st) == DOLINE_OK);
@@ -104,8 +127,8 @@ static void cholmod_vs_dense(int with_extra)
          "factor %lld; |f| = %.4e N\n", r->nparticles, n, r->nheld_dof, r->nbonds, r->nwall,
          (long long)r->nnz, (long long)r->nnz_factor, r->fnorm);
   printf("CHOLMOD vs dense dposv%s: |du_chol - du_dense| / |du_dense| = %.2e; CHOLMOD residual "
-         "|K du - f| / |f| = %.2e\n", with_extra ? " (with a dense 24-dof extra block)" : "",
-         sqrt(e2 / n2), r->residual);
+         "|K du - f| / |f| = %.2e\n", with_extra == 1 ? " (with a 24-dof extra block as triplets)" :
+         with_extra == 2 ? " (with the 24-dof extra block in dense form)" : "", sqrt(e2 / n2), r->residual);
   CHECK(sqrt(e2 / n2) <= 1e-10);
   CHECK(r->residual <= 1e-12);
   CHECK(r->nwall == 5 && r->nfloating == 0 && r->nregularised == 0 && r->nmechanism == 0);
@@ -269,6 +292,7 @@ int main(void)
 {
   cholmod_vs_dense(0);
   cholmod_vs_dense(1);
+  cholmod_vs_dense(2);
   chain_closed_form();
   singular_rules();
   return check_report("test_static_cholmod");

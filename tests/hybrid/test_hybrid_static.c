@@ -62,56 +62,48 @@ int main(void)
   if (!hb)
     return check_report("test_hybrid_static");
 
-  /* ---- E: symmetric, and E u = the coupled forces' change for a band displacement u ---- */
-  int ne = 0;
-  const int64_t *ei = NULL, *ej = NULL;
-  const double *ev = NULL;
-  CHECK(cpl_hybrid_static_block(hb, &ne, &ei, &ej, &ev) == DOLINE_OK);
+  /* ---- E: symmetric, and the far field stores energy for a band motion ---- */
+  size_t m = 0;
+  const int64_t *dofs = NULL;
+  const double *E = NULL;
+  CHECK(cpl_hybrid_static_block(hb, &m, &dofs, &E) == DOLINE_OK);
   cpl_hybrid_info in;
   cpl_hybrid_get_info(hb, &in);
-  printf("far-field block: %d entries over %zu band particles (%zu dofs; dense would be %zu)\n", ne, in.n_band,
-         2 * in.n_band, 4 * in.n_band * in.n_band);
+  printf("far-field block: %lld nonzero of %zu x %zu dense over %zu band particles\n",
+         (long long)in.n_static_block, m, m, in.n_band);
+  CHECK(m == 2 * in.n_band);
   {
     int np = dem_particle_count(simb);
-    int64_t ndof = 0;
-    for (int k = 0; k < ne; k++)
-      ndof = ei[k] + 1 > ndof ? ei[k] + 1 : ndof;
-    double *Eu = calloc((size_t)ndof, sizeof *Eu), *u = calloc((size_t)ndof, sizeof *u);
     double *x = malloc(sizeof(double) * (size_t)np), *y = malloc(sizeof(double) * (size_t)np);
+    double *u = malloc(sizeof(double) * m);
     int *ids = malloc(sizeof(int) * (size_t)np);
-    CHECK(Eu && u && x && y && ids);
-    /* a smooth band displacement (1e-6 m scale) */
+    CHECK(x && y && u && ids);
     dem_particle_ids(simb, ids);
     dem_get_field(simb, DEM_X, np, NULL, x);
     dem_get_field(simb, DEM_Y, np, NULL, y);
-    for (int i = 0; i < np; i++) {
-      int64_t d = 3 * (int64_t)ids[i];
-      if (d + 1 < ndof) {
-        u[d] = 1e-6 * sin(0.05 * x[i]) * cos(0.03 * y[i]);
-        u[d + 1] = 1e-6 * cos(0.04 * x[i] + 0.3);
+    /* a smooth band displacement (1e-6 m scale) on the block's dofs */
+    for (size_t a = 0; a < m; a++) {
+      int i = 0;
+      while (i < np && ids[i] != dofs[a] / 3)
+        i++;
+      CHECK(i < np);
+      u[a] = dofs[a] % 3 == 0 ? 1e-6 * sin(0.05 * x[i]) * cos(0.03 * y[i]) : 1e-6 * cos(0.04 * x[i] + 0.3);
+    }
+    double asym = 0, emax = 0, uEu = 0, uu = 0;
+    for (size_t b = 0; b < m; b++) {
+      double Eu = 0;
+      for (size_t a = 0; a < m; a++) {
+        emax = fmax(emax, fabs(E[a + b * m]));
+        asym = fmax(asym, fabs(E[a + b * m] - E[b + a * m]));
+        Eu += E[b + a * m] * u[a];
       }
+      uEu += u[b] * Eu, uu += u[b] * u[b];
     }
-    double asym = 0, emax = 0;
-    for (int k = 0; k < ne; k++) {
-      Eu[ei[k]] += ev[k] * u[ej[k]];
-      emax = fmax(emax, fabs(ev[k]));
-    }
-    /* symmetry: every (i, j) has its (j, i) (the block is built column by column) */
-    for (int k = 0; k < ne && k < 20000; k++)
-      for (int q = 0; q < ne; q++)
-        if (ei[q] == ej[k] && ej[q] == ei[k]) {
-          asym = fmax(asym, fabs(ev[q] - ev[k]));
-          break;
-        }
-    /* the far field stores energy for any band motion: u^T E u > 0 */
-    double uEu = 0, uu = 0;
-    for (int64_t d = 0; d < ndof; d++)
-      uEu += u[d] * Eu[d], uu += u[d] * u[d];
     printf("E: asymmetry %.2e of max |E| %.4g N/m; u^T E u / u^T u = %.4g N/m for a smooth band motion\n",
            asym / emax, emax, uEu / uu);
     CHECK(asym <= 1e-12 * emax);
     CHECK(uEu > 0);
-    free(Eu), free(u), free(x), free(y), free(ids);
+    free(u), free(x), free(y), free(ids);
   }
 
   /* ---- the cavity, both ways ---- */
