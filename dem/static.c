@@ -47,6 +47,13 @@ struct dem_static {
   int nel, el_cap;
   int64_t *bcol;          /* column block hi: row blocks brow[bcol[hi]..bcol[hi+1]-1] */
   int *brow;
+  /* A row block is full (3 x 3) or, coupled only by translational entries of the extra block
+   * (the hybrid's far field: ux, uy), translational (2 x 2 in the ux, uy columns, none in the
+   * rotation column): bfull per block, bnf = full blocks before it in its column block, nfc =
+   * full blocks of column block hi. The dense block's particles have their ux, uy ordered last
+   * (defer), so their rotations stay out of its dense front. */
+  unsigned char *bfull, *defer;
+  int *bnf, *nfc;
   st_extra ex;            /* the extra block mapped to the system dofs of the assembly */
   dem_static_report rep;
 };
@@ -311,6 +318,12 @@ static void release(dem_static *st)
   st->noload = NULL;
   free(st->bcol);
   free(st->brow);
+  free(st->bfull);
+  free(st->defer);
+  free(st->bnf);
+  free(st->nfc);
+  st->bfull = st->defer = NULL;
+  st->bnf = st->nfc = NULL;
   st->ids = NULL;
   st->rhs = NULL;
   st->held = NULL;
@@ -483,20 +496,30 @@ static int cmp_dbl(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
-/* Position of entry (r, c), r <= c, in the upper CSC (the pattern holds it). */
+/* Position of entry (r, c), r <= c, in the upper CSC, or -1 where the pattern has none (a
+ * rotation of a translational block). A column of component comp < 2 holds 3 rows per full
+ * and 2 per translational block before it, a rotation column 3 per full block. */
 static int64_t entry(const dem_static *st, int r, int c)
 {
   const int64_t *cp = st->A->p;
-  const int hi = c / 3, lo = r / 3;
+  const int hi = c / 3, lo = r / 3, comp = c % 3;
   const int64_t b0 = st->bcol[hi], nb = st->bcol[hi + 1] - b0;
-  if (lo == hi)
-    return cp[c] + 3 * nb + (r - 3 * hi);
+  if (lo == hi) {
+    const int64_t nf = st->nfc[hi];
+    return cp[c] + (comp < 2 ? 3 * nf + 2 * (nb - nf) : 3 * nf) + (r - 3 * hi);
+  }
   int64_t a = 0, z = nb - 1;
   while (a <= z) {
     int64_t m = (a + z) / 2;
     int v = st->brow[b0 + m];
-    if (v == lo)
-      return cp[c] + 3 * m + (r - 3 * lo);
+    if (v == lo) {
+      const int64_t nf = st->bnf[b0 + m];
+      if (st->bfull[b0 + m])
+        return cp[c] + (comp < 2 ? 3 * nf + 2 * (m - nf) : 3 * nf) + (r - 3 * lo);
+      if (comp == 2 || r % 3 == 2)
+        return -1;
+      return cp[c] + 3 * nf + 2 * (m - nf) + (r - 3 * lo);
+    }
     if (v < lo)
       a = m + 1;
     else
@@ -685,34 +708,58 @@ static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts
     rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the pattern");
     goto done;
   }
+  /* brow holds 2 lo + full until the blocks are merged */
   memset(cnt, 0, sizeof(int) * ((size_t)np + 1));
   for (int q = 0; q < st->nel; q++) {
     const st_el *e = &st->el[q];
     if (e->kind == EL_WALL)
       continue;
     int lo = e->a < e->b ? e->a : e->b, hi = e->a < e->b ? e->b : e->a;
-    st->brow[st->bcol[hi] + cnt[hi]++] = lo;
+    st->brow[st->bcol[hi] + cnt[hi]++] = 2 * lo + 1;
   }
   for (int64_t q = 0; q < nex; q++) {
     int64_t r, c, g;
     if (st_extra_get(ex, q, &r, &c, &g) != 0.0 && r / 3 < c / 3)
-      st->brow[st->bcol[c / 3] + cnt[c / 3]++] = (int)(r / 3);
+      st->brow[st->bcol[c / 3] + cnt[c / 3]++] = 2 * (int)(r / 3) + (r % 3 == 2 || c % 3 == 2);
   }
-  { /* sort and deduplicate each column block's rows, compacting brow in place */
+  st->bfull = malloc((size_t)(st->bcol[np] > 0 ? st->bcol[np] : 1));
+  st->bnf = malloc(sizeof(int) * (size_t)(st->bcol[np] > 0 ? st->bcol[np] : 1));
+  st->nfc = malloc(sizeof(int) * (size_t)np);
+  st->defer = calloc((size_t)np, 1);
+  if (!st->bfull || !st->bnf || !st->nfc || !st->defer) {
+    rc = doline_error(DOLINE_ENOMEM, "dem static: cannot allocate the pattern");
+    goto done;
+  }
+  int64_t nnz = 0;
+  { /* sort and merge each column block's rows (full if any entry is), compacting in place */
     int64_t w = 0;
     for (int hi = 0; hi < np; hi++) {
       int64_t b0 = st->bcol[hi], b1 = st->bcol[hi + 1];
       qsort(st->brow + b0, (size_t)(b1 - b0), sizeof(int), cmp_int);
       st->bcol[hi] = w;
-      for (int64_t q = b0; q < b1; q++)
-        if (q == b0 || st->brow[q] != st->brow[q - 1])
-          st->brow[w++] = st->brow[q];
+      int nf = 0;
+      for (int64_t q = b0; q < b1; q++) {
+        const int lo = st->brow[q] >> 1, full = st->brow[q] & 1;
+        if (q > b0 && lo == st->brow[w - 1]) {
+          st->bfull[w - 1] |= (unsigned char)full;
+          continue;
+        }
+        st->brow[w] = lo;
+        st->bfull[w++] = (unsigned char)full;
+      }
+      for (int64_t q = st->bcol[hi]; q < w; q++) {
+        st->bnf[q] = nf;
+        nf += st->bfull[q];
+      }
+      st->nfc[hi] = nf;
+      const int64_t nt = (w - st->bcol[hi]) - nf;
+      nnz += 9 * (int64_t)nf + 4 * nt + 6;
     }
     st->bcol[np] = w;
   }
-  int64_t nnz = 0;
-  for (int hi = 0; hi < np; hi++)
-    nnz += 3 * (3 * (st->bcol[hi + 1] - st->bcol[hi])) + 6;
+  for (int64_t a = 0; a < ex->m; a++)
+    if (ex->dd[a] % 3 < 2)
+      st->defer[ex->dd[a] / 3] = 1;
 
   cholmod_l_start(&st->cc);
   st->cc_on = 1;
@@ -733,7 +780,7 @@ static int assemble_impl(dem_static *st, dem_sim *s, const dem_static_opts *opts
       for (int c = 0; c < 3; c++) {
         cp[3 * hi + c] = q;
         for (int64_t b = st->bcol[hi]; b < st->bcol[hi + 1]; b++)
-          for (int r = 0; r < 3; r++)
+          for (int r = 0; r < (st->bfull[b] ? 3 : c < 2 ? 2 : 0); r++)
             ri[q++] = 3 * (int64_t)st->brow[b] + r;
         for (int r = 0; r <= c; r++)
           ri[q++] = 3 * (int64_t)hi + r;
@@ -915,7 +962,10 @@ int dem_static_factorize(dem_static *st)
   if (!st->L) {
     /* fill-reducing ordering on the particle graph (9 times fewer entries than the dof
      * graph), each particle's 3 dofs kept together: METIS nested dissection by default
-     * (2-D lattices: fewer factor entries than AMD), AMD as the fallback */
+     * (2-D lattices: fewer factor entries than AMD), AMD as the fallback. The ux, uy of the
+     * dense extra block's particles go last (a clique: the last front anyway), and the
+     * translational blocks among them are left out of the graph: the clique in it would
+     * spoil the dissection of the rest (the 58 k hybrid: a factor 1.45 x larger) */
     const int np = st->np;
     int64_t *bperm = malloc(sizeof(int64_t) * (size_t)np);
     int64_t *perm = malloc(sizeof(int64_t) * (size_t)st->n);
@@ -927,7 +977,8 @@ int dem_static_factorize(dem_static *st)
       for (int hi = 0; hi < np; hi++) {
         bp[hi] = q;
         for (int64_t b = st->bcol[hi]; b < st->bcol[hi + 1]; b++)
-          bi[q++] = st->brow[b];
+          if (st->bfull[b] || !st->defer[hi] || !st->defer[st->brow[b]])
+            bi[q++] = st->brow[b];
         bi[q++] = hi;
       }
       bp[np] = q;
@@ -937,9 +988,15 @@ int dem_static_factorize(dem_static *st)
       cholmod_l_free_sparse(&B, &st->cc);
     }
     if (have) {
+      int64_t q = 0;
       for (int k = 0; k < np; k++)
         for (int c = 0; c < 3; c++)
-          perm[3 * k + c] = 3 * bperm[k] + c;
+          if (c == 2 || !st->defer[bperm[k]])
+            perm[q++] = 3 * bperm[k] + c;
+      for (int k = 0; k < np; k++)
+        for (int c = 0; c < 2; c++)
+          if (st->defer[bperm[k]])
+            perm[q++] = 3 * bperm[k] + c;
       st->cc.nmethods = 1;
       st->cc.method[0].ordering = CHOLMOD_GIVEN;
       st->L = cholmod_l_analyze_p(st->A, perm, NULL, 0, &st->cc);

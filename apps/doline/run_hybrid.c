@@ -197,11 +197,12 @@ static int hy_equilibrate(run_model *m, double target, int64_t max_steps, double
       cpl_hybrid_info si;
       cpl_hybrid_get_info(c->hy, &si);
       doline_log_info("hybrid static: %d step%s (%d factorisation%s), ratio %.3g -> %.3g, largest step %.3g m; "
-                      "assembly %.2f s, ordering %.2f s, factorisation %.2f s, solves %.2f s; far-field block "
-                      "%lld entries (built in %.2f s)",
+                      "assembly %.2f s, ordering %.2f s, factorisation %.2f s, solves %.2f s; K %lld entries, factor %lld; "
+                      "far-field block %lld entries (built in %.2f s)",
                       sr.iterations, sr.iterations == 1 ? "" : "s", sr.nfactor, sr.nfactor == 1 ? "" : "s",
                       sr.ratio_before, sr.ratio_after, sr.du_max, sr.t_assemble, sr.t_analyze, sr.t_factorize,
-                      sr.t_solve + sr.t_apply, (long long)si.n_static_block, si.t_static_block);
+                      sr.t_solve + sr.t_apply, (long long)sr.nnz, (long long)sr.nnz_factor,
+                      (long long)si.n_static_block, si.t_static_block);
     }
     if (!rc && solver == DEM_SOLVER_STATIC && !(r <= target))
       rc = doline_error(DOLINE_ENOCONV, "hybrid: solve ratio %.3g above %.3g after %d static steps (solver static)",

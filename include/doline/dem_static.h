@@ -74,7 +74,10 @@ typedef struct dem_static_opts {
    * E(dense_dofs[a], dense_dofs[b]) (column-major, symmetric; for a dense matrix it takes a
    * third of the triplets' memory and no sort). Dofs are DEM_STATIC_DOF(id, c); units N/m,
    * N/rad, N m/rad. Each form must be symmetric to 1e-9 of its largest entry. Entries that
-   * are exactly zero are ignored (no pattern, no support); entries on held dofs are dropped. */
+   * are exactly zero are ignored (no pattern, no support); entries on held dofs are dropped.
+   * Particle pairs coupled only by translational entries get no rotation rows in K, and the
+   * ux, uy of the dense block's particles are ordered last: its rotations stay out of the
+   * factor's dense front (for the hybrid's band: 2/3 of the front, 1/3.4 of its flops). */
   int nextra;
   const int64_t *extra_i, *extra_j;
   const double *extra_v;

@@ -4,7 +4,8 @@
  *     solve (dposv) of the same matrix to 1e-10 relative (both backward stable: the
  *     difference is ~ cond(K) eps, with cond(K) ~ 1e5 here); again with a dense symmetric
  *     extra block on 24 dofs of 8 scattered particles (the hybrid's P^T K P hook), given as
- *     triplets and in dense form; a dense block naming a dof twice or asymmetric is refused.
+ *     triplets and in dense form; a dense block naming a dof twice or asymmetric is refused;
+ *     a dense block on translations only is stored without rotation rows and K gains exactly E.
  *  b) The clamped bonded chain of tests/dem/test_dem_chain.c under a tip load: the static
  *     tip deflection equals the closed form N P / Ks + P d^2 N (4 N^2 - 1) / (12 Kb) of the
  *     linear system to 1e-9 (exact but for round-off); the engine's solve ratio after the
@@ -135,6 +136,108 @@ static void cholmod_vs_dense(int with_extra)
   CHECK(r->nheld_dof == 60);
   CHECK(r->nnz == (with_extra ? 6069 + 9 * 28 : 6069)); /* 28 new 3x3 blocks among 8 particles */
   free(K);
+  free(du);
+  free(b);
+  dem_static_destroy(st);
+  dem_destroy(s);
+}
+
+/* The upper triangle of the assembled K, dense column-major (n x n, calloc'ed). */
+static double *dense_upper(const dem_static *st, int n)
+{
+  int64_t nnz;
+  const int64_t *cp, *ri;
+  const double *v;
+  dem_static_matrix(st, &nnz, &cp, &ri, &v);
+  double *K = calloc((size_t)n * n, sizeof(double));
+  for (int c = 0; c < n; c++)
+    for (int64_t q = cp[c]; q < cp[c + 1]; q++)
+      K[ri[q] + (size_t)c * n] = v[q];
+  return K;
+}
+
+/* A dense block on translations only (ux, uy of the same 8 particles: the hybrid's far field),
+ * which the pattern stores as 2 x 2 blocks (no rotation rows): K with it minus K without it
+ * is E at E's dofs to round-off and zero elsewhere, the pattern grows by 4 entries per new
+ * particle pair, and the solution equals dposv on the same matrix. (Held dofs are identity
+ * rows scaled by the median diagonal, which E moves: they are left out of the difference.) */
+static void translational_block(void)
+{
+  static const int pick[8] = {25, 47, 63, 88, 120, 141, 177, 199};
+  int ids[200];
+  dem_sim *s = lattice200(ids);
+  dem_static *st;
+  dem_static_create(&st);
+  dem_static_opts o;
+  dem_static_opts_default(&o);
+  CHECK(dem_static_assemble(st, s, &o) == DOLINE_OK);
+  const int n = dem_static_ndof(st);
+  const int64_t nnz0 = dem_static_get_report(st)->nnz;
+  double *K0 = dense_upper(st, n);
+  int64_t dd[16];
+  double M[16][16], dv[256];
+  for (int a = 0; a < 16; a++) {
+    dd[a] = DEM_STATIC_DOF(ids[pick[a / 2]], a % 2);
+    for (int b = 0; b < 16; b++)
+      M[a][b] = 2.0 * util_u01((uint32_t)(5000 + 16 * a + b)) - 1.0;
+  }
+  double emax = 0.0;
+  for (int a = 0; a < 16; a++)
+    for (int b = 0; b < 16; b++) {
+      double x = 0.0;
+      for (int c = 0; c < 16; c++)
+        x += M[a][c] * M[b][c];
+      dv[a + 16 * b] = 1e8 * x;
+      emax = fmax(emax, fabs(dv[a + 16 * b]));
+    }
+  o.ndense = 16;
+  o.dense_dofs = dd;
+  o.dense_v = dv;
+  CHECK(dem_static_assemble(st, s, &o) == DOLINE_OK);
+  CHECK(dem_static_ndof(st) == n);
+  double *K1 = dense_upper(st, n);
+  /* system dof of each block dof: particle order of the assembly */
+  int sys[16];
+  const int *sid = dem_static_ids(st);
+  for (int a = 0; a < 16; a++) {
+    sys[a] = -1;
+    for (int k = 0; k < n / 3; k++)
+      if (sid[k] == dd[a] / 3)
+        sys[a] = 3 * k + (int)(dd[a] % 3);
+    CHECK(sys[a] >= 0);
+  }
+  for (int a = 0; a < 16; a++)
+    for (int b = 0; b < 16; b++)
+      if (sys[a] <= sys[b])
+        K0[sys[a] + (size_t)sys[b] * n] += dv[a + 16 * b];
+  const unsigned char *held = dem_static_held(st);
+  double worst = 0.0;
+  for (int c = 0; c < n; c++)
+    for (int q = 0; q <= c; q++)
+      if (!held[q] && !held[c])
+        worst = fmax(worst, fabs(K1[q + (size_t)c * n] - K0[q + (size_t)c * n]));
+  const dem_static_report *r = dem_static_get_report(st);
+  CHECK(dem_static_factorize(st) == DOLINE_OK);
+  double *du = malloc(sizeof(double) * n), *b = malloc(sizeof(double) * n);
+  CHECK(dem_static_solve_rhs(st, NULL, du) == DOLINE_OK);
+  memcpy(b, dem_static_rhs(st), sizeof(double) * n);
+  int one = 1, info = 0;
+  dposv_("U", &n, &one, K1, &n, b, &n, &info);
+  CHECK(info == 0);
+  double e2 = 0.0, n2 = 0.0;
+  for (int d = 0; d < n; d++) {
+    e2 += (du[d] - b[d]) * (du[d] - b[d]);
+    n2 += b[d] * b[d];
+  }
+  printf("translational dense block (16 dofs): nnz %lld -> %lld (+%lld), |K_with - K_without - E| %.2e "
+         "of max |E| %.3g; CHOLMOD vs dposv %.2e, residual %.2e\n", (long long)nnz0, (long long)r->nnz,
+         (long long)(r->nnz - nnz0), worst / emax, emax, sqrt(e2 / n2), r->residual);
+  CHECK(r->nnz == nnz0 + 4 * 28); /* 28 new particle pairs, each ux, uy x ux, uy */
+  CHECK(worst <= 1e-12 * emax);
+  CHECK(sqrt(e2 / n2) <= 1e-10);
+  CHECK(r->residual <= 1e-12);
+  free(K0);
+  free(K1);
   free(du);
   free(b);
   dem_static_destroy(st);
@@ -293,6 +396,7 @@ int main(void)
   cholmod_vs_dense(0);
   cholmod_vs_dense(1);
   cholmod_vs_dense(2);
+  translational_block();
   chain_closed_form();
   singular_rules();
   return check_report("test_static_cholmod");
