@@ -476,10 +476,12 @@ static void f0_resultants(cpl_hybrid *h)
   }
 }
 
-/* DEM surface particles: the highest particle top in each bin across the patch. Not
- * dem_tracker_create_surface: this one drops a bin whose top particle sits in a hollow (below a
- * neighbour bin's), and a tie goes to the first in storage order, not the lower ID; merging the
- * two would change which particles every hybrid run so far has tracked. */
+/* DEM surface particles: the highest particle top in each bin across the patch, among the
+ * bonded particles where the bin has any (a loose grain on a bonded ground can roll by
+ * millimetres: dem_tracker_create_surface has the same rule). Not dem_tracker_create_surface:
+ * this one drops a bin whose top particle sits in a hollow (below a neighbour bin's), and a tie
+ * goes to the first in storage order, not the lower ID; merging the two would change which
+ * particles every hybrid run so far has tracked. */
 static int pick_surface(cpl_hybrid *h, const int *ids, const double *xy, const double *r)
 {
   const bem_ground *gd = cpl_farfield_ground(h->ff);
@@ -492,9 +494,27 @@ static int pick_surface(cpl_hybrid *h, const int *ids, const double *xy, const d
   h->surf_ids = malloc((nb ? nb : 1) * sizeof *h->surf_ids);
   h->surf_x0 = malloc(2 * (nb ? nb : 1) * sizeof *h->surf_x0);
   h->surf_top0 = malloc((nb ? nb : 1) * sizeof *h->surf_top0);
-  if (!best || !h->surf_ids || !h->surf_x0 || !h->surf_top0) {
+  /* which particles have an intact bond, by ID */
+  int max_id = 0, nbd = dem_bond_count(h->sim), got = 0;
+  for (size_t i = 0; i < h->n_all; i++)
+    max_id = ids[i] + 1 > max_id ? ids[i] + 1 : max_id;
+  unsigned char *bonded = calloc((size_t)(max_id ? max_id : 1), 1);
+  dem_bond_info *bi = malloc((size_t)(nbd > 0 ? nbd : 1) * sizeof *bi);
+  if (!best || !h->surf_ids || !h->surf_x0 || !h->surf_top0 || !bonded || !bi) {
     free(best);
+    free(bonded);
+    free(bi);
     return doline_error(DOLINE_ENOMEM, "hybrid: no memory for the surface particles");
+  }
+  int rc = dem_bonds_get(h->sim, bi, nbd, &got);
+  for (int q = 0; !rc && q < got; q++)
+    if (bi[q].id_a < max_id && bi[q].id_b < max_id)
+      bonded[bi[q].id_a] = bonded[bi[q].id_b] = 1;
+  free(bi);
+  if (rc) {
+    free(best);
+    free(bonded);
+    return rc;
   }
   for (size_t b = 0; b < nb; b++)
     best[b] = -1;
@@ -504,9 +524,13 @@ static int pick_surface(cpl_hybrid *h, const int *ids, const double *xy, const d
       continue;
     size_t b = (size_t)((x - gd->patch_x0) / bin);
     b = b >= nb ? nb - 1 : b;
-    if (best[b] < 0 || xy[2 * i + 1] + r[i] > xy[2 * best[b] + 1] + r[best[b]])
+    const int this_bonded = bonded[ids[i]], best_bonded = best[b] >= 0 && bonded[ids[best[b]]];
+    if (best_bonded && !this_bonded)
+      continue;
+    if (best[b] < 0 || (this_bonded && !best_bonded) || xy[2 * i + 1] + r[i] > xy[2 * best[b] + 1] + r[best[b]])
       best[b] = (int)i;
   }
+  free(bonded);
   /* a bin's highest particle sitting more than its radius below a neighbour bin's one that
    * overlaps it horizontally is in a hollow of the surface (e.g. a lattice's lower row seen
    * through a bin without a top-row disk), not on it */

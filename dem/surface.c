@@ -195,24 +195,41 @@ int dem_tracker_create_surface(const dem_sim *s, double x0, double x1, int nb, d
     dem_tracker_destroy(t);
     return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the surface line");
   }
+  const dem_particles *p = &s->p;
+  unsigned char *bonded = calloc((size_t)(p->n ? p->n : 1), 1);
+  unsigned char *kb = calloc((size_t)nb, 1); /* the bin's pick is bonded */
+  if (!bonded || !kb) {
+    free(best);
+    free(bonded);
+    free(kb);
+    dem_tracker_destroy(t);
+    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the surface line");
+  }
+  for (int b = 0; b < s->bd.n; b++)
+    if (s->bd.state[b])
+      bonded[s->bd.i[b]] = bonded[s->bd.j[b]] = 1;
   const double w = (x1 - x0) / nb;
   for (int k = 0; k < nb; k++) {
     best[k] = -INFINITY;
     t->ids[k] = -1;
   }
-  const dem_particles *p = &s->p;
   for (int i = 0; i < p->n; i++) {
     double f = (p->x[i] - x0) / w;
     if (f < 0.0 || f >= nb)
       continue;
     int k = (int)f;
     double top = p->y[i] + p->r[i];
-    if (top > best[k] || (top == best[k] && p->id[i] < t->ids[k])) {
+    if (kb[k] && !bonded[i])
+      continue;
+    if ((bonded[i] && !kb[k]) || top > best[k] || (top == best[k] && p->id[i] < t->ids[k])) {
       best[k] = top;
       t->ids[k] = p->id[i];
+      kb[k] = bonded[i];
     }
   }
   free(best);
+  free(bonded);
+  free(kb);
   dem_tracker_reset(t, s);
   *out = t;
   return DOLINE_OK;

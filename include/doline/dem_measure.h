@@ -68,7 +68,11 @@ int dem_tracker_create(const dem_sim *sim, int n, const int *ids, dem_tracker **
 /* Markers at the particles nearest to the points (xy[2k], xy[2k+1]). */
 int dem_tracker_create_near(const dem_sim *sim, int n, const double *xy, dem_tracker **t);
 /* The surface particle line: per x bin (as dem_surface_profile) the particle with the highest
- * top y + R among those whose centre lies in the bin (bins without particles get ID -1). */
+ * top y + R among the BONDED ones (at least one intact bond) whose centre lies in the bin, or
+ * among all there if none is bonded (bins without particles get ID -1). An unbonded grain on
+ * top of a bonded ground is loose (it settled after the bonding, often on one contact): the
+ * void's slight tilt of the ground can roll it by millimetres, a spike in the profile of many
+ * times the ground's motion; an assembly without bonds keeps its highest particles. */
 int dem_tracker_create_surface(const dem_sim *sim, double x0, double x1, int nbins,
                                dem_tracker **t);
 /* A tracker as it was saved (IDs, -1 for an empty bin, and reference positions, e.g. from

@@ -1,6 +1,6 @@
 /* Histories (named columns, a row per call), trackers (markers, the surface particle line,
- * displacements, deleted particles), extensometer strain, the topographic profile: each
- * against values set by hand. */
+ * displacements, deleted particles; a loose grain on a bonded ground skipped), extensometer
+ * strain, the topographic profile: each against values set by hand. */
 #include <math.h>
 #include <stdio.h>
 
@@ -100,5 +100,28 @@ int main(void)
   CHECK(dem_extensometer_strain(s, &(dem_extensometer){id[0], id[4], 1, 1, 0}, &eps, NULL) ==
         DOLINE_EINVAL);
   dem_destroy(s);
+
+  /* the surface line over a bonded ground skips a loose (unbonded) grain on top: a bonded
+   * row of touching disks, one more disk set on the middle one after the bonding; the row
+   * above without bonds keeps its highest disk (the raised one, as above) */
+  {
+    dem_sim *g;
+    dem_create(&g);
+    dem_material_add(g, &m, NULL);
+    int row[5], loose = -1, nb = 0;
+    for (int k = 0; k < 5; k++)
+      dem_particle_add(g, 1.0 * k, 0.5, 0.5, 0, &row[k]);
+    dem_set_gap(g, 1e-6);
+    CHECK(dem_bonds_install(g, -1.0, &nb) == DOLINE_OK && nb == 4);
+    dem_particle_add(g, 2.0, 1.5, 0.5, 0, &loose);
+    dem_tracker *gl;
+    CHECK(dem_tracker_create_surface(g, -0.5, 4.5, 5, &gl) == DOLINE_OK);
+    printf("surface line over a bonded row with a loose disk on bin 2: bin 2 tracks %d (row %d, loose %d)\n",
+           dem_tracker_ids(gl)[2], row[2], loose);
+    CHECK(dem_tracker_ids(gl)[2] == row[2]);
+    CHECK(dem_tracker_ids(gl)[0] == row[0] && dem_tracker_ids(gl)[4] == row[4]);
+    dem_tracker_destroy(gl);
+    dem_destroy(g);
+  }
   return check_report("test_tools_history");
 }
