@@ -185,7 +185,7 @@ typedef struct cpl_hybrid_params {
   double dt_safety;         /* s in the time-step rule (0.8) */
   double band_strain_limit; /* -: guard limit on the interface strain (1e-3) */
   int stop_on_band_damage;  /* 1: the guard makes cycling return DOLINE_ERANGE */
-  double surface_bin;       /* m: DEM surface particles = highest particle per bin of this width (0: 2 x largest radius), except one lying in a hollow (more than its radius below an overlapping neighbour bin's) */
+  double surface_bin;       /* m: DEM surface particles = highest particle per bin of this width (0: 2 x largest radius), among the bonded ones where the bin has any (a loose grain can roll), except one lying in a hollow (more than its radius below an overlapping neighbour bin's) */
 } cpl_hybrid_params;
 
 void cpl_hybrid_params_default(cpl_hybrid_params *p);

@@ -9,6 +9,8 @@ doline_add_test(test_hybrid_guard SOURCES test_hybrid_guard.c LIBS doline::coupl
 doline_add_test(test_hybrid_escape SOURCES test_hybrid_escape.c LIBS doline::coupling LABELS verify TIMEOUT 600)
 # a disk touching an interface wall beyond the band width joins the band (its wall force carried)
 doline_add_test(test_hybrid_forced_band SOURCES test_hybrid_forced_band.c LIBS doline::coupling LABELS unit)
+# a loose (unbonded) grain on the ground is not a surface particle of the profile
+doline_add_test(test_hybrid_surface SOURCES test_hybrid_surface.c LIBS doline::coupling LABELS unit)
 # R = 0.5 m lattice, 80 m x 52 m patch (4770 disks): ~30 s
 doline_add_test(test_hybrid_cavity SOURCES test_hybrid_cavity.c LIBS doline::coupling LABELS verify
                 ARGS 0.5 80 60 1e-7 5 TIMEOUT 900)
