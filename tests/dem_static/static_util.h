@@ -1,4 +1,5 @@
-/* Shared set-up for the dem_static tests: materials and hexagonal bonded lattices. */
+/* Shared set-up for the dem_static tests: materials, hexagonal bonded lattices, K as a dense
+ * matrix. */
 #ifndef DOLINE_TEST_STATIC_UTIL_H
 #define DOLINE_TEST_STATIC_UTIL_H
 
@@ -7,6 +8,7 @@
 #include <stdlib.h>
 
 #include "doline/dem.h"
+#include "doline/dem_static.h"
 
 /* Table B1 material without dashpots (a static state does not depend on them, and the
  * finite-difference check needs a rate-independent force law), unbreakable bonds. */
@@ -47,6 +49,25 @@ static inline void util_lattice(dem_sim *s, int mat, int nx, int ny, double R, d
       if (ids)
         ids[r * nx + c] = id;
     }
+}
+
+/* The assembled K as a dense n x n column-major matrix (calloc'ed): the stored upper triangle
+ * only (as LAPACK's 'U' routines read it; full = 0) or mirrored into the lower one (full = 1). */
+static inline double *util_dense_k(const dem_static *st, int full)
+{
+  const int n = dem_static_ndof(st);
+  int64_t nnz;
+  const int64_t *cp, *ri;
+  const double *v;
+  dem_static_matrix(st, &nnz, &cp, &ri, &v);
+  double *K = calloc((size_t)n * n, sizeof(double));
+  for (int c = 0; K && c < n; c++)
+    for (int64_t q = cp[c]; q < cp[c + 1]; q++) {
+      K[ri[q] + (size_t)c * n] = v[q];
+      if (full)
+        K[c + (size_t)ri[q] * n] = v[q];
+    }
+  return K;
 }
 
 #endif

@@ -47,6 +47,26 @@ static dem_sim *lattice200(int *ids)
   return s;
 }
 
+/* |du - K^-1 f| / |K^-1 f|, K^-1 f by LAPACK dposv on K (the dense upper triangle of the
+ * system, overwritten; NULL: the assembled one), f the system's right-hand side. */
+static double vs_dposv(const dem_static *st, double *K, const double *du)
+{
+  const int n = dem_static_ndof(st);
+  double *own = K ? NULL : util_dense_k(st, 0), *b = malloc(sizeof(double) * n);
+  memcpy(b, dem_static_rhs(st), sizeof(double) * n);
+  int one = 1, info = 0;
+  dposv_("U", &n, &one, K ? K : own, &n, b, &n, &info);
+  CHECK(info == 0);
+  double e2 = 0.0, n2 = 0.0;
+  for (int d = 0; d < n; d++) {
+    e2 += (du[d] - b[d]) * (du[d] - b[d]);
+    n2 += b[d] * b[d];
+  }
+  free(own);
+  free(b);
+  return sqrt(e2 / n2);
+}
+
 /* with_extra: a dense symmetric positive semi-definite block E = M M^T (1e9 N/m scale) on
  * the 24 dofs of 8 particles spread over the lattice (the hybrid's P^T K P), given as the
  * full list of 576 triplets (1) or as the dense form of dem_static_opts (2; the same system,
@@ -104,56 +124,24 @@ static void cholmod_vs_dense(int with_extra)
   CHECK(dem_static_assemble(st, s, &o) == DOLINE_OK);
   CHECK(dem_static_factorize(st) == DOLINE_OK);
   int n = dem_static_ndof(st);
-  double *du = malloc(sizeof(double) * n), *b = malloc(sizeof(double) * n);
+  double *du = malloc(sizeof(double) * n);
   CHECK(dem_static_solve_rhs(st, NULL, du) == DOLINE_OK);
   const dem_static_report *r = dem_static_get_report(st);
-  int64_t nnz;
-  const int64_t *cp, *ri;
-  const double *v;
-  dem_static_matrix(st, &nnz, &cp, &ri, &v);
-  double *K = calloc((size_t)n * n, sizeof(double));
-  for (int c = 0; c < n; c++)
-    for (int64_t q = cp[c]; q < cp[c + 1]; q++)
-      K[ri[q] + (size_t)c * n] = v[q]; /* upper triangle, as dposv 'U' reads it */
-  memcpy(b, dem_static_rhs(st), sizeof(double) * n);
-  int one = 1, info = 0;
-  dposv_("U", &n, &one, K, &n, b, &n, &info);
-  CHECK(info == 0);
-  double e2 = 0.0, n2 = 0.0;
-  for (int d = 0; d < n; d++) {
-    e2 += (du[d] - b[d]) * (du[d] - b[d]);
-    n2 += b[d] * b[d];
-  }
+  const double rel = vs_dposv(st, NULL, du);
   printf("lattice: %d particles, %d dofs (%d held), %d bonds, %d wall contacts, nnz %lld, "
          "factor %lld; |f| = %.4e N\n", r->nparticles, n, r->nheld_dof, r->nbonds, r->nwall,
          (long long)r->nnz, (long long)r->nnz_factor, r->fnorm);
   printf("CHOLMOD vs dense dposv%s: |du_chol - du_dense| / |du_dense| = %.2e; CHOLMOD residual "
          "|K du - f| / |f| = %.2e\n", with_extra == 1 ? " (with a 24-dof extra block as triplets)" :
-         with_extra == 2 ? " (with the 24-dof extra block in dense form)" : "", sqrt(e2 / n2), r->residual);
-  CHECK(sqrt(e2 / n2) <= 1e-10);
+         with_extra == 2 ? " (with the 24-dof extra block in dense form)" : "", rel, r->residual);
+  CHECK(rel <= 1e-10);
   CHECK(r->residual <= 1e-12);
   CHECK(r->nwall == 5 && r->nfloating == 0 && r->nregularised == 0 && r->nmechanism == 0);
   CHECK(r->nheld_dof == 60);
   CHECK(r->nnz == (with_extra ? 6069 + 9 * 28 : 6069)); /* 28 new 3x3 blocks among 8 particles */
-  free(K);
   free(du);
-  free(b);
   dem_static_destroy(st);
   dem_destroy(s);
-}
-
-/* The upper triangle of the assembled K, dense column-major (n x n, calloc'ed). */
-static double *dense_upper(const dem_static *st, int n)
-{
-  int64_t nnz;
-  const int64_t *cp, *ri;
-  const double *v;
-  dem_static_matrix(st, &nnz, &cp, &ri, &v);
-  double *K = calloc((size_t)n * n, sizeof(double));
-  for (int c = 0; c < n; c++)
-    for (int64_t q = cp[c]; q < cp[c + 1]; q++)
-      K[ri[q] + (size_t)c * n] = v[q];
-  return K;
 }
 
 /* A dense block on translations only (ux, uy of the same 8 particles: the hybrid's far field),
@@ -173,7 +161,7 @@ static void translational_block(void)
   CHECK(dem_static_assemble(st, s, &o) == DOLINE_OK);
   const int n = dem_static_ndof(st);
   const int64_t nnz0 = dem_static_get_report(st)->nnz;
-  double *K0 = dense_upper(st, n);
+  double *K0 = util_dense_k(st, 0);
   int64_t dd[16];
   double M[16][16], dv[256];
   for (int a = 0; a < 16; a++) {
@@ -195,7 +183,7 @@ static void translational_block(void)
   o.dense_v = dv;
   CHECK(dem_static_assemble(st, s, &o) == DOLINE_OK);
   CHECK(dem_static_ndof(st) == n);
-  double *K1 = dense_upper(st, n);
+  double *K1 = util_dense_k(st, 0);
   /* system dof of each block dof: particle order of the assembly */
   int sys[16];
   const int *sid = dem_static_ids(st);
@@ -218,28 +206,19 @@ static void translational_block(void)
         worst = fmax(worst, fabs(K1[q + (size_t)c * n] - K0[q + (size_t)c * n]));
   const dem_static_report *r = dem_static_get_report(st);
   CHECK(dem_static_factorize(st) == DOLINE_OK);
-  double *du = malloc(sizeof(double) * n), *b = malloc(sizeof(double) * n);
+  double *du = malloc(sizeof(double) * n);
   CHECK(dem_static_solve_rhs(st, NULL, du) == DOLINE_OK);
-  memcpy(b, dem_static_rhs(st), sizeof(double) * n);
-  int one = 1, info = 0;
-  dposv_("U", &n, &one, K1, &n, b, &n, &info);
-  CHECK(info == 0);
-  double e2 = 0.0, n2 = 0.0;
-  for (int d = 0; d < n; d++) {
-    e2 += (du[d] - b[d]) * (du[d] - b[d]);
-    n2 += b[d] * b[d];
-  }
+  const double rel = vs_dposv(st, K1, du);
   printf("translational dense block (16 dofs): nnz %lld -> %lld (+%lld), |K_with - K_without - E| %.2e "
          "of max |E| %.3g; CHOLMOD vs dposv %.2e, residual %.2e\n", (long long)nnz0, (long long)r->nnz,
-         (long long)(r->nnz - nnz0), worst / emax, emax, sqrt(e2 / n2), r->residual);
+         (long long)(r->nnz - nnz0), worst / emax, emax, rel, r->residual);
   CHECK(r->nnz == nnz0 + 4 * 28); /* 28 new particle pairs, each ux, uy x ux, uy */
   CHECK(worst <= 1e-12 * emax);
-  CHECK(sqrt(e2 / n2) <= 1e-10);
+  CHECK(rel <= 1e-10);
   CHECK(r->residual <= 1e-12);
   free(K0);
   free(K1);
   free(du);
-  free(b);
   dem_static_destroy(st);
   dem_destroy(s);
 }

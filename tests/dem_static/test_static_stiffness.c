@@ -21,29 +21,12 @@
 #include "doline/dem_static.h"
 #include "static_util.h"
 
-/* Dense copy of the symmetric K (n x n, column major). */
-static double *dense_k(const dem_static *st)
-{
-  int n = dem_static_ndof(st);
-  int64_t nnz;
-  const int64_t *cp, *ri;
-  const double *v;
-  dem_static_matrix(st, &nnz, &cp, &ri, &v);
-  double *K = calloc((size_t)n * n, sizeof(double));
-  for (int c = 0; c < n; c++)
-    for (int64_t q = cp[c]; q < cp[c + 1]; q++) {
-      K[ri[q] + (size_t)c * n] = v[q];
-      K[c + (size_t)ri[q] * n] = v[q];
-    }
-  return K;
-}
-
 /* max |K u| / (max |K| max |u|) for the rigid motions of the system's particles. */
 static double rigid_check(dem_sim *s, const dem_static *st, const char *what)
 {
   int n = dem_static_ndof(st), np = n / 3;
   const int *ids = dem_static_ids(st);
-  double *u = malloc(sizeof(double) * n), *y = malloc(sizeof(double) * n), *K = dense_k(st);
+  double *u = malloc(sizeof(double) * n), *y = malloc(sizeof(double) * n), *K = util_dense_k(st, 1);
   double kmax = 0.0, worst = 0.0;
   for (int q = 0; q < n * n; q++)
     kmax = fmax(kmax, fabs(K[q]));
@@ -97,7 +80,7 @@ static void pair_entries(void)
   CHECK(dem_static_ndof(st) == 6);
   const int *ids = dem_static_ids(st);
   int ia = ids[0] == a ? 0 : 3, ib = 3 - ia; /* dof offsets of a and b */
-  double *K = dense_k(st);
+  double *K = util_dense_k(st, 1);
   /* hand-written element (header of dem_static.h): Rb = min R, Ab = 2 Rb, Ib = 2 Rb^3 / 3,
    * kbn = Eb / (R1 + R2), kbs = kbn / 2.5, la = R1 + g/2, lb = R2 + g/2 */
   const double Eb = 5e9, rb = r2, Ab = 2 * rb, Ib = 2 * rb * rb * rb / 3, kbn = Eb / (r1 + r2);

@@ -59,9 +59,24 @@ static inline void lattice_spec_centred(lattice_spec *sp)
   sp->x0 = -(2 * sp->R + (sp->nx - 1) * (2 + sp->gap_frac) * sp->R) / 2;
 }
 
+/* A settled lattice switched to its far field (elements of 2 m) with hp (the walls are set
+ * here, the rest is the caller's). On failure the message is printed and *ff / *hy may be NULL. */
+static inline int lattice_switch(lattice *L, cpl_hybrid_params *hp, cpl_farfield **ff, cpl_hybrid **hy)
+{
+  *ff = NULL;
+  *hy = NULL;
+  int rc = lattice_farfield(L, 2.0, ff);
+  if (!rc) {
+    memcpy(hp->walls, L->walls, sizeof hp->walls);
+    rc = cpl_hybrid_create(L->sim, *ff, hp, hy);
+  }
+  if (rc)
+    printf("lattice_switch: %s\n", doline_errmsg());
+  return rc;
+}
+
 /* The lattice of sp built, settled in its walls to `ratio` (at most `cap` steps) and switched
- * to its far field (elements of 2 m) with hp (the walls are set here, the rest is the
- * caller's). On failure the message is printed and *ff / *hy may be NULL. */
+ * (lattice_switch). */
 static inline int lattice_hybrid(const lattice_spec *sp, lattice *L, double ratio, int64_t cap, cpl_hybrid_params *hp,
                                  cpl_farfield **ff, cpl_hybrid **hy)
 {
@@ -70,15 +85,11 @@ static inline int lattice_hybrid(const lattice_spec *sp, lattice *L, double rati
   int rc = lattice_build(sp, L) == 0 ? DOLINE_OK : DOLINE_EINVAL;
   if (!rc)
     rc = lattice_settle(L, ratio, cap);
-  if (!rc)
-    rc = lattice_farfield(L, 2.0, ff);
-  if (!rc) {
-    memcpy(hp->walls, L->walls, sizeof hp->walls);
-    rc = cpl_hybrid_create(L->sim, *ff, hp, hy);
-  }
-  if (rc)
+  if (rc) {
     printf("lattice_hybrid: %s\n", doline_errmsg());
-  return rc;
+    return rc;
+  }
+  return lattice_switch(L, hp, ff, hy);
 }
 
 static inline void print_info(const cpl_hybrid *h)

@@ -44,20 +44,16 @@ int main(void)
   CHECK(q0.x - q0.r - L.x0 < 0); /* it presses on the wall */
 
   cpl_farfield *ff = NULL;
-  CHECK(lattice_farfield(&L, 2.0, &ff) == DOLINE_OK);
   cpl_hybrid_params hp;
   cpl_hybrid_params_default(&hp);
   /* two columns at the sides (the odd rows start 2.0025 m in), two rows at the bottom (the second
    * at 2.74 m): the linear fit needs both; the free disk is 2.825 m from the top node */
   hp.band_width = 2.78 * sp.R;
-  memcpy(hp.walls, L.walls, sizeof hp.walls);
   cpl_hybrid *hy = NULL;
-  int rc = ff ? cpl_hybrid_create(L.sim, ff, &hp, &hy) : DOLINE_EINVAL;
+  int rc = lattice_switch(&L, &hp, &ff, &hy);
   CHECK(rc == DOLINE_OK);
-  if (rc) {
-    printf("create: %s\n", doline_errmsg());
+  if (rc)
     return check_report("test_hybrid_forced_band");
-  }
   print_info(hy);
   cpl_hybrid_info in;
   cpl_hybrid_get_info(hy, &in);

@@ -32,18 +32,14 @@ int main(void)
   CHECK(q.y + q.r > pm.y + pm.r + sp.R); /* it stands on the ground: the highest in its bin */
 
   cpl_farfield *ff = NULL;
-  CHECK(lattice_farfield(&L, 2.0, &ff) == DOLINE_OK);
   cpl_hybrid_params hp;
   cpl_hybrid_params_default(&hp);
   hp.band_width = 5.0 * sp.R;
-  memcpy(hp.walls, L.walls, sizeof hp.walls);
   cpl_hybrid *hy = NULL;
-  int rc = ff ? cpl_hybrid_create(L.sim, ff, &hp, &hy) : DOLINE_EINVAL;
+  int rc = lattice_switch(&L, &hp, &ff, &hy);
   CHECK(rc == DOLINE_OK);
-  if (rc) {
-    printf("create: %s\n", doline_errmsg());
+  if (rc)
     return check_report("test_hybrid_surface");
-  }
   print_info(hy);
 
   /* the profile around the loose disk, +-2 spacings, with a window of 2 R */

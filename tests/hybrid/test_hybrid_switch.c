@@ -64,24 +64,14 @@ int main(void)
   CHECK_REL(fabs(fx[2]), F_pred, 0.02);
 
   cpl_farfield *ff = NULL;
-  CHECK(lattice_farfield(&L, 2.0, &ff) == DOLINE_OK);
-  if (!ff) {
-    printf("%s\n", doline_errmsg());
-    return check_report("test_hybrid_switch");
-  }
   cpl_hybrid_params hp;
   cpl_hybrid_params_default(&hp);
   hp.band_width = 2.5 * sp.R * 2;
-  hp.walls[0] = L.walls[0];
-  hp.walls[1] = L.walls[1];
-  hp.walls[2] = L.walls[2];
   cpl_hybrid *hy = NULL;
-  int rc = cpl_hybrid_create(L.sim, ff, &hp, &hy);
+  int rc = lattice_switch(&L, &hp, &ff, &hy);
   CHECK(rc == DOLINE_OK);
-  if (rc) {
-    printf("%s\n", doline_errmsg());
+  if (rc)
     return check_report("test_hybrid_switch");
-  }
   print_info(hy);
   cpl_hybrid_info in;
   cpl_hybrid_get_info(hy, &in);
