@@ -83,9 +83,14 @@ static int build_block(cpl_hybrid *h)
   h->n_extra = nz;
   free(col);
   free(kept);
-  if (!(dmax > 0))
+  if (!(dmax > 0)) { /* not kept: a later call must not hand out an empty block */
+    free(h->extra_dofs);
+    free(h->extra_dense);
+    h->extra_dofs = NULL;
+    h->extra_dense = NULL;
     return doline_error(DOLINE_ERANGE, "hybrid static: the far field has no stiffness on the band (%zu band "
                         "particles)", h->n_band);
+  }
   return DOLINE_OK;
 }
 
