@@ -102,8 +102,8 @@ int main(void)
   dem_destroy(s);
 
   /* the surface line over a bonded ground skips a loose (unbonded) grain on top: a bonded
-   * row of touching disks, one more disk set on the middle one after the bonding; the row
-   * above without bonds keeps its highest disk (the raised one, as above) */
+   * row of touching disks, one more disk set on the middle one after the bonding (the
+   * unbonded row checked above kept its highest disk, the raised one) */
   {
     dem_sim *g;
     dem_create(&g);

@@ -5,7 +5,7 @@
  * free disk is set on the middle of the top row before the switch, where it is the highest
  * particle of its bin. Checked: after the switch, moving that disk by 5 cm (no step taken)
  * leaves the stitched profile around it unchanged, bit for bit, so it is not tracked; moving the bonded
- * top-row disk under it by 1 mm moves the profile there (the test can see a tracked disk). ~2 s. */
+ * top-row disk under it by 1 mm moves the profile there (the test can see a tracked disk). < 1 s. */
 #define _POSIX_C_SOURCE 200809L
 #include "check.h"
 #include "hybrid_common.h"
