@@ -482,7 +482,7 @@ static void f0_resultants(cpl_hybrid *h)
  * this one drops a bin whose top particle sits in a hollow (below a neighbour bin's), and a tie
  * goes to the first in storage order, not the lower ID; merging the two would change which
  * particles every hybrid run so far has tracked. */
-static int pick_surface(cpl_hybrid *h, const int *ids, const double *xy, const double *r)
+static int pick_surface(cpl_hybrid *h, const int *ids, const double *xy, const double *r, const int *nbond)
 {
   const bem_ground *gd = cpl_farfield_ground(h->ff);
   double rmax = 0.0;
@@ -494,27 +494,9 @@ static int pick_surface(cpl_hybrid *h, const int *ids, const double *xy, const d
   h->surf_ids = malloc((nb ? nb : 1) * sizeof *h->surf_ids);
   h->surf_x0 = malloc(2 * (nb ? nb : 1) * sizeof *h->surf_x0);
   h->surf_top0 = malloc((nb ? nb : 1) * sizeof *h->surf_top0);
-  /* which particles have an intact bond, by ID */
-  int max_id = 0, nbd = dem_bond_count(h->sim), got = 0;
-  for (size_t i = 0; i < h->n_all; i++)
-    max_id = ids[i] + 1 > max_id ? ids[i] + 1 : max_id;
-  unsigned char *bonded = calloc((size_t)(max_id ? max_id : 1), 1);
-  dem_bond_info *bi = malloc((size_t)(nbd > 0 ? nbd : 1) * sizeof *bi);
-  if (!best || !h->surf_ids || !h->surf_x0 || !h->surf_top0 || !bonded || !bi) {
+  if (!best || !h->surf_ids || !h->surf_x0 || !h->surf_top0) {
     free(best);
-    free(bonded);
-    free(bi);
     return doline_error(DOLINE_ENOMEM, "hybrid: no memory for the surface particles");
-  }
-  int rc = dem_bonds_get(h->sim, bi, nbd, &got);
-  for (int q = 0; !rc && q < got; q++)
-    if (bi[q].id_a < max_id && bi[q].id_b < max_id)
-      bonded[bi[q].id_a] = bonded[bi[q].id_b] = 1;
-  free(bi);
-  if (rc) {
-    free(best);
-    free(bonded);
-    return rc;
   }
   for (size_t b = 0; b < nb; b++)
     best[b] = -1;
@@ -524,13 +506,12 @@ static int pick_surface(cpl_hybrid *h, const int *ids, const double *xy, const d
       continue;
     size_t b = (size_t)((x - gd->patch_x0) / bin);
     b = b >= nb ? nb - 1 : b;
-    const int this_bonded = bonded[ids[i]], best_bonded = best[b] >= 0 && bonded[ids[best[b]]];
+    const int this_bonded = nbond[i] > 0, best_bonded = best[b] >= 0 && nbond[best[b]] > 0;
     if (best_bonded && !this_bonded)
       continue;
     if (best[b] < 0 || (this_bonded && !best_bonded) || xy[2 * i + 1] + r[i] > xy[2 * best[b] + 1] + r[best[b]])
       best[b] = (int)i;
   }
-  free(bonded);
   /* a bin's highest particle sitting more than its radius below a neighbour bin's one that
    * overlaps it horizontally is in a hollow of the surface (e.g. a lattice's lower row seen
    * through a bin without a top-row disk), not on it */
@@ -697,9 +678,9 @@ int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p
   h->cand_ids = malloc(n1 * sizeof *h->cand_ids);
   h->cand_xy = malloc(2 * n1 * sizeof *h->cand_xy);
   double *tmp = malloc(n1 * sizeof *tmp), *rad = malloc(n1 * sizeof *rad);
-  int *idx_of_id = NULL, nc = 0;
+  int *idx_of_id = NULL, nc = 0, *nbond = malloc(n1 * sizeof *nbond);
   dem_contact_info *ci = NULL;
-  if (!h->cand_ids || !h->cand_xy || !tmp || !rad) {
+  if (!h->cand_ids || !h->cand_xy || !tmp || !rad || !nbond) {
     rc = doline_error(DOLINE_ENOMEM, "cpl_hybrid_create: no memory");
     goto done;
   }
@@ -733,7 +714,7 @@ int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p
   if ((rc = record_wall_forces(h, ci, nc, idx_of_id, max_id)))
     goto done;
   f0_resultants(h);
-  if ((rc = pick_surface(h, h->cand_ids, h->cand_xy, rad)))
+  if ((rc = dem_particle_bond_counts(sim, np, nbond)) || (rc = pick_surface(h, h->cand_ids, h->cand_xy, rad, nbond)))
     goto done;
   if ((rc = compute_kff(h)) || (rc = cpl_hybrid_update_timestep(h)))
     goto done;
@@ -749,6 +730,7 @@ int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p
 done:
   free(tmp);
   free(rad);
+  free(nbond);
   free(idx_of_id);
   free(ci);
   if (rc) {

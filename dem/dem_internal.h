@@ -239,6 +239,8 @@ void dem_set_step_hook(dem_sim *s, void (*fn)(dem_sim *s, void *ctx), void *ctx)
 /* pbond.c */
 int dem_bond_events(dem_sim *s);
 int dem_bond_append(dem_sim *s, int i, int j, int pair);
+/* Intact bonds per particle, by storage index: cnt[p.n] (dem/pbond.c). */
+void dem_bond_counts_storage(const dem_sim *s, int *cnt);
 int dem_bond_csr(dem_sim *s);
 /* The same after bonds [nb0, n) were appended to lists dem_bond_csr left clean (neighbor.c). */
 int dem_bond_csr_appended(dem_sim *s, int nb0);

@@ -148,6 +148,32 @@ int dem_bond_count(const dem_sim *s)
   return c;
 }
 
+void dem_bond_counts_storage(const dem_sim *s, int *cnt)
+{
+  memset(cnt, 0, sizeof(int) * (size_t)s->p.n);
+  for (int k = 0; k < s->bd.n; k++)
+    if (s->bd.state[k]) {
+      cnt[s->bd.i[k]]++;
+      cnt[s->bd.j[k]]++;
+    }
+}
+
+int dem_particle_bond_counts(const dem_sim *s, int n, int *counts)
+{
+  if (n != s->p.n || (n && !counts))
+    return doline_error(DOLINE_EINVAL, "dem: %d bond counts asked for %d particles", n, s->p.n);
+  int *cnt = malloc(sizeof(int) * (size_t)(n ? n : 1));
+  if (!cnt)
+    return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the bond counts of %d particles", n);
+  dem_bond_counts_storage(s, cnt);
+  int k = 0;
+  for (int id = 0; id < s->next_id; id++)
+    if (s->idx[id] >= 0)
+      counts[k++] = cnt[s->idx[id]];
+  free(cnt);
+  return DOLINE_OK;
+}
+
 int dem_bonds_get(const dem_sim *s, dem_bond_info *out, int cap, int *n)
 {
   const dem_particles *p = &s->p;

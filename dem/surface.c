@@ -196,18 +196,16 @@ int dem_tracker_create_surface(const dem_sim *s, double x0, double x1, int nb, d
     return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the surface line");
   }
   const dem_particles *p = &s->p;
-  unsigned char *bonded = calloc((size_t)(p->n ? p->n : 1), 1);
+  int *nbond = malloc(sizeof(int) * (size_t)(p->n ? p->n : 1));
   unsigned char *kb = calloc((size_t)nb, 1); /* the bin's pick is bonded */
-  if (!bonded || !kb) {
+  if (!nbond || !kb) {
     free(best);
-    free(bonded);
+    free(nbond);
     free(kb);
     dem_tracker_destroy(t);
     return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the surface line");
   }
-  for (int b = 0; b < s->bd.n; b++)
-    if (s->bd.state[b])
-      bonded[s->bd.i[b]] = bonded[s->bd.j[b]] = 1;
+  dem_bond_counts_storage(s, nbond);
   const double w = (x1 - x0) / nb;
   for (int k = 0; k < nb; k++) {
     best[k] = -INFINITY;
@@ -219,16 +217,17 @@ int dem_tracker_create_surface(const dem_sim *s, double x0, double x1, int nb, d
       continue;
     int k = (int)f;
     double top = p->y[i] + p->r[i];
-    if (kb[k] && !bonded[i])
+    const int bonded = nbond[i] > 0;
+    if (kb[k] && !bonded)
       continue;
-    if ((bonded[i] && !kb[k]) || top > best[k] || (top == best[k] && p->id[i] < t->ids[k])) {
+    if ((bonded && !kb[k]) || top > best[k] || (top == best[k] && p->id[i] < t->ids[k])) {
       best[k] = top;
       t->ids[k] = p->id[i];
-      kb[k] = bonded[i];
+      kb[k] = (unsigned char)bonded;
     }
   }
   free(best);
-  free(bonded);
+  free(nbond);
   free(kb);
   dem_tracker_reset(t, s);
   *out = t;

@@ -202,6 +202,9 @@ int dem_wall_force(const dem_sim *sim, int index, double *fx, double *fy);
 int dem_bonds_install(dem_sim *sim, double gap, int *n);
 int dem_bond_add(dem_sim *sim, int id_a, int id_b); /* one bond, zero force */
 int dem_bond_count(const dem_sim *sim);             /* intact bonds */
+/* Intact bonds of every particle, in ascending ID order (as dem_particle_ids; n must be
+ * dem_particle_count): a particle with none is loose in a bonded assembly. */
+int dem_particle_bond_counts(const dem_sim *sim, int n, int *counts);
 int dem_bonds_get(const dem_sim *sim, dem_bond_info *out, int cap, int *n);
 /* Break records: every bond break gets the next number, from 0. dem_breaks_count is the number
  * of breaks so far; dem_breaks the records held, the first being number dem_breaks_first (0

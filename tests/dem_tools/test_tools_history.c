@@ -114,6 +114,10 @@ int main(void)
     dem_set_gap(g, 1e-6);
     CHECK(dem_bonds_install(g, -1.0, &nb) == DOLINE_OK && nb == 4);
     dem_particle_add(g, 2.0, 1.5, 0.5, 0, &loose);
+    int nbond[6];
+    CHECK(dem_particle_bond_counts(g, 6, nbond) == DOLINE_OK); /* ascending IDs: the row, then the loose disk */
+    CHECK(nbond[0] == 1 && nbond[1] == 2 && nbond[2] == 2 && nbond[3] == 2 && nbond[4] == 1 && nbond[5] == 0);
+    CHECK(dem_particle_bond_counts(g, 5, nbond) == DOLINE_EINVAL);
     dem_tracker *gl;
     CHECK(dem_tracker_create_surface(g, -0.5, 4.5, 5, &gl) == DOLINE_OK);
     printf("surface line over a bonded row with a loose disk on bin 2: bin 2 tracks %d (row %d, loose %d)\n",
