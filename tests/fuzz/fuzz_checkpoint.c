@@ -38,11 +38,21 @@ static void walk(const doline_ckpt *ck)
   (void)sum;
 }
 
+static char path[64];
+
+/* libFuzzer ends a timed run through exit(), so the scratch file goes then; after a crash it
+ * stays, beside the artifact, with the input that caused it. */
+static void drop_path(void)
+{
+  remove(path);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-  static char path[64];
-  if (!path[0])
+  if (!path[0]) {
     snprintf(path, sizeof path, "/tmp/doline-fuzz-ckpt-%ld.ck", (long)getpid());
+    atexit(drop_path);
+  }
   FILE *f = fopen(path, "wb");
   if (!f)
     return 0;

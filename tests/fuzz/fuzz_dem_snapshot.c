@@ -14,11 +14,21 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
+static char path[64];
+
+/* libFuzzer ends a timed run through exit(), so the scratch file goes then; after a crash it
+ * stays, beside the artifact, with the input that caused it. */
+static void drop_path(void)
+{
+  remove(path);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-  static char path[64];
-  if (!path[0])
+  if (!path[0]) {
     snprintf(path, sizeof path, "/tmp/doline-fuzz-snap-%ld.bin", (long)getpid());
+    atexit(drop_path);
+  }
   FILE *f = fopen(path, "wb");
   if (!f)
     return 0;
