@@ -10,10 +10,12 @@
 #include "doline/error.h"
 #include "run_model.h"
 
-/* Keys that make the box: every key of [domain], [equilibrium], [layer.*]; the particle,
- * contact and bond keys of [material.*] (not the far field's elastic constants, which only the
- * BEM reads); [patch] width and depth in mode hybrid (the band and its guard act after the
- * generation). [case] mode and seed are checked on their own. */
+/* Keys that make the box: every key of [domain], [equilibrium] (but the rounds' ratio and cap,
+ * which act after the box is stored, and the bonded cycling's, compared as the values used by
+ * same_bonded), [layer.*]; the particle, contact and bond keys of [material.*] (not the far
+ * field's elastic constants, which only the BEM reads); [patch] width and depth in mode hybrid
+ * (the band and its guard act after the generation). [case] mode and seed are checked on their
+ * own. */
 static int box_key(const char *sec, const char *key, int hybrid)
 {
   if (!strcmp(sec, "material.*"))
@@ -21,7 +23,10 @@ static int box_key(const char *sec, const char *key, int hybrid)
            strcmp(key, "k0");
   if (!strcmp(sec, "patch"))
     return hybrid && (!strcmp(key, "width") || !strcmp(key, "depth"));
-  return !strcmp(sec, "domain") || !strcmp(sec, "equilibrium") || !strcmp(sec, "layer.*");
+  if (!strcmp(sec, "equilibrium"))
+    return strcmp(key, "round_ratio") && strcmp(key, "round_max_steps") && strcmp(key, "bonded_ratio") &&
+           strcmp(key, "bonded_max_steps");
+  return !strcmp(sec, "domain") || !strcmp(sec, "layer.*");
 }
 
 static int fail(const doline_case *c, const char *sec, const char *key, const char *fmt, const char *here,
@@ -34,8 +39,10 @@ static int fail(const doline_case *c, const char *sec, const char *key, const ch
   snprintf(msg, sizeof msg, fmt, here, there);
   return doline_error(DOLINE_EINVAL,
                       "%s%s: [%s] %s: %s in the assembly of %s; allowed: the values the stored box was made with "
-                      "(the keys of [domain], [equilibrium], [layer.*], [material.*] but the far field's, [patch] "
-                      "width and depth, [case] mode and seed), or no [case] assembly",
+                      "(the keys of [domain], [equilibrium] but round_ratio and round_max_steps (bonded_ratio and "
+                      "bonded_max_steps fix the stored box's own cycling, round_ratio then the rest), [layer.*], "
+                      "[material.*] but the far field's, [patch] width and depth, [case] mode and seed), or no "
+                      "[case] assembly",
                       doline_case_path(c), where, sec, key, msg, ckpath);
 }
 
@@ -116,9 +123,49 @@ static int same_names(const doline_case *c, const doline_case *o, const char *pr
   return DOLINE_OK;
 }
 
+/* The bonded cycling's ratio and cap as the run uses them: [equilibrium] bonded_ratio
+ * (bonded_max_steps), or round_ratio (round_max_steps) where unset. A box stored before the
+ * bonded keys existed was cycled to its round_ratio. */
+static int bonded_value(const doline_case *c, const char *key, const char *fallback, double *v)
+{
+  const char *k = doline_case_has(c, "equilibrium", key) ? key : fallback;
+  if (!strcmp(key, "bonded_ratio"))
+    return doline_case_get_double(c, "equilibrium", k, v);
+  long long n = 0;
+  int rc = doline_case_get_int(c, "equilibrium", k, &n);
+  *v = (double)n;
+  return rc;
+}
+
+static int same_bonded(const doline_case *c, const doline_case *o, const char *ckpath)
+{
+  static const char *keys[2][2] = {{"bonded_ratio", "round_ratio"}, {"bonded_max_steps", "round_max_steps"}};
+  for (int i = 0; i < 2; i++) {
+    double x = 0, y = 0;
+    if (bonded_value(c, keys[i][0], keys[i][1], &x) || bonded_value(o, keys[i][0], keys[i][1], &y))
+      return doline_error(DOLINE_EINVAL, "[equilibrium] %s: cannot read it to compare with %s", keys[i][0], ckpath);
+    if (x == y)
+      continue;
+    const char *ka = doline_case_has(c, "equilibrium", keys[i][0]) ? keys[i][0] : keys[i][1];
+    const char *kb = doline_case_has(o, "equilibrium", keys[i][0]) ? keys[i][0] : keys[i][1];
+    int line = doline_case_line(c, "equilibrium", ka);
+    char where[32] = "";
+    if (line > 0)
+      snprintf(where, sizeof where, ":%d", line);
+    return doline_error(DOLINE_EINVAL,
+                        "%s%s: [equilibrium] %s: the bonded cycling would be %.10g here, the stored box in %s was "
+                        "cycled to %.10g (its %s); allowed: %s = %.10g (a %s of its own may then differ), or no "
+                        "[case] assembly",
+                        doline_case_path(c), where, ka, x, ckpath, y, kb, keys[i][0], y, keys[i][1]);
+  }
+  return DOLINE_OK;
+}
+
 static int same_box(const doline_case *c, const doline_case *o, int hybrid, const char *ckpath)
 {
   int rc;
+  if ((rc = same_bonded(c, o, ckpath)))
+    return rc;
   if ((rc = same_names(c, o, "material.", ckpath)) || (rc = same_names(c, o, "layer.", ckpath)))
     return rc;
   size_t n = 0;

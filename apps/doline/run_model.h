@@ -92,6 +92,8 @@ typedef struct run_setup {
   /* [equilibrium] */
   double settle_ratio, round_ratio;
   int64_t settle_max_steps, round_max_steps;
+  double bonded_ratio;               /* bonded cycling of the box: bonded_ratio, else round_ratio */
+  int64_t bonded_max_steps;          /* its cap: bonded_max_steps, else round_max_steps */
   int check_interval;
   double timestep_safety;
   int density_scaling;

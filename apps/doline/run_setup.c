@@ -259,6 +259,14 @@ int run_setup_read(const doline_case *c, run_setup *s)
   s->settle_max_steps = smax;
   s->round_max_steps = rmax;
   s->check_interval = (int)ci;
+  long long bmax = rmax;
+  s->bonded_ratio = s->round_ratio;
+  if ((doline_case_has(c, "equilibrium", "bonded_ratio") &&
+       (rc = gd(c, "equilibrium", "bonded_ratio", &s->bonded_ratio))) ||
+      (doline_case_has(c, "equilibrium", "bonded_max_steps") &&
+       (rc = gi(c, "equilibrium", "bonded_max_steps", &bmax))))
+    return rc;
+  s->bonded_max_steps = bmax;
 
   /* [output] */
   long long sn = 0, ck = 0;
@@ -345,8 +353,8 @@ int run_setup_read(const doline_case *c, run_setup *s)
   ap->damping = m0->damping;
   ap->settle_ratio = s->settle_ratio;
   ap->settle_steps = s->settle_max_steps;
-  ap->bonded_ratio = s->round_ratio;
-  ap->bonded_steps = s->round_max_steps;
+  ap->bonded_ratio = s->bonded_ratio;
+  ap->bonded_steps = s->bonded_max_steps;
   ap->density_scaling = s->density_scaling;
   ap->nthreads = s->threads;
   ap->placement = run_placement_read(c);

@@ -12,8 +12,9 @@
  *     released forces' resultant is the deleted weight (equilibrium of the deleted set), the
  *     frame test's C22 and C66 against the oedometric M and E/(2(1 + nu)), the hole test's
  *     restored void (an elastic response) and its weight mode against the BEM;
- *   - [case] assembly: a run from the stored box repeats the profile bitwise; mismatching
- *     cases are refused with nothing written.
+ *   - [case] assembly: a run from the stored box repeats the profile bitwise; a tighter
+ *     round_ratio on it (the box's bonded_ratio kept) moves the profile by < 1 % of the peaks;
+ *     mismatching cases are refused with nothing written.
  * Tolerances are from 5 seeds of this case (bench/RESULTS.md, "Full-DEM benchmark (doline run
  * mode dem)"), not from one run: see the comments at each check.
  *   test_run_dem DOLINE_BIN WORKDIR */
@@ -248,8 +249,49 @@ int main(int argc, char **argv)
   char *af = h5_attr(rpath, "assembly_from");
   CHECK(af && strstr(af, "checkpoint.ck"));
   free(af);
+  /* A tighter void equilibrium on the same stored box: [equilibrium] bonded_ratio keeps the
+   * box's own cycling (the case's round_ratio, 1e-6), round_ratio 1e-8 then governs the rest.
+   * The void reaches the new ratio and the profile moves by what 1e-6 had left: 0.14 % (Uy) /
+   * 0.11 % (Ux) of the peaks on this box, so 1 % bounds it (a different box, e.g. another seed,
+   * differs by tens of %). Without bonded_ratio the tighter round_ratio is refused. */
+  char tight[4400];
+  snprintf(tight, sizeof tight, "%s/tight", work);
+  CHECK(sh("'%s' run --quiet --output '%s' --set case.assembly='%s' --set equilibrium.round_ratio=1e-8 "
+           "--set equilibrium.bonded_ratio=1e-6 '%s'",
+           bin, tight, dir, casefile) == 0);
+  snprintf(rpath, sizeof rpath, "%s/benchmark-cavity-coarse/run.log", tight);
+  log = slurp(rpath);
+  const char *lr = log ? strstr(log, "void M1: ") : NULL;
+  lr = lr ? strstr(lr, "last ratio ") : NULL;
+  double void_ratio = lr ? strtod(lr + strlen("last ratio "), NULL) : NAN;
+  CHECK(void_ratio > 0 && void_ratio <= 1e-8);
+  CHECK(log && strstr(log, "assembly from ") && !strstr(log, "generating the DEM box"));
+  free(log);
+  snprintf(rpath, sizeof rpath, "%s/benchmark-cavity-coarse/run.h5", tight);
+  CHECK(col1(rpath, "/assembly", "bonded_ratio") == col1(file, "/assembly", "bonded_ratio"));
+  {
+    size_t na = 0, nb = 0, nx = 0, nd = 0;
+    double *ya = h5_column(file, "/profile", "uy_dem", &na), *yb = h5_column(rpath, "/profile", "uy_dem", &nb);
+    double *xa = h5_column(file, "/profile", "ux_dem", &nx), *xb = h5_column(rpath, "/profile", "ux_dem", &nd);
+    CHECK(ya && yb && xa && xb && na == nb && nx == nd && na == nx && na > 0);
+    double pky = 0, pkx = 0, dy = 0, dx = 0;
+    for (size_t i = 0; ya && yb && xa && xb && na == nb && na == nx && nx == nd && i < na; i++) {
+      pky = fmax(pky, fabs(ya[i]));
+      pkx = fmax(pkx, fabs(xa[i]));
+      dy = fmax(dy, fabs(ya[i] - yb[i]));
+      dx = fmax(dx, fabs(xa[i] - xb[i]));
+    }
+    printf("round_ratio 1e-8 on the stored box: profile moved by %.3g %% (Uy) / %.3g %% (Ux) of the peaks\n",
+           100 * dy / pky, 100 * dx / pkx);
+    CHECK(pky > 0 && pkx > 0 && dy < 0.01 * pky && dx < 0.01 * pkx);
+    free(ya), free(yb), free(xa), free(xb);
+  }
   char refused[4400];
   snprintf(refused, sizeof refused, "%s/refused", work);
+  CHECK(sh("'%s' run --quiet --output '%s' --set case.assembly='%s' --set equilibrium.round_ratio=1e-8 '%s'", bin,
+           refused, dir, casefile) == 2);
+  CHECK(strstr(out_buf, "[equilibrium] round_ratio: the bonded cycling would be 1e-08 here") != NULL &&
+        strstr(out_buf, "allowed: bonded_ratio = 1e-06") != NULL);
   CHECK(sh("'%s' run --quiet --output '%s' --set case.assembly='%s' --set material.benchmark.friction=0.4 '%s'", bin,
            refused, dir, casefile) == 2);
   CHECK(strstr(out_buf, "[material.benchmark] friction: 0.4 here, 0.5 in the assembly of") != NULL);
