@@ -384,9 +384,17 @@ int dem_energies(const dem_sim *s, dem_energy *e)
   for (int k = 0; k < s->wc.n; k++) {
     if (s->wc.fn[k] == 0.0)
       continue;
+    /* the overlap from the geometry (as dem_wall_forces): wc.fn holds the dashpot's part too */
+    const int i = s->wc.i[k];
     const dem_wall *w = &s->wall[s->wc.w[k]];
-    double kn = dem_wall_kn(w), ks = kn / w->kratio, fn = s->wc.fn[k];
-    ec += 0.5 * fn * fn / kn + 0.5 * s->wc.fs[k] * s->wc.fs[k] / ks;
+    const double ex = w->x1 - w->x0, ey = w->y1 - w->y0;
+    double t = ((p->x[i] - w->x0) * ex + (p->y[i] - w->y0) * ey) / (ex * ex + ey * ey);
+    t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+    const double ov = p->r[i] - hypot(w->x0 + t * ex - p->x[i], w->y0 + t * ey - p->y[i]);
+    if (ov <= 0.0)
+      continue;
+    double kn = dem_wall_kn(w), ks = kn / w->kratio;
+    ec += 0.5 * kn * ov * ov + 0.5 * s->wc.fs[k] * s->wc.fs[k] / ks;
   }
   for (int k = 0; k < s->bd.n; k++) {
     if (!s->bd.state[k])

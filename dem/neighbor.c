@@ -139,14 +139,17 @@ static int sort_by_cell(dem_sim *s, double rmax)
   dem_particles *p = &s->p;
   int n = p->n;
   double xmin = INFINITY, ymin = INFINITY, xmax = -INFINITY, ymax = -INFINITY;
+  /* every position checked: fmin/fmax skip a NaN, which would then become a cell index */
   for (int i = 0; i < n; i++) {
-    xmin = fmin(xmin, p->x[i]);
-    xmax = fmax(xmax, p->x[i]);
-    ymin = fmin(ymin, p->y[i]);
-    ymax = fmax(ymax, p->y[i]);
+    const double xi = p->x[i], yi = p->y[i];
+    if (!isfinite(xi) || !isfinite(yi))
+      return doline_error(DOLINE_ENUMERIC, "dem: particle %lld at (%g, %g): position not finite (blow-up?)",
+                          (long long)p->id[i], xi, yi);
+    xmin = fmin(xmin, xi);
+    xmax = fmax(xmax, xi);
+    ymin = fmin(ymin, yi);
+    ymax = fmax(ymax, yi);
   }
-  if (!isfinite(xmin + xmax + ymin + ymax))
-    return doline_error(DOLINE_ENUMERIC, "dem: particle positions are not finite (blow-up?)");
   double cell = 2.0 * rmax + s->gs + s->skin;
   /* Cap the number of cells (a stray particle must not make the grid huge). */
   for (;;) {
@@ -576,8 +579,12 @@ int dem_compute_dt(dem_sim *s)
         p->im[i] = 1.0 / (p->ktr[i] * f * f);
         p->iI[i] = 1.0 / (p->krot[i] > 0.0 ? p->krot[i] * f * f : p->inertia[i]);
       } else {
-        p->im[i] = 1.0 / p->m[i];
-        p->iI[i] = 1.0 / p->inertia[i];
+        /* no neighbour listed: the masses of one self-contact, as the unscaled step assumes
+         * below. With its real mass the scaled step (1 s) would drop it g dt^2 = 9.8 m at once. */
+        const dem_mix *x = &s->mix[p->mat[i] * s->nmat + p->mat[i]];
+        const double kn = dem_pair_kn(x, p->r[i], p->r[i]), ks = kn * x->inv_kratio;
+        p->im[i] = 1.0 / fmax(p->m[i], (kn + ks) * f * f);
+        p->iI[i] = 1.0 / fmax(p->inertia[i], ks * p->r[i] * p->r[i] * f * f);
       }
     }
     s->dt = dt;

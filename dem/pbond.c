@@ -10,6 +10,26 @@
 
 int dem_bonds_reserve(dem_bonds *bd, int need); /* neighbor.c */
 
+/* The time-step stiffness sums of a bond's two particles (dem_compute_dt) with the bond
+ * added (sign +1) or taken away (-1), so that annealing between rebuilds keeps the step
+ * within the criterion. The automatic step only falls here; the next rebuild sets it anew. */
+static void bond_stiffness_change(dem_sim *s, int k, double sign)
+{
+  dem_particles *p = &s->p;
+  const int ends[2] = {s->bd.i[k], s->bd.j[k]};
+  const dem_bgeom g = dem_bond_geom(&s->mix[s->bd.mix[k]], p->r[ends[0]], p->r[ends[1]]);
+  const int automatic = !(s->dt_user > 0.0) && !s->density_scaling;
+  for (int e = 0; e < 2; e++) {
+    const int i = ends[e];
+    p->ktr[i] = fmax(0.0, p->ktr[i] + sign * (g.knA + g.ksA));
+    p->krot[i] = fmax(0.0, p->krot[i] + sign * (g.ksA * p->r[i] * p->r[i] + g.knI));
+    if (sign > 0 && automatic) {
+      s->dt = fmin(s->dt, s->safety * sqrt(p->m[i] / p->ktr[i]));
+      s->dt = fmin(s->dt, s->safety * sqrt(p->inertia[i] / p->krot[i]));
+    }
+  }
+}
+
 /* Records the breaks flagged by the last force loop (serial, in bond order). */
 int dem_bond_events(dem_sim *s)
 {
@@ -46,6 +66,7 @@ int dem_bond_events(dem_sim *s)
     b->brk[k] = 0;
     if (b->pair[k] >= 0)
       s->pr.bonded[b->pair[k]] = 0;
+    bond_stiffness_change(s, k, -1.0);
   }
   s->any_break = 0;
   return DOLINE_OK;
@@ -88,6 +109,7 @@ int dem_anneal(dem_sim *s)
     int rc = dem_bond_append(s, s->pr.i[k], s->pr.j[k], k);
     if (rc)
       return rc;
+    bond_stiffness_change(s, s->bd.n - 1, 1.0);
   }
   s->any_anneal = 0;
   return clean ? dem_bond_csr_appended(s, nb0) : dem_bond_csr(s);
@@ -97,12 +119,16 @@ int dem_bonds_install(dem_sim *s, double gap, int *n)
 {
   if (gap < 0.0)
     gap = s->gs;
-  int rc;
+  int rc, fresh = s->dirty;
   if (s->dirty && (rc = dem_rebuild(s)))
     return rc;
   if (gap > s->gs + s->skin)
     return doline_error(DOLINE_ERANGE, "dem: bonding gap %g m exceeds gs + skin = %g m", gap,
                         s->gs + s->skin);
+  /* the pair list holds what was within gs + skin at the last rebuild, and each particle may
+   * since have moved skin / 2: complete for gaps up to gs, so a wider gap needs a fresh list */
+  if (!fresh && gap > s->gs && (rc = dem_rebuild(s)))
+    return rc;
   const dem_particles *p = &s->p;
   int cnt = 0;
   for (int k = 0; k < s->pr.n; k++) {

@@ -286,9 +286,18 @@ int dem_material_add(dem_sim *s, const dem_material *m, int *index)
     return rc;
   if ((rc = dem_grow((void **)&s->mat, sizeof *s->mat, &s->mat_cap, s->nmat + 1)))
     return rc;
+  const int old = s->nmat;
   s->mat[s->nmat++] = *m;
-  if ((rc = dem_mix_build(s)))
+  if ((rc = dem_mix_build(s))) {
+    s->nmat = old; /* the failed realloc kept the old table */
     return rc;
+  }
+  /* Pairs and bonds index the table as mat_i * nmat + mat_j: renumber the existing ones for
+   * the new nmat (bonds keep their index for good, pairs until the next rebuild). */
+  for (int k = 0; old > 0 && k < s->pr.n; k++)
+    s->pr.mix[k] = s->pr.mix[k] / old * s->nmat + s->pr.mix[k] % old;
+  for (int k = 0; old > 0 && k < s->bd.n; k++)
+    s->bd.mix[k] = s->bd.mix[k] / old * s->nmat + s->bd.mix[k] % old;
   if (index)
     *index = s->nmat - 1;
   return DOLINE_OK;
@@ -431,6 +440,9 @@ int dem_particle_set_velocity(dem_sim *s, int id, double vx, double vy, double o
   int i = 0, rc = lookup(s, id, &i);
   if (rc)
     return rc;
+  if (!isfinite(vx) || !isfinite(vy) || !isfinite(omega))
+    return doline_error(DOLINE_EINVAL, "dem: particle %d: velocity (%g, %g) m/s, %g rad/s not finite", id, vx, vy,
+                        omega);
   s->p.vx[i] = vx;
   s->p.vy[i] = vy;
   s->p.w[i] = omega;
@@ -466,6 +478,9 @@ int dem_particle_apply(dem_sim *s, int id, double fx, double fy, double moment)
   int i = 0, rc = lookup(s, id, &i);
   if (rc)
     return rc;
+  if (!isfinite(fx) || !isfinite(fy) || !isfinite(moment))
+    return doline_error(DOLINE_EINVAL, "dem: particle %d: applied force (%g, %g) N, %g N m not finite", id, fx, fy,
+                        moment);
   s->p.ex[i] = fx;
   s->p.ey[i] = fy;
   s->p.em[i] = moment;
@@ -537,6 +552,16 @@ int dem_set_field(dem_sim *s, dem_field f, int n, const int *ids, const double *
     return doline_error(DOLINE_EINVAL, "dem: unknown field %d", (int)f);
   if (!ids && n != s->p.n)
     return doline_error(DOLINE_EINVAL, "dem: %d values given for %d particles", n, s->p.n);
+  /* every ID and value checked before the first is written: an error changes nothing */
+  for (int k = 0; k < n; k++) {
+    int i = 0, rc = ids ? lookup(s, ids[k], &i) : DOLINE_OK;
+    if (!rc && !isfinite(in[k]))
+      rc = doline_error(DOLINE_EINVAL, "dem: value %d (%g) is not finite", k, in[k]);
+    if (!rc && f == DEM_RADIUS && !(in[k] > 0.0))
+      rc = doline_error(DOLINE_EINVAL, "dem: radius %d (%g m) must be > 0", k, in[k]);
+    if (rc)
+      return rc;
+  }
   if (f == DEM_X || f == DEM_Y || f == DEM_RADIUS)
     s->dirty = 1;
   if (ids) {
@@ -571,6 +596,8 @@ int dem_wall_add(dem_sim *s, const dem_wall *w, int *index)
   if (!(w->kratio > 0.0) || !(w->friction >= 0.0))
     return doline_error(DOLINE_ERANGE, "dem: wall stiffness ratio %g > 0, friction %g >= 0",
                         w->kratio, w->friction);
+  if (!isfinite(w->vx) || !isfinite(w->vy))
+    return doline_error(DOLINE_EINVAL, "dem: wall velocity (%g, %g) m/s not finite", w->vx, w->vy);
   int cap = s->wall_cap, rc = dem_grow((void **)&s->wall, sizeof *s->wall, &cap, s->nwall + 1);
   if (rc)
     return rc;
@@ -605,6 +632,8 @@ int dem_wall_set_velocity(dem_sim *s, int index, double vx, double vy)
 {
   if (index < 0 || index >= s->nwall)
     return doline_error(DOLINE_EINVAL, "dem: no wall %d", index);
+  if (!isfinite(vx) || !isfinite(vy))
+    return doline_error(DOLINE_EINVAL, "dem: wall %d: velocity (%g, %g) m/s not finite", index, vx, vy);
   s->wall[index].vx = vx;
   s->wall[index].vy = vy;
   return DOLINE_OK;

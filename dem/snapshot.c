@@ -294,6 +294,16 @@ static int load(dem_sim *s, reader *r, const char *path)
   for (int i = 0; i < n; i++)
     if (p->mat[i] < 0 || p->mat[i] >= nmat || p->id[i] < 0 || p->id[i] >= next_id)
       return doline_error(DOLINE_ECORRUPT, "dem: snapshot %s: bad particle %d", path, i);
+  /* the ID map: each particle's ID maps back to it, and no other ID is live */
+  int live = 0;
+  for (int id = 0; id < next_id; id++) {
+    const int i = s->idx[id];
+    if (i < -1 || i >= n || (i >= 0 && p->id[i] != id))
+      return doline_error(DOLINE_ECORRUPT, "dem: snapshot %s: bad ID map at ID %d", path, id);
+    live += i >= 0;
+  }
+  if (live != n)
+    return doline_error(DOLINE_ECORRUPT, "dem: snapshot %s: %d IDs map to the %d particles", path, live, n);
   for (int k = 0; k < s->wc.n; k++) /* the recomputed per-step arrays start at zero */
     s->wc.ox[k] = s->wc.oy[k] = s->wc.om[k] = 0.0;
   if ((rc = dem_mix_build(s)))

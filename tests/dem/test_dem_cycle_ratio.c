@@ -94,15 +94,19 @@ int main(void)
   CHECK(bad == 0);
   CHECK(kept);
   CHECK(r0 > 0.0 && rlast > 0.0 && rlast != r0); /* the ratio did move: the groups compared something */
-  /* a NaN force on a fixed disk: caught in the last step of the no-ratio call */
-  int id = -1;
+  /* A NaN force on a fixed disk: caught in the last step of the no-ratio call. The setters
+   * refuse a NaN, so a second fixed disk on the same centre makes one (the contact normal
+   * 0/0). */
+  int id = -1, twin = -1;
   dem_particle q;
   for (int k = 0; k < 4 * n && id < 0; k++)
     if (dem_particle_get(b, k, &q) == DOLINE_OK)
       id = k;
   CHECK(id >= 0);
+  CHECK(dem_particle_apply(b, id, NAN, 0.0, 0.0) == DOLINE_EINVAL);
   CHECK(dem_particle_fix(b, id, DEM_FIX_ALL) == DOLINE_OK);
-  CHECK(dem_particle_apply(b, id, NAN, 0.0, 0.0) == DOLINE_OK);
+  CHECK(dem_particle_add(b, q.x, q.y, q.r, q.material, &twin) == DOLINE_OK);
+  CHECK(dem_particle_fix(b, twin, DEM_FIX_ALL) == DOLINE_OK);
   const long long s0 = dem_step(b);
   CHECK(dem_cycle_no_ratio(b, 5) == DOLINE_ENUMERIC);
   CHECK(dem_step(b) == s0 + 5);
