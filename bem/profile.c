@@ -5,13 +5,21 @@
 
 #include "doline/bem.h"
 
+size_t bem_profile_count(double xmax, double dx)
+{
+  /* floor, not round: a last sample past xmax can lie outside the box (xmax 200 m, dx 2.4 m:
+   * 200.8 m); the 1e-9 keeps an exact multiple whole against round-off */
+  return (size_t)(2 * xmax / dx + 1e-9) + 1;
+}
+
 size_t bem_profile_points(double xmax, double dx, double edge, double *pts)
 {
-  size_t n = (size_t)(2 * xmax / dx + 0.5) + 1;
+  const size_t n = bem_profile_count(xmax, dx);
+  const double h = 0.5 * (double)(n - 1) * dx; /* = xmax when 2 xmax / dx is whole */
   for (size_t i = 0; i < n; i++)
-    pts[i] = -xmax + (double)i * dx;
+    pts[i] = -h + (double)i * dx;
   for (size_t j = 0; j <= n; j++)
-    pts[n + j] = fmin(edge, fmax(-edge, -xmax - 0.5 * dx + (double)j * dx));
+    pts[n + j] = fmin(edge, fmax(-edge, -h - 0.5 * dx + (double)j * dx));
   return n;
 }
 

@@ -243,6 +243,14 @@ static int remove_escaped(cpl_hybrid *h)
   }
   h->n_escaped += k;
   h->n_band_gone += band;
+  if (band) { /* the static solve's block names them: built again without them when next asked */
+    free(h->extra_dofs);
+    free(h->extra_dense);
+    h->extra_dofs = NULL;
+    h->extra_dense = NULL;
+    h->n_extra_dofs = 0;
+    h->n_extra = 0;
+  }
   doline_log_warn("hybrid: %d particle(s) left the DEM patch by step %lld (%d below its bottom, %d beyond its "
                   "sides; %d of the interface band) and were deleted, %d since the switch (%d of the band): the far "
                   "field cannot hold them; the patch is too small for this case",
@@ -577,8 +585,14 @@ static int remove_walls(cpl_hybrid *h)
   }
   if (!rc)
     rc = dem_cycle(h->sim, 1);
-  for (int s = 0; s < 3 && !rc; s++)
-    rc = dem_wall_set_velocity(h->sim, h->par.walls[s], 0.0, 0.0);
+  /* at rest and unloaded again, also after an error (coupling.h: the sim is left after the
+   * step, not with walls flying off) */
+  for (int s = 0; s < 3; s++) {
+    int r2 = dem_wall_set_velocity(h->sim, h->par.walls[s], 0.0, 0.0);
+    rc = rc ? rc : r2;
+  }
+  for (size_t b = 0; rc && b < h->n_band; b++)
+    dem_particle_apply(h->sim, h->band_ids[b], 0.0, 0.0, 0.0);
   for (int k = 0; k < nmat; k++) {
     int r2 = dem_material_set(h->sim, k, &mats[k]);
     rc = rc ? rc : r2;

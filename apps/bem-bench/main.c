@@ -25,7 +25,7 @@ static void free_profiles(bench_profiles *pr)
 
 static int compute(const bench_options *o, bench_profiles *pr, bem_info *info, double *t_analytic)
 {
-  size_t n = (size_t)(2 * o->xmax / o->dx + 0.5) + 1, np = 2 * n + 1;
+  size_t n = bem_profile_count(o->xmax, o->dx), np = 2 * n + 1;
   pr->n = n;
   pr->x = malloc(n * sizeof *pr->x);
   double *pts = malloc(np * sizeof *pts), *ux = malloc(np * sizeof *ux), *uy = malloc(np * sizeof *uy);
@@ -37,7 +37,7 @@ static int compute(const bench_options *o, bench_profiles *pr, bem_info *info, d
       rc = doline_error(DOLINE_ENOMEM, "no memory for %zu samples", n);
   }
   if (!rc) {
-    /* n = round(2 xmax / dx) + 1, as bem_profile_points counts them */
+    /* n = bem_profile_count(xmax, dx), as bem_profile_points counts them */
     (void)bem_profile_points(o->xmax, o->dx, o->mode == BEM_MODE_BOX ? 0.5 * o->p.width : HUGE_VAL, pts);
     for (size_t i = 0; i < n; i++)
       pr->x[i] = pts[i];

@@ -161,7 +161,7 @@ int run_bem_prepare(const doline_case *c, run_bem **out)
                    "%g m gives more than 2e6 samples over +-%g m; allowed: spacing >= %g m", b->dx, b->xmax, b->xmax / 1e6);
     goto fail;
   }
-  b->n = (size_t)(2 * b->xmax / b->dx + 0.5) + 1;
+  b->n = bem_profile_count(b->xmax, b->dx);
 
   long long ne = 64;
   doline_case_get_int(c, "bem", "cavity_elements", &ne);
@@ -287,7 +287,7 @@ int run_bem_compute(run_bem *b, doline_progress *pg)
   }
   if (rc)
     goto done;
-  /* n = round(2 xmax / dx) + 1, as bem_profile_points counts them */
+  /* n = bem_profile_count(xmax, dx), as bem_profile_points counts them */
   (void)bem_profile_points(b->xmax, b->dx, b->mode == BEM_MODE_BOX ? 0.5 * b->p.width : HUGE_VAL, pts);
   for (size_t i = 0; i < n; i++)
     b->x[i] = pts[i];

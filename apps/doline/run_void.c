@@ -818,7 +818,7 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   double xmax = s->profile_half_width > 0 ? s->profile_half_width
                                           : 0.5 * (m->x_max - m->x_min) - (s->hybrid ? 0.0 : fabs(s->void_x));
   double xcen = 0.5 * (m->x_min + m->x_max), edge = 0.5 * (m->x_max - m->x_min);
-  p.n = (size_t)(2 * xmax / dx + 0.5) + 1;
+  p.n = bem_profile_count(xmax, dx);
   size_t np = 2 * p.n + 2;
   p.x = malloc(p.n * sizeof *p.x);
   p.pts = malloc(np * sizeof *p.pts);
@@ -834,14 +834,15 @@ int run_void_execute(run_model *m, doline_h5 *h5, const char *dir, doline_progre
   }
   if (rc)
     goto out;
+  const double h = 0.5 * (double)(p.n - 1) * dx; /* the samples centred within +-xmax (bem.h) */
   for (size_t i = 0; i < p.n; i++)
-    p.pts[i] = p.x[i] = xcen - xmax + (double)i * dx;
+    p.pts[i] = p.x[i] = xcen - h + (double)i * dx;
   /* mid-points clamped to the DEM box and (mode dem) to the BEM box centred on the void */
   double lo = xcen - edge, hi = xcen + edge;
   if (!s->hybrid)
     lo = fmax(lo, s->void_x - edge), hi = fmin(hi, s->void_x + edge);
   for (size_t j = 0; j <= p.n; j++)
-    p.pts[p.n + j] = fmin(hi, fmax(lo, xcen - xmax - 0.5 * dx + (double)j * dx));
+    p.pts[p.n + j] = fmin(hi, fmax(lo, xcen - h - 0.5 * dx + (double)j * dx));
   p.pts[np - 1] = s->void_x;
   if ((rc = m->surface(m, p.pts, np, v)))
     goto out;

@@ -341,9 +341,12 @@ int bem_benchmark_surface_diff(const bem_benchmark_params *p, bem_mode mode, bem
                                const double *x, size_t n, double dx, double *dux, double *duy);
 
 /* The sample points of a surface profile with its differences (bem-bench, doline run mode
- * bem): pts[0..n-1] = -xmax + i dx (the n = round(2 xmax / dx) + 1 samples), then the n + 1
- * staggered mid-points pts[n + j] = -xmax - dx/2 + j dx clamped to [-edge, edge] (edge: the
- * box's half-width, HUGE_VAL for the half plane); 2 n + 1 values. Returns n. */
+ * bem): pts[0..n-1] = -h + i dx, the n = bem_profile_count(xmax, dx) = floor(2 xmax / dx) + 1
+ * samples centred on 0 within [-xmax, xmax] (h = (n - 1) dx / 2, = xmax when 2 xmax / dx is
+ * whole), then the n + 1 staggered mid-points pts[n + j] = -h - dx/2 + j dx clamped to
+ * [-edge, edge] (edge: the box's half-width, HUGE_VAL for the half plane); 2 n + 1 values.
+ * Returns n. */
+size_t bem_profile_count(double xmax, double dx);
 size_t bem_profile_points(double xmax, double dx, double edge, double *pts);
 /* Values at those 2 n + 1 points to the profile u[2i] = (ux, uy)(x_i) and its differences
  * du[2i] = u(x_i + dx/2) - u(x_i - dx/2); a difference over clamped mid-points (closer than dx)

@@ -222,14 +222,18 @@ typedef struct cpl_hybrid_info {
   double t_static_block;           /* s, wall clock spent building it */
 } cpl_hybrid_info;
 
-/* The switch (see above). sim must outlive h; ff must outlive h. */
+/* The switch (see above). sim must outlive h; ff must outlive h. An error before the walls
+ * go (the band, the interval's limit, ...) leaves sim as it was; an error of the switch step
+ * itself (a blow-up) leaves sim after that step, its interface walls slid away and
+ * frictionless, at rest. */
 int cpl_hybrid_create(dem_sim *sim, cpl_farfield *ff, const cpl_hybrid_params *p, cpl_hybrid **out);
 void cpl_hybrid_destroy(cpl_hybrid *h);
 /* nsteps coupled DEM steps; dem_solve_ratio(sim) is then the ratio of the last one. Every
- * 1000 coupled steps (counted from the switch) a particle other than a band particle whose
- * centre lies more than half its radius below the patch's bottom or beyond its sides is
- * deleted, counted (cpl_hybrid_info.n_escaped) and warned about: nothing holds it there, it
- * would fall for ever. */
+ * 1000 coupled steps (counted from the switch) a particle whose centre lies more than half its
+ * radius below the patch's bottom or beyond its sides is deleted, counted
+ * (cpl_hybrid_info.n_escaped) and warned about: nothing holds it there, it would fall for
+ * ever. A band particle so deleted is gone from the coupling (n_band_lost): it moves no
+ * interface node and the static solve's block is built again without it. */
 int cpl_hybrid_cycle(cpl_hybrid *h, int64_t nsteps);
 /* Coupled steps until the engine's solve ratio (which includes the coupled forces, being
  * external forces) is <= target, checked every 10 steps; DOLINE_ENOCONV after max_steps. */

@@ -80,5 +80,17 @@ int main(void)
   gd.cavity_y = -2.0;
   gd.cavity_r = 5.0;
   CHECK(bem_ground_model(&gd, &m, NULL) == DOLINE_EUNSUP);
+  /* profile samples: within +-xmax, centred, spaced dx (xmax 200 m, dx 2.4 m put the last at
+   * 200.8 m, outside the 400 m box); a whole multiple keeps -xmax .. xmax */
+  {
+    double pts[2 * 401 + 1]; /* 2 n + 1 for the largest n below */
+    size_t n = bem_profile_points(200.0, 2.4, 200.0, pts);
+    CHECK(n == bem_profile_count(200.0, 2.4) && n == 167);
+    CHECK(pts[0] >= -200.0 && pts[n - 1] <= 200.0 && fabs(pts[0] + pts[n - 1]) < 1e-9);
+    CHECK(fabs(pts[1] - pts[0] - 2.4) < 1e-9 && pts[n] >= -200.0 && pts[2 * n] <= 200.0);
+    n = bem_profile_points(200.0, 1.0, 200.0, pts);
+    CHECK(n == 401 && pts[0] == -200.0 && pts[n - 1] == 200.0);
+    CHECK(bem_profile_count(0.3, 0.1) == 7); /* 6.000000000000001 or 5.999999999999999: 7 either way */
+  }
   return check_report("test_bem_api");
 }

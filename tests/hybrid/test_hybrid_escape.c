@@ -87,6 +87,11 @@ int main(void)
   CHECK(cpl_hybrid_cycle(hy, 999) == DOLINE_OK); /* to step 2999 */
   CHECK(cpl_hybrid_interface_displacement(hy, u0) == DOLINE_OK);
   int qb = L.row_first[1] + (L.row_last[1] - L.row_first[1]) / 2, nrem = 0;
+  /* the static solve's far-field block, built while the particle is in the band */
+  size_t m0 = 0, m1 = 0;
+  const int64_t *dofs = NULL;
+  const double *E = NULL;
+  CHECK(cpl_hybrid_static_block(hy, &m0, &dofs, &E) == DOLINE_OK && m0 == 2 * in0.n_band);
   dem_particle pq;
   CHECK(dem_particle_get(L.sim, qb, &pq) == DOLINE_OK);
   const double yq = -L.D - 3.0, zero = 0.0;
@@ -112,6 +117,14 @@ int main(void)
   doline_error_clear();
   CHECK(d02 < 0.05 * d01); /* what is left is the one step's kick of the others */
   CHECK(cpl_hybrid_cycle(hy, 1000) == DOLINE_OK); /* goes on without it */
+  /* the block is built again without it (it named a deleted particle: every static solve
+   * was refused) */
+  CHECK(cpl_hybrid_static_block(hy, &m1, &dofs, &E) == DOLINE_OK && m1 == m0 - 2);
+  int named = 0;
+  for (size_t k = 0; dofs && k < m1; k++)
+    named += dofs[k] / 3 == qb;
+  CHECK(named == 0);
+  CHECK(cpl_hybrid_static_solve(hy, NULL, 1, 1e-9, NULL) == DOLINE_OK);
   CHECK(cpl_hybrid_pack(hy, &blob, &nb) == DOLINE_OK);
   cpl_hybrid *h4 = NULL;
   rc = blob ? cpl_hybrid_restore(L.sim, ff, blob, nb, &h4) : DOLINE_EINVAL;
