@@ -2,7 +2,9 @@
  * run file with status, progress line, dispatch on [case] mode. */
 #define _POSIX_C_SOURCE 200809L
 #include <ctype.h>
+#include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -306,12 +308,119 @@ typedef struct run_session {
   doline_h5 *h5;
   double t0;
   int resumed;
+  int lock_fd; /* holds RUN_LOCK for the session (-1: none) */
 } run_session;
+
+#define RUN_LOCK ".doline.lock"
+
+/* One run at a time in a directory: a second one would truncate the first's log and replace
+ * its files under it. A POSIX record lock, released when the process ends however it ends. */
+static int lock_dir(const char *dir, int *fd)
+{
+  char path[4200];
+  snprintf(path, sizeof path, "%s/%s", dir, RUN_LOCK);
+  *fd = open(path, O_RDWR | O_CREAT, 0644);
+  if (*fd < 0)
+    return doline_error(DOLINE_EIO, "cannot create the lock %s: %s", path, strerror(errno));
+  struct flock fl;
+  memset(&fl, 0, sizeof fl);
+  fl.l_type = F_WRLCK;
+  fl.l_whence = SEEK_SET;
+  if (fcntl(*fd, F_SETLK, &fl) != 0) {
+    int e = errno;
+    close(*fd);
+    *fd = -1;
+    if (e == EACCES || e == EAGAIN)
+      return doline_error(DOLINE_EINVAL, "%s: another doline run is writing this directory (it holds %s); allowed: "
+                          "wait for it to end, or another --output", dir, RUN_LOCK);
+    return doline_error(DOLINE_EIO, "cannot lock %s: %s", path, strerror(e));
+  }
+  return DOLINE_OK;
+}
+
+/* A new run in a directory replaces the run that was there: what that run wrote and this one
+ * may not (a checkpoint --resume would take for this run's, another mode's profile, an
+ * interrupted run file whose snapshots a resume would copy) goes first. */
+static void clear_previous(const char *dir)
+{
+  static const char *const names[] = {RUN_CHECKPOINT, RUN_CHECKPOINT_PREV, "checkpoint.new.ck", RUN_FILE_INTERRUPTED,
+                                      RUN_CSV, RUN_PNG, "picture.png", "sites.csv", "sites.png", "rounds.csv",
+                                      "profiles.png"};
+  char path[4400];
+  for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+    snprintf(path, sizeof path, "%s/%s", dir, names[k]);
+    if (unlink(path) != 0 && errno != ENOENT)
+      doline_log_warn("cannot remove the earlier run's %s: %s", path, strerror(errno));
+  }
+  snprintf(path, sizeof path, "%s/pictures", dir);
+  DIR *d = opendir(path);
+  struct dirent *e;
+  while (d && (e = readdir(d))) {
+    size_t n = strlen(e->d_name);
+    if (n > 4 && !strcmp(e->d_name + n - 4, ".png")) {
+      char p2[4800];
+      snprintf(p2, sizeof p2, "%s/%s", path, e->d_name);
+      unlink(p2);
+    }
+  }
+  if (d)
+    closedir(d);
+}
+
+/* A resume killed before it ended left run.interrupted.h5 (what the runs before it wrote) and
+ * its own run.h5 (the snapshots it copied or wrote since): the snapshots only run.h5 has go into
+ * the interrupted file, which stays the one the next resume copies from; run.h5 is then
+ * written anew. Renaming run.h5 over it lost the earlier snapshots when the resume was killed
+ * before copying them. */
+static void keep_interrupted(const char *cur, const char *old)
+{
+  doline_h5 *src = NULL, *dst = NULL;
+  char **names = NULL;
+  size_t n = 0, moved = 0;
+  struct stat st;
+  if (stat(cur, &st) != 0) /* killed before it had a run file: nothing to keep */
+    return;
+  int rc = doline_h5_open(cur, 0, &src);
+  if (!rc && doline_h5_exists(src, "/snapshots"))
+    rc = doline_h5_list(src, "/snapshots", &names, &n);
+  if (!rc && n)
+    rc = doline_h5_open(old, 1, &dst);
+  for (size_t k = 0; k < n && !rc; k++) {
+    char p[300];
+    snprintf(p, sizeof p, "/snapshots/%s", names[k]);
+    if (!doline_h5_exists(dst, p) && !(rc = doline_h5_copy(src, p, dst)))
+      moved++;
+  }
+  doline_h5_free_strings(names, n);
+  int rc2 = doline_h5_close(dst);
+  doline_h5_close(src);
+  rc = rc ? rc : rc2;
+  if (rc) {
+    doline_log_warn("the snapshots of %s not in %s may be lost: %s", cur, old, doline_errmsg());
+    doline_error_clear();
+  } else if (moved) {
+    doline_log_info("%zu snapshots of the unfinished resume's %s kept in %s", moved, cur, old);
+  }
+}
+
+static void unlock_dir(run_session *ss)
+{
+  if (ss->lock_fd >= 0)
+    close(ss->lock_fd);
+  ss->lock_fd = -1;
+}
 
 static int session_open(const doline_case *c, const char *dir, const char *mode, const char *describe,
                         const char *resumed_from, run_session *ss, run_report *rep)
 {
   memset(ss, 0, sizeof *ss);
+  ss->lock_fd = -1;
+  if (lock_dir(dir, &ss->lock_fd)) {
+    set_msg(rep, RUN_FAILED, doline_errmsg());
+    return rep->status;
+  }
+  if (!resumed_from)
+    clear_previous(dir);
   char path[4200], t_start[32];
   snprintf(path, sizeof path, "%s/%s", dir, RUN_LOG);
   /* A resumed run continues the log of the run it resumes: the lines before the checkpoint
@@ -321,6 +430,7 @@ static int session_open(const doline_case *c, const char *dir, const char *mode,
   if (!ss->logf) {
     doline_error(DOLINE_EIO, "cannot write the log %s: %s", path, strerror(errno));
     set_msg(rep, RUN_FAILED, doline_errmsg());
+    unlock_dir(ss);
     return rep->status;
   }
   doline_log_set_copy(ss->logf);
@@ -341,7 +451,10 @@ static int session_open(const doline_case *c, const char *dir, const char *mode,
      * and what only the old one has (growth snapshots) is copied from it */
     char old[4400];
     snprintf(old, sizeof old, "%s/%s", dir, RUN_FILE_INTERRUPTED);
-    if (rename(path, old) != 0 && errno != ENOENT)
+    struct stat st;
+    if (stat(old, &st) == 0)
+      keep_interrupted(path, old);
+    else if (rename(path, old) != 0 && errno != ENOENT)
       doline_log_warn("cannot keep %s as %s: %s", path, old, strerror(errno));
   }
   long long seed = 0;
@@ -381,6 +494,7 @@ static int session_open(const doline_case *c, const char *dir, const char *mode,
     doline_log_set_copy(NULL);
     fclose(ss->logf);
     ss->logf = NULL;
+    unlock_dir(ss);
     return rep->status;
   }
   return RUN_OK;
@@ -451,6 +565,7 @@ static void session_close(run_session *ss, int rc, const char *dir, run_report *
   doline_log_set_copy(NULL);
   fclose(ss->logf);
   ss->logf = NULL;
+  unlock_dir(ss);
 }
 
 /* mode bem once the output directory exists. */

@@ -20,7 +20,10 @@
  *   test_run_dem DOLINE_BIN WORKDIR */
 #include "run_test.h"
 
+#include <fcntl.h>
 #include <math.h>
+#include <signal.h>
+#include <time.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -303,5 +306,49 @@ int main(int argc, char **argv)
   CHECK(sh("'%s' run --quiet --output '%s' --set case.assembly='%s' '%s'", bin, work, dir, casefile) == 2);
   CHECK(strstr(out_buf, "this run's own output directory") != NULL);
   CHECK(path_exists("%s/checkpoint.ck", dir));
+
+  /* A new run in a run's directory replaces it: a copy of the finished run, run again with a
+   * settling cap it cannot meet, fails, and the earlier run's checkpoint and profile are gone
+   * with it (--resume took that checkpoint, of the earlier case, for this run's). */
+  char rerun[4400], rdir[4500];
+  snprintf(rerun, sizeof rerun, "%s/rerun", work);
+  snprintf(rdir, sizeof rdir, "%s/benchmark-cavity-coarse", rerun);
+  CHECK(sh("mkdir -p '%s' && cp -r '%s' '%s/'", rerun, dir, rerun) == 0);
+  CHECK(path_exists("%s/checkpoint.ck", rdir) && path_exists("%s/profile.csv", rdir));
+  /* while another process holds the directory's lock a run is refused and writes nothing */
+  char lockp[4600], logp[4600];
+  snprintf(lockp, sizeof lockp, "%s/.doline.lock", rdir);
+  snprintf(logp, sizeof logp, "%s/run.log", rdir);
+  size_t nlog0 = 0, nlog1 = 0;
+  char *log0 = slurp_n(logp, &nlog0);
+  pid_t holder = fork();
+  if (holder == 0) { /* the child holds the lock (a process's own lock never blocks itself) */
+    int fd = open(lockp, O_RDWR | O_CREAT, 0644);
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    if (fd < 0 || fcntl(fd, F_SETLK, &fl) != 0)
+      _exit(1);
+    sleep(30);
+    _exit(0);
+  }
+  const struct timespec nap = {0, 10000000}; /* 10 ms */
+  for (int k = 0; k < 200 && !path_exists("%s", lockp); k++)
+    nanosleep(&nap, NULL);
+  for (int k = 0; k < 20; k++) /* and the lock taken after the file appeared */
+    nanosleep(&nap, NULL);
+  CHECK(sh("'%s' run --quiet --output '%s' '%s'", bin, rerun, casefile) == 1);
+  CHECK(strstr(out_buf, "another doline run is writing this directory") != NULL);
+  char *log1 = slurp_n(logp, &nlog1);
+  CHECK(log0 && log1 && nlog0 == nlog1 && !memcmp(log0, log1, nlog0));
+  free(log0), free(log1);
+  kill(holder, SIGKILL);
+  waitpid(holder, NULL, 0);
+  CHECK(sh("'%s' run --quiet --output '%s' --set equilibrium.settle_max_steps=10 '%s'", bin, rerun, casefile) == 1);
+  CHECK(!path_exists("%s/checkpoint.ck", rdir) && !path_exists("%s/profile.csv", rdir) &&
+        !path_exists("%s/picture.png", rdir));
+  CHECK(sh("'%s' run --quiet --resume '%s'", bin, rdir) == 2);
+  CHECK(strstr(out_buf, "no usable checkpoint") != NULL);
   return check_report("test_run_dem");
 }
