@@ -21,8 +21,12 @@ struct doline_h5 {
 static herr_t walk_cb(unsigned n, const H5E_error2_t *e, void *data)
 {
   char *buf = data;
-  if (n == 0 && e && e->desc)
+  if (n == 0 && e && e->desc) {
     snprintf(buf, 256, "%s", e->desc);
+    for (char *c = buf; *c; c++) /* one line: the file driver's text holds newlines */
+      if (*c == '\n' || *c == '\r' || *c == '\t')
+        *c = ' ';
+  }
   return 0;
 }
 
@@ -40,7 +44,15 @@ static const char *h5_reason(void)
 
 static void quiet(void)
 {
-  /* Library-wide but idempotent: doline never wants HDF5 to print on its own. */
+  /* Library-wide but idempotent: doline never wants HDF5 to print on its own. HDF5's exit
+   * handler closes what is still open: after a close that failed (a full disk) that crashed
+   * the program at exit (status 139), and doline closes every file itself. H5dont_atexit
+   * takes effect only before HDF5's first call (else it fails, harmlessly). */
+  static int once = 0;
+  if (!once) {
+    H5dont_atexit();
+    once = 1;
+  }
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
 }
 
@@ -150,8 +162,11 @@ int doline_h5_close(doline_h5 *h)
   if (!h)
     return DOLINE_OK;
   int rc = DOLINE_OK;
-  if (h->file >= 0 && H5Fclose(h->file) < 0)
+  if (h->file >= 0 && H5Fclose(h->file) < 0) {
     rc = H5FAIL(DOLINE_EIO, h, NULL, "closing the file failed");
+    /* the file stays open inside HDF5 and must not be touched again: a second close (also
+     * the one HDF5's exit handler made, which quiet() turns off) crashes in H5F__close_cb */
+  }
   free_handle(h);
   return rc;
 }

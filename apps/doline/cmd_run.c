@@ -62,6 +62,10 @@ int cmd_run(int argc, char **argv)
       }
       if (a[2] == 'o') {
         rq.output_root = argv[++i];
+        if (!*rq.output_root) { /* "" + "/NAME" would write at the file system's root */
+          fprintf(stderr, "doline run: --output '': an empty directory; allowed: a path, e.g. --output out\n");
+          return 2;
+        }
       } else {
         if (rq.noverrides == RUN_MAX_OVERRIDES) {
           fprintf(stderr, "doline run: at most %d --set options\n", RUN_MAX_OVERRIDES);

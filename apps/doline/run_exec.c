@@ -40,9 +40,14 @@ int run_mkdirs(const char *path)
     struct stat st;
     if (mkdir(buf, 0777) != 0) {
       int e = errno;
-      if (e != EEXIST || stat(buf, &st) != 0 || !S_ISDIR(st.st_mode))
-        return doline_error(DOLINE_EIO, "cannot create the output directory %s: %s", buf,
-                            e == EEXIST ? "exists and is not a directory" : strerror(e));
+      /* a file in the way is the user's path (bad input); a permission or disk error is not */
+      if (e == EEXIST && (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode)))
+        return doline_error(DOLINE_EINVAL, "cannot create the output directory %s: exists and is not a directory",
+                            buf);
+      if (e == ENOTDIR)
+        return doline_error(DOLINE_EINVAL, "cannot create the output directory %s: a part of the path is a file", buf);
+      if (e != EEXIST)
+        return doline_error(DOLINE_EIO, "cannot create the output directory %s: %s", buf, strerror(e));
     }
     buf[i] = keep;
   }
@@ -195,6 +200,10 @@ int run_output_dir(const run_request *rq, const doline_case *c, char **dir)
     const char *root = rq->output_root, *name = "";
     if (!root)
       doline_case_get_string(c, "output", "directory", &root);
+    if (!*root)
+      return doline_error(DOLINE_EINVAL, "%s:%d: [output] directory: empty (the run would write at the file "
+                          "system's root); allowed: a path, e.g. out", doline_case_path(c),
+                          doline_case_line(c, "output", "directory"));
     doline_case_get_string(c, "case", "name", &name);
     size_t n = strlen(root) + strlen(name) + 2;
     if ((*dir = malloc(n)))
@@ -714,7 +723,7 @@ int run_execute(const run_request *rq, run_report *rep)
   if (!rc)
     rc = run_mkdirs(dir);
   if (rc) {
-    set_msg(rep, RUN_FAILED, doline_errmsg());
+    set_msg(rep, rc == DOLINE_EINVAL ? RUN_BAD_INPUT : RUN_FAILED, doline_errmsg());
     goto out;
   }
   snprintf(rep->dir, sizeof rep->dir, "%s", dir);

@@ -345,6 +345,15 @@ static int destabilised(growth_ctx *g, double T, double *D)
   return rc;
 }
 
+/* rounds.csv's write errors (a full disk) fail the run as run.h5's do: a table that stops
+ * short must not be listed as written. */
+static int csv_flushed(growth_ctx *g)
+{
+  if (fflush(g->csv) != 0 || ferror(g->csv))
+    return doline_error(DOLINE_EIO, "%s/rounds.csv: cannot write: %s", g->dir, strerror(errno));
+  return DOLINE_OK;
+}
+
 static int write_csv_header(growth_ctx *g)
 {
   char path[4200];
@@ -355,8 +364,7 @@ static int write_csv_header(growth_ctx *g)
   for (int k = 0; k < GR_NCOL; k++)
     fprintf(g->csv, "%s%s [%s]", k ? "," : "", g->names[k], g->units[k]);
   fputc('\n', g->csv);
-  fflush(g->csv);
-  return DOLINE_OK;
+  return csv_flushed(g);
 }
 
 static int write_row(growth_ctx *g, const double *row);
@@ -389,7 +397,8 @@ static int write_row(growth_ctx *g, const double *row)
   for (int k = 0; k < GR_NCOL; k++)
     fprintf(g->csv, "%s%.9g", k ? "," : "", row[k]);
   fputc('\n', g->csv);
-  fflush(g->csv);
+  if ((rc = csv_flushed(g)))
+    return rc;
   return doline_h5_flush(g->h5);
 }
 

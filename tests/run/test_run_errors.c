@@ -84,10 +84,13 @@ int main(int argc, char **argv)
   CHECK(st == 1);
   CHECK(text_lines(out_buf) == 1);
   CHECK(strstr(out_buf, "doline run: cannot create the output directory /proc/doline-run-test") != NULL);
-  /* The run directory's name is taken by a file. */
+  /* An empty --output would put the run at the file system's root. */
+  CHECK(sh("'%s' run --quiet --output '' '%s/good.ini'", bin, work) == 2);
+  CHECK(strstr(out_buf, "--output '': an empty directory") != NULL);
+  /* The run directory's name is taken by a file: the path given is at fault, bad input. */
   CHECK(sh("mkdir -p '%s/blocked' && touch '%s/blocked/benchmark-cavity-bem'", work, work) == 0);
   st = sh("'%s' run --quiet --output '%s/blocked' '%s/good.ini'", bin, work, work);
-  CHECK(st == 1);
+  CHECK(st == 2);
   CHECK(text_lines(out_buf) == 1);
   CHECK(strstr(out_buf, "blocked/benchmark-cavity-bem: exists and is not a directory") != NULL);
   /* The run file cannot be created (a directory is in its place): status 1, a clean message. */
