@@ -6,7 +6,7 @@
  * checkpoint.new.ck to checkpoint.ck, then the directory is fsync'ed. A crash before the first
  * rename leaves the old pair; between the renames, checkpoint.prev.ck is the newest complete
  * one (checkpoint.ck is missing and the reader falls back); after, the new pair. */
-#define _POSIX_C_SOURCE 200809L
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -266,11 +266,18 @@ int run_model_pack(const run_model *m, void **blob, size_t *size)
     path = "";
   if (!text)
     return doline_error(DOLINE_EINVAL, "checkpoint: the model has no case text");
+  /* the case file's absolute path: the case's relative paths are resolved from its directory
+   * again on --resume, which may be given from another working directory */
+  char *abs = *path ? realpath(path, NULL) : NULL;
+  if (abs)
+    path = abs;
   uint64_t np = strlen(path), nt = strlen(text), nr = sizeof m->assembly;
   size_t n = 8 + 8 + np + 8 + nt + 8 + nr + 3 * sizeof(double);
   unsigned char *b = malloc(n), *q = b;
-  if (!b)
+  if (!b) {
+    free(abs);
     return doline_error(DOLINE_ENOMEM, "checkpoint: out of memory for the model (%zu bytes)", n);
+  }
   memcpy(q, MODEL_MAGIC, 8), q += 8;
   memcpy(q, &np, 8), q += 8;
   memcpy(q, path, np), q += np;
@@ -280,6 +287,7 @@ int run_model_pack(const run_model *m, void **blob, size_t *size)
   memcpy(q, &m->assembly, nr), q += nr;
   const double v[3] = {m->y_surface, m->x_min, m->x_max};
   memcpy(q, v, sizeof v);
+  free(abs);
   *blob = b;
   *size = n;
   return DOLINE_OK;

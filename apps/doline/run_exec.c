@@ -631,6 +631,33 @@ static int same_dir(const char *a, const char *b)
 /* doline run --resume DIR: the last good checkpoint of DIR and the case it carries (the
  * effective text of the run that wrote it, so the resumed run is that run whatever happened
  * to the case file since). Relative paths in it refer to the original case file's directory. */
+/* --resume of a run that ended well (its run.h5 says ok, of the checkpoint's case): nothing to
+ * do, and nothing is redone (an M1 run's checkpoint is the box: its void would be computed
+ * again, hours on the 400 m benchmark). rep gets the stored results. */
+static int resume_finished(const char *rdir, const doline_case *c, run_report *rep)
+{
+  char path[4200], *status = NULL, *text = NULL;
+  snprintf(path, sizeof path, "%s/%s", rdir, RUN_FILE);
+  double wall = NAN;
+  int have = 0, done = 0;
+  if (run_file_read(path, &status, &text, NULL, &wall, &rep->res, &have) == DOLINE_OK)
+    done = !strcmp(status, "ok") && have && !strcmp(text, doline_case_text(c));
+  doline_error_clear();
+  free(status);
+  free(text);
+  if (!done) {
+    memset(&rep->res, 0, sizeof rep->res);
+    return 0;
+  }
+  rep->status = RUN_OK;
+  rep->have_results = 1;
+  rep->wall = wall;
+  snprintf(rep->dir, sizeof rep->dir, "%s", rdir);
+  list_outputs(rdir, rep->outputs, sizeof rep->outputs);
+  doline_log_info("%s: the run ended well (run.h5 status ok): nothing to resume", rdir);
+  return 1;
+}
+
 static int load_checkpoint_case(const char *rdir, run_checkpoint *ck, doline_case **c)
 {
   *c = NULL;
@@ -674,6 +701,8 @@ int run_execute(const run_request *rq, run_report *rep)
     set_msg(rep, RUN_BAD_INPUT, doline_errmsg());
     goto out;
   }
+  if (resume && resume_finished(rq->resume_dir, c, rep))
+    goto out;
   if (!strcmp(mode, "dem") || !strcmp(mode, "hybrid")) {
     setup = calloc(1, sizeof *setup);
     rc = setup ? run_setup_read(c, setup) : doline_error(DOLINE_ENOMEM, "out of memory");

@@ -350,5 +350,13 @@ int main(int argc, char **argv)
         !path_exists("%s/picture.png", rdir));
   CHECK(sh("'%s' run --quiet --resume '%s'", bin, rdir) == 2);
   CHECK(strstr(out_buf, "no usable checkpoint") != NULL);
+  /* --resume of the finished first run: nothing to do, nothing redone (its profile stays) */
+  size_t np0 = 0, np1 = 0;
+  char *prof0 = slurp_n(csv1, &np0);
+  CHECK(sh("'%s' run --quiet --resume '%s'", bin, dir) == 0);
+  CHECK(strstr(out_buf, "nothing to resume") != NULL);
+  char *prof1 = slurp_n(csv1, &np1);
+  CHECK(prof0 && prof1 && np0 == np1 && !memcmp(prof0, prof1, np0));
+  free(prof0), free(prof1);
   return check_report("test_run_dem");
 }

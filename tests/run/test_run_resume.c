@@ -456,6 +456,12 @@ int main(int argc, char **argv)
   }
   size_t nck = 0;
   char *before = slurp_n(ck, &nck);
+  /* the run as if killed before it ended (a finished run is not resumed: nothing to do) */
+  {
+    doline_h5 *h = NULL;
+    CHECK(doline_h5_open(rbf, 1, &h) == DOLINE_OK && doline_h5_set_attr(h, "/", "status", "running") == DOLINE_OK);
+    CHECK(doline_h5_close(h) == DOLINE_OK);
+  }
   snprintf(log, sizeof log, "%s/blowup.out", work);
   st = resume(db, log);
   CHECK(st == 1);
