@@ -48,6 +48,17 @@ int doline_case_text_override(const char *text, const char *section, const char 
                         section ? section : "", key ? key : "");
   if (strchr(value, '\n') || strchr(value, '\r'))
     return doline_error(DOLINE_EINVAL, "case override: [%s] %s: the value holds a line break", section, key);
+  /* the parser would cut the value there, as it cuts a file's comments ("run #2" became "run") */
+  {
+    const char *v = value;
+    while (*v == ' ' || *v == '\t')
+      v++;
+    const char *c = content_end(v, v + strlen(v));
+    if (*c)
+      return doline_error(DOLINE_EINVAL, "case override: [%s] %s = '%s': '%c' %s starts a comment, which would cut "
+                          "the value; allowed: a value without ';' or '#' at its start or after a blank",
+                          section, key, value, *c, c == v ? "at the start" : "after a blank");
+  }
 
   size_t nsec = strlen(section), nkey = strlen(key);
   const char *cur = NULL, *cur_end = NULL; /* current section name */

@@ -112,8 +112,10 @@ int doline_case_parse_string_at(const char *text, const char *name, const char *
  * allowed). An existing `key = ...` line of the section is replaced in place (so line numbers
  * of messages stay those of the file); otherwise the line is inserted right after the
  * section header, or a new section is appended at the end. The result is not validated:
- * parse it. DOLINE_EINVAL for names with characters a case file cannot hold or a value with
- * a newline. */
+ * parse it. DOLINE_EINVAL for names with characters a case file cannot hold, or a value with
+ * a newline or a comment character (';' or '#' at its start or after a blank: the parser
+ * would cut it there). An inserted line moves the file's later lines down by one in the
+ * parsed text's messages. */
 int doline_case_text_override(const char *text, const char *section, const char *key,
                               const char *value, char **out);
 

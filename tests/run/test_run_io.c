@@ -74,6 +74,12 @@ int main(int argc, char **argv)
   CHECK(doline_case_text_override(text, "void", "de pth", "1", &o) == DOLINE_EINVAL && !o);
   CHECK(doline_case_text_override(text, "vo]id", "depth", "1", &o) == DOLINE_EINVAL);
   CHECK(doline_case_text_override(text, "void", "depth", "1\n[case]", &o) == DOLINE_EINVAL);
+  /* a comment character the parser would cut the value at ("1 ; 2" ran with 1) */
+  CHECK(doline_case_text_override(text, "case", "seed", "1 ; 2", &o) == DOLINE_EINVAL && !o);
+  CHECK(strstr(doline_errmsg(), "starts a comment") != NULL);
+  CHECK(doline_case_text_override(text, "case", "name", "#x", &o) == DOLINE_EINVAL && !o);
+  CHECK(doline_case_text_override(text, "case", "name", "a#b;c", &o) == DOLINE_OK && o); /* not after a blank */
+  free(o);
 
   /* Relative paths of a text parsed "at" a directory. */
   char dir[4096];
