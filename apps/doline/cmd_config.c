@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "doline/case.h"
+#include "run.h"
 
 const char cmd_config_summary[] = "print the case-file defaults or check case files";
 
@@ -11,7 +12,8 @@ static void usage(FILE *f)
   fprintf(f,
           "usage: doline config --defaults        print every section and key with default, unit,\n"
           "                                       range and description (a commented case file)\n"
-          "       doline config --check CASE...   validate case files without running them;\n"
+          "       doline config --check CASE...   validate case files as doline run does, without\n"
+          "                                       running them (keys, their relations, a stored box);\n"
           "                                       prints \"CASE: ok\" or the error, exit 2 if bad\n");
 }
 
@@ -44,8 +46,9 @@ int cmd_config(int argc, char **argv)
     int bad = 0;
     for (int i = 2; i < argc; i++) {
       doline_case *c = NULL;
-      if (doline_case_load(argv[i], &c)) {
+      if (doline_case_load(argv[i], &c) || run_case_check(c)) {
         fprintf(stderr, "%s\n", doline_errmsg());
+        doline_case_destroy(c);
         bad = 1;
       } else {
         printf("%s: ok\n", argv[i]);

@@ -631,6 +631,35 @@ static int same_dir(const char *a, const char *b)
 /* doline run --resume DIR: the last good checkpoint of DIR and the case it carries (the
  * effective text of the run that wrote it, so the resumed run is that run whatever happened
  * to the case file since). Relative paths in it refer to the original case file's directory. */
+int run_case_check(const doline_case *c)
+{
+  const char *name = "", *mode = "";
+  doline_case_get_string(c, "case", "name", &name);
+  doline_case_get_string(c, "case", "mode", &mode);
+  int rc = check_name(c, name);
+  if (rc)
+    return rc;
+  if (!strcmp(mode, "dem") || !strcmp(mode, "hybrid")) {
+    run_setup *setup = calloc(1, sizeof *setup);
+    rc = setup ? run_setup_read(c, setup) : doline_error(DOLINE_ENOMEM, "out of memory");
+    if (!rc && setup->assembly_dir) {
+      run_checkpoint src;
+      if (!(rc = run_assembly_source_read(c, setup->assembly_dir, &src)))
+        run_checkpoint_free(&src);
+    }
+    free(setup);
+    return rc;
+  }
+  if (!strcmp(mode, "bem")) {
+    run_bem *b = NULL;
+    rc = run_bem_prepare(c, &b);
+    run_bem_destroy(b);
+    return rc;
+  }
+  return doline_error(DOLINE_EINVAL, "%s:%d: [case] mode = %s is not known to doline run; allowed: bem, dem, hybrid",
+                      doline_case_path(c), doline_case_line(c, "case", "mode"), mode);
+}
+
 /* --resume of a run that ended well (its run.h5 says ok, of the checkpoint's case): nothing to
  * do, and nothing is redone (an M1 run's checkpoint is the box: its void would be computed
  * again, hours on the 400 m benchmark). rep gets the stored results. */
