@@ -17,6 +17,7 @@
 #include <ctype.h>
 #include <stdarg.h>
 #include <errno.h>
+#include <float.h>
 #include <ini.h>
 #include <math.h>
 #include <stdint.h>
@@ -245,6 +246,10 @@ static int parse_value(const doline_key_spec *k, const char *raw, const char *di
     }
     if (!isfinite(v)) {
       snprintf(msg, size, "'%s' is not a finite number; allowed: %s", raw, allowed);
+      return DOLINE_EPARSE;
+    }
+    if (errno == ERANGE && fabs(v) < DBL_MIN) { /* underflow: 1e-400 was read as 0 */
+      snprintf(msg, size, "'%s' is too small for a double (it would be read as %g); allowed: %s", raw, v, allowed);
       return DOLINE_EPARSE;
     }
     const char *suffix = skip_blank(end);
@@ -766,7 +771,7 @@ static int cross_checks(parse_ctx *x)
                   "%g m must be deeper than top = %g m; allowed: top < bottom", bot, top);
     if (bot > H * (1 + 1e-12))
       return fail(x, DOLINE_ERANGE, line_of(c, sec, "bottom"), sec, "bottom",
-                  "%g m is below the box bottom; allowed: bottom <= [domain] height = %g m", bot, H);
+                  "%.12g m is below the box bottom; allowed: bottom <= [domain] height = %.12g m", bot, H);
     if (needs_bem && (!doline_case_has(c, msec, "bem_modulus") || !doline_case_has(c, msec, "bem_poisson")))
       return fail(x, DOLINE_EPARSE, line_of(c, msec, "bem_modulus"), msec,
                   doline_case_has(c, msec, "bem_modulus") ? "bem_poisson" : "bem_modulus",

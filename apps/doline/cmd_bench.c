@@ -16,6 +16,8 @@
  * prints the peak resident memory per particle. */
 #define _POSIX_C_SOURCE 200809L /* getrusage */
 #include <math.h>
+#include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -173,9 +175,12 @@ int cmd_bench(int argc, char **argv)
       return 2;
     }
     char *end;
+    errno = 0;
     long v = strtol(argv[k + 1], &end, 10);
-    if (*end || v <= 0) {
-      fprintf(stderr, "doline bench: %s wants a positive integer, got '%s'\n", argv[k], argv[k + 1]);
+    /* the grid sizes and threads are ints: 4294967297 was taken as 1 */
+    const long top = strcmp(argv[k], "--steps") ? 100000 : LONG_MAX;
+    if (end == argv[k + 1] || *end || v <= 0 || errno == ERANGE || v > top) {
+      fprintf(stderr, "doline bench: %s wants an integer 1..%ld, got '%s'\n", argv[k], top, argv[k + 1]);
       return 2;
     }
     if (!strcmp(argv[k], "--nx"))

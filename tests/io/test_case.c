@@ -247,6 +247,9 @@ int main(void)
         strstr(doline_errmsg(), "(did you mean 5 GPa?)"));
   CHECK(parse(BASE "[output]\ndepression_threshold = 20\n") == DOLINE_ERANGE);
   CHECK(strstr(doline_errmsg(), "(did you mean 20 %?)") != NULL);
+  /* a number below the doubles' range is not silently 0 (seed = 1e-400 ran with seed 0) */
+  CHECK(parse(BASE "[void]\ndepth = 1e-400 m\n") == DOLINE_EPARSE && strstr(doline_errmsg(), "too small"));
+  CHECK(parse(BASE "[void]\ndepth = 0.0 m\n") == DOLINE_ERANGE); /* a plain 0 is 0: out of (0, ...] */
   CHECK(parse(BASE "[domain]\ngravity = 9.81 m/s\n") == DOLINE_EPARSE);
   CHECK(strstr(doline_errmsg(), "t.ini:16: [domain] gravity: unknown unit 'm/s'") != NULL);
   CHECK(parse(BASE "[domain]\nwidth = nan\n") == DOLINE_EPARSE);
