@@ -355,8 +355,11 @@ int cpl_hybrid_update_timestep(cpl_hybrid *h)
   double dt = 0.0;
   if (!rc)
     rc = dem_timestep(h->sim, &dt);
-  if (rc)
+  if (rc) { /* back on the coupled step in force: the engine's own ignores the far field */
+    if (h->dt > 0.0)
+      dem_set_timestep(h->sim, h->dt);
     return rc;
+  }
   h->dt_dem = dt;
   double s = h->par.dt_safety;
   h->dt = 1.0 / sqrt(1.0 / (dt * dt) + h->kff_max / (s * s));

@@ -262,7 +262,10 @@ int dem_snapshot_read_mem(dem_sim **sim, const void *buf, size_t size, const cha
  *   moment M N m
  * (or "force or moment not finite", "velocity not finite"), naming the first failing particle
  * in storage order. The failing step is completed, not undone (its state is the blown-up
- * one): the caller falls back to its last checkpoint. */
+ * one): the caller falls back to its last checkpoint. The same holds for any other error of
+ * a cycle (DOLINE_ENOMEM, DOLINE_ERANGE at the break count's limit): the step's forces and
+ * shear increments are applied, its motion may not be, so cycling on from that state counts
+ * the increments twice; restore a snapshot instead. */
 #define DEM_BLOWUP_DEFAULT 1.0
 int dem_set_blowup_limit(dem_sim *sim, double f); /* f (-): displacement per step / R_min */
 double dem_blowup_limit(const dem_sim *sim);      /* f in force, 0 when off */
