@@ -12,13 +12,16 @@ int dem_bonds_reserve(dem_bonds *bd, int need); /* neighbor.c */
 
 /* The time-step stiffness sums of a bond's two particles (dem_compute_dt) with the bond
  * added (sign +1) or taken away (-1), so that annealing between rebuilds keeps the step
- * within the criterion. The automatic step only falls here; the next rebuild sets it anew. */
+ * within the criterion: the automatic step falls, or under density scaling the two scaled
+ * masses grow. Neither is undone by a break; the next rebuild sets them anew. A fixed step
+ * (dem_set_timestep, the hybrid's coupled one) is the caller's. */
 static void bond_stiffness_change(dem_sim *s, int k, double sign)
 {
   dem_particles *p = &s->p;
   const int ends[2] = {s->bd.i[k], s->bd.j[k]};
   const dem_bgeom g = dem_bond_geom(&s->mix[s->bd.mix[k]], p->r[ends[0]], p->r[ends[1]]);
   const int automatic = !(s->dt_user > 0.0) && !s->density_scaling;
+  const double f = s->density_scaling ? s->dt / s->safety : 0.0; /* as dem_compute_dt */
   for (int e = 0; e < 2; e++) {
     const int i = ends[e];
     p->ktr[i] = fmax(0.0, p->ktr[i] + sign * (g.knA + g.ksA));
@@ -26,6 +29,9 @@ static void bond_stiffness_change(dem_sim *s, int k, double sign)
     if (sign > 0 && automatic) {
       s->dt = fmin(s->dt, s->safety * sqrt(p->m[i] / p->ktr[i]));
       s->dt = fmin(s->dt, s->safety * sqrt(p->inertia[i] / p->krot[i]));
+    } else if (sign > 0 && s->density_scaling) {
+      p->im[i] = fmin(p->im[i], 1.0 / (p->ktr[i] * f * f));
+      p->iI[i] = fmin(p->iI[i], 1.0 / (p->krot[i] * f * f));
     }
   }
 }

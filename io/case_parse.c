@@ -248,8 +248,8 @@ static int parse_value(const doline_key_spec *k, const char *raw, const char *di
       snprintf(msg, size, "'%s' is not a finite number; allowed: %s", raw, allowed);
       return DOLINE_EPARSE;
     }
-    if (errno == ERANGE && fabs(v) < DBL_MIN) { /* underflow: 1e-400 was read as 0 */
-      snprintf(msg, size, "'%s' is too small for a double (it would be read as %g); allowed: %s", raw, v, allowed);
+    if (errno == ERANGE && v == 0.0) { /* underflow: 1e-400 was read as 0 (a subnormal is kept) */
+      snprintf(msg, size, "'%s' is too small for a double (it would be read as 0); allowed: %s", raw, allowed);
       return DOLINE_EPARSE;
     }
     const char *suffix = skip_blank(end);
@@ -263,6 +263,11 @@ static int parse_value(const doline_key_spec *k, const char *raw, const char *di
         return doline__unit_error(suffix, k->unit, msg, size);
     }
     double si = v * factor;
+    if (v != 0.0 && si == 0.0) { /* underflow through the unit: 4e-320 nm */
+      snprintf(msg, size, "'%s' is too small for a double in SI units (it would be read as 0); allowed: %s", raw,
+               allowed);
+      return DOLINE_EPARSE;
+    }
     if (k->type == DOLINE_KEY_INT && (si != floor(si) || fabs(si) > 9007199254740992.0)) {
       snprintf(msg, size, "'%s' is not an integer; allowed: %s", raw, allowed);
       return DOLINE_EPARSE;

@@ -126,12 +126,12 @@ typedef struct run_bem run_bem;
 /* Reads and checks everything mode bem needs from the case (errors: DOLINE_EPARSE /
  * DOLINE_ERANGE / DOLINE_EUNSUP with a FILE:LINE message), and builds the BEM model once
  * so that the library's own checks run before any output exists. */
+int run_bem_prepare(const doline_case *c, run_bem **out);
+void run_bem_destroy(run_bem *b);
 /* Every check doline run makes of a case before it writes anything (the name, [case] mode,
  * the mode's keys and their relations, a [case] assembly's stored box), without running it:
  * doline config --check. */
 int run_case_check(const doline_case *c);
-int run_bem_prepare(const doline_case *c, run_bem **out);
-void run_bem_destroy(run_bem *b);
 /* Solves and evaluates the surface profile (BEM; Kirsch and Mindlin for a single layer). */
 int run_bem_compute(run_bem *b, doline_progress *pg);
 /* Writes /profile and /results to the run file, the CSV and the PNG into dir. */

@@ -148,15 +148,21 @@ static int same_bonded(const doline_case *c, const doline_case *o, const char *c
       continue;
     const char *ka = doline_case_has(c, "equilibrium", keys[i][0]) ? keys[i][0] : keys[i][1];
     const char *kb = doline_case_has(o, "equilibrium", keys[i][0]) ? keys[i][0] : keys[i][1];
+    char exact[40]; /* the stored value in the fewest digits that read back to it */
+    for (int prec = 1; prec <= 17; prec++) {
+      snprintf(exact, sizeof exact, "%.*g", prec, y);
+      if (strtod(exact, NULL) == y)
+        break;
+    }
     int line = doline_case_line(c, "equilibrium", ka);
     char where[32] = "";
     if (line > 0)
       snprintf(where, sizeof where, ":%d", line);
     return doline_error(DOLINE_EINVAL,
                         "%s%s: [equilibrium] %s: the bonded cycling would be %.10g here, the stored box in %s was "
-                        "cycled to %.10g (its %s); allowed: %s = %.10g (a %s of its own may then differ), or no "
+                        "cycled to %.10g (its %s); allowed: %s = %s (a %s of its own may then differ), or no "
                         "[case] assembly",
-                        doline_case_path(c), where, ka, x, ckpath, y, kb, keys[i][0], y, keys[i][1]);
+                        doline_case_path(c), where, ka, x, ckpath, y, kb, keys[i][0], exact, keys[i][1]);
   }
   return DOLINE_OK;
 }

@@ -267,8 +267,20 @@ int run_model_pack(const run_model *m, void **blob, size_t *size)
   if (!text)
     return doline_error(DOLINE_EINVAL, "checkpoint: the model has no case text");
   /* the case file's absolute path: the case's relative paths are resolved from its directory
-   * again on --resume, which may be given from another working directory */
-  char *abs = *path ? realpath(path, NULL) : NULL;
+   * again on --resume, which may be given from another working directory. Its directory is
+   * made absolute, not the file (a symlinked case resolves from where the link lies, as the
+   * run did) */
+  char *abs = NULL;
+  if (*path) {
+    const char *slash = strrchr(path, '/');
+    char dirbuf[4096];
+    snprintf(dirbuf, sizeof dirbuf, "%.*s", slash ? (int)(slash - path) + (slash == path) : 1, slash ? path : ".");
+    char *d = realpath(dirbuf, NULL);
+    size_t na = d ? strlen(d) + strlen(path) + 2 : 0;
+    if (d && (abs = malloc(na)))
+      snprintf(abs, na, "%s/%s", strcmp(d, "/") ? d : "", slash ? slash + 1 : path);
+    free(d);
+  }
   if (abs)
     path = abs;
   uint64_t np = strlen(path), nt = strlen(text), nr = sizeof m->assembly;

@@ -340,8 +340,8 @@ static int lock_dir(const char *dir, int *fd)
     close(*fd);
     *fd = -1;
     if (e == EACCES || e == EAGAIN)
-      return doline_error(DOLINE_EINVAL, "%s: another doline run is writing this directory (it holds %s); allowed: "
-                          "wait for it to end, or another --output", dir, RUN_LOCK);
+      return doline_error(DOLINE_EINVAL, "%s: another doline run is writing this directory (it holds %s): wait "
+                          "for it to end, or write elsewhere (--output)", dir, RUN_LOCK);
     return doline_error(DOLINE_EIO, "cannot lock %s: %s", path, strerror(e));
   }
   return DOLINE_OK;
@@ -628,9 +628,6 @@ static int same_dir(const char *a, const char *b)
   return !stat(a, &sa) && !stat(b, &sb) && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
-/* doline run --resume DIR: the last good checkpoint of DIR and the case it carries (the
- * effective text of the run that wrote it, so the resumed run is that run whatever happened
- * to the case file since). Relative paths in it refer to the original case file's directory. */
 int run_case_check(const doline_case *c)
 {
   const char *name = "", *mode = "";
@@ -646,6 +643,14 @@ int run_case_check(const doline_case *c)
       run_checkpoint src;
       if (!(rc = run_assembly_source_read(c, setup->assembly_dir, &src)))
         run_checkpoint_free(&src);
+      run_request rq; /* the case's own output directory (no --output here) */
+      memset(&rq, 0, sizeof rq);
+      char *dir = NULL;
+      if (!rc && !(rc = run_output_dir(&rq, c, &dir)) && same_dir(dir, setup->assembly_dir))
+        rc = doline_error(DOLINE_EINVAL, "%s:%d: [case] assembly: %s is this case's own output directory; allowed: "
+                          "another directory", doline_case_path(c), doline_case_line(c, "case", "assembly"),
+                          setup->assembly_dir);
+      free(dir);
     }
     free(setup);
     return rc;
@@ -687,6 +692,9 @@ static int resume_finished(const char *rdir, const doline_case *c, run_report *r
   return 1;
 }
 
+/* doline run --resume DIR: the last good checkpoint of DIR and the case it carries (the
+ * effective text of the run that wrote it, so the resumed run is that run whatever happened
+ * to the case file since). Relative paths in it refer to the original case file's directory. */
 static int load_checkpoint_case(const char *rdir, run_checkpoint *ck, doline_case **c)
 {
   *c = NULL;

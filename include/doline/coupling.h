@@ -263,7 +263,8 @@ int cpl_hybrid_profile_reset(cpl_hybrid *h);
  * dem_static_opts: *m dofs (*dofs: DEM_STATIC_DOF ux, uy of the band particles still in the
  * patch) and the symmetric m x m matrix *E, column-major, entries below 1e-12 of the largest
  * diagonal one set to zero. Built on the first call (2 n_band far-field products) and kept by
- * h; the arrays live as long as h. */
+ * h; the arrays are valid until a band particle leaves the patch (cpl_hybrid_cycle deletes it
+ * and drops the block, which the next call builds again without it) or h is destroyed. */
 int cpl_hybrid_static_block(cpl_hybrid *h, size_t *m, const int64_t **dofs, const double **E);
 /* Static steps of the patch with the far field (dem_static_solve with E as its extra block,
  * one linearised step per call, the coupled forces applied again at the new positions before

@@ -87,7 +87,7 @@ int main(void)
     size_t n = bem_profile_points(200.0, 2.4, 200.0, pts);
     CHECK(n == bem_profile_count(200.0, 2.4) && n == 167);
     CHECK(pts[0] >= -200.0 && pts[n - 1] <= 200.0 && fabs(pts[0] + pts[n - 1]) < 1e-9);
-    CHECK(fabs(pts[1] - pts[0] - 2.4) < 1e-9 && pts[n] >= -200.0 && pts[2 * n] <= 200.0);
+    CHECK(fabs(pts[1] - pts[0] - 2.4) < 1e-9 && fabs(pts[n + 1] - 0.5 * (pts[0] + pts[1])) < 1e-9);
     n = bem_profile_points(200.0, 1.0, 200.0, pts);
     CHECK(n == 401 && pts[0] == -200.0 && pts[n - 1] == 200.0);
     CHECK(bem_profile_count(0.3, 0.1) == 7); /* 6.000000000000001 or 5.999999999999999: 7 either way */

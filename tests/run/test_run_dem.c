@@ -23,7 +23,6 @@
 #include <fcntl.h>
 #include <math.h>
 #include <signal.h>
-#include <time.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -321,8 +320,11 @@ int main(int argc, char **argv)
   snprintf(logp, sizeof logp, "%s/run.log", rdir);
   size_t nlog0 = 0, nlog1 = 0;
   char *log0 = slurp_n(logp, &nlog0);
+  int ready[2] = {-1, -1};
+  CHECK(pipe(ready) == 0);
   pid_t holder = fork();
   if (holder == 0) { /* the child holds the lock (a process's own lock never blocks itself) */
+    close(ready[0]);
     int fd = open(lockp, O_RDWR | O_CREAT, 0644);
     struct flock fl;
     memset(&fl, 0, sizeof fl);
@@ -330,14 +332,15 @@ int main(int argc, char **argv)
     fl.l_whence = SEEK_SET;
     if (fd < 0 || fcntl(fd, F_SETLK, &fl) != 0)
       _exit(1);
+    if (write(ready[1], "l", 1) != 1) /* held: the parent may go on */
+      _exit(1);
     sleep(30);
     _exit(0);
   }
-  const struct timespec nap = {0, 10000000}; /* 10 ms */
-  for (int k = 0; k < 200 && !path_exists("%s", lockp); k++)
-    nanosleep(&nap, NULL);
-  for (int k = 0; k < 20; k++) /* and the lock taken after the file appeared */
-    nanosleep(&nap, NULL);
+  close(ready[1]);
+  char got = 0;
+  CHECK(read(ready[0], &got, 1) == 1 && got == 'l');
+  close(ready[0]);
   CHECK(sh("'%s' run --quiet --output '%s' '%s'", bin, rerun, casefile) == 1);
   CHECK(strstr(out_buf, "another doline run is writing this directory") != NULL);
   char *log1 = slurp_n(logp, &nlog1);

@@ -231,6 +231,17 @@ static void growth_resume(const char *work, const char *src, int hybrid)
     printf("%s growth run killed after %zu of 6 rounds\n", mode, nr_killed);
   doline_h5_close(h);
   CHECK(nr_killed >= 2 && nr_killed < 6);
+  /* and a first resume killed as it began: the interrupted run's file set aside, its own new
+   * run.h5 still empty. The resume below must keep the set-aside file (renaming this empty one
+   * over it lost the snapshots of rounds 0 and 2, checked at the end) */
+  {
+    char aside[2300];
+    snprintf(aside, sizeof aside, "%s/run.interrupted.h5", gdb);
+    CHECK(rename(rbf, aside) == 0);
+    doline_h5 *e = NULL;
+    CHECK(doline_h5_create(rbf, &e) == DOLINE_OK && doline_h5_set_attr(e, "/", "status", "running") == DOLINE_OK);
+    CHECK(doline_h5_close(e) == DOLINE_OK);
+  }
   snprintf(log, sizeof log, "%s/growth-%s-resumed.out", work, mode);
   CHECK(resume(gdb, log) == 0);
   size_t nrows = 0;
