@@ -16,6 +16,7 @@
 #include <sys/stat.h>
 
 #include "check.h"
+#include "doline/case.h"
 #include "doline/io.h"
 
 static char *slurp(const char *path)
@@ -58,7 +59,13 @@ static char *case_text(const char *src, const char *name, int depth, int seed)
   k += sprintf(out + k, "%.*s", (int)(b - a - strlen("seed = 1\n")), s + strlen("seed = 1\n"));
   k += sprintf(out + k, "depth = %d m\n%s", depth, d + strlen("depth = 30 m\n"));
   free(t);
-  return out;
+  /* an [output] directory relative to where the run ran, which does not resolve from here: the
+   * report needs none of the case's paths (it skipped every such run) */
+  char *o2 = NULL;
+  if (doline_case_text_override(out, "output", "directory", "gone/out", &o2) != DOLINE_OK)
+    o2 = NULL;
+  free(out);
+  return o2;
 }
 
 static void write_run(const char *root, const char *src, const char *name, int depth, int seed,
