@@ -35,9 +35,68 @@ static const char *content_end(const char *p, const char *eol)
   return eol;
 }
 
+/* *where: 0 when the key's line was replaced in place, the 1-based line of the inserted key
+ * line, or -1 when a new section was appended. */
+static int override_at(const char *text, const char *section, const char *key, const char *value, char **out,
+                       long *where);
+
 int doline_case_text_override(const char *text, const char *section, const char *key,
                               const char *value, char **out)
 {
+  long where = 0;
+  return override_at(text, section, key, value, out, &where);
+}
+
+/* Lines as the parser reads them: one per newline, and a last one without it. */
+static size_t count_lines(const char *t)
+{
+  size_t n = 0;
+  for (const char *p = t; *p; p++)
+    n += *p == '\n';
+  size_t len = strlen(t);
+  return n + (len && t[len - 1] != '\n');
+}
+
+int doline_case_text_override_map(const char *text, const char *section, const char *key, const char *value,
+                                  char **out, int **line_map, size_t *nlines)
+{
+  if (!line_map || !nlines)
+    return doline_error(DOLINE_EINVAL, "case override: NULL line map");
+  long where = 0;
+  int rc = override_at(text, section, key, value, out, &where);
+  if (rc)
+    return rc;
+  const size_t nold = count_lines(text), nnew = count_lines(*out);
+  int *m = malloc((nnew ? nnew : 1) * sizeof *m);
+  if (!m) {
+    free(*out);
+    *out = NULL;
+    return doline_error(DOLINE_ENOMEM, "case override: out of memory");
+  }
+  /* the old text's map, identity when it has none */
+  const int *old = *line_map && *nlines == nold ? *line_map : NULL;
+  for (size_t i = 0, j = 0; i < nnew; i++) {
+    if (where > 0 && i + 1 == (size_t)where) { /* the inserted line stands for its section's header */
+      m[i] = i ? m[i - 1] : 0;
+      continue;
+    }
+    if (j < nold) {
+      m[i] = old ? old[j] : (int)(j + 1);
+      j++;
+    } else {
+      m[i] = 0; /* an appended section: not in the file */
+    }
+  }
+  free(*line_map);
+  *line_map = m;
+  *nlines = nnew;
+  return DOLINE_OK;
+}
+
+static int override_at(const char *text, const char *section, const char *key, const char *value, char **out,
+                       long *where)
+{
+  *where = 0;
   if (!out)
     return doline_error(DOLINE_EINVAL, "case override: NULL output");
   *out = NULL;
@@ -111,6 +170,9 @@ int doline_case_text_override(const char *text, const char *section, const char 
     n = head;
     if (n && s[n - 1] != '\n')
       s[n++] = '\n';
+    *where = 1;
+    for (size_t q = 0; q < n; q++)
+      *where += s[q] == '\n';
     n += (size_t)snprintf(s + n, cap - n, "%s = %s\n", key, value);
     memcpy(s + n, insert_at, nt - head + 1);
   } else {
@@ -119,6 +181,7 @@ int doline_case_text_override(const char *text, const char *section, const char 
     if (n && s[n - 1] != '\n')
       s[n++] = '\n';
     snprintf(s + n, cap - n, "\n[%s]\n%s = %s\n", section, key, value);
+    *where = -1;
   }
   *out = s;
   return DOLINE_OK;

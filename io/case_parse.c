@@ -35,7 +35,10 @@ typedef struct parse_ctx {
   doline_case *c;
   const char *name; /* file name in messages */
   const char *pos;  /* reader position in c->text */
-  int line;         /* number of the line last handed to inih */
+  int line;         /* number of the line last handed to inih, as messages give it (mapped) */
+  int raw;          /* its number in the text */
+  const int *map;   /* text line -> line of the file (0: not from it), or NULL */
+  size_t nmap;
   int err;          /* first error (status), 0 while none */
   char cur_section[128];
 } parse_ctx;
@@ -434,8 +437,9 @@ static char *reader(char *str, int num, void *stream)
   const char *eol = strchr(p, '\n');
   size_t len = eol ? (size_t)(eol - p) : strlen(p);
   x->pos = eol ? eol + 1 : p + len;
-  x->line++;
-  if (x->line == 1 && len >= 3 && !memcmp(p, "\xEF\xBB\xBF", 3)) { /* UTF-8 byte-order mark */
+  x->raw++;
+  x->line = x->map && (size_t)x->raw <= x->nmap ? x->map[x->raw - 1] : x->raw;
+  if (x->raw == 1 && len >= 3 && !memcmp(p, "\xEF\xBB\xBF", 3)) { /* UTF-8 byte-order mark */
     p += 3;
     len -= 3;
   }
@@ -834,16 +838,23 @@ static int cross_checks(parse_ctx *x)
 
 /* ---------------------------------------------------------------- entry points */
 
-static int parse_text(doline_case *c, const char *name)
+static int map_line(const parse_ctx *x, int raw)
+{
+  return x->map && raw > 0 && (size_t)raw <= x->nmap ? x->map[raw - 1] : raw;
+}
+
+static int parse_text(doline_case *c, const char *name, const int *map, size_t nmap)
 {
   parse_ctx x = {0};
   x.c = c;
   x.name = name;
   x.pos = c->text;
+  x.map = map;
+  x.nmap = nmap;
   size_t n = strlen(c->text);
   long bad = binary_offset((const unsigned char *)c->text, n);
   if (bad >= 0)
-    return fail(&x, DOLINE_EPARSE, line_of_offset(c->text, (size_t)bad), NULL, NULL,
+    return fail(&x, DOLINE_EPARSE, map_line(&x, line_of_offset(c->text, (size_t)bad)), NULL, NULL,
                 "binary data (byte 0x%02x at offset %ld): not a text case file; allowed: UTF-8 text",
                 (unsigned char)c->text[bad], bad);
   int rc = ini_parse_stream(reader, &x, handler, &x);
@@ -852,7 +863,7 @@ static int parse_text(doline_case *c, const char *name)
   if (rc == -2)
     return fail(&x, DOLINE_ENOMEM, 0, NULL, NULL, "out of memory in the INI parser");
   if (rc != 0) /* a syntax error our reader did not foresee */
-    return fail(&x, DOLINE_EPARSE, rc, NULL, NULL, "syntax error; allowed: [section] headers, key = value lines, comments");
+    return fail(&x, DOLINE_EPARSE, map_line(&x, rc), NULL, NULL, "syntax error; allowed: [section] headers, key = value lines, comments");
   if (c->ns == 0 && c->ne == 0)
     return fail(&x, DOLINE_EPARSE, 0, NULL, NULL,
                 "empty case file (no sections, no keys); allowed: see `doline config --defaults`");
@@ -882,6 +893,12 @@ int doline_case_parse_string(const char *text, const char *name, doline_case **o
 int doline_case_parse_string_at(const char *text, const char *name, const char *dir,
                                 doline_case **out)
 {
+  return doline_case_parse_string_map(text, name, dir, NULL, 0, out);
+}
+
+int doline_case_parse_string_map(const char *text, const char *name, const char *dir, const int *line_map,
+                                 size_t nlines, doline_case **out)
+{
   if (!out)
     return doline_error(DOLINE_EINVAL, "case: NULL output handle");
   *out = NULL;
@@ -899,7 +916,7 @@ int doline_case_parse_string_at(const char *text, const char *name, const char *
     doline_case_destroy(c);
     return doline_error(DOLINE_ENOMEM, "%s: out of memory", name);
   }
-  rc = parse_text(c, name);
+  rc = parse_text(c, name, line_map, nlines);
   if (rc) {
     doline_case_destroy(c);
     return rc;
@@ -981,7 +998,7 @@ int doline_case_load(const char *path, doline_case **out)
     return rc;
   }
   c->text = buf;
-  rc = parse_text(c, path);
+  rc = parse_text(c, path, NULL, 0);
   if (rc) {
     doline_case_destroy(c);
     return rc;

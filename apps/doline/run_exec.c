@@ -139,9 +139,23 @@ int run_override_parse(char *item, run_override *o)
   return o->section[0] && o->key[0] && o->value[0];
 }
 
+/* run_case_text with the line map of the overrides (doline_case_text_override_map). */
+static int case_text_map(const run_request *rq, char **text, char **dir, int **map, size_t *nmap);
+
 int run_case_text(const run_request *rq, char **text, char **dir)
 {
+  int *map = NULL;
+  size_t nmap = 0;
+  int rc = case_text_map(rq, text, dir, &map, &nmap);
+  free(map);
+  return rc;
+}
+
+static int case_text_map(const run_request *rq, char **text, char **dir, int **map, size_t *nmap)
+{
   *text = NULL;
+  *map = NULL;
+  *nmap = 0;
   if (dir)
     *dir = NULL;
   char *t = NULL;
@@ -157,18 +171,22 @@ int run_case_text(const run_request *rq, char **text, char **dir)
   for (size_t i = 0; !rc && i < rq->noverrides; i++) {
     char *nt = NULL;
     const run_override *o = &rq->overrides[i];
-    rc = doline_case_text_override(t, o->section, o->key, o->value, &nt);
+    rc = doline_case_text_override_map(t, o->section, o->key, o->value, &nt, map, nmap);
     free(t);
     t = nt;
   }
   if (rc) {
     free(t);
+    free(*map);
+    *map = NULL;
     return rc;
   }
   if (dir) {
     char *d = run_path_dir(rq->case_path);
     if (!d) {
       free(t);
+      free(*map);
+      *map = NULL;
       return doline_error(DOLINE_ENOMEM, "out of memory");
     }
     *dir = d;
@@ -183,11 +201,14 @@ static int load_case(const run_request *rq, doline_case **c)
   if (rq->case_path && rq->noverrides == 0)
     return doline_case_load(rq->case_path, c);
   char *text = NULL, *dir = NULL;
-  int rc = run_case_text(rq, &text, &dir);
+  int *map = NULL; /* messages give the file's line numbers, not the overridden text's */
+  size_t nmap = 0;
+  int rc = case_text_map(rq, &text, &dir, &map, &nmap);
   if (!rc)
-    rc = doline_case_parse_string_at(text, rq->case_path ? rq->case_path : rq->case_name, dir, c);
+    rc = doline_case_parse_string_map(text, rq->case_path ? rq->case_path : rq->case_name, dir, map, nmap, c);
   free(text);
   free(dir);
+  free(map);
   return rc;
 }
 

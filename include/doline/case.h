@@ -106,6 +106,10 @@ int doline_case_parse_string(const char *text, const char *name, doline_case **o
  * the text had been read from a file in dir: for case texts derived from a file (overrides). */
 int doline_case_parse_string_at(const char *text, const char *name, const char *dir,
                                 doline_case **out);
+/* As doline_case_parse_string_at, with messages and doline_case_line giving line_map[L - 1]
+ * for line L of text (see doline_case_text_override_map; NULL: the text's own numbers). */
+int doline_case_parse_string_map(const char *text, const char *name, const char *dir, const int *line_map,
+                                 size_t nlines, doline_case **out);
 
 /* Text overrides (ensembles, `doline run --set`): *out receives a malloc'ed copy of text in
  * which key of [section] has the raw value `value` (as it would be written in the file, units
@@ -115,9 +119,15 @@ int doline_case_parse_string_at(const char *text, const char *name, const char *
  * parse it. DOLINE_EINVAL for names with characters a case file cannot hold, or a value with
  * a newline or a comment character (';' or '#' at its start or after a blank: the parser
  * would cut it there). An inserted line moves the file's later lines down by one in the
- * parsed text's messages. */
+ * parsed text's messages; doline_case_text_override_map keeps the file's numbers. */
 int doline_case_text_override(const char *text, const char *section, const char *key,
                               const char *value, char **out);
+/* The same, keeping line numbers the file's: *line_map (malloc'ed; NULL on the first call: the
+ * text's own lines) maps each line of *out to the line of the original file it came from, an
+ * inserted key line to its section's header, an appended section's lines to 0; *nlines is the
+ * number of lines of *out. doline_case_parse_string_map reports the file's lines with it. */
+int doline_case_text_override_map(const char *text, const char *section, const char *key, const char *value,
+                                  char **out, int **line_map, size_t *nlines);
 
 void doline_case_destroy(doline_case *c);
 

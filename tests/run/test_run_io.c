@@ -30,6 +30,16 @@ static const char *text =
     "  depth = 35 m   ; centre\n"
     "radius = 5 m\n";
 
+/* 1-based line of the first occurrence of needle in t (-1: none). */
+static int line_of(const char *t, const char *needle)
+{
+  const char *p = strstr(t, needle);
+  int n = 1;
+  for (const char *q = t; p && q < p; q++)
+    n += *q == '\n';
+  return p ? n : -1;
+}
+
 int main(int argc, char **argv)
 {
   const char *work = argc > 1 ? argv[1] : "/tmp/doline-test-run-io";
@@ -70,6 +80,39 @@ int main(int argc, char **argv)
   CHECK(doline_case_text_override(text, "case", "material", "x", &o) == DOLINE_OK);
   CHECK(o && strstr(o, "[case]\nmaterial = x\n") && strstr(o, "material = m\n"));
   free(o);
+  /* Line numbers through overrides: an inserted key line (threads) stands for its section's
+   * header, the lines after it keep the file's numbers (a bad depth was reported one line
+   * down), an appended section's lines have none. */
+  {
+    int *map = NULL;
+    size_t nl = 0;
+    char *o1 = NULL, *o2 = NULL, *o3 = NULL;
+    char want[160];
+    CHECK(doline_case_text_override_map(text, "case", "threads", "abc", &o1, &map, &nl) == DOLINE_OK);
+    CHECK(doline_case_parse_string_map(o1, "t.ini", NULL, map, nl, &c) == DOLINE_EPARSE && !c);
+    snprintf(want, sizeof want, "t.ini:%d: [case] threads: 'abc' is not a number", line_of(text, "[case]"));
+    CHECK(strstr(doline_errmsg(), want) != NULL);
+    free(o1);
+    o1 = NULL;
+    CHECK(doline_case_text_override_map(text, "case", "threads", "1", &o1, &map, &nl) == DOLINE_OK);
+    CHECK(doline_case_text_override_map(o1, "void", "depth", "-3 m", &o2, &map, &nl) == DOLINE_OK);
+    CHECK(doline_case_parse_string_map(o2, "t.ini", NULL, map, nl, &c) == DOLINE_ERANGE && !c);
+    snprintf(want, sizeof want, "t.ini:%d: [void] depth: -3 m is out of range", line_of(text, "  depth = 35 m"));
+    CHECK(strstr(doline_errmsg(), want) != NULL);
+    CHECK(doline_case_text_override_map(o1, "void", "radius", "6 m", &o3, &map, &nl) == DOLINE_OK);
+    CHECK(doline_case_parse_string_map(o3, "t.ini", NULL, map, nl, &c) == DOLINE_OK && c);
+    CHECK(doline_case_line(c, "void", "radius") == line_of(text, "radius = 5 m"));
+    CHECK(doline_case_line(c, "case", "threads") == line_of(text, "[case]"));
+    doline_case_destroy(c);
+    c = NULL;
+    free(o1), free(o2), free(o3);
+    o1 = o2 = NULL;
+    CHECK(doline_case_text_override_map(text, "bem", "load", "sideways", &o1, &map, &nl) == DOLINE_OK);
+    CHECK(doline_case_parse_string_map(o1, "t.ini", NULL, map, nl, &c) == DOLINE_EPARSE && !c);
+    CHECK(strstr(doline_errmsg(), "t.ini: [bem] load: 'sideways' is not a valid choice") != NULL);
+    free(o1);
+    free(map);
+  }
   /* Refused names and values. */
   CHECK(doline_case_text_override(text, "void", "de pth", "1", &o) == DOLINE_EINVAL && !o);
   CHECK(doline_case_text_override(text, "vo]id", "depth", "1", &o) == DOLINE_EINVAL);
