@@ -63,6 +63,7 @@ struct doline_case {
   size_t ne, cap_e;
   case_section *s;
   size_t ns, cap_s;
+  int paths_unchecked; /* DOLINE_CASE_PATHS_UNCHECKED: paths resolved, not required to exist */
 };
 
 /* Entry of section/key, or NULL. */

@@ -227,7 +227,7 @@ static char *join_path(const char *dir, const char *p)
 
 /* Parses raw for key k into e. On failure writes the message (without location) to msg
  * and returns the status. */
-static int parse_value(const doline_key_spec *k, const char *raw, const char *dir, case_entry *e,
+static int parse_value(const doline_key_spec *k, const char *raw, const char *dir, int check_paths, case_entry *e,
                        char *msg, size_t size)
 {
   char allowed[320];
@@ -334,7 +334,9 @@ static int parse_value(const doline_key_spec *k, const char *raw, const char *di
       return DOLINE_ENOMEM;
     }
     struct stat st;
-    if (k->type == DOLINE_KEY_PATH_IN) {
+    if (!check_paths) {
+      /* resolved as ever, not required to exist (a stored run's case, read again) */
+    } else if (k->type == DOLINE_KEY_PATH_IN) {
       if (stat(p, &st) != 0) {
         snprintf(msg, size, "path '%s' does not exist (looked for %s: %s); allowed: %s", raw, p,
                  strerror(errno), allowed);
@@ -558,7 +560,7 @@ static int handler(void *user, const char *section, const char *name, const char
     return 0;
   }
   char msg[640];
-  int rc = parse_value(k, value, x->c->dir, e, msg, sizeof msg);
+  int rc = parse_value(k, value, x->c->dir, !x->c->paths_unchecked, e, msg, sizeof msg);
   if (rc) {
     free(e->s);
     fail(x, rc, x->line, section, name, "%s", msg);
@@ -645,7 +647,7 @@ static int fill_defaults(parse_ctx *x)
         if (!e)
           return fail(x, DOLINE_ENOMEM, 0, NULL, NULL, "out of memory");
         char msg[640];
-        int rc = parse_value(&k[q], k[q].def, x->c->dir, e, msg, sizeof msg);
+        int rc = parse_value(&k[q], k[q].def, x->c->dir, !x->c->paths_unchecked, e, msg, sizeof msg);
         if (rc) {
           free(e->s);
           return fail(x, rc, cs ? cs->line : 0, sec, k[q].key, "default '%s': %s", k[q].def, msg);
@@ -893,11 +895,11 @@ int doline_case_parse_string(const char *text, const char *name, doline_case **o
 int doline_case_parse_string_at(const char *text, const char *name, const char *dir,
                                 doline_case **out)
 {
-  return doline_case_parse_string_map(text, name, dir, NULL, 0, out);
+  return doline_case_parse_string_map(text, name, dir, NULL, 0, 0, out);
 }
 
 int doline_case_parse_string_map(const char *text, const char *name, const char *dir, const int *line_map,
-                                 size_t nlines, doline_case **out)
+                                 size_t nlines, int flags, doline_case **out)
 {
   if (!out)
     return doline_error(DOLINE_EINVAL, "case: NULL output handle");
@@ -916,6 +918,7 @@ int doline_case_parse_string_map(const char *text, const char *name, const char 
     doline_case_destroy(c);
     return doline_error(DOLINE_ENOMEM, "%s: out of memory", name);
   }
+  c->paths_unchecked = (flags & DOLINE_CASE_PATHS_UNCHECKED) != 0;
   rc = parse_text(c, name, line_map, nlines);
   if (rc) {
     doline_case_destroy(c);

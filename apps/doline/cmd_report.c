@@ -123,19 +123,9 @@ static int read_run(const char *dir, rrun *o)
     report_case_hash(text, o->case_hash);
     doline_case *c = NULL;
     o->depth = NAN;
-    int prc = doline_case_parse_string(text, path, &c);
-    if (prc) {
-      /* its paths are the run's, relative to where it ran (an [output] directory of gn/out from
-       * another working directory does not resolve): the report needs none of them */
-      char *t1 = NULL, *t2 = NULL;
-      doline_error_clear();
-      if (!doline_case_text_override(text, "output", "directory", ".", &t1) &&
-          !doline_case_text_override(t1, "case", "assembly", ".", &t2))
-        prc = doline_case_parse_string(t2, path, &c);
-      free(t1);
-      free(t2);
-    }
-    if (prc == DOLINE_OK) {
+    /* its paths are the run's, relative to where it ran (an [output] directory of gn/out from
+     * another working directory does not resolve): the report needs none of them */
+    if (doline_case_parse_string_map(text, path, NULL, NULL, 0, DOLINE_CASE_PATHS_UNCHECKED, &c) == DOLINE_OK) {
       const char *nm = NULL;
       if (doline_case_get_string(c, "case", "name", &nm) == DOLINE_OK && nm)
         snprintf(o->name, sizeof o->name, "%s", nm);

@@ -358,7 +358,10 @@ int run_checkpoint_case(const run_checkpoint *ck, doline_case **c)
   int rc = run_model_blob_case(ck->model, ck->model_size, &path, &text);
   if (rc)
     return doline_error_prefix(rc, "%s: ", ck->path);
-  rc = (cdir = run_path_dir(path)) ? doline_case_parse_string_at(text, path, cdir, c)
+  /* its paths need not exist now: a resume writes where it was and reads the box from the
+   * checkpoint (a deleted [case] assembly source refused the resume) */
+  rc = (cdir = run_path_dir(path)) ? doline_case_parse_string_map(text, path, cdir, NULL, 0,
+                                                                  DOLINE_CASE_PATHS_UNCHECKED, c)
                                    : doline_error(DOLINE_ENOMEM, "out of memory");
   if (rc)
     doline_error_prefix(rc, "%s: the case it holds: ", ck->path);

@@ -205,7 +205,7 @@ static int load_case(const run_request *rq, doline_case **c)
   size_t nmap = 0;
   int rc = case_text_map(rq, &text, &dir, &map, &nmap);
   if (!rc)
-    rc = doline_case_parse_string_map(text, rq->case_path ? rq->case_path : rq->case_name, dir, map, nmap, c);
+    rc = doline_case_parse_string_map(text, rq->case_path ? rq->case_path : rq->case_name, dir, map, nmap, 0, c);
   free(text);
   free(dir);
   free(map);

@@ -107,9 +107,12 @@ int doline_case_parse_string(const char *text, const char *name, doline_case **o
 int doline_case_parse_string_at(const char *text, const char *name, const char *dir,
                                 doline_case **out);
 /* As doline_case_parse_string_at, with messages and doline_case_line giving line_map[L - 1]
- * for line L of text (see doline_case_text_override_map; NULL: the text's own numbers). */
+ * for line L of text (see doline_case_text_override_map; NULL: the text's own numbers).
+ * flags: DOLINE_CASE_PATHS_UNCHECKED resolves path keys without requiring them (or their
+ * parent directory) to exist: a stored run's case read again elsewhere or later. */
+#define DOLINE_CASE_PATHS_UNCHECKED 1
 int doline_case_parse_string_map(const char *text, const char *name, const char *dir, const int *line_map,
-                                 size_t nlines, doline_case **out);
+                                 size_t nlines, int flags, doline_case **out);
 
 /* Text overrides (ensembles, `doline run --set`): *out receives a malloc'ed copy of text in
  * which key of [section] has the raw value `value` (as it would be written in the file, units

@@ -353,6 +353,25 @@ int main(int argc, char **argv)
         !path_exists("%s/picture.png", rdir));
   CHECK(sh("'%s' run --quiet --resume '%s'", bin, rdir) == 2);
   CHECK(strstr(out_buf, "no usable checkpoint") != NULL);
+  /* A run from a stored box resumes after the box's directory is gone (it was refused at the
+   * parse: "[case] assembly: path ... does not exist"): the checkpoint has the box. */
+  char src2[4400], from2[4400], rd2[4500], rh2[4600];
+  snprintf(src2, sizeof src2, "%s/box-copy", work);
+  snprintf(from2, sizeof from2, "%s/from-copy", work);
+  snprintf(rd2, sizeof rd2, "%s/benchmark-cavity-coarse", from2);
+  snprintf(rh2, sizeof rh2, "%s/run.h5", rd2);
+  CHECK(sh("rm -rf '%s' && cp -r '%s' '%s'", src2, dir, src2) == 0);
+  CHECK(sh("'%s' run --quiet --output '%s' --set case.assembly='%s' '%s'", bin, from2, src2, casefile) == 0);
+  CHECK(sh("rm -rf '%s'", src2) == 0);
+  {
+    doline_h5 *h = NULL; /* as if killed before it ended */
+    CHECK(doline_h5_open(rh2, 1, &h) == DOLINE_OK && doline_h5_set_attr(h, "/", "status", "running") == DOLINE_OK);
+    CHECK(doline_h5_close(h) == DOLINE_OK);
+  }
+  CHECK(sh("'%s' run --quiet --resume '%s'", bin, rd2) == 0);
+  char *st2 = h5_attr(rh2, "status");
+  CHECK(st2 && !strcmp(st2, "ok"));
+  free(st2);
   /* --resume of the finished first run: nothing to do, nothing redone (its profile stays) */
   size_t np0 = 0, np1 = 0;
   char *prof0 = slurp_n(csv1, &np0);
