@@ -122,7 +122,9 @@ static double hb_sse(const gsl_vector *v, void *ctx)
     double r = (d->y[i] - pred) / d->scale;
     sse += r * r;
   }
-  return sse;
+  /* GSL's simplex calls its error handler, whose default aborts, on a non-finite value (a wild
+   * step in log space: exp overflows): a huge finite one only turns it back */
+  return isfinite(sse) ? sse : 1e300;
 }
 
 int dem_fit_hoek_brown_nls(const double *s3, const double *s1, size_t n, dem_hoek_brown *out)
