@@ -370,12 +370,13 @@ static int lock_dir(const char *dir, int *fd)
 
 /* A new run in a directory replaces the run that was there: what that run wrote and this one
  * may not (a checkpoint --resume would take for this run's, another mode's profile, an
- * interrupted run file whose snapshots a resume would copy) goes first. */
+ * interrupted run file whose snapshots a resume would copy) goes first, its run.h5 too, so that
+ * a failure to start this run leaves no run file saying "ok" without its outputs. */
 static void clear_previous(const char *dir)
 {
-  static const char *const names[] = {RUN_CHECKPOINT, RUN_CHECKPOINT_PREV, "checkpoint.new.ck", RUN_FILE_INTERRUPTED,
-                                      RUN_CSV, RUN_PNG, "picture.png", "sites.csv", "sites.png", "rounds.csv",
-                                      "profiles.png"};
+  static const char *const names[] = {RUN_FILE,  RUN_CHECKPOINT, RUN_CHECKPOINT_PREV, "checkpoint.new.ck",
+                                      RUN_FILE_INTERRUPTED, RUN_CSV, RUN_PNG, "picture.png", "sites.csv",
+                                      "sites.png", "rounds.csv", "profiles.png"};
   char path[4400];
   for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
     snprintf(path, sizeof path, "%s/%s", dir, names[k]);
