@@ -273,12 +273,11 @@ int run_model_pack(const run_model *m, void **blob, size_t *size)
   char *abs = NULL;
   if (*path) {
     const char *slash = strrchr(path, '/');
-    char dirbuf[4096];
-    snprintf(dirbuf, sizeof dirbuf, "%.*s", slash ? (int)(slash - path) + (slash == path) : 1, slash ? path : ".");
-    char *d = realpath(dirbuf, NULL);
+    char *dir = run_path_dir(path), *d = dir ? realpath(dir, NULL) : NULL;
     size_t na = d ? strlen(d) + strlen(path) + 2 : 0;
     if (d && (abs = malloc(na)))
       snprintf(abs, na, "%s/%s", strcmp(d, "/") ? d : "", slash ? slash + 1 : path);
+    free(dir);
     free(d);
   }
   if (abs)
