@@ -53,8 +53,7 @@ void cpl_hybrid_destroy(cpl_hybrid *h)
   free(h->band_sorted);
   free(h->band_gone);
   free(h->esc_buf);
-  free(h->extra_dofs);
-  free(h->extra_dense);
+  cpl_hybrid_static_forget(h);
   free(h);
 }
 
@@ -243,14 +242,8 @@ static int remove_escaped(cpl_hybrid *h)
   }
   h->n_escaped += k;
   h->n_band_gone += band;
-  if (band) { /* the static solve's block names them: built again without them when next asked */
-    free(h->extra_dofs);
-    free(h->extra_dense);
-    h->extra_dofs = NULL;
-    h->extra_dense = NULL;
-    h->n_extra_dofs = 0;
-    h->n_extra = 0;
-  }
+  if (band) /* the static solve's block names them: built again without them when next asked */
+    cpl_hybrid_static_forget(h);
   doline_log_warn("hybrid: %d particle(s) left the DEM patch by step %lld (%d below its bottom, %d beyond its "
                   "sides; %d of the interface band) and were deleted, %d since the switch (%d of the band): the far "
                   "field cannot hold them; the patch is too small for this case",

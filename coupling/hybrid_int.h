@@ -88,4 +88,8 @@ int cpl_hybrid_apply_forces(cpl_hybrid *h);
  * reference x now, m: top[n_surf]. */
 int cpl_hybrid_surface_tops(const cpl_hybrid *h, double *top);
 
+/* Drops the static solve's far-field block (hybrid_static.c); the next cpl_hybrid_static_block
+ * builds it again. */
+void cpl_hybrid_static_forget(cpl_hybrid *h);
+
 #endif

@@ -24,6 +24,16 @@
  * as triplets it took three times the memory). Entries below 1e-12 of the largest diagonal
  * entry are round-off of the far-field operator and are set to zero (dem_static ignores
  * them); band particles gone for having left the patch have no dof in it. */
+void cpl_hybrid_static_forget(cpl_hybrid *h)
+{
+  free(h->extra_dofs);
+  free(h->extra_dense);
+  h->extra_dofs = NULL;
+  h->extra_dense = NULL;
+  h->n_extra_dofs = 0;
+  h->n_extra = 0;
+}
+
 static int build_block(cpl_hybrid *h)
 {
   size_t nk = 0;
@@ -37,10 +47,7 @@ static int build_block(cpl_hybrid *h)
   if (!col || !kept || !h->extra_dofs || !h->extra_dense) {
     free(col);
     free(kept);
-    free(h->extra_dofs);
-    free(h->extra_dense);
-    h->extra_dofs = NULL;
-    h->extra_dense = NULL;
+    cpl_hybrid_static_forget(h);
     return doline_error(DOLINE_ENOMEM, "hybrid static: no memory for the far-field block of %zu band dofs "
                         "(%zu x %zu dense)", nd, nd, nd);
   }
@@ -84,10 +91,7 @@ static int build_block(cpl_hybrid *h)
   free(col);
   free(kept);
   if (!(dmax > 0)) { /* not kept: a later call must not hand out an empty block */
-    free(h->extra_dofs);
-    free(h->extra_dense);
-    h->extra_dofs = NULL;
-    h->extra_dense = NULL;
+    cpl_hybrid_static_forget(h);
     return doline_error(DOLINE_ERANGE, "hybrid static: the far field has no stiffness on the band (%zu band "
                         "particles)", h->n_band);
   }
