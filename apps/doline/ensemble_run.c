@@ -84,21 +84,12 @@ void ens_run_task(const ens_suite *s, size_t t, int rank, ens_outcome *o)
 int ens_task_done(const ens_suite *s, size_t t, ens_outcome *o)
 {
   const ens_task *k = &s->tasks[t];
-  char path[4200];
-  snprintf(path, sizeof path, "%s/%s", k->dir, RUN_FILE);
-  FILE *f = fopen(path, "rb");
-  if (!f)
-    return 0;
-  fclose(f);
   run_request rq;
   ens_task_request(s, k, &rq);
-  char *want = NULL, *status = NULL, *have = NULL, *msg = NULL;
+  char *want = NULL;
   double wall = NAN;
   run_results res = {0};
-  int have_results = 0, done = 0;
-  if (run_case_text(&rq, &want, NULL) == DOLINE_OK &&
-      run_file_read(path, &status, &have, &msg, &wall, &res, &have_results) == DOLINE_OK)
-    done = !strcmp(status, "ok") && !strcmp(have, want) && have_results;
+  int done = run_case_text(&rq, &want, NULL) == DOLINE_OK && run_file_done(k->dir, want, &wall, &res);
   doline_error_clear();
   if (done) {
     memset(o, 0, sizeof *o);
@@ -112,9 +103,6 @@ int ens_task_done(const ens_suite *s, size_t t, ens_outcome *o)
     run_results_to_row(&res, o->res);
   }
   free(want);
-  free(status);
-  free(have);
-  free(msg);
   return done;
 }
 

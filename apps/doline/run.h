@@ -108,6 +108,9 @@ int run_output_dir(const run_request *rq, const doline_case *c, char **dir);
  * /results table was there. */
 int run_file_read(const char *path, char **status, char **case_text, char **message,
                   double *wall, run_results *res, int *have_results);
+/* 1 when DIR/run.h5 is a run of case_text that ended well (status ok, /results there); *wall
+ * and *res (may be NULL) get its figures. doline ensemble's done tasks, --resume's done runs. */
+int run_file_done(const char *dir, const char *case_text, double *wall, run_results *res);
 
 /* "mkdir -p" (mode 0777 minus umask). DOLINE_EIO with the failing component. */
 int run_mkdirs(const char *path);

@@ -321,6 +321,23 @@ int run_file_read(const char *path, char **status, char **case_text, char **mess
   return rc;
 }
 
+int run_file_done(const char *dir, const char *case_text, double *wall, run_results *res)
+{
+  char path[4200];
+  snprintf(path, sizeof path, "%s/%s", dir, RUN_FILE);
+  struct stat st;
+  if (stat(path, &st) != 0) /* no run file: not run (no error to leave behind) */
+    return 0;
+  char *status = NULL, *text = NULL;
+  int have = 0, done = 0;
+  if (run_file_read(path, &status, &text, NULL, wall, res, &have) == DOLINE_OK)
+    done = !strcmp(status, "ok") && have && !strcmp(text, case_text);
+  doline_error_clear();
+  free(status);
+  free(text);
+  return done;
+}
+
 static int mode_unavailable(const doline_case *c, const char *mode, run_report *rep)
 {
   char msg[700];
@@ -692,16 +709,8 @@ int run_case_check(const doline_case *c)
  * again, hours on the 400 m benchmark). rep gets the stored results. */
 static int resume_finished(const char *rdir, const doline_case *c, run_report *rep)
 {
-  char path[4200], *status = NULL, *text = NULL;
-  snprintf(path, sizeof path, "%s/%s", rdir, RUN_FILE);
   double wall = NAN;
-  int have = 0, done = 0;
-  if (run_file_read(path, &status, &text, NULL, &wall, &rep->res, &have) == DOLINE_OK)
-    done = !strcmp(status, "ok") && have && !strcmp(text, doline_case_text(c));
-  doline_error_clear();
-  free(status);
-  free(text);
-  if (!done) {
+  if (!run_file_done(rdir, doline_case_text(c), &wall, &rep->res)) {
     memset(&rep->res, 0, sizeof rep->res);
     return 0;
   }
