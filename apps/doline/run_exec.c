@@ -338,15 +338,6 @@ int run_file_done(const char *dir, const char *case_text, double *wall, run_resu
   return done;
 }
 
-static int mode_unavailable(const doline_case *c, const char *mode, run_report *rep)
-{
-  char msg[700];
-  snprintf(msg, sizeof msg, "%s:%d: [case] mode = %s is not known to doline run; allowed: bem, dem, hybrid",
-           doline_case_path(c), doline_case_line(c, "case", "mode"), mode);
-  set_msg(rep, RUN_BAD_INPUT, msg);
-  return rep->status;
-}
-
 /* The run file session every mode shares: the log file, the HDF5 run file with the case
  * text, build and start attributes and status "running"; closing it writes the end time,
  * wall time, the message of a failed run and the final status. */
@@ -667,7 +658,13 @@ static int same_dir(const char *a, const char *b)
   return !stat(a, &sa) && !stat(b, &sb) && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
-int run_case_check(const doline_case *c)
+/* What doline run checks of a case before it writes anything: its name, the mode's keys and
+ * their relations (*setup for modes dem and hybrid, *b for mode bem), a new run's [case]
+ * assembly box (read into *src, *from = src) and that the box is not the run's own output
+ * directory (*dir: rq's, or a resume's directory). Every error but DOLINE_ENOMEM is bad input.
+ * The caller frees *setup, *b, *src and *dir also on an error. */
+static int check_case(const doline_case *c, const run_request *rq, run_setup **setup, run_bem **b, run_checkpoint *src,
+                      run_checkpoint **from, char **dir)
 {
   const char *name = "", *mode = "";
   doline_case_get_string(c, "case", "name", &name);
@@ -676,32 +673,53 @@ int run_case_check(const doline_case *c)
   if (rc)
     return rc;
   if (!strcmp(mode, "dem") || !strcmp(mode, "hybrid")) {
-    run_setup *setup = calloc(1, sizeof *setup);
-    rc = setup ? run_setup_read(c, setup) : doline_error(DOLINE_ENOMEM, "out of memory");
-    if (!rc && setup->assembly_dir) {
-      run_checkpoint src;
-      if (!(rc = run_assembly_source_read(c, setup->assembly_dir, &src)))
-        run_checkpoint_free(&src);
-      run_request rq; /* the case's own output directory (no --output here) */
-      memset(&rq, 0, sizeof rq);
-      char *dir = NULL;
-      if (!rc && !(rc = run_output_dir(&rq, c, &dir)) && same_dir(dir, setup->assembly_dir))
-        rc = doline_error(DOLINE_EINVAL, "%s:%d: [case] assembly: %s is this case's own output directory; allowed: "
-                          "another directory", doline_case_path(c), doline_case_line(c, "case", "assembly"),
-                          setup->assembly_dir);
-      free(dir);
-    }
-    free(setup);
-    return rc;
-  }
-  if (!strcmp(mode, "bem")) {
-    run_bem *b = NULL;
-    rc = run_bem_prepare(c, &b);
-    run_bem_destroy(b);
-    return rc;
-  }
-  return doline_error(DOLINE_EINVAL, "%s:%d: [case] mode = %s is not known to doline run; allowed: bem, dem, hybrid",
+    *setup = calloc(1, sizeof **setup);
+    rc = *setup ? run_setup_read(c, *setup) : doline_error(DOLINE_ENOMEM, "out of memory");
+  } else if (!strcmp(mode, "bem")) {
+    rc = run_bem_prepare(c, b);
+  } else {
+    rc = doline_error(DOLINE_EINVAL, "%s:%d: [case] mode = %s is not known to doline run; allowed: bem, dem, hybrid",
                       doline_case_path(c), doline_case_line(c, "case", "mode"), mode);
+  }
+  if (rc)
+    return rc;
+  if (rq->resume_dir && !*setup)
+    return doline_error(DOLINE_EINVAL, "--resume: the checkpoint's case is not of mode dem or hybrid");
+  /* the stored box is read and matched to this case before any output (a resumed run has its
+   * own checkpoint, so the key is only for new runs) */
+  if (*setup && (*setup)->assembly_dir && !rq->resume_dir) {
+    if ((rc = run_assembly_source_read(c, (*setup)->assembly_dir, src)))
+      return rc;
+    *from = src;
+  }
+  if (rq->resume_dir)
+    rc = (*dir = dup_s(rq->resume_dir)) ? DOLINE_OK : doline_error(DOLINE_ENOMEM, "out of memory");
+  else
+    rc = run_output_dir(rq, c, dir);
+  if (!rc && *from && same_dir(*dir, (*setup)->assembly_dir))
+    rc = doline_error(DOLINE_EINVAL,
+                      "%s:%d: [case] assembly: %s is this run's own output directory, whose run.h5 and checkpoint "
+                      "the run would replace; allowed: another directory (give the run another [case] name or "
+                      "--output DIR)",
+                      doline_case_path(c), doline_case_line(c, "case", "assembly"), (*setup)->assembly_dir);
+  return rc;
+}
+
+int run_case_check(const doline_case *c)
+{
+  run_request rq; /* no --output: the case's own directory */
+  memset(&rq, 0, sizeof rq);
+  run_setup *setup = NULL;
+  run_bem *b = NULL;
+  run_checkpoint src, *from = NULL;
+  memset(&src, 0, sizeof src);
+  char *dir = NULL;
+  int rc = check_case(c, &rq, &setup, &b, &src, &from, &dir);
+  free(dir);
+  free(setup);
+  run_bem_destroy(b);
+  run_checkpoint_free(&src);
+  return rc;
 }
 
 /* --resume of a run that ended well (its run.h5 says ok, of the checkpoint's case): nothing to
@@ -765,60 +783,17 @@ int run_execute(const run_request *rq, run_report *rep)
   doline_log_level lv;
   if (!doline_log_level_parse(level, &lv))
     doline_log_set_level(lv);
-  if (check_name(c, name)) {
-    set_msg(rep, RUN_BAD_INPUT, doline_errmsg());
-    goto out;
-  }
   if (resume && resume_finished(rq->resume_dir, c, rep))
     goto out;
-  if (!strcmp(mode, "dem") || !strcmp(mode, "hybrid")) {
-    setup = calloc(1, sizeof *setup);
-    rc = setup ? run_setup_read(c, setup) : doline_error(DOLINE_ENOMEM, "out of memory");
-    if (rc) {
-      set_msg(rep, rc == DOLINE_ENOMEM ? RUN_FAILED : RUN_BAD_INPUT, doline_errmsg());
-      goto out;
-    }
-  } else if (strcmp(mode, "bem")) {
-    mode_unavailable(c, mode, rep);
-    goto out;
-  } else {
-    rc = run_bem_prepare(c, &b);
-  }
-  if (rc) {
+  /* Everything is checked: only then does output appear (a resumed run writes where it was). */
+  if ((rc = check_case(c, rq, &setup, &b, &src, &from, &dir))) {
     set_msg(rep, rc == DOLINE_ENOMEM ? RUN_FAILED : RUN_BAD_INPUT, doline_errmsg());
     goto out;
   }
   long long threads = 0;
   doline_case_get_int(c, "case", "threads", &threads);
   run_set_blas_threads((int)threads);
-  if (resume && !setup) {
-    set_msg(rep, RUN_BAD_INPUT, "--resume: the checkpoint's case is not of mode dem or hybrid");
-    goto out;
-  }
-  /* [case] assembly: the stored box is read and matched to this case before any output (a
-   * resumed run has its own checkpoint, so the key is only for new runs) */
-  if (setup && setup->assembly_dir && !resume) {
-    if ((rc = run_assembly_source_read(c, setup->assembly_dir, &src))) {
-      set_msg(rep, rc == DOLINE_ENOMEM ? RUN_FAILED : RUN_BAD_INPUT, doline_errmsg());
-      goto out;
-    }
-    from = &src;
-  }
-  /* Everything is checked: only now does output appear (a resumed run writes where it was). */
-  if (resume)
-    rc = (dir = dup_s(rq->resume_dir)) ? DOLINE_OK : doline_error(DOLINE_ENOMEM, "out of memory");
-  else
-    rc = run_output_dir(rq, c, &dir);
-  if (!rc && from && same_dir(dir, setup->assembly_dir)) {
-    set_msg(rep, RUN_BAD_INPUT, "");
-    snprintf(rep->message, sizeof rep->message,
-             "%s:%d: [case] assembly: %s is this run's own output directory, whose run.h5 and checkpoint the "
-             "run would replace; allowed: another directory (give the run another [case] name or --output DIR)",
-             doline_case_path(c), doline_case_line(c, "case", "assembly"), setup->assembly_dir);
-    goto out;
-  }
-  if (!rc)
-    rc = run_mkdirs(dir);
+  rc = run_mkdirs(dir);
   if (rc) {
     set_msg(rep, rc == DOLINE_EINVAL ? RUN_BAD_INPUT : RUN_FAILED, doline_errmsg());
     goto out;
