@@ -158,6 +158,7 @@ static int solve_series(bem_analytic_mindlin *m)
   int ncol = 2 * (nphi + npsi) + 2;
   int M = 4 * (N + 4); /* points per circle: a 2x overdetermined least-squares fit */
   int nrow = 4 * M;
+  doline_gsl_begin(); /* a failed allocation or solve returns here (doline/error.h) */
   gsl_matrix *A = gsl_matrix_calloc(nrow, ncol);
   gsl_vector *b = gsl_vector_alloc(nrow);
   gsl_vector *x = gsl_vector_alloc(ncol);
@@ -169,6 +170,7 @@ static int solve_series(bem_analytic_mindlin *m)
     gsl_vector_free(x);
     gsl_vector_free(res);
     gsl_vector_free(tau);
+    doline_gsl_end();
     return doline_error(DOLINE_ENOMEM, "Mindlin series: cannot allocate %d x %d system", nrow,
                         ncol);
   }
@@ -222,15 +224,13 @@ static int solve_series(bem_analytic_mindlin *m)
       gsl_vector_set(b, row + 1, cimag(d));
     }
   }
-  gsl_error_handler_t *old = gsl_set_error_handler_off();
   int st = gsl_linalg_QR_decomp(A, tau);
   if (!st)
     st = gsl_linalg_QR_lssolve(A, tau, b, x, res);
-  gsl_set_error_handler(old);
-  int rc = DOLINE_OK;
-  if (st) {
+  int rc = doline_gsl_end();
+  if (st || rc) {
     rc = doline_error(DOLINE_ESINGULAR, "Mindlin series: least-squares solve failed (%s)",
-                      gsl_strerror(st));
+                      gsl_strerror(st ? st : GSL_FAILURE));
   } else {
     int col = 0;
     for (int s = 0; s < 2; s++)

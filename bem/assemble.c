@@ -181,7 +181,11 @@ int bem_system_build(const bem_model *m, const unsigned char *active, bem_iface_
     return doline_error(DOLINE_ENOMEM, "out of memory for a %d x %d BEM matrix", nunk, nunk + nextra);
   }
   bem_quad q;
-  bem_quad_init(&q);
+  int qrc = bem_quad_init(&q);
+  if (qrc) {
+    bem_system_free(s);
+    return qrc;
+  }
   int row = 0;
   for (size_t r = 0; r < m->nregions; r++) {
     if (!active[r])
@@ -413,7 +417,9 @@ int bem_solution_resultant(const bem_solution *s, int part, double F[2])
     return doline_error(DOLINE_EINVAL, "bem_solution_resultant: no part %d", part);
   const bem_part *p = &s->model->parts[part];
   bem_quad q;
-  bem_quad_init(&q);
+  int rc = bem_quad_init(&q);
+  if (rc)
+    return rc;
   F[0] = F[1] = 0.0;
   for (size_t ie = 0; ie < p->ne; ie++) {
     bem_elem e;

@@ -63,7 +63,7 @@ typedef struct bem_quad {
   int n[BEM_NQ];
   double x[BEM_NQ][16], w[BEM_NQ][16];
 } bem_quad;
-void bem_quad_init(bem_quad *q);
+int bem_quad_init(bem_quad *q);
 
 /* Kelvin plane-strain kernels (kelvin.c). r = x - xi (field minus source), n at the field
  * point. U[i][j], T[i][j]: displacement / traction j at x for a unit force i at xi. */

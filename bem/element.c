@@ -21,21 +21,22 @@
 #include <math.h>
 #include <string.h>
 
-void bem_quad_init(bem_quad *q)
+int bem_quad_init(bem_quad *q)
 {
   static const int ns[BEM_NQ] = {4, 6, 8, 12};
+  doline_gsl_begin();
   for (int t = 0; t < BEM_NQ; t++) {
     q->n[t] = ns[t];
     gsl_integration_glfixed_table *tab = gsl_integration_glfixed_table_alloc((size_t)ns[t]);
-    for (int i = 0; i < ns[t]; i++) {
-      double xi = 0.0, wi = 0.0;
-      if (tab)
-        gsl_integration_glfixed_point(-1.0, 1.0, (size_t)i, &xi, &wi, tab);
-      q->x[t][i] = xi;
-      q->w[t][i] = wi;
+    if (!tab) {
+      doline_gsl_end();
+      return doline_error(DOLINE_ENOMEM, "bem: cannot allocate the %d-point Gauss table", ns[t]);
     }
+    for (int i = 0; i < ns[t]; i++)
+      gsl_integration_glfixed_point(-1.0, 1.0, (size_t)i, &q->x[t][i], &q->w[t][i], tab);
     gsl_integration_glfixed_table_free(tab);
   }
+  return doline_gsl_end();
 }
 
 void bem_elem_geom(const bem_elem *e, double xi, double *x, double *y, double *dx, double *dy)

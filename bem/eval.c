@@ -144,7 +144,10 @@ static int interior(const bem_solution *s, int r, double x, double y, int want_s
   bem_kelvin k;
   bem_kelvin_init(&k, m->regions[r].mat.E, m->regions[r].mat.nu);
   bem_quad q;
-  bem_quad_init(&q);
+  if ((rc = bem_quad_init(&q))) {
+    free(el);
+    return rc;
+  }
   out[0] = out[1] = out[2] = 0.0;
   /* Near the boundary (closer than two element lengths) the stress identity loses accuracy
    * (its kernel is O(1/r^2)); subtract the linear field of the closest boundary point, whose

@@ -233,7 +233,12 @@ int bem_operator_create_set(const bem_model *m, size_t nreg, const int *regions,
   }
   /* Consistent matrix M and geostatic nodal forces, element by element (12-point Gauss). */
   bem_quad q;
-  bem_quad_init(&q);
+  if ((rc = bem_quad_init(&q))) {
+    free(S);
+    free(t0v);
+    bem_operator_destroy(op);
+    return rc;
+  }
   size_t base = 0;
   for (size_t ip = 0; ip < m->nparts; ip++) {
     const bem_part *p = &m->parts[ip];
@@ -406,7 +411,9 @@ int bem_operator_probe(const bem_operator *op, size_t npts, const double *xy, do
   memset(R, 0, 2 * npts * n * sizeof(double));
   memset(r0, 0, 2 * npts * sizeof(double));
   bem_quad q;
-  bem_quad_init(&q);
+  int rc = bem_quad_init(&q);
+  if (rc)
+    return rc;
   for (size_t p = 0; p < npts; p++) {
     double x = xy[2 * p], y = xy[2 * p + 1];
     double *Rx = R + 2 * p * n, *Ry = Rx + n;
@@ -463,8 +470,7 @@ int bem_operator_probe(const bem_operator *op, size_t npts, const double *xy, do
       return doline_error(DOLINE_EINVAL, "bem_operator_probe: point (%g, %g) m is not in the far field", x, y);
     bem_elem *el;
     size_t ne;
-    int rc = bem_region_elements(m, r, &el, &ne);
-    if (rc)
+    if ((rc = bem_region_elements(m, r, &el, &ne)))
       return rc;
     bem_kelvin k;
     bem_kelvin_init(&k, m->regions[r].mat.E, m->regions[r].mat.nu);

@@ -473,7 +473,9 @@ int dem_assembly_generate(dem_sim *s, const dem_assembly_params *p, dem_assembly
   int restore = 0; /* 1 while the sim's materials are the settling copies */
 
   /* 1. radii to the target solid area, reduced-radius placement */
+  doline_gsl_begin(); /* no abort on a failed allocation (doline/error.h) */
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  doline_gsl_end();
   if (!rng)
     return doline_error(DOLINE_ENOMEM, "dem: cannot allocate the random number generator");
   gsl_rng_set(rng, p->seed);

@@ -159,10 +159,12 @@ int dem_fit_hoek_brown_nls(const double *s3, const double *s1, size_t n, dem_hoe
   }
   hb_data d = {x, y, n, scale > 0 ? scale : 1.0};
   gsl_multimin_function f = {hb_sse, 2, &d};
+  doline_gsl_begin(); /* GSL's errors (no memory, a failed contraction) return here */
   gsl_vector *v = gsl_vector_alloc(2), *step = gsl_vector_alloc(2);
   gsl_multimin_fminimizer *mz = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, 2);
   if (!v || !step || !mz) {
     gsl_vector_free(v), gsl_vector_free(step), gsl_multimin_fminimizer_free(mz), free(x);
+    doline_gsl_end();
     return doline_error(DOLINE_ENOMEM, "%s: no memory for the minimiser", fn);
   }
   gsl_vector_set(v, 0, log(s0));
@@ -174,6 +176,11 @@ int dem_fit_hoek_brown_nls(const double *s3, const double *s1, size_t n, dem_hoe
     if (gsl_multimin_fminimizer_iterate(mz))
       break;
     status = gsl_multimin_test_size(gsl_multimin_fminimizer_size(mz), 1e-12);
+  }
+  const int grc = doline_gsl_end();
+  if (grc) {
+    gsl_vector_free(v), gsl_vector_free(step), gsl_multimin_fminimizer_free(mz), free(x);
+    return doline_error_prefix(grc, "%s: Hoek-Brown minimiser: ", fn);
   }
   const double ls0 = gsl_vector_get(mz->x, 0), lm = gsl_vector_get(mz->x, 1);
   /* r2 of sigma1 */

@@ -1,6 +1,6 @@
 # libdoline-io: errors, version, logging, progress, atomic writes and CRC-32, HDF5 run files,
 # case files (libinih). Every io/*.c joins the library (doline_module globs them).
-doline_module(io PRIVATE_DEPS PkgConfig::HDF5 PkgConfig::INIH)
+doline_module(io PRIVATE_DEPS PkgConfig::HDF5 PkgConfig::INIH GSL::gsl)
 set(_features "")
 if(DOLINE_OPENMP)
   string(APPEND _features "openmp ")

@@ -49,6 +49,16 @@ const char *doline_errmsg(void);
 /* Clears the message of this thread. */
 void doline_error_clear(void);
 
+/* GSL calls inside doline return errors instead of aborting. GSL reports a failure (no
+ * memory, a non-finite objective, a singular system) through one process-wide handler whose
+ * default aborts. Between doline_gsl_begin() and doline_gsl_end() on a thread, a GSL error is
+ * recorded for that thread and the call returns its GSL status; doline_gsl_end() returns
+ * DOLINE_OK, or the first recorded error as a doline status with its message. Outside such
+ * a scope the handler that was installed before doline's first call is called as before
+ * (GSL's default: print and abort), so a host program keeps its own handling. Scopes nest. */
+void doline_gsl_begin(void);
+int doline_gsl_end(void);
+
 #ifdef __cplusplus
 }
 #endif
