@@ -10,16 +10,65 @@
 
 enum { C_BLOCKED = 1, C_COVERED = 2, C_SKY = 4, C_ERODED = 8, C_CAVITY = 16 };
 
+/* The cell index floor(v), clamped to [-1, n] so that far points cannot overflow an int. */
+static int cell_of(double v, int n)
+{
+  v = floor(v);
+  return v < -1.0 ? -1 : v > (double)n ? n : (int)v;
+}
+
+typedef struct cand {
+  double d; /* distance to the seed point, m */
+  int cell;
+} cand;
+
+static int cand_cmp(const void *a, const void *b)
+{
+  const cand *x = a, *y = b;
+  return x->d < y->d ? -1 : x->d > y->d ? 1 : (x->cell > y->cell) - (x->cell < y->cell);
+}
+
+/* Floods the open cells (4-connected) from c, marking them C_ERODED and listing them in
+ * queue; *open is set when the component touches the sky. Returns the number of cells. */
+static size_t flood(unsigned char *g, int nx, int ny, int c, int *queue, int *open)
+{
+  size_t qh = 0, qt = 0;
+  *open = 0;
+  g[c] |= C_ERODED;
+  queue[qt++] = c;
+  while (qh < qt) {
+    int k = queue[qh++], i = k % nx, j = k / nx;
+    const int ni[4] = {i - 1, i + 1, i, i}, nj[4] = {j, j, j - 1, j + 1};
+    for (int q = 0; q < 4; q++) {
+      if (ni[q] < 0 || nj[q] < 0 || ni[q] >= nx || nj[q] >= ny)
+        continue;
+      int d = nj[q] * nx + ni[q];
+      if (g[d] & C_SKY) {
+        *open = 1;
+        continue;
+      }
+      if (g[d] & (C_BLOCKED | C_ERODED))
+        continue;
+      g[d] |= C_ERODED;
+      queue[qt++] = d;
+    }
+  }
+  return qt;
+}
+
 int dem_cavity_measure(const dem_sim *sim, const dem_cavity_params *p, dem_cavity *out)
 {
   memset(out, 0, sizeof *out);
   out->x_top = out->y_surface_above = out->roof = NAN;
   if (!sim || !p || !(p->x1 > p->x0) || !(p->y1 > p->y0) || !(p->cell > 0.0) ||
-      !(p->probe >= 0.0) || !(p->seed_radius >= 0.0) || !isfinite(p->x0 + p->x1 + p->y0 + p->y1))
+      !(p->probe >= 0.0) || !(p->seed_radius >= 0.0) ||
+      !isfinite(p->x0 + p->x1 + p->y0 + p->y1 + p->probe + p->seed_radius + p->seed_x + p->seed_y))
     return doline_error(DOLINE_EINVAL,
-                        "dem: cavity window [%g, %g] x [%g, %g] m, cell %g m > 0, probe %g m >= 0",
+                        "dem: cavity window [%g, %g] x [%g, %g] m, cell %g m > 0, probe %g m >= 0, "
+                        "seed (%g, %g) m, seed radius %g m >= 0, all finite",
                         p ? p->x0 : NAN, p ? p->x1 : NAN, p ? p->y0 : NAN, p ? p->y1 : NAN,
-                        p ? p->cell : NAN, p ? p->probe : NAN);
+                        p ? p->cell : NAN, p ? p->probe : NAN, p ? p->seed_x : NAN,
+                        p ? p->seed_y : NAN, p ? p->seed_radius : NAN);
   const double h = p->cell, rp = p->probe;
   double fnx = ceil((p->x1 - p->x0) / h), fny = ceil((p->y1 - p->y0) / h);
   if (fnx * fny > 64e6)
@@ -53,8 +102,8 @@ int dem_cavity_measure(const dem_sim *sim, const dem_cavity_params *p, dem_cavit
   /* disks: covered (inside) and blocked (within R + rp) */
   for (int k = 0; k < np; k++) {
     double rb = pr[k] + rp;
-    int i0 = (int)floor((px[k] - rb - p->x0) / h), i1 = (int)floor((px[k] + rb - p->x0) / h);
-    int j0 = (int)floor((py[k] - rb - p->y0) / h), j1 = (int)floor((py[k] + rb - p->y0) / h);
+    int i0 = cell_of((px[k] - rb - p->x0) / h, nx), i1 = cell_of((px[k] + rb - p->x0) / h, nx);
+    int j0 = cell_of((py[k] - rb - p->y0) / h, ny), j1 = cell_of((py[k] + rb - p->y0) / h, ny);
     if (i1 < 0 || j1 < 0 || i0 >= nx || j0 >= ny)
       continue;
     if (i0 < 0) i0 = 0;
@@ -74,45 +123,49 @@ int dem_cavity_measure(const dem_sim *sim, const dem_cavity_params *p, dem_cavit
       }
     }
   }
-  /* seed: the open cell nearest to the seed point */
+  /* seed: of the open components with a cell within seed_radius of the seed point, the
+   * largest (ties: the one nearest the point). Nearest alone picks a pore of the rubble when
+   * the zone has shrunk back under a fallen roof while the cavity above is within reach.
+   * The candidates go in order of distance, so a component is flooded from its nearest cell. */
   int seed = -1;
   {
-    double best = INFINITY, sr = p->seed_radius;
-    int i0 = (int)floor((p->seed_x - sr - p->x0) / h), i1 = (int)floor((p->seed_x + sr - p->x0) / h);
-    int j0 = (int)floor((p->seed_y - sr - p->y0) / h), j1 = (int)floor((p->seed_y + sr - p->y0) / h);
-    for (int j = j0 < 0 ? 0 : j0; j <= j1 && j < ny; j++)
-      for (int i = i0 < 0 ? 0 : i0; i <= i1 && i < nx; i++) {
-        if (g[(size_t)j * nx + i] & (C_BLOCKED | C_SKY))
-          continue;
+    const double sr = p->seed_radius;
+    int i0 = cell_of((p->seed_x - sr - p->x0) / h, nx), i1 = cell_of((p->seed_x + sr - p->x0) / h, nx);
+    int j0 = cell_of((p->seed_y - sr - p->y0) / h, ny), j1 = cell_of((p->seed_y + sr - p->y0) / h, ny);
+    i0 = i0 < 0 ? 0 : i0, j0 = j0 < 0 ? 0 : j0;
+    i1 = i1 >= nx ? nx - 1 : i1, j1 = j1 >= ny ? ny - 1 : j1;
+    size_t ncand = 0, cap = i1 >= i0 && j1 >= j0 ? (size_t)(i1 - i0 + 1) * (size_t)(j1 - j0 + 1) : 0;
+    cand *cl = malloc(sizeof(cand) * (cap ? cap : 1));
+    if (!cl) {
+      rc = doline_error(DOLINE_ENOMEM, "dem: cannot allocate %zu cavity seed cells", cap);
+      goto out;
+    }
+    for (int j = j0; j <= j1; j++)
+      for (int i = i0; i <= i1; i++) {
+        const int c = j * nx + i;
         double d = hypot(p->x0 + (i + 0.5) * h - p->seed_x, p->y0 + (j + 0.5) * h - p->seed_y);
-        if (d <= sr && d < best)
-          best = d, seed = j * nx + i;
+        if (!(g[c] & (C_BLOCKED | C_SKY)) && d <= sr)
+          cl[ncand++] = (cand){d, c};
       }
+    qsort(cl, ncand, sizeof(cand), cand_cmp);
+    size_t best_n = 0;
+    for (size_t k = 0; k < ncand; k++) {
+      if (g[cl[k].cell] & C_ERODED)
+        continue;
+      int open;
+      size_t n = flood(g, nx, ny, cl[k].cell, queue, &open);
+      if (n > best_n)
+        best_n = n, seed = cl[k].cell;
+    }
+    free(cl);
   }
   if (seed < 0)
     goto out;
   out->found = 1;
-  /* flood over the open cells (4-connected); touching the sky makes the cavity open */
-  size_t qh = 0, qt = 0;
-  g[seed] |= C_ERODED;
-  queue[qt++] = seed;
-  while (qh < qt) {
-    int c = queue[qh++], i = c % nx, j = c / nx;
-    const int ni[4] = {i - 1, i + 1, i, i}, nj[4] = {j, j, j - 1, j + 1};
-    for (int q = 0; q < 4; q++) {
-      if (ni[q] < 0 || nj[q] < 0 || ni[q] >= nx || nj[q] >= ny)
-        continue;
-      int d = nj[q] * nx + ni[q];
-      if (g[d] & C_SKY) {
-        out->open = 1;
-        continue;
-      }
-      if (g[d] & (C_BLOCKED | C_ERODED))
-        continue;
-      g[d] |= C_ERODED;
-      queue[qt++] = d;
-    }
-  }
+  /* the chosen component again, from a clean slate: its cells into the queue */
+  for (size_t q = 0; q < (size_t)nx * (size_t)ny; q++)
+    g[q] &= (unsigned char)~C_ERODED;
+  size_t qt = flood(g, nx, ny, seed, queue, &out->open);
   /* dilation by rp: the cells within rp of an eroded cell, outside every disk and below the sky */
   int m = (int)ceil(rp / h);
   double rp2 = (rp + 1e-12) * (rp + 1e-12);

@@ -332,6 +332,8 @@ static int destabilised(growth_ctx *g, double T, double *D)
      * destabilised) */
     double *b = malloc(sizeof(double) * (size_t)(n + 1)), bg = 0.0;
     int nb = 0;
+    if (!b)
+      rc = doline_error(DOLINE_ENOMEM, "growth: cannot allocate the band of %d particles", n);
     for (int i = 0; b && i < n; i++)
       if (isfinite(u[i]) && y[i] >= yb - 1.5 && y[i] <= yb + 1.5)
         b[nb++] = u[i];
@@ -632,7 +634,9 @@ static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t
   cp.cell = 0.25 * g->rmin;
   cp.probe = 0.5 * g->rmin;
   cp.seed_x = g->xc, cp.seed_y = g->yf + 0.5 * sr->b;
-  cp.seed_radius = fmax(sr->b, 1.0);
+  /* reach: the zone, or half the cover above it, so that a cavity stoped up over its fallen
+   * roof is found above the rubble (the largest void in reach is the cavity) */
+  cp.seed_radius = fmax(fmax(sr->b, 1.0), 0.5 * (m->y_surface - cp.seed_y));
   dem_cavity cav;
   if ((rc = dem_cavity_measure(m->sim, &cp, &cav)))
     return rc;
@@ -688,7 +692,7 @@ static int stage_profiles_png(growth_ctx *g, const int *rounds, const char *cons
     return DOLINE_OK;
   plot_figure *f = plot_figure_create(1, 1, 1200, 600);
   if (!f)
-    return DOLINE_ENOMEM;
+    return doline_error(DOLINE_ENOMEM, "growth: cannot allocate the stage profiles picture");
   plot_panel_set_labels(f, 0, 0, "Surface profiles of the stages (paper Fig. 14)", "x (m)", "U_y (m)");
   plot_panel_set_zero_line(f, 0, 0, 1);
   int n = g->st.nprof, rc = DOLINE_OK;
@@ -708,7 +712,7 @@ static int stage_profiles_png(growth_ctx *g, const int *rounds, const char *cons
     rc = plot_panel_add_series(f, 0, 0, g->st.prof_x, uy, (size_t)n, labels[k], st);
   }
   if (!uy)
-    rc = DOLINE_ENOMEM;
+    rc = doline_error(DOLINE_ENOMEM, "growth: cannot allocate the stage profiles (%d samples)", n);
   char path[4200];
   snprintf(path, sizeof path, "%s/profiles.png", g->dir);
   if (!rc)

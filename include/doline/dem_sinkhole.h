@@ -7,9 +7,11 @@
  *     (a probe disk of radius rp fits there); pores between touching disks are narrower than
  *     rp (rp ~ half the smallest radius), so they are never open;
  *   - the cells above the surface profile (dem_surface_profile of the window) are SKY;
- *   - the open cells 4-connected to the seed (the open cell nearest to the seed point, within
- *     the seed radius) form the eroded cavity; dilated by rp (every cell whose centre lies
- *     within rp of an eroded cell and outside every disk) it is the cavity;
+ *   - the open cells 4-connected to one another form components; of those with a cell within
+ *     the seed radius of the seed point the largest (ties: the nearest) is the eroded cavity
+ *     (the nearest alone would be a pore of the rubble under a fallen roof, with the cavity
+ *     above it in reach); dilated by rp (every cell whose centre lies within rp of an eroded
+ *     cell and outside every disk) it is the cavity;
  *   - a cavity whose eroded region touches a SKY cell is OPEN to the surface (a sinkhole, not a
  *     cavity; the flood does not enter the sky).
  * Height, width, top and bottom are the extents of the dilated cells (cell centres +- h/2).
@@ -52,8 +54,9 @@ typedef struct dem_cavity {
 } dem_cavity;
 
 /* Measures the cavity (see above). A window without open cells near the seed gives
- * found = 0 and zero extents (not an error). DOLINE_EINVAL for a bad window, cell or probe;
- * DOLINE_ENOMEM when the grid (at most 64 M cells) cannot be allocated. */
+ * found = 0 and zero extents (not an error). Of several open components within seed_radius
+ * the largest is the cavity. DOLINE_EINVAL for a bad or non-finite window, cell, probe or
+ * seed, or a grid of more than 64 M cells; DOLINE_ENOMEM when the grid cannot be allocated. */
 int dem_cavity_measure(const dem_sim *sim, const dem_cavity_params *p, dem_cavity *out);
 
 /* Largest displacement increment |u1 - u0| over n points (ux/uy pairs), skipping points with

@@ -101,6 +101,31 @@ int main(void)
   CHECK(c.area > sr.area * 0.6);
 
   double area_closed = c.area;
+  /* a one-disk pore 1.5 m below the floor, nearer to the seed point than the cavity: the
+   * cavity is the largest void within the seed radius, not the nearest (a pore of the rubble
+   * under a fallen roof must not hide the cavity above it) */
+  {
+    int n = dem_particle_count(s), *ids = malloc(sizeof(int) * (size_t)n), pore = -1;
+    double *x = malloc(sizeof(double) * (size_t)n), *y = malloc(sizeof(double) * (size_t)n);
+    dem_particle_ids(s, ids);
+    dem_get_field(s, DEM_X, n, NULL, x);
+    dem_get_field(s, DEM_Y, n, NULL, y);
+    double best = INFINITY;
+    for (int i = 0; i < n; i++)
+      if (hypot(x[i], y[i] - (yf - 1.5)) < best)
+        best = hypot(x[i], y[i] - (yf - 1.5)), pore = ids[i];
+    CHECK(dem_particles_delete(s, 1, &pore) == DOLINE_OK);
+    free(ids), free(x), free(y);
+    dem_cavity_params lo = p;
+    lo.seed_y = yf - 1.5, lo.seed_radius = 4.0;
+    CHECK(dem_cavity_measure(s, &lo, &c) == DOLINE_OK);
+    printf("pore below the cavity: area %.2f m^2 (cavity %.2f)\n", c.area, area_closed);
+    CHECK(c.found == 1);
+    CHECK_NEAR(c.area, area_closed, 1e-9); /* the cavity, nothing of the pore */
+    lo.seed_radius = 1.0; /* the pore alone in reach */
+    CHECK(dem_cavity_measure(s, &lo, &c) == DOLINE_OK);
+    CHECK(c.found == 1 && c.area < 0.5);
+  }
   /* a seed outside every void (5 m beside the cavity, 2 m seed radius): no cavity */
   dem_cavity_params q = p;
   q.seed_x = 10.0;
@@ -133,6 +158,12 @@ int main(void)
   dem_cavity_params bad = p;
   bad.cell = 0;
   CHECK(dem_cavity_measure(s, &bad, &c) == DOLINE_EINVAL);
+  bad = p, bad.probe = INFINITY;
+  CHECK(dem_cavity_measure(s, &bad, &c) == DOLINE_EINVAL);
+  bad = p, bad.seed_y = NAN;
+  CHECK(dem_cavity_measure(s, &bad, &c) == DOLINE_EINVAL);
+  bad = p, bad.seed_x = 1e30, bad.seed_radius = 1e30; /* far and huge: no overflow, no cavity */
+  CHECK(dem_cavity_measure(s, &bad, &c) == DOLINE_OK);
   dem_destroy(s);
 
   /* motions: increments of synthetic displacement fields; NAN (deleted) skipped */
