@@ -11,6 +11,10 @@ int cpl_depression_measure(const double *x, const double *uy, size_t n, double t
   if (!(threshold_frac > 0 && threshold_frac < 1))
     return doline_error(DOLINE_ERANGE, "cpl_depression_measure: threshold fraction %g must be in (0, 1)",
                         threshold_frac);
+  for (size_t i = 0; i < n; i++)
+    if (!isfinite(x[i]) || !isfinite(uy[i]))
+      return doline_error(DOLINE_EINVAL, "cpl_depression_measure: sample %zu (x %g m, uy %g m) is not "
+                          "finite; leave such samples out", i, x[i], uy[i]);
   size_t k = 0;
   for (size_t i = 1; i < n; i++) {
     if (!(x[i] > x[i - 1]))

@@ -90,7 +90,8 @@ int cpl_profile_stitch(const cpl_profile_input *in, const double *x_out, size_t 
  * subsidence max(-uy); Di the width of the contiguous depression around the deepest point
  * where the subsidence exceeds threshold_frac * De (default 0.05), the two crossings found by
  * linear interpolation. A depression reaching the end of the profile gives DOLINE_ERANGE
- * (the profile is too short to measure Di); a profile with no subsidence gives De = Di = 0. */
+ * (the profile is too short to measure Di); a profile with no subsidence gives De = Di = 0.
+ * A non-finite x or uy is DOLINE_EINVAL (leave deleted or unmeasured samples out first). */
 typedef struct cpl_depression {
   double De, Di;            /* m */
   double x_deepest;         /* m */

@@ -33,5 +33,11 @@ int main(void)
   CHECK(cpl_depression_measure(x, uy, N, 0.05, &d) == DOLINE_ERANGE);
   CHECK(strstr(doline_errmsg(), "extend the profile") != NULL);
   CHECK(cpl_depression_measure(x, uy, N, 1.5, &d) == DOLINE_ERANGE);
+  /* A NaN sample (a deleted surface particle) is refused, not read as "no subsidence"
+   * (uy[0]) or as a NaN edge (next to the deepest point) */
+  for (int i = 0; i < N; i++) uy[i] = -A * exp(-(x[i] - x0) * (x[i] - x0) / (2 * sig * sig));
+  uy[0] = NAN;
+  CHECK(cpl_depression_measure(x, uy, N, 0.05, &d) == DOLINE_EINVAL);
+  CHECK(strstr(doline_errmsg(), "not finite") != NULL);
   return check_report("test_cpl_morphology");
 }
