@@ -88,6 +88,7 @@ typedef struct growth_ctx {
   double rmin;             /* smallest radius of the materials, m */
   double cx[GROWTH_NCIRCLES], cy[GROWTH_NCIRCLES], cr[GROWTH_NCIRCLES];
   double T_cover;          /* m: cover thickness above the zone's layer (0: uniform) */
+  int zone_strong;         /* 1: the zone's layer is stronger than the cover above it */
   double win[4];           /* picture window x0, x1, y0, y1 */
   double t0;               /* wall clock at the start */
   growth_state st;
@@ -290,11 +291,14 @@ static int profile_init(growth_ctx *g)
   return DOLINE_OK;
 }
 
-/* T of T/D_col for layered cases: the depth of the top of the zone's layer when a different
- * material lies above it (the cover of alluvium/salt on mud, paper 3.2), else 0. */
-static double cover_thickness(const run_setup *s, double depth)
+/* The layered cases' cover: the depth of the top of the zone's layer when a different material
+ * lies above it (paper 3.2), else 0; *strong = 1 when the zone's material is the stronger of
+ * the two (bond tensile strength and cohesion both at least the cover's, one above it: salt
+ * under mud), 0 when the cover is (alluvium or salt on mud). */
+static double cover_thickness(const run_setup *s, double depth, int *strong)
 {
   int k = -1;
+  *strong = 0;
   for (int i = 0; i < s->nlayers; i++)
     if (depth - 0.5 >= s->layer[i].top && depth - 0.5 < s->layer[i].bottom) {
       k = i;
@@ -303,14 +307,32 @@ static double cover_thickness(const run_setup *s, double depth)
   if (k < 0 || !(s->layer[k].top > 0))
     return 0.0;
   for (int i = 0; i < s->nlayers; i++)
-    if (s->layer[i].bottom <= s->layer[k].top + 1e-9 && s->layer[i].material != s->layer[k].material)
+    if (s->layer[i].bottom >= s->layer[k].top - 1e-9 && s->layer[i].bottom <= s->layer[k].top + 1e-9 &&
+        s->layer[i].material != s->layer[k].material) {
+      const dem_material *z = &s->mat[s->layer[k].material].mat, *c = &s->mat[s->layer[i].material].mat;
+      *strong = z->pb_ten >= c->pb_ten && z->pb_coh >= c->pb_coh &&
+                (z->pb_ten > c->pb_ten || z->pb_coh > c->pb_coh);
       return s->layer[k].top;
+    }
   return 0.0;
+}
+
+/* T of T/D_col, the thickness of the strong material (paper 2.3), and the depth of the band
+ * D_col is measured in, the base of that material: uniform, the overburden above the zone's
+ * crown; a strong cover over the zone's weak layer, the cover; the zone in a strong layer
+ * under a weak cover, the strong layer's part above the crown. */
+static void td_col_strong(const growth_ctx *g, double crown_depth, double *T, double *band)
+{
+  *band = crown_depth, *T = crown_depth;
+  if (g->T_cover > 0 && !g->zone_strong)
+    *band = *T = g->T_cover;
+  else if (g->T_cover > 0)
+    *T = crown_depth - g->T_cover;
 }
 
 /* Width of the destabilised zone (|u| > threshold since the reference) in a 3 m band at
  * depth T below m->y_surface. */
-static int destabilised(growth_ctx *g, double T, double *D)
+static int destabilised(const growth_ctx *g, double T, double *D)
 {
   dem_sim *sim = g->m->sim;
   int n = dem_particle_count(sim), rc;
@@ -648,8 +670,9 @@ static int measure(growth_ctx *g, int i, const dem_subrosion_result *sr, int64_t
   int sustained = cav.found && !cav.open && cav.area >= 0.5 * st->removed && !capped;
   row[GR_SUSTAINED] = sustained;
   row[GR_TD_CAV] = sustained && cav.width > 0 ? cav.roof / cav.width : NAN;
-  double T = g->T_cover > 0 ? g->T_cover : row[GR_ZONE_TOP], D = 0;
-  if ((rc = destabilised(g, T, &D)))
+  double T, band, D = 0;
+  td_col_strong(g, row[GR_ZONE_TOP], &T, &band);
+  if ((rc = destabilised(g, band, &D)))
     return rc;
   row[GR_T] = T, row[GR_D_COL] = D;
   row[GR_TD_COL] = D > 0 ? T / D : NAN;
@@ -914,7 +937,7 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
     g.rmin = fmin(g.rmin, s->mat[k].rmin);
   if (!isfinite(g.rmin))
     g.rmin = s->ap.rmin;
-  g.T_cover = cover_thickness(s, s->void_depth);
+  g.T_cover = cover_thickness(s, s->void_depth, &g.zone_strong);
   int rc;
   if ((rc = ctx_columns(&g)))
     goto out;
@@ -988,10 +1011,13 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
     doline_log_info("growth: mode %s writes no checkpoints in the rounds; a resumed run starts again from the assembly",
                     s->hybrid ? "hybrid" : "dem");
   doline_log_info("growth: zone at depth %g m (flat side y = %.3f m, x = %g m), e = %g m, A0 = %g m^2, f(i) = %s; "
-                  "stop at %g m^3 / %d rounds / %d rounds after the onset (not before %g m^3); T cover %g m; %d markers",
+                  "stop at %g m^3 / %d rounds / %d rounds after the onset (not before %g m^3); cover %g m%s; %d markers",
                   s->void_depth, g.yf, g.xc, s->eccentricity, s->area0,
                   s->law == DEM_GROWTH_DOUBLE ? "2^(i-1)" : s->law == DEM_GROWTH_EXP ? "e^(i-1)" : "1", s->max_removed_volume,
-                  s->max_rounds, s->rounds_after_collapse, s->min_removed_volume, g.T_cover, g.st.nmark);
+                  s->max_rounds, s->rounds_after_collapse, s->min_removed_volume, g.T_cover,
+                  g.T_cover > 0 ? (g.zone_strong ? " (weaker than the zone's layer: T is the zone's layer above the crown)"
+                                                 : " (stronger than the zone's layer: T is the cover)") : "",
+                  g.st.nmark);
   if (pg) {
     /* the total: the rounds that reach max_removed_volume (each removes at least its target),
      * at most max_rounds; a collapse may stop the run earlier */
