@@ -28,7 +28,8 @@ static double r_squared(const double *x, const double *y, size_t n, double c0, d
   return ss_tot > 0 ? 1.0 - ss_res / ss_tot : 1.0;
 }
 
-/* At least two peak pairs, all finite. */
+/* At least two peak pairs, all finite, at two or more confining stresses (an envelope through
+ * one sigma3 has no slope). */
 static int check_peaks(const char *fn, const double *s3, const double *s1, size_t n)
 {
   if (n < 2)
@@ -36,7 +37,11 @@ static int check_peaks(const char *fn, const double *s3, const double *s1, size_
   for (size_t i = 0; i < n; i++)
     if (!isfinite(s3[i]) || !isfinite(s1[i]))
       return doline_error(DOLINE_EINVAL, "%s: peak point %zu (%g, %g) is not finite", fn, i, s3[i], s1[i]);
-  return DOLINE_OK;
+  for (size_t i = 1; i < n; i++)
+    if (s3[i] != s3[0])
+      return DOLINE_OK;
+  return doline_error(DOLINE_EINVAL, "%s: all %zu peak points have sigma3 = %g Pa; an envelope needs "
+                      "two or more confining stresses", fn, n, s3[0]);
 }
 
 int dem_fit_mohr_coulomb(const double *s3, const double *s1, size_t n, dem_mohr_coulomb *out)
@@ -47,10 +52,11 @@ int dem_fit_mohr_coulomb(const double *s3, const double *s1, size_t n, dem_mohr_
     return rc;
   double C, q, v00, v01, v11, sumsq;
   gsl_fit_linear(s3, 1, s1, 1, n, &C, &q, &v00, &v01, &v11, &sumsq);
-  if (!(q > 0) || !(C < 0))
+  if (!(q >= 1) || !(C < 0))
     return doline_error(DOLINE_ERANGE,
                         "%s: fit gives intercept %g Pa and slope %g; a Mohr-Coulomb envelope needs a "
-                        "compressive (negative) intercept and a positive slope", fn, C, q);
+                        "compressive (negative) intercept and a slope tan^2(45 + phi/2) >= 1 (phi >= 0)",
+                        fn, C, q);
   if (n == 2)
     v00 = v01 = v11 = 0; /* an exact line through two points has no residual to estimate from */
   const double sq = sqrt(q), beta = atan(sq);
@@ -97,6 +103,9 @@ int dem_fit_hoek_brown(const double *s3, const double *s1, size_t n, dem_hoek_br
                         "slope %g Pa; Hoek-Brown needs both positive", fn, c0, c1);
   dem_hoek_brown h;
   double s0 = sqrt(c0);
+  if (!(c1 / s0 >= 1e-2 && c1 / s0 <= 1e6))
+    return doline_error(DOLINE_ERANGE, "%s: m = %g outside [0.01, 1e6]: the envelope is flat or "
+                        "vertical, T = sigma0/m meaningless", fn, c1 / s0);
   h.ucs = -s0;
   h.m = c1 / s0;
   h.tensile = s0 / h.m;
@@ -192,8 +201,10 @@ int dem_fit_hoek_brown_nls(const double *s3, const double *s1, size_t n, dem_hoe
   for (size_t i = 0; i < n; i++)
     sst += (y[i] - mean) * (y[i] - mean);
   gsl_vector_free(v), gsl_vector_free(step), gsl_multimin_fminimizer_free(mz), free(x);
-  if (!isfinite(s0) || !isfinite(m) || m > 1e6)
-    return doline_error(DOLINE_ERANGE, "%s: no Hoek-Brown envelope fits (sigma0 %g Pa, m %g)", fn, s0, m);
+  /* m -> 0 is a flat envelope (sigma1 - sigma3 = sigma0): no curvature, T = sigma0/m unbounded */
+  if (!isfinite(s0) || !isfinite(m) || m > 1e6 || m < 1e-2)
+    return doline_error(DOLINE_ERANGE, "%s: no Hoek-Brown envelope fits (sigma0 %g Pa, m %g; m must lie "
+                        "in [0.01, 1e6])", fn, s0, m);
   dem_hoek_brown h;
   h.ucs = -s0;
   h.m = m;
@@ -222,23 +233,31 @@ int dem_fit_elastic(const double *ea, const double *el, const double *sa, size_t
       ip = i;
     }
   }
-  size_t first = n, count = 0;
+  /* the window: from the first sample at lo of the peak to the first above hi; a sample that
+   * dips back below lo inside it (sample noise) is left out, not the end of the window (one
+   * dip had cut a -5 MPa mud curve's 505 samples to 2) */
+  double *wx = malloc(3 * (ip + 1) * sizeof *wx), *ws = wx + ip + 1, *wl = ws + ip + 1;
+  if (!wx)
+    return doline_error(DOLINE_ENOMEM, "%s: no memory for %zu samples", fn, ip + 1);
+  size_t count = 0;
   for (size_t i = 0; i <= ip; i++) {
     double q = fabs(sa[i] - sa[0]);
-    if (q >= lo * qp && q <= hi * qp) {
-      if (first == n)
-        first = i;
+    if (q > hi * qp)
+      break;
+    if (q >= lo * qp) {
+      wx[count] = ea[i], ws[count] = sa[i], wl[count] = el[i];
       count++;
-    } else if (first != n) {
-      break; /* the window is the first contiguous run of samples in range */
     }
   }
-  if (count < 3)
+  if (count < 3) {
+    free(wx);
     return doline_error(DOLINE_ERANGE, "%s: only %zu samples between %g and %g of the peak; sample the "
                         "elastic part more densely", fn, count, lo, hi);
+  }
   double c0, E, v00, v01, v11, ss, d0, slope_l;
-  gsl_fit_linear(ea + first, 1, sa + first, 1, count, &c0, &E, &v00, &v01, &v11, &ss);
-  gsl_fit_linear(ea + first, 1, el + first, 1, count, &d0, &slope_l, &v00, &v01, &v11, &ss);
+  gsl_fit_linear(wx, 1, ws, 1, count, &c0, &E, &v00, &v01, &v11, &ss);
+  gsl_fit_linear(wx, 1, wl, 1, count, &d0, &slope_l, &v00, &v01, &v11, &ss);
+  free(wx);
   if (!(E > 0))
     return doline_error(DOLINE_ERANGE, "%s: stress-strain slope %g Pa is not positive", fn, E);
   dem_elastic r;

@@ -21,7 +21,8 @@ extern "C" {
 #endif
 
 /* Mohr-Coulomb, sigma1 = C + sigma3 tan^2(beta), beta = 45 deg + phi/2 (Eq. B7), fitted by
- * ordinary least squares on (sigma3, sigma1) peak pairs; the *_err are standard errors
+ * ordinary least squares on (sigma3, sigma1) peak pairs at two or more confining stresses;
+ * DOLINE_ERANGE unless C < 0 and tan^2(beta) >= 1 (phi >= 0); the *_err are standard errors
  * propagated from the fit covariance. */
 typedef struct dem_mohr_coulomb {
   double ucs, ucs_err;       /* Pa, negative: the intercept C at sigma3 = 0 */
@@ -38,7 +39,9 @@ int dem_fit_mohr_coulomb(const double *sigma3, const double *sigma1, size_t n, d
  * written compression positive (Eq. B8); fitted by Hoek's linear regression of
  * (sigma1 - sigma3)^2 on sigma3 (Hoek & Brown 1997, Int. J. Rock Mech. Min. Sci. 34:1165,
  * appendix), intercept sigma0^2 and slope m sigma0. Inputs are in the paper's convention
- * (compression negative); tension-test points (sigma3 = T > 0, sigma1 = 0) may be included. */
+ * (compression negative); tension-test points (sigma3 = T > 0, sigma1 = 0) may be included.
+ * Two or more distinct sigma3 are needed; DOLINE_ERANGE unless m lies in [0.01, 1e6] (a flat
+ * envelope, m -> 0, would give an unbounded T = sigma0/m). */
 typedef struct dem_hoek_brown {
   double ucs;      /* Pa, negative: -sigma0 */
   double m;        /* material constant */
@@ -250,7 +253,7 @@ typedef struct dem_rocktest_result {
   double kinetic0;       /* kinetic energy of the sample when they were installed, J per m */
   double porosity0;      /* circle porosity at the start of loading (-) */
   double width0, height0;/* sample width and height at the start of loading, m */
-  double dt;             /* time step, s */
+  double dt;             /* time step of the loading, s (tension: without the walls) */
   int64_t steps;         /* loading cycles (quasi-static: moves and relaxations) */
   int increments;        /* quasi-static loading: increments done (0 in continuous loading) */
   int increments_capped; /* ... of which the relaxation hit increment_steps */
@@ -324,12 +327,15 @@ typedef struct dem_calibration {
   int *hb_ok;
   /* Table 4 rows */
   dem_stat porosity, bulk_density;       /* of the settled samples */
-  dem_stat E, nu;                        /* 2-D in-plane pair at elastic_pressure, Pa, - */
+  dem_stat E, nu;                        /* 2-D in-plane pair at elastic_pressure_used, Pa, - */
+  double elastic_pressure_used;          /* the tested p nearest elastic_pressure, Pa (NAN: none) */
   dem_stat E_ps, nu_ps;                  /* plane-strain equivalents */
   dem_stat mc_ucs, mc_t, mc_c, mc_phi;   /* Pa, Pa, Pa, deg */
   dem_stat hb_ucs, hb_t, hb_ratio;       /* Pa, Pa, - */
   dem_stat t_direct;                     /* direct tension strength, Pa */
   dem_stat E_tension, nu_tension;        /* 2-D pair of the tension test */
+  /* a row without data (no pressures: E, nu; no tension test: t_direct, E_tension, nu_tension)
+   * has mean = sd = NAN and n = 0 */
   int nrate;                             /* the quasi-static check */
   double *rate_pressures;                /* nrate, Pa */
   double rate_factor;

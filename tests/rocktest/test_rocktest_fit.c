@@ -37,6 +37,12 @@ int main(void)
   /* Points that are not an envelope (strength falling with confinement) are refused. */
   for (int i = 0; i < 9; i++) s1[i] = ucs - 0.5 * s3[i];
   CHECK(dem_fit_mohr_coulomb(s3, s1, 9, &mc) == DOLINE_ERANGE);
+  /* Strength rising more slowly than the confinement (slope 0.5): phi would be -19.5 deg, an
+   * envelope that crosses sigma1 = sigma3; refused */
+  {
+    double a3[3] = {0, -1e6, -2e6}, a1[3] = {-1e6, -1.5e6, -2e6};
+    CHECK(dem_fit_mohr_coulomb(a3, a1, 3, &mc) == DOLINE_ERANGE);
+  }
 
   /* 2. Hoek-Brown (s = 1): sigma0 1.54 MPa, m 5, compression points plus the tension point
    * sigma1' = 0, sigma3' = (m - sqrt(m^2 + 4)) sigma0 / 2 (compression positive). */
@@ -80,6 +86,22 @@ int main(void)
   CHECK_REL(el_fit.E2d, E / (1 - nu * nu), 1e-9);
   CHECK_REL(el_fit.nu2d, nu / (1 - nu), 1e-9);
   CHECK(el_fit.n_used == 41);
+  /* One noisy sample dipping below 10 % inside the window is left out; it no longer ends the
+   * window (which then held 2 samples and failed, or 3 and a biased E) */
+  {
+    enum { NL = 101 };
+    double la[NL], ll[NL], ls[NL];
+    for (int i = 0; i < NL; i++) {
+      ls[i] = -1e4 * i; /* q = 1e4 i Pa, peak 1 MPa at the end */
+      la[i] = -1e4 * i / 1e8;
+      ll[i] = 0.25 * 1e4 * i / 1e8;
+    }
+    ls[12] = -0.09e6; /* 9 % of the peak: below the window's 10 % */
+    CHECK(dem_fit_elastic(la, ll, ls, NL, 0.1, 0.5, &el_fit) == DOLINE_OK);
+    CHECK(el_fit.n_used == 40);
+    CHECK_REL(el_fit.E2d, 1e8, 1e-9);
+    CHECK_REL(el_fit.nu2d, 0.25, 1e-9);
+  }
 
   /* 4. Post-peak character: a 60 % drop within 0.5 % strain is brittle, a plateau ductile. */
   double e[50], qb[50], qd[50];
@@ -111,6 +133,42 @@ int main(void)
   CHECK(dem_fit_hoek_brown(l3, l1, 6, &hb) == DOLINE_ERANGE);
   CHECK(dem_fit_hoek_brown_nls(l3, l1, 6, &hn) == DOLINE_OK);
   CHECK(hn.ucs < 0 && hn.m > 0 && hn.r2 > 0.95);
+  /* One confining stress only: no envelope (the simplex returned an arbitrary one, m 7.6) */
+  {
+    double o3[3] = {-1e6, -1e6, -1e6}, o1[3] = {-3e6, -3.1e6, -2.9e6};
+    dem_mohr_coulomb mo;
+    CHECK(dem_fit_hoek_brown_nls(o3, o1, 3, &hn) == DOLINE_EINVAL);
+    CHECK(dem_fit_hoek_brown(o3, o1, 3, &hb) == DOLINE_EINVAL);
+    CHECK(dem_fit_mohr_coulomb(o3, o1, 3, &mo) == DOLINE_EINVAL);
+  }
+  /* A constant deviator (sigma1 - sigma3 = 1 MPa): a flat envelope, m -> 0 and T = sigma0/m
+   * unbounded (4e21 Pa before); refused */
+  {
+    double f3[4] = {0, -1e6, -2e6, -4e6}, f1[4];
+    for (int i = 0; i < 4; i++) f1[i] = f3[i] - 1e6;
+    CHECK(dem_fit_hoek_brown_nls(f3, f1, 4, &hn) == DOLINE_ERANGE);
+    CHECK(dem_fit_hoek_brown(f3, f1, 4, &hb) == DOLINE_ERANGE);
+  }
 
+  /* The fitting settings are checked before any test runs (they had only marked the results
+   * unfitted, or silently "ductile, drop 0"), and each message names its setting */
+  {
+    dem_material mat;
+    dem_material_default(&mat);
+    dem_rocktest_params tp;
+    dem_rocktest_params_default(&tp);
+    dem_rocktest_sample smp;
+    tp.brittle_drop = 0.01; /* below ductile_drop */
+    CHECK(dem_rocktest_sample_generate(&mat, &tp, 1, &smp) == DOLINE_ERANGE);
+    CHECK(strstr(doline_errmsg(), "ductile") != NULL);
+    dem_rocktest_params_default(&tp);
+    tp.elastic_lo = 0.6; /* above elastic_hi */
+    CHECK(dem_rocktest_sample_generate(&mat, &tp, 1, &smp) == DOLINE_ERANGE);
+    CHECK(strstr(doline_errmsg(), "elastic window") != NULL);
+    dem_rocktest_params_default(&tp);
+    tp.servo_interval = 2;
+    CHECK(dem_rocktest_sample_generate(&mat, &tp, 1, &smp) == DOLINE_EINVAL);
+    CHECK(strstr(doline_errmsg(), "servo interval 2 must be 1") != NULL);
+  }
   return check_report("test_rocktest_fit");
 }
