@@ -72,11 +72,23 @@ static int check_params(const dem_rocktest_params *p)
   if (!(p->width > 0 && p->height > 0 && p->rmin > 0 && p->rmax >= p->rmin))
     return doline_error(DOLINE_EINVAL, "rocktest: sample %g x %g m, radii [%g, %g] m invalid",
                         p->width, p->height, p->rmin, p->rmax);
-  if (!(p->strain_rate > 0 && p->strain_limit > 0 && p->servo_interval == 1 && p->servo_mass >= 1 &&
-        p->sample_interval >= 1 && p->max_steps > 0 && p->wall_emod > 0))
-    return doline_error(DOLINE_EINVAL, "rocktest: strain rate %g 1/s, strain limit %g, intervals "
-                        "%d/%d steps, step cap and wall modulus must be positive",
-                        p->strain_rate, p->strain_limit, p->servo_interval, p->sample_interval);
+  if (!(p->strain_rate > 0 && p->strain_limit > 0 && p->sample_interval >= 1 && p->max_steps > 0 &&
+        p->wall_emod > 0))
+    return doline_error(DOLINE_EINVAL, "rocktest: strain rate %g 1/s, strain limit %g, sample interval "
+                        "%d steps, step cap %lld and wall modulus %g Pa must be positive",
+                        p->strain_rate, p->strain_limit, p->sample_interval, (long long)p->max_steps,
+                        p->wall_emod);
+  if (p->servo_interval != 1 || !(p->servo_mass >= 1))
+    return doline_error(DOLINE_EINVAL, "rocktest: servo interval %d must be 1 (the servo acts every "
+                        "step) and servo mass factor %g at least 1", p->servo_interval, p->servo_mass);
+  /* the fitting settings (dem_curve_peak, dem_fit_elastic) are checked here, before a test
+   * runs, not after it when their errors would only mark the result unfitted */
+  if (!(p->elastic_lo >= 0 && p->elastic_hi > p->elastic_lo && p->elastic_hi <= 1) ||
+      !(p->style_window > 0) ||
+      !(p->ductile_drop > 0 && p->brittle_drop > p->ductile_drop && p->brittle_drop < 1))
+    return doline_error(DOLINE_ERANGE, "rocktest: elastic window [%g, %g] must satisfy 0 <= lo < hi <= 1, "
+                        "post-peak window %g > 0, drops 0 < ductile %g < brittle %g < 1",
+                        p->elastic_lo, p->elastic_hi, p->style_window, p->ductile_drop, p->brittle_drop);
   if (!(p->strain_increment >= 0 && p->strain_increment < 0.01) ||
       (p->strain_increment > 0 && !(p->increment_ratio > 0 && p->increment_steps > 0)))
     return doline_error(DOLINE_ERANGE, "rocktest: strain increment %g must be in [0, 0.01), and "
@@ -921,7 +933,11 @@ int dem_rocktest_run(const dem_material *m, const dem_rocktest_sample *smp,
       double ft = 0.0, fb = 0.0;
       int nread = 0;
       for (int64_t done = 0; done < p->sample_interval; done += chunk) {
-        if ((rc = dem_cycle(s, chunk)))
+        /* the last read's chunk is cut to the interval, so that step counts what ran */
+        if ((rc = dem_cycle(s, chunk < p->sample_interval - done ? chunk : p->sample_interval - done)))
+          goto tension_out;
+        /* the loading step: without the walls the automatic step is larger than confined */
+        if (step == 0 && done == 0 && (rc = dem_timestep(s, &out->dt)))
           goto tension_out;
         if ((rc = dem_get_field(s, DEM_FY, ntop, top, fy)) ||
             (rc = dem_get_field(s, DEM_FY, nbot, bot, fy + ntop)))

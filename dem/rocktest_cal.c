@@ -125,8 +125,10 @@ int dem_calibrate(const dem_material *m, const dem_calibration_params *p, dem_ca
     if (e) {
 #pragma omp critical(dem_cal)
       if (!rc) {
+        snprintf(msg, sizeof msg, "assembly %d (seed %lu): %s", a, p->seed0 + (unsigned long)a,
+                 doline_errmsg());
+#pragma omp atomic write
         rc = e;
-        strncpy(msg, doline_errmsg(), sizeof msg - 1);
       }
     }
   }
@@ -140,21 +142,30 @@ int dem_calibrate(const dem_material *m, const dem_calibration_params *p, dem_ca
       if (e)
         continue;
       dem_rocktest_result *res;
+      char what[96];
       if (q < nr) {
+        snprintf(what, sizeof what, "the quasi-static check (rate x %g), p = %g MPa", p->rate_factor,
+                 p->rate_pressures[q] / 1e6);
         res = &out->rate_tests[q];
         e = dem_rocktest_run(m, &out->samples[0], &slow, DEM_TEST_BIAXIAL, p->rate_pressures[q], res);
       } else {
         const int k = q - nr, a = k / nt, j = k % nt;
         const int tens = j == np;
         res = &out->tests[k];
+        if (tens)
+          snprintf(what, sizeof what, "assembly %d (seed %lu), direct tension", a, p->seed0 + (unsigned long)a);
+        else
+          snprintf(what, sizeof what, "assembly %d (seed %lu), biaxial at p = %g MPa", a,
+                   p->seed0 + (unsigned long)a, p->pressures[j] / 1e6);
         e = dem_rocktest_run(m, &out->samples[a], &p->test, tens ? DEM_TEST_TENSION : DEM_TEST_BIAXIAL,
                              tens ? 0.0 : p->pressures[j], res);
       }
 #pragma omp critical(dem_cal)
       {
         if (e && !rc) {
+          snprintf(msg, sizeof msg, "%s: %s", what, doline_errmsg());
+#pragma omp atomic write
           rc = e;
-          strncpy(msg, doline_errmsg(), sizeof msg - 1);
         }
         done++;
         if (!e && p->progress)
@@ -212,12 +223,18 @@ int dem_calibrate(const dem_material *m, const dem_calibration_params *p, dem_ca
   } while (0)
   STAT(porosity, out->samples[a].porosity, 1);
   STAT(bulk_density, out->samples[a].bulk_density, 1);
+  /* rows without data stay NAN (n = 0), not the zeros of a mean of nothing */
+  const dem_stat none = {NAN, NAN, 0};
+  out->E = out->nu = out->E_ps = out->nu_ps = none;
+  out->t_direct = out->E_tension = out->nu_tension = none;
+  out->elastic_pressure_used = NAN;
   /* E, nu: the test at the pressure closest to elastic_pressure */
   int je = -1;
   for (int j = 0; j < np; j++)
     if (je < 0 || fabs(p->pressures[j] - p->elastic_pressure) < fabs(p->pressures[je] - p->elastic_pressure))
       je = j;
   if (je >= 0) {
+    out->elastic_pressure_used = p->pressures[je];
     STAT(E, out->tests[a * nt + je].elastic.E2d, out->tests[a * nt + je].elastic_ok);
     STAT(nu, out->tests[a * nt + je].elastic.nu2d, out->tests[a * nt + je].elastic_ok);
     STAT(E_ps, out->tests[a * nt + je].elastic.E_ps, out->tests[a * nt + je].elastic_ok);

@@ -257,11 +257,11 @@ static int write_table4(const char *dir, const char *matname, const dem_calibrat
              "window %g-%g of the peak deviator); the first four rows are the 2-D in-plane pair "
              "of the disk assembly, the plane-strain equivalents (nu = nu2D/(1+nu2D), E = "
              "E2D(1-nu^2)) follow the paper's rows. Mohr-Coulomb: fit of the compression peaks of "
-             "each assembly; Hoek-Brown (s = 1): compression and tension peaks.\n\n",
+             "each assembly; Hoek-Brown (s = 1): compression%s peaks.\n\n",
           cal->nassemblies, cp->seed0, cp->seed0 + (unsigned long)cal->nassemblies - 1,
           cp->test.placement == DEM_PLACE_DEPOSIT ? "deposition" : "radius expansion",
-          cal->npressures, cal->tension ? " and direct tension" : "", cp->elastic_pressure / 1e6,
-          cp->test.elastic_lo, cp->test.elastic_hi);
+          cal->npressures, cal->tension ? " and direct tension" : "", cal->elastic_pressure_used / 1e6,
+          cp->test.elastic_lo, cp->test.elastic_hi, cal->tension ? " and tension" : "");
   fprintf(f, "| Parameter | Symbol | Unit | Value | SD | n |\n|---|---|---|---|---|---|\n");
   for (int i = 0; i < n; i++)
     fprintf(f, "| %s | %s | %s | %.*f | %.*f | %d |\n", rows[i].name, rows[i].symbol, rows[i].unit,

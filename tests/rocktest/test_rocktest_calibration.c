@@ -60,11 +60,12 @@ int main(void)
   cp.tension = 1;
   cp.nassemblies = 2;
   cp.seed0 = 1;
-  cp.elastic_pressure = -0.1e6;
+  cp.elastic_pressure = -0.3e6; /* not tested: E and nu come from the nearest test, -0.1 MPa */
   cp.nworkers = 2;
   dem_calibration cal;
   int rc = dem_calibrate(&m, &cp, &cal);
   CHECK(rc == DOLINE_OK);
+  CHECK(rc || (cal.elastic_pressure_used == -0.1e6 && cal.E.n == 2 && cal.t_direct.n == 2));
   if (rc) {
     fprintf(stderr, "%s\n", doline_errmsg());
     return check_report("test_rocktest_calibration");
@@ -127,6 +128,22 @@ int main(void)
            cp.test.strain_rate, r.sigma1 / 1e6, tp.strain_rate, f->elastic.E2d / 1e9, r.elastic.E2d / 1e9);
     CHECK_REL(r.sigma1, f->sigma1, 0.08);
     CHECK_REL(r.elastic.E2d, f->elastic.E2d, 0.05);
+    dem_rocktest_result_free(&r);
+  }
+  /* 6. tension sampled every 13 steps (reads in chunks of 2): the strain, rate x time, is the
+   * rate x steps x dt that the result reports (14 steps ran per row of 13 counted, and dt was
+   * the confined step, 2.6 x smaller than the loading's without walls) */
+  {
+    dem_rocktest_params tp = cp.test;
+    tp.sample_interval = 13;
+    tp.strain_limit = 2e-4;
+    dem_rocktest_result r;
+    CHECK(dem_rocktest_run(&m, &cal.samples[0], &tp, DEM_TEST_TENSION, 0.0, &r) == DOLINE_OK);
+    const double *last = r.curve + DEM_RT_NCOL * (r.nrows - 1);
+    printf("tension at 13: %zu rows, step %g, ea %.4g, rate x steps x dt %.4g\n", r.nrows,
+           last[DEM_RT_STEP], last[DEM_RT_EA], tp.strain_rate * last[DEM_RT_STEP] * r.dt);
+    CHECK(r.nrows > 2 && (int64_t)last[DEM_RT_STEP] % 13 == 0);
+    CHECK_REL(last[DEM_RT_EA], tp.strain_rate * last[DEM_RT_STEP] * r.dt, 0.01);
     dem_rocktest_result_free(&r);
   }
   dem_calibration_free(&cal);
