@@ -324,8 +324,14 @@ int bem_analytic_mindlin_create(const bem_analytic_params *p, int nterms,
   if (!(p->fixed_depth > 0) || fabs(p->fixed_depth - p->depth) < p->radius)
     return doline_error(DOLINE_EINVAL,
                         "fixed-point depth %g m must be > 0 and outside the tunnel", p->fixed_depth);
-  if (nterms == 0)
-    nterms = 40;
+  if (nterms == 0) {
+    /* the Laurent terms decay as alpha^k (alpha = h/r - sqrt((h/r)^2 - 1)): enough for
+     * alpha^N ~ 1e-14, at least 40 (h/r = 7: 40; h/r = 1.01: 229 instead of a 40-term
+     * series that missed the crown stress's sign) */
+    const double hr0 = p->depth / p->radius, al = hr0 - sqrt(hr0 * hr0 - 1);
+    const double want = al > 0 && al < 1 ? ceil(log(1e-14) / log(al)) : 400;
+    nterms = want < 40 ? 40 : want > 400 ? 400 : (int)want;
+  }
   if (nterms < 4 || nterms > 400)
     return doline_error(DOLINE_EINVAL, "nterms %d must be in [4, 400]", nterms);
   bem_analytic_mindlin *m = calloc(1, sizeof *m);
@@ -359,6 +365,15 @@ int bem_analytic_mindlin_create(const bem_analytic_params *p, int nterms,
   if (!isfinite(m->bc_residual) || !isfinite(creal(m->uref2G)) || !isfinite(cimag(m->uref2G))) {
     bem_analytic_mindlin_destroy(m);
     return doline_error(DOLINE_ENUMERIC, "Mindlin solution: non-finite result");
+  }
+  /* a truncation too short for the tunnel's depth leaves a boundary misfit the caller would
+   * not see (a 5e-2 misfit came with the crown stress of the wrong sign) */
+  if (m->bc_residual > 1e-4) {
+    const double res = m->bc_residual;
+    bem_analytic_mindlin_destroy(m);
+    return doline_error(DOLINE_ENUMERIC, "Mindlin series of %d terms misfits the boundary by %.2g of "
+                        "rho g h r (at most 1e-4); use more terms (h/r = %g)", nterms, res,
+                        p->depth / p->radius);
   }
   *out = m;
   return DOLINE_OK;

@@ -51,8 +51,8 @@ static int check_params(const bem_benchmark_params *p, bem_mode mode)
                           p->height, p->depth + p->radius);
   }
   if (mode == BEM_MODE_HALFPLANE && !(p->halfplane_size > 4.0 * (p->depth + p->radius)))
-    return doline_error(DOLINE_ERANGE, "benchmark: half-plane size %g m too small for the cavity",
-                        p->halfplane_size);
+    return doline_error(DOLINE_ERANGE, "benchmark: half-plane size %g m must exceed 4 (depth + radius) "
+                        "= %g m", p->halfplane_size, 4.0 * (p->depth + p->radius));
   if (!(p->E > 0.0) || !(p->nu >= 0.0 && p->nu < 0.5))
     return doline_error(DOLINE_ERANGE, "benchmark: E = %g Pa, nu = %g out of range", p->E, p->nu);
   if (!(p->rho >= 0.0) || !(p->g >= 0.0) || !(p->K0 >= 0.0))
@@ -175,6 +175,11 @@ int bem_benchmark_surface(const bem_benchmark_params *p, bem_mode mode, bem_load
     double d = p->dh * p->depth;
     if (mode == BEM_MODE_BOX && !(d < p->height))
       rc = doline_error(DOLINE_ERANGE, "fixed point depth %g m is outside the %g m box", d, p->height);
+    else if (mode == BEM_MODE_HALFPLANE && !(d < p->halfplane_size))
+      rc = doline_error(DOLINE_ERANGE, "fixed point depth %g m is below the half plane's truncation at %g m",
+                        d, p->halfplane_size);
+    else if (!(fabs(d - p->depth) > p->radius))
+      rc = doline_error(DOLINE_ERANGE, "fixed point depth %g m (d/h %g) lies inside the cavity", d, p->dh);
     double pt[2] = {0.0, -d};
     if (!rc)
       rc = bem_solution_displacement(sol, 0, 1, pt, u0);

@@ -146,6 +146,27 @@ int bench_parse(int argc, char **argv, bench_options *o)
       return 2;
     }
   }
+  /* the fixed point of the Mindlin reference (and of the BEM's in the half and full planes) */
+  const double d = o->p.dh * o->p.depth;
+  if (fabs(d - o->p.depth) <= o->p.radius) {
+    fprintf(stderr, "bem-bench: --dh %g puts the fixed point at %g m depth, inside the cavity (%g-%g m); "
+            "allowed d/h outside [%g, %g]\n", o->p.dh, d, o->p.depth - o->p.radius, o->p.depth + o->p.radius,
+            1 - o->p.radius / o->p.depth, 1 + o->p.radius / o->p.depth);
+    return 2;
+  }
+  if (o->mode == BEM_MODE_HALFPLANE) {
+    const double S = o->p.halfplane_size;
+    if (!(o->p.depth + o->p.radius < 0.25 * S)) {
+      fprintf(stderr, "bem-bench: --depth %g m: the half-plane mode (truncated at %g m) needs depth + "
+              "radius < %g m\n", o->p.depth, S, 0.25 * S);
+      return 2;
+    }
+    if (!(d < S)) {
+      fprintf(stderr, "bem-bench: --dh %g puts the fixed point at %g m depth, below the half plane's "
+              "truncation at %g m; allowed d/h < %g\n", o->p.dh, d, S, S / o->p.depth);
+      return 2;
+    }
+  }
   if (o->xmax / o->dx > 1e6) {
     fprintf(stderr, "bem-bench: --xmax / --dx gives more than 2e6 samples\n");
     return 2;

@@ -37,7 +37,7 @@ int bench_write_png(const char *path, const bench_options *o, const bench_profil
 {
   plot_figure *fig = plot_figure_create(2, 2, 1200, 900);
   if (!fig)
-    return DOLINE_ENOMEM;
+    return doline_error(DOLINE_ENOMEM, "bem-bench: cannot allocate the figure");
   char title[256], bemlabel[96], mdl[64];
   if (o->mode == BEM_MODE_BOX)
     snprintf(title, sizeof title, "Cavity r = %g m at h = %g m, box %g m × %g m, %s loading",
@@ -54,7 +54,8 @@ int bench_write_png(const char *path, const bench_options *o, const bench_profil
                            "(c) Horizontal displacement difference", "(d) Vertical displacement difference"};
   const char *ylab[4] = {"U_x (mm)", "U_y (mm)", "ΔU_x (mm)", "ΔU_y (mm)"};
   double *y = malloc(pr->n * sizeof *y);
-  int rc = y ? plot_figure_set_title(fig, title) : DOLINE_ENOMEM;
+  int rc = y ? plot_figure_set_title(fig, title)
+             : doline_error(DOLINE_ENOMEM, "bem-bench: cannot allocate %zu samples", pr->n);
   for (int k = 0; k < 4 && rc == DOLINE_OK; k++) {
     int row = k / 2, col = k % 2, comp = k % 2;
     rc = plot_panel_set_labels(fig, row, col, ptitle[k], "x (m)", ylab[k]);
@@ -97,12 +98,28 @@ void bench_print_summary(FILE *f, const bench_options *o, const bench_profiles *
       if (fabs(pr->u[m][2 * i]) > peak_ux[m]) { peak_ux[m] = fabs(pr->u[m][2 * i]); at_ux[m] = pr->x[i]; }
     }
   }
+  /* the sample nearest x = 0 (an even count has none at 0: its x is printed) */
+  size_t i0 = 0;
+  for (size_t i = 1; i < pr->n; i++)
+    if (fabs(pr->x[i]) < fabs(pr->x[i0]))
+      i0 = i;
+  char at0[32];
+  if (fabs(pr->x[i0]) < 1e-9)
+    snprintf(at0, sizeof at0, "Uy(0)");
+  else
+    snprintf(at0, sizeof at0, "Uy(%g m)", pr->x[i0]);
   fprintf(f, "peak subsidence and peak |Ux| (mm):\n");
   for (int m = 0; m < NMODELS; m++)
-    fprintf(f, "  %-8s subsidence %8.4f at x = %6.1f m   |Ux| %8.4f at x = %6.1f m   Uy(0) %8.4f\n",
-            model_name[m], 1e3 * peak_uy[m], at_uy[m], 1e3 * peak_ux[m], at_ux[m],
-            1e3 * pr->u[m][2 * (pr->n / 2) + 1]);
+    fprintf(f, "  %-8s subsidence %8.4f at x = %6.1f m   |Ux| %8.4f at x = %6.1f m   %s %8.4f\n",
+            model_name[m], 1e3 * peak_uy[m], at_uy[m], 1e3 * peak_ux[m], at_ux[m], at0,
+            1e3 * pr->u[m][2 * i0 + 1]);
   const double lim = 8 * o->p.radius;
+  if (!(peak_uy[0] > 0) || !(peak_ux[0] > 0)) {
+    /* a fixed point that lifts the whole profile leaves no subsidence to scale by */
+    fprintf(f, "largest |BEM - model|: not scaled, the BEM has no peak subsidence or |Ux| "
+            "(%.4g / %.4g mm)\n", 1e3 * peak_uy[0], 1e3 * peak_ux[0]);
+    return;
+  }
   fprintf(f, "largest |BEM - model|, %% of the BEM peak (Uy: peak subsidence, Ux: peak |Ux|):\n");
   for (int m = MODEL_KIRSCH; m < NMODELS; m++)
     for (int near = 1; near >= 0; near--)

@@ -111,9 +111,10 @@ int bem_analytic_melan(double E, double nu, double c, double fx, double fy, doub
  * is computed once by _create and evaluated anywhere in the body afterwards. */
 typedef struct bem_analytic_mindlin bem_analytic_mindlin;
 
-/* nterms: number of Laurent terms of each sign in each potential (0 = default 40;
- * 4 <= nterms <= 400). Fails with DOLINE_EINVAL on bad parameters, DOLINE_ENOMEM,
- * DOLINE_ENUMERIC if the series solve is not finite. */
+/* nterms: number of Laurent terms of each sign in each potential (0 = enough for the
+ * tunnel's depth: alpha^N ~ 1e-14, at least 40; 4 <= nterms <= 400). Fails with
+ * DOLINE_EINVAL on bad parameters, DOLINE_ENOMEM, DOLINE_ENUMERIC if the series solve is not
+ * finite or misfits the boundary by more than 1e-4 of rho g h r (too few terms). */
 int bem_analytic_mindlin_create(const bem_analytic_params *p, int nterms,
                                 bem_analytic_mindlin **out);
 void bem_analytic_mindlin_destroy(bem_analytic_mindlin *m);

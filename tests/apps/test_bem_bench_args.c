@@ -25,6 +25,9 @@ int main(int argc, char **argv)
     {"--xmax 300", "beyond the box half-width"},
     {"--csv /nonexistent-dir/p.csv", "cannot write"},
     {"stray", "unexpected argument"},
+    {"--dh 1", "--dh 1 puts the fixed point at 35 m depth, inside the cavity"},
+    {"--mode halfplane --dh 1000", "below the half plane's truncation at 16000 m"},
+    {"--mode halfplane --depth 5000", "--depth 5000 m: the half-plane mode"},
   };
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     snprintf(cmd, sizeof cmd, "cd '%s' && '%s' --png '' %s", dir, prog, bad[i].args);

@@ -15,6 +15,7 @@
 #include "doline/error.h"
 
 #include <math.h>
+#include <string.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -100,6 +101,13 @@ int main(void)
     dd = fmax(dd, fabs((u4y[i] - u4y[i - 1]) - (u11y[i] - u11y[i - 1])) + fabs((u4x[i] - u4x[i - 1]) - (u11x[i] - u11x[i - 1])));
   printf("d/h 4 vs 11.43: Uy(0) %.4f vs %.4f mm, largest change of a difference %.3e m\n", u4y[0] * 1e3, u11y[0] * 1e3, dd);
   CHECK(dd < 1e-12);
+  /* a fixed point below the truncation (d = 35 km > S) or inside the cavity is refused: it was
+   * read in the truncated mesh's region 0 and returned OK */
+  p.dh = 1000.0;
+  CHECK(bem_benchmark_surface(&p, BEM_MODE_HALFPLANE, BEM_LOAD_GRAVITY, x, NX, u4x, u4y, NULL) == DOLINE_ERANGE);
+  p.dh = 1.05;
+  CHECK(bem_benchmark_surface(&p, BEM_MODE_HALFPLANE, BEM_LOAD_GRAVITY, x, NX, u4x, u4y, NULL) == DOLINE_ERANGE);
+  CHECK(strstr(doline_errmsg(), "inside the cavity") != NULL);
   bem_analytic_mindlin_destroy(md);
   return check_report("test_bem_halfplane");
 }

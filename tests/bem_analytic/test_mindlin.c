@@ -83,7 +83,8 @@ static void test_convergence(void)
   bem_analytic_params p;
   bem_analytic_params_default(&p);
   double v[4][4];
-  const int Ns[4] = {4, 8, 16, 32};
+  /* from 6 terms: 4 misfit the boundary by more than the 1e-4 that _create accepts */
+  const int Ns[4] = {6, 12, 24, 48};
   for (int k = 0; k < 4; k++) {
     bem_analytic_mindlin *m = NULL;
     CHECK(bem_analytic_mindlin_create(&p, Ns[k], &m) == DOLINE_OK);
@@ -102,15 +103,15 @@ static void test_convergence(void)
   }
   const char *name[4] = {"Uy(0)", "Ux(20)", "crown s_tt", "side s_tt"};
   for (int j = 0; j < 4; j++) {
-    double e4 = fabs(v[0][j] - v[3][j]), e8 = fabs(v[1][j] - v[3][j]),
-           e16 = fabs(v[2][j] - v[3][j]);
-    printf("mindlin convergence %-10s N=4 %.12g, 8 %.12g, 16 %.12g, 32 %.12g "
-           "(|err| vs N=32: %.2e %.2e %.2e)\n",
-           name[j], v[0][j], v[1][j], v[2][j], v[3][j], e4, e8, e16);
-    /* geometric convergence: each doubling gains at least a decade (observed 20x for the
-     * crown stress from 4 to 8 terms, 1e8x from 8 to 16), 16 terms are at rounding level */
-    CHECK(e8 <= 0.1 * e4 || e8 <= 1e-12 * fabs(v[3][j]));
-    CHECK(e16 <= 1e-11 * fabs(v[3][j]));
+    double e6 = fabs(v[0][j] - v[3][j]), e12 = fabs(v[1][j] - v[3][j]),
+           e24 = fabs(v[2][j] - v[3][j]);
+    printf("mindlin convergence %-10s N=6 %.12g, 12 %.12g, 24 %.12g, 48 %.12g "
+           "(|err| vs N=48: %.2e %.2e %.2e)\n",
+           name[j], v[0][j], v[1][j], v[2][j], v[3][j], e6, e12, e24);
+    /* geometric convergence: the doubling from 6 to 12 gains at least a decade (alpha^6 =
+     * 1.4e-7 at h/r = 7), 24 terms are at rounding level */
+    CHECK(e12 <= 0.1 * e6 || e12 <= 1e-12 * fabs(v[3][j]));
+    CHECK(e24 <= 1e-11 * fabs(v[3][j]));
   }
 }
 
@@ -334,6 +335,25 @@ static void test_errors(void)
   CHECK(bem_analytic_mindlin_create(&p, 2, &m) == DOLINE_EINVAL && !m);
   p.fixed_depth = p.depth;
   CHECK(bem_analytic_mindlin_create(&p, 0, &m) == DOLINE_EINVAL && !m);
+  /* a shallow tunnel (h/r = 1.01): 40 terms misfit the boundary by 5e-2 and are refused; the
+   * default takes enough terms (alpha^N ~ 1e-14) to meet the free surface and the crown */
+  bem_analytic_params_default(&p);
+  p.radius = 5, p.depth = 5.05;
+  CHECK(bem_analytic_mindlin_create(&p, 40, &m) == DOLINE_ENUMERIC && !m);
+  CHECK(bem_analytic_mindlin_create(&p, 0, &m) == DOLINE_OK && m);
+  if (m) {
+    int nt;
+    double res;
+    bem_analytic_field f;
+    CHECK(bem_analytic_mindlin_info(m, &nt, &res, NULL) == DOLINE_OK);
+    CHECK(nt > 200 && res < 1e-4);
+    /* the surface above the crown is traction-free (sigma_yy of the total field vanishes) */
+    CHECK(bem_analytic_mindlin_eval(m, 0, 0, &f) == 0);
+    printf("mindlin h/r 1.01: %d terms, misfit %.2g; surface syy %.3g Pa\n", nt, res, f.syy);
+    CHECK_NEAR(f.syy, 0, 1e-3 * p.rho * p.g * p.depth);
+    bem_analytic_mindlin_destroy(m);
+    m = NULL;
+  }
   bem_analytic_mindlin_destroy(NULL);
 }
 
