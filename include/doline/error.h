@@ -53,9 +53,10 @@ void doline_error_clear(void);
  * memory, a non-finite objective, a singular system) through one process-wide handler whose
  * default aborts. Between doline_gsl_begin() and doline_gsl_end() on a thread, a GSL error is
  * recorded for that thread and the call returns its GSL status; doline_gsl_end() returns
- * DOLINE_OK, or the first recorded error as a doline status with its message. Outside such
- * a scope the handler that was installed before doline's first call is called as before
- * (GSL's default: print and abort), so a host program keeps its own handling. Scopes nest. */
+ * DOLINE_OK, or the scope's first error as a doline status with its message. Outside a scope
+ * the host's handler (the one installed when a scope last began, GSL's default: print and
+ * abort) is called as before, so a host program keeps its own handling. Scopes nest: an error
+ * belongs to the innermost open scope only. */
 void doline_gsl_begin(void);
 int doline_gsl_end(void);
 

@@ -18,6 +18,14 @@ static void host_handler(const char *reason, const char *file, int line, int gsl
   host_errno = gsl_errno;
 }
 
+static int host2_calls;
+
+static void host2_handler(const char *reason, const char *file, int line, int gsl_errno)
+{
+  (void)reason, (void)file, (void)line, (void)gsl_errno;
+  host2_calls++;
+}
+
 /* A GSL call that fails: copying between vectors of unequal length (GSL_EBADLEN). */
 static int bad_copy(void)
 {
@@ -58,11 +66,17 @@ int main(void)
   outside(NULL);
   CHECK(host_calls == 1 && host_errno == GSL_EBADLEN);
 
-  /* nested scopes: the error reaches the outermost end only */
+  /* nested scopes: an error belongs to the innermost open scope (a function with a scope of
+   * its own, called inside its caller's, sees its own failure); the outer one sees its own */
   doline_gsl_begin();
   doline_gsl_begin();
   outside(NULL);
+  CHECK(doline_gsl_end() == DOLINE_EINVAL);
   CHECK(doline_gsl_end() == DOLINE_OK);
+  doline_gsl_begin();
+  doline_gsl_begin();
+  CHECK(doline_gsl_end() == DOLINE_OK);
+  outside(NULL);
   CHECK(doline_gsl_end() == DOLINE_EINVAL);
   CHECK(host_calls == 1);
 
@@ -73,6 +87,16 @@ int main(void)
   thrd_join(t, NULL);
   CHECK(host_calls == 2);
   CHECK(doline_gsl_end() == DOLINE_OK);
+
+  /* the host sets another handler after doline's first scope: the next scope still records,
+   * and outside it the host's new handler runs */
+  gsl_set_error_handler(host2_handler);
+  doline_gsl_begin();
+  CHECK(bad_copy() == GSL_EBADLEN);
+  CHECK(doline_gsl_end() == DOLINE_EINVAL);
+  CHECK(host2_calls == 0);
+  outside(NULL);
+  CHECK(host2_calls == 1 && host_calls == 2);
 
   CHECK(doline_gsl_end() == DOLINE_EINVAL); /* end without begin */
   return check_report("test_gsl_guard");
