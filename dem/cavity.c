@@ -14,7 +14,7 @@ enum { C_BLOCKED = 1, C_COVERED = 2, C_SKY = 4, C_ERODED = 8, C_CAVITY = 16 };
 static int cell_of(double v, int n)
 {
   v = floor(v);
-  return v < -1.0 ? -1 : v > (double)n ? n : (int)v;
+  return !(v >= -1.0) ? -1 : v > (double)n ? n : (int)v; /* NaN: -1 */
 }
 
 typedef struct cand {

@@ -28,11 +28,12 @@
  *  - T/D (paper 2.3): sustained cavity: T/D_cav = roof (surface above the crown minus the
  *    crown) / cavity width (at the onset: of the onset round, or, under a uniform cover, of the
  *    round before when its cavity was sustained and the onset is its roof's fall); otherwise
- *    T/D_col = T / D_col with T the thickness of the cover
- *    above the zone's layer when that layer is buried under another material (the "strong
- *    material" of the layered models), else the overburden above the zone's crown, and D_col
- *    the width of the particles displaced more than collapse_threshold plus the band's median
- *    displacement (the background) since the reference, in a 3 m band at depth T (dem_destabilised_width, 1 m bins);
+ *    T/D_col = T / D_col with T the thickness of the strong material (td_col_strong: the
+ *    overburden above the zone's crown; a cover stronger than the zone's layer; or the zone's
+ *    stronger layer above the crown under a weaker cover), and D_col the width of the particles
+ *    displaced more than collapse_threshold plus the band's median displacement (the
+ *    background) since the reference, in a 3 m band at the base of that material
+ *    (dem_destabilised_width, 1 m bins);
  *  - De, Di: cpl_depression_measure of the surface uy profile with [output]
  *    depression_threshold, every round; De/Di only where De >= collapse_threshold (a shallower
  *    depression is elastic settlement, not a sinkhole); the stages of Table 6 (100, 160, 220 m^3) by linear
@@ -327,7 +328,7 @@ static void td_col_strong(const growth_ctx *g, double crown_depth, double *T, do
   if (g->T_cover > 0 && !g->zone_strong)
     *band = *T = g->T_cover;
   else if (g->T_cover > 0)
-    *T = crown_depth - g->T_cover;
+    *T = fmax(0.0, crown_depth - g->T_cover); /* 0 once the crown has reached the weak cover */
 }
 
 /* Width of the destabilised zone (|u| > threshold since the reference) in a 3 m band at
@@ -785,7 +786,7 @@ static int finish(growth_ctx *g, run_results *res)
         (rc = doline_h5_table_append(g->h5, "/growth", row)))
       return rc;
     doline_h5_set_attr(g->h5, "/growth", "td_kind",
-                       "1: T/D_cav (sustained cavity: roof over cavity width), 2: T/D_col (cover or overburden thickness over the destabilised-zone width)");
+                       "1: T/D_cav (sustained cavity: roof over cavity width), 2: T/D_col (the strong material's thickness over the destabilised-zone width)");
   }
   /* Fig. 14 stage profiles */
   int rounds[GROWTH_NSTAGES + 2], nr = 0;
@@ -1089,7 +1090,8 @@ int run_growth_execute(run_model *m, doline_h5 *h5, const char *dir, doline_prog
       st->onset_volume = st->removed;
       /* uniform cover: the round before, when its cavity was sustained, holds the cavity whose
        * roof fell in this round (salt, alluvium: paper 2.3 takes T/D of that cavity, its roof
-       * over its width); the layered models keep T = the cover over the destabilised width */
+       * over its width); the layered models keep T/D_col, the strong material over the
+       * destabilised width */
       const double *prev = g.T_cover <= 0 ? last_row(st) : NULL;
       if (row[GR_SUSTAINED] > 0 && isfinite(row[GR_TD_CAV])) {
         st->td_kind = 1, st->td_crit = row[GR_TD_CAV];

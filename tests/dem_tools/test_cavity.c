@@ -162,7 +162,7 @@ int main(void)
   CHECK(dem_cavity_measure(s, &bad, &c) == DOLINE_EINVAL);
   bad = p, bad.seed_y = NAN;
   CHECK(dem_cavity_measure(s, &bad, &c) == DOLINE_EINVAL);
-  bad = p, bad.seed_x = 1e30, bad.seed_radius = 1e30; /* far and huge: no overflow, no cavity */
+  bad = p, bad.seed_x = 1e30, bad.seed_radius = 1e30; /* far and huge: the indices clamp, no overflow */
   CHECK(dem_cavity_measure(s, &bad, &c) == DOLINE_OK);
   dem_destroy(s);
 
