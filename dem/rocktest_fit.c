@@ -242,8 +242,11 @@ int dem_fit_elastic(const double *ea, const double *el, const double *sa, size_t
   size_t count = 0;
   for (size_t i = 0; i <= ip; i++) {
     double q = fabs(sa[i] - sa[0]);
-    if (q > hi * qp)
-      break;
+    if (q > hi * qp) {
+      if (count)
+        break;
+      continue; /* a spike before the window opens is noise too */
+    }
     if (q >= lo * qp) {
       wx[count] = ea[i], ws[count] = sa[i], wl[count] = el[i];
       count++;

@@ -251,16 +251,19 @@ static int write_table4(const char *dir, const char *matname, const dem_calibrat
   if (!f)
     return doline_error(DOLINE_EIO, "cannot write %s: %s", path, strerror(errno));
   fprintf(f, "# Table 4: %s\n\n", matname);
+  char from[64] = "no biaxial test (none ran)";
+  if (isfinite(cal->elastic_pressure_used))
+    snprintf(from, sizeof from, "the biaxial test at %g MPa", cal->elastic_pressure_used / 1e6);
   fprintf(f, "Simulated rock tests (doline calibrate), %d assemblies (seeds %lu-%lu, packed by "
              "%s), %d confining stresses%s; mean +- standard deviation over the assemblies. "
-             "Stresses compression negative. E and nu from the biaxial test at %g MPa (elastic "
+             "Stresses compression negative. E and nu from %s (elastic "
              "window %g-%g of the peak deviator); the first four rows are the 2-D in-plane pair "
              "of the disk assembly, the plane-strain equivalents (nu = nu2D/(1+nu2D), E = "
              "E2D(1-nu^2)) follow the paper's rows. Mohr-Coulomb: fit of the compression peaks of "
              "each assembly; Hoek-Brown (s = 1): compression%s peaks.\n\n",
           cal->nassemblies, cp->seed0, cp->seed0 + (unsigned long)cal->nassemblies - 1,
           cp->test.placement == DEM_PLACE_DEPOSIT ? "deposition" : "radius expansion",
-          cal->npressures, cal->tension ? " and direct tension" : "", cal->elastic_pressure_used / 1e6,
+          cal->npressures, cal->tension ? " and direct tension" : "", from,
           cp->test.elastic_lo, cp->test.elastic_hi, cal->tension ? " and tension" : "");
   fprintf(f, "| Parameter | Symbol | Unit | Value | SD | n |\n|---|---|---|---|---|---|\n");
   for (int i = 0; i < n; i++)

@@ -101,6 +101,11 @@ int main(void)
     CHECK(el_fit.n_used == 40);
     CHECK_REL(el_fit.E2d, 1e8, 1e-9);
     CHECK_REL(el_fit.nu2d, 0.25, 1e-9);
+    ls[12] = -0.12e6; /* back on the line */
+    ls[5] = -0.6e6;   /* a spike above 50 % before the window opens: noise too */
+    CHECK(dem_fit_elastic(la, ll, ls, NL, 0.1, 0.5, &el_fit) == DOLINE_OK);
+    CHECK(el_fit.n_used == 41);
+    CHECK_REL(el_fit.E2d, 1e8, 1e-9);
   }
 
   /* 4. Post-peak character: a 60 % drop within 0.5 % strain is brittle, a plateau ductile. */
