@@ -154,6 +154,25 @@ int bem_benchmark_surface(const bem_benchmark_params *p, bem_mode mode, bem_load
       bem_model_destroy(m);
       return doline_error(DOLINE_ERANGE, "surface point x = %g m outside the model (|x| <= %g m)", x[i], hw);
     }
+  /* the reference, checked before the solve */
+  bem_reference ref = p->reference;
+  if (ref == BEM_REF_DEFAULT)
+    ref = (mode == BEM_MODE_BOX || (mode == BEM_MODE_FULLPLANE && loading == BEM_LOAD_UNIFORM))
+              ? BEM_REF_ABSOLUTE : BEM_REF_FIXED_POINT;
+  const double d = p->dh * p->depth;
+  if (ref == BEM_REF_FIXED_POINT) {
+    if (mode == BEM_MODE_BOX && !(d < p->height))
+      rc = doline_error(DOLINE_ERANGE, "fixed point depth %g m is outside the %g m box", d, p->height);
+    else if (mode == BEM_MODE_HALFPLANE && !(d < p->halfplane_size))
+      rc = doline_error(DOLINE_ERANGE, "fixed point depth %g m is below the half plane's truncation at %g m",
+                        d, p->halfplane_size);
+    else if (!(fabs(d - p->depth) > p->radius))
+      rc = doline_error(DOLINE_ERANGE, "fixed point depth %g m (d/h %g) lies inside the cavity", d, p->dh);
+    if (rc) {
+      bem_model_destroy(m);
+      return rc;
+    }
+  }
   bem_solution *sol = NULL;
   rc = bem_solve(m, &sol);
   double *xy = malloc((2 * n + 2) * sizeof(double)), *u = malloc((2 * n + 2) * sizeof(double));
@@ -166,23 +185,10 @@ int bem_benchmark_surface(const bem_benchmark_params *p, bem_mode mode, bem_load
     }
     rc = bem_solution_displacement(sol, 0, n, xy, u);
   }
-  bem_reference ref = p->reference;
-  if (ref == BEM_REF_DEFAULT)
-    ref = (mode == BEM_MODE_BOX || (mode == BEM_MODE_FULLPLANE && loading == BEM_LOAD_UNIFORM))
-              ? BEM_REF_ABSOLUTE : BEM_REF_FIXED_POINT;
   double u0[2] = {0.0, 0.0};
   if (!rc && ref == BEM_REF_FIXED_POINT) {
-    double d = p->dh * p->depth;
-    if (mode == BEM_MODE_BOX && !(d < p->height))
-      rc = doline_error(DOLINE_ERANGE, "fixed point depth %g m is outside the %g m box", d, p->height);
-    else if (mode == BEM_MODE_HALFPLANE && !(d < p->halfplane_size))
-      rc = doline_error(DOLINE_ERANGE, "fixed point depth %g m is below the half plane's truncation at %g m",
-                        d, p->halfplane_size);
-    else if (!(fabs(d - p->depth) > p->radius))
-      rc = doline_error(DOLINE_ERANGE, "fixed point depth %g m (d/h %g) lies inside the cavity", d, p->dh);
     double pt[2] = {0.0, -d};
-    if (!rc)
-      rc = bem_solution_displacement(sol, 0, 1, pt, u0);
+    rc = bem_solution_displacement(sol, 0, 1, pt, u0);
   }
   if (!rc)
     for (size_t i = 0; i < n; i++) {
