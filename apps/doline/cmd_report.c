@@ -420,7 +420,7 @@ int cmd_report(int argc, char **argv)
               "growth; %d duplicates of a task met before, not counted).\n"
               "Cells: model mean ± sd (number of runs with a value) | paper. T/D_crit is T/D_cav "
               "(roof over cavity width) when the cavity is sustained at the onset, else T/D_col "
-              "(cover or overburden thickness over the destabilised-zone width); see README "
+              "(the strong material's thickness over the destabilised-zone width); see README "
               "\"Sinkhole growth\".\n\n", rs.n, nrec, rs.skipped, rs.duplicates);
   /* Table 5 */
   fprintf(fm, "## Table 5: T/D at the collapse onset\n\n| depth |");
