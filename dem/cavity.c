@@ -134,19 +134,31 @@ int dem_cavity_measure(const dem_sim *sim, const dem_cavity_params *p, dem_cavit
     int j0 = cell_of((p->seed_y - sr - p->y0) / h, ny), j1 = cell_of((p->seed_y + sr - p->y0) / h, ny);
     i0 = i0 < 0 ? 0 : i0, j0 = j0 < 0 ? 0 : j0;
     i1 = i1 >= nx ? nx - 1 : i1, j1 = j1 >= ny ? ny - 1 : j1;
-    size_t ncand = 0, cap = i1 >= i0 && j1 >= j0 ? (size_t)(i1 - i0 + 1) * (size_t)(j1 - j0 + 1) : 0;
-    cand *cl = malloc(sizeof(cand) * (cap ? cap : 1));
-    if (!cl) {
-      rc = doline_error(DOLINE_ENOMEM, "dem: cannot allocate %zu cavity seed cells", cap);
-      goto out;
-    }
-    for (int j = j0; j <= j1; j++)
-      for (int i = i0; i <= i1; i++) {
-        const int c = j * nx + i;
-        double d = hypot(p->x0 + (i + 0.5) * h - p->seed_x, p->y0 + (j + 0.5) * h - p->seed_y);
-        if (!(g[c] & (C_BLOCKED | C_SKY)) && d <= sr)
-          cl[ncand++] = (cand){d, c};
+    /* two passes: the open cells in reach are counted, then listed (few of the box's cells) */
+    size_t ncand = 0, cap = 0;
+    cand *cl = NULL;
+    for (int pass = 0; pass < 2; pass++) {
+      if (pass) {
+        cl = malloc(sizeof(cand) * (cap ? cap : 1));
+        if (!cl) {
+          rc = doline_error(DOLINE_ENOMEM, "dem: cannot allocate %zu cavity seed cells", cap);
+          goto out;
+        }
       }
+      for (int j = j0; j <= j1; j++)
+        for (int i = i0; i <= i1; i++) {
+          const int c = j * nx + i;
+          if (g[c] & (C_BLOCKED | C_SKY))
+            continue;
+          double d = hypot(p->x0 + (i + 0.5) * h - p->seed_x, p->y0 + (j + 0.5) * h - p->seed_y);
+          if (!(d <= sr))
+            continue;
+          if (pass)
+            cl[ncand++] = (cand){d, c};
+          else
+            cap++;
+        }
+    }
     qsort(cl, ncand, sizeof(cand), cand_cmp);
     size_t best_n = 0;
     for (size_t k = 0; k < ncand; k++) {
