@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "doline/bem.h"
 #include "doline/bem_analytic.h"
@@ -68,16 +69,22 @@ static int compute(const bench_options *o, bench_profiles *pr, bem_info *info, d
 }
 
 /* Fails early, before the computation, when an output cannot be created. */
+/* Before the run: the output can be written. A file this check creates is removed again, so
+ * that a run that fails later leaves no empty output behind. */
 static int check_writable(const char *path)
 {
   if (!path)
     return 0;
+  struct stat sb;
+  const int existed = stat(path, &sb) == 0;
   FILE *f = fopen(path, "a");
   if (!f) {
     fprintf(stderr, "bem-bench: cannot write '%s'\n", path);
     return 2;
   }
   fclose(f);
+  if (!existed)
+    remove(path);
   return 0;
 }
 
