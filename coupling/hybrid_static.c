@@ -19,11 +19,6 @@
 #include "doline/io.h"
 #include "hybrid_int.h"
 
-/* E column by column: a unit displacement of one band dof through P, K and P^T (as
- * compute_kff in hybrid.c does for the time step), stored dense (E is dense over the band:
- * as triplets it took three times the memory). Entries below 1e-12 of the largest diagonal
- * entry are round-off of the far-field operator and are set to zero (dem_static ignores
- * them); band particles gone for having left the patch have no dof in it. */
 void cpl_hybrid_static_forget(cpl_hybrid *h)
 {
   free(h->extra_dofs);
@@ -34,6 +29,11 @@ void cpl_hybrid_static_forget(cpl_hybrid *h)
   h->n_extra = 0;
 }
 
+/* E column by column: a unit displacement of one band dof through P, K and P^T (as
+ * compute_kff in hybrid.c does for the time step), stored dense (E is dense over the band:
+ * as triplets it took three times the memory). Entries below 1e-12 of the largest diagonal
+ * entry are round-off of the far-field operator and are set to zero (dem_static ignores
+ * them); band particles gone for having left the patch have no dof in it. */
 static int build_block(cpl_hybrid *h)
 {
   size_t nk = 0;
