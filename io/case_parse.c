@@ -430,6 +430,12 @@ static int open_section(parse_ctx *x, const char *name)
 /* ---------------------------------------------------------------- the inih callbacks */
 
 /* fgets-like reader over the text: one cleaned line per call (see the file comment). */
+/* The file's line of the text's line raw (the override map's, else raw itself). */
+static int map_line(const parse_ctx *x, int raw)
+{
+  return x->map && raw > 0 && (size_t)raw <= x->nmap ? x->map[raw - 1] : raw;
+}
+
 static char *reader(char *str, int num, void *stream)
 {
   parse_ctx *x = stream;
@@ -440,7 +446,7 @@ static char *reader(char *str, int num, void *stream)
   size_t len = eol ? (size_t)(eol - p) : strlen(p);
   x->pos = eol ? eol + 1 : p + len;
   x->raw++;
-  x->line = x->map && (size_t)x->raw <= x->nmap ? x->map[x->raw - 1] : x->raw;
+  x->line = map_line(x, x->raw);
   if (x->raw == 1 && len >= 3 && !memcmp(p, "\xEF\xBB\xBF", 3)) { /* UTF-8 byte-order mark */
     p += 3;
     len -= 3;
@@ -839,11 +845,6 @@ static int cross_checks(parse_ctx *x)
 }
 
 /* ---------------------------------------------------------------- entry points */
-
-static int map_line(const parse_ctx *x, int raw)
-{
-  return x->map && raw > 0 && (size_t)raw <= x->nmap ? x->map[raw - 1] : raw;
-}
 
 static int parse_text(doline_case *c, const char *name, const int *map, size_t nmap)
 {
