@@ -19,9 +19,21 @@
 
 #include <gsl/gsl_integration.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <string.h>
+#include <threads.h>
 
-int bem_quad_init(bem_quad *q)
+/* The Gauss-Legendre rules are computed once (GSL) and copied to each caller: bem_quad_init
+ * runs per interior point in eval.c. A failed first computation (no memory) is tried again by
+ * the next call. */
+static once_flag quad_once = ONCE_FLAG_INIT;
+static mtx_t quad_lock;
+static atomic_int quad_ready;
+static bem_quad quad_table;
+
+static void quad_lock_init(void) { mtx_init(&quad_lock, mtx_plain); }
+
+static int quad_compute(bem_quad *q)
 {
   static const int ns[BEM_NQ] = {4, 6, 8, 12};
   doline_gsl_begin();
@@ -37,6 +49,22 @@ int bem_quad_init(bem_quad *q)
     gsl_integration_glfixed_table_free(tab);
   }
   return doline_gsl_end();
+}
+
+int bem_quad_init(bem_quad *q)
+{
+  if (!atomic_load_explicit(&quad_ready, memory_order_acquire)) {
+    call_once(&quad_once, quad_lock_init);
+    mtx_lock(&quad_lock);
+    int rc = DOLINE_OK;
+    if (!atomic_load_explicit(&quad_ready, memory_order_relaxed) && !(rc = quad_compute(&quad_table)))
+      atomic_store_explicit(&quad_ready, 1, memory_order_release);
+    mtx_unlock(&quad_lock);
+    if (rc)
+      return rc;
+  }
+  *q = quad_table;
+  return DOLINE_OK;
 }
 
 void bem_elem_geom(const bem_elem *e, double xi, double *x, double *y, double *dx, double *dy)
