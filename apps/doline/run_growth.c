@@ -308,8 +308,7 @@ static double cover_thickness(const run_setup *s, double depth, int *strong)
   if (k < 0 || !(s->layer[k].top > 0))
     return 0.0;
   for (int i = 0; i < s->nlayers; i++)
-    if (s->layer[i].bottom >= s->layer[k].top - 1e-9 && s->layer[i].bottom <= s->layer[k].top + 1e-9 &&
-        s->layer[i].material != s->layer[k].material) {
+    if (fabs(s->layer[i].bottom - s->layer[k].top) <= 1e-9 && s->layer[i].material != s->layer[k].material) {
       const dem_material *z = &s->mat[s->layer[k].material].mat, *c = &s->mat[s->layer[i].material].mat;
       *strong = z->pb_ten >= c->pb_ten && z->pb_coh >= c->pb_coh &&
                 (z->pb_ten > c->pb_ten || z->pb_coh > c->pb_coh);
